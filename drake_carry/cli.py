@@ -13,7 +13,7 @@ import math
 import sys
 from typing import Any, Sequence
 
-from drake_carry.errors import BadInput
+from drake_carry.errors import BadInput, CommandFailed
 
 # Subcommand name -> module in drake_carry.commands defining `add_arguments(parser)`
 # and `run(args) -> (report: dict, human_readable_text: str)`.
@@ -62,6 +62,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     except BadInput as error:
         print(f"drake-carry {args.command}: error: {error}", file=sys.stderr)
         return 2
+    except CommandFailed as failure:
+        print(f"drake-carry {args.command}: failed: {failure}", file=sys.stderr)
+        if args.json:
+            print(json.dumps(_json_safe(failure.report)))
+        return 1
     except KeyboardInterrupt:
         print(f"drake-carry {args.command}: interrupted", file=sys.stderr)
         return 130

@@ -1,13 +1,72 @@
+import json
 import subprocess
 import sys
 
+import pytest
 
-def run_cli(*args: str) -> subprocess.CompletedProcess:
+
+def run_cli(*args: str, env: dict | None = None) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, "-m", "drake_carry.cli", *args],
-                          capture_output=True, text=True)
+                          capture_output=True, text=True, env=env)
+
+
+def last_json(result: subprocess.CompletedProcess) -> dict:
+    return json.loads(result.stdout.strip().splitlines()[-1])
 
 
 def test_unknown_subcommand_exits_2():
     result = run_cli("no-such-command")
     assert result.returncode == 2
     assert "invalid choice" in result.stderr
+
+
+def test_generate_prints_the_contract_keys_and_writes_csv(tmp_path):
+    csv = tmp_path / "out" / "trajectory.csv"
+    result = run_cli("generate", "--start", "0", "0", "0", "--goal", "3", "0", "1.57",
+                     "--csv", str(csv), "--json")
+    assert result.returncode == 0, result.stderr
+    report = last_json(result)
+    assert report["success"] is True
+    assert {"success", "t_final", "final_pose", "solve_time_s"} <= set(report)
+    assert report["goal_error_m"] < 0.05
+    lines = csv.read_text().splitlines()
+    assert lines[0] == "t,x,y,theta,v_f,v_o,omega"
+    assert len(lines) == 52
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--start", "0", "nan", "0", "--goal", "3", "0", "0"], "--start must be three finite"),
+    (["--start", "0", "0", "--goal", "3", "0", "0"], "expected 3 argument"),
+    (["--start", "0", "0", "0", "--goal", "3", "0", "0", "--weights", "nope"], "--weights"),
+])
+def test_generate_bad_input_exits_2_with_one_line(args, message, tmp_path):
+    csv = tmp_path / "never.csv"
+    result = run_cli("generate", *args, "--csv", str(csv))
+    assert result.returncode == 2
+    assert message in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1
+    assert not csv.exists()
+
+
+def test_compare_on_a_folder_without_trajectories_exits_2(tmp_path):
+    result = run_cli("compare", "--data", str(tmp_path))
+    assert result.returncode == 2
+    assert "no trajectory files" in result.stderr
+
+
+def test_compare_on_a_truncated_file_exits_2(synthetic_folder):
+    path = synthetic_folder / "d1_p4_gris_1_mean.json"
+    path.write_text(path.read_text()[:500])
+    result = run_cli("compare", "--data", str(synthetic_folder))
+    assert result.returncode == 2
+    assert "d1_p4_gris_1_mean.json: malformed JSON" in result.stderr
+
+
+def test_compare_on_a_synthetic_folder(synthetic_folder, tmp_path):
+    result = run_cli("compare", "--data", str(synthetic_folder), "--plots",
+                     str(tmp_path / "plots"), "--json")
+    assert result.returncode == 0, result.stderr
+    report = last_json(result)
+    assert [row["trajectory"] for row in report["rows"]] == ["d1_p4_gris_1"]
+    assert report["d_xy_mean"] < 0.05  # a straight 3 m carry: the model goes straight
+    assert (tmp_path / "plots" / "d1_p4_gris_1.png").stat().st_size > 10_000

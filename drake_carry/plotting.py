@@ -1,0 +1,45 @@
+"""Figures in the style of the paper's (matplotlib, headless)."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from drake_carry.files import save_figure  # noqa: E402
+
+
+def heading_arrows(ax, poses: np.ndarray, color: str, count: int = 12, length: float = 0.25
+                   ) -> None:
+    """Arrows along a path showing the heading theta at `count` evenly timed samples."""
+    index = np.linspace(0, len(poses) - 1, count).astype(int)
+    x, y, theta = poses[index, 0], poses[index, 1], poses[index, 2]
+    ax.quiver(x, y, length * np.cos(theta), length * np.sin(theta), color=color,
+              angles="xy", scale_units="xy", scale=1.0, width=0.004)
+
+
+def plot_paths(path: str | os.PathLike, title: str, measured: np.ndarray,
+               generated: dict[str, np.ndarray], subjects: dict[str, np.ndarray] | None = None
+               ) -> Path:
+    """Fig. 4 style: the measured mean table path against generated ones, with headings."""
+    fig, ax = plt.subplots(figsize=(6, 5))
+    ax.plot(measured[:, 0], measured[:, 1], color="green", lw=3, label="measured mean")
+    heading_arrows(ax, measured, "green")
+    colors = ["red", "purple", "orange", "blue"]
+    for (label, poses), color in zip(generated.items(), colors):
+        ax.plot(poses[:, 0], poses[:, 1], color=color, lw=1.5, label=label)
+        heading_arrows(ax, poses, color)
+    for label, poses in (subjects or {}).items():
+        ax.plot(poses[:, 0], poses[:, 1], color="grey", lw=0.8, ls="--", label=label)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title(title)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return save_figure(fig, path)

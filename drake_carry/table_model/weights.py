@@ -1,0 +1,80 @@
+"""Cost weights of the table OC model: `alpha` (running) and `beta` (terminal)."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+
+from drake_carry.errors import BadInput
+from drake_carry.files import atomic_write
+
+PAPER_ALPHA = (3.01e-3, 6.03, 5.99, 8.63e-2, 1.00e-7)
+PAPER_BETA = (9.98, 7.99, 14.99, 0.42)
+FITTED_RESOURCE = "fitted_weights.json"
+
+
+@dataclass(frozen=True)
+class CostWeights:
+    """alpha = (a0 time, a1 u_vf^2, a2 u_vo^2, a3 u_omega^2, a4 psi^2);
+    beta = (b0 position, b1 heading, b2 linear speed, b3 angular speed) at the end."""
+
+    alpha: tuple[float, float, float, float, float]
+    beta: tuple[float, float, float, float]
+
+    def __post_init__(self) -> None:
+        if len(self.alpha) != 5 or len(self.beta) != 4:
+            raise BadInput(f"weights need 5 alpha and 4 beta values, got "
+                           f"{len(self.alpha)} and {len(self.beta)}")
+        values = (*self.alpha, *self.beta)
+        if not all(isinstance(v, (int, float)) and math.isfinite(v) and v >= 0 for v in values):
+            raise BadInput(f"weights must be finite non-negative numbers, got {values}")
+
+    def as_dict(self) -> dict[str, list[float]]:
+        return {"alpha": list(self.alpha), "beta": list(self.beta)}
+
+    def save(self, path: str | os.PathLike) -> None:
+        """Write `{"alpha": [...], "beta": [...]}` atomically."""
+        with atomic_write(path) as stream:
+            json.dump(self.as_dict(), stream, indent=2)
+            stream.write("\n")
+
+
+PAPER_WEIGHTS = CostWeights(PAPER_ALPHA, PAPER_BETA)
+
+
+def weights_from_json(text: str, source: str) -> CostWeights:
+    """Parse `{"alpha": [5 floats], "beta": [4 floats]}`; `source` names it in errors."""
+    try:
+        content = json.loads(text)
+    except json.JSONDecodeError as error:
+        raise BadInput(f"{source}: malformed JSON ({error.msg} at line {error.lineno})") from None
+    if not isinstance(content, dict):
+        raise BadInput(f"{source}: expected an object with 'alpha' and 'beta'")
+    for key in ("alpha", "beta"):
+        if not isinstance(content.get(key), list):
+            raise BadInput(f"{source}: field '{key}' missing or not a list")
+    try:
+        alpha = tuple(float(v) for v in content["alpha"])
+        beta = tuple(float(v) for v in content["beta"])
+    except (TypeError, ValueError):
+        raise BadInput(f"{source}: 'alpha' and 'beta' must hold numbers") from None
+    return CostWeights(alpha, beta)
+
+
+def load_weights(spec: str) -> CostWeights:
+    """`paper` (Eq. 5), `fitted` (the IOC fit shipped with the package) or a JSON file."""
+    if spec == "paper":
+        return PAPER_WEIGHTS
+    if spec == "fitted":
+        resource = resources.files("drake_carry.resources").joinpath(FITTED_RESOURCE)
+        if not resource.is_file():
+            raise BadInput("no fitted weights ship with this version; use 'paper' or a file")
+        return weights_from_json(resource.read_text(), f"package resource {FITTED_RESOURCE}")
+    path = Path(spec)
+    if not path.is_file():
+        raise BadInput(f"--weights: '{spec}' is neither 'paper', 'fitted' nor a JSON file")
+    return weights_from_json(path.read_text(), str(path))

@@ -1,0 +1,62 @@
+"""Shared fixtures: synthetic dataset folders in the shared dataset's layout."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from drake_carry.data import default_data_dir
+
+
+def write_mean_file(folder: Path, name: str, table: np.ndarray, n_trials: int = 10,
+                    subject_offset: float = 0.9) -> Path:
+    """One `<name>_mean.json` with the table poses and two subjects beside it."""
+    def group(poses: np.ndarray) -> dict:
+        return {"nb": n_trials, "x": poses[:, 0].tolist(), "y": poses[:, 1].tolist(),
+                "Orientation_Globale": poses[:, 2].tolist(),
+                "Orientation_Locale": np.zeros(len(poses)).tolist()}
+
+    normal = np.column_stack([-np.sin(table[:, 2]), np.cos(table[:, 2]), np.zeros(len(table))])
+    key = "Orientation_Table_End : 0.0" if name.endswith("_1") else "Orientation_Table_Init : 0.0"
+    content = {"Trajectoires_Moyennes": {
+        entity: {"All data": {key: group(poses)}}
+        for entity, poses in (("Table", table), ("Sujet 1", table + subject_offset * normal),
+                              ("Sujet 2", table - subject_offset * normal))
+    }}
+    path = folder / f"{name}_mean.json"
+    path.write_text(json.dumps(content))
+    return path
+
+
+def write_durations(folder: Path, durations: dict[str, float]) -> Path:
+    """A `time_and_vel_sub1_2_leader.json` with one pair per trajectory duration."""
+    content = {"pair_01": {name: {"Duration (s)": d, "Mean_velocity (m.s^-1)": 0.5}
+                           for name, d in durations.items()}}
+    path = folder / "time_and_vel_sub1_2_leader.json"
+    path.write_text(json.dumps(content))
+    return path
+
+
+def straight_poses(start, goal, n: int = 500) -> np.ndarray:
+    s = np.linspace(0.0, 1.0, n)
+    profile = s * s * (3.0 - 2.0 * s)
+    return np.asarray(start) + profile[:, None] * (np.asarray(goal) - np.asarray(start))
+
+
+@pytest.fixture
+def synthetic_folder(tmp_path: Path) -> Path:
+    """A folder with one forward trajectory (3 m along x) and its duration."""
+    write_mean_file(tmp_path, "d1_p4_gris_1", straight_poses([0, 0, 0], [3, 0, 0]))
+    write_durations(tmp_path, {"d1_p4_gris_1": 8.0})
+    return tmp_path
+
+
+@pytest.fixture
+def shared_data() -> Path:
+    folder = default_data_dir()
+    if not folder.is_dir():
+        pytest.skip(f"shared dataset not found at {folder}")
+    return folder

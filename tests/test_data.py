@@ -1,0 +1,83 @@
+import json
+
+import numpy as np
+import pytest
+
+from drake_carry.data import Dataset, load_subject_offsets
+from drake_carry.errors import BadInput
+
+
+def test_shared_folder_loads_every_trajectory(shared_data):
+    data = Dataset(shared_data)
+    names = data.names()
+    assert len(names) == 14 and "d1_p4_gris_1" in names and "d3_p7_gris_2" in names
+    trajectory = data.trajectory("d1_p4_gris_1")
+    assert trajectory.table.shape == (500, 3)
+    assert trajectory.leader == "all"
+    # the representative group is the one averaging the most trials
+    frame = data.frame
+    groups = frame[(frame.trajectory == "d1_p4_gris_1") & (frame.entity == "table")
+                   & (frame.leader == "all")]
+    assert trajectory.n_trials == groups.n_trials.max() == 44
+    assert 3.0 < trajectory.duration_s < 16.0
+    assert trajectory.t[-1] == pytest.approx(trajectory.duration_s)
+
+
+def test_tidy_frame_has_every_entity_and_leader(shared_data):
+    frame = Dataset(shared_data).frame
+    assert set(frame.entity) == {"table", "subject1", "subject2"}
+    assert set(frame.leader) == {"all", "subject1", "subject2", "both"}
+    assert set(frame.direction) == {"forward", "return"}
+    assert frame.groupby(["trajectory", "entity", "leader", "orientation_group"]).size().eq(500).all()
+
+
+def test_subject_offsets_are_in_the_table_frame(shared_data):
+    offsets = load_subject_offsets(shared_data)
+    assert offsets["subject1_forward"].shape == (500, 3)
+    # the subjects stand on opposite sides of the table
+    assert np.sign(offsets["subject1_forward"][0, 0]) != np.sign(offsets["subject2_forward"][0, 0])
+
+
+def test_synthetic_folder_with_one_file_loads(synthetic_folder):
+    data = Dataset(synthetic_folder)
+    assert data.names() == ["d1_p4_gris_1"]
+    trajectory = data.trajectories()[0]
+    assert trajectory.duration_s == 8.0
+    np.testing.assert_allclose(trajectory.table[-1], [3.0, 0.0, 0.0])
+
+
+def test_folder_without_trajectory_files_is_bad_input(tmp_path):
+    with pytest.raises(BadInput, match="no trajectory files"):
+        Dataset(tmp_path)
+
+
+def test_missing_folder_is_bad_input(tmp_path):
+    with pytest.raises(BadInput, match="does not exist"):
+        Dataset(tmp_path / "nowhere")
+
+
+def test_truncated_json_names_the_file(synthetic_folder):
+    path = synthetic_folder / "d1_p4_gris_1_mean.json"
+    path.write_text(path.read_text()[:1000])
+    with pytest.raises(BadInput, match="d1_p4_gris_1_mean.json: malformed JSON"):
+        Dataset(synthetic_folder).trajectories()
+
+
+def test_missing_field_names_the_file_and_the_field(synthetic_folder):
+    path = synthetic_folder / "d1_p4_gris_1_mean.json"
+    content = json.loads(path.read_text())
+    del content["Trajectoires_Moyennes"]["Table"]["All data"]["Orientation_Table_End : 0.0"]["x"]
+    path.write_text(json.dumps(content))
+    with pytest.raises(BadInput, match=r"d1_p4_gris_1_mean.json: missing field 'x' in 'Table/All"):
+        Dataset(synthetic_folder).trajectories()
+
+
+def test_unknown_trajectory_lists_the_available_ones(synthetic_folder):
+    with pytest.raises(BadInput, match="available: d1_p4_gris_1"):
+        Dataset(synthetic_folder).trajectory("d9_p9_gris_1")
+
+
+def test_missing_duration_is_bad_input(synthetic_folder):
+    (synthetic_folder / "time_and_vel_sub1_2_leader.json").unlink()
+    with pytest.raises(BadInput, match="no duration for 'd1_p4_gris_1'"):
+        Dataset(synthetic_folder).trajectories()
