@@ -38,11 +38,16 @@ def state_jacobian(states: np.ndarray) -> np.ndarray:
 
 def rollout(start: np.ndarray, controls: np.ndarray, h: float) -> np.ndarray:
     """States (len(controls) + 1, 6) from `start` under `controls` with Euler steps `h`."""
-    states = np.empty((len(controls) + 1, STATE_SIZE))
-    states[0] = start
-    for k, u in enumerate(controls):
-        states[k + 1] = states[k] + h * state_derivative(states[k], u)
-    return states
+    controls = np.asarray(controls, dtype=float)
+    # The velocities do not depend on the poses: integrate them at once, then the poses.
+    velocities = np.asarray(start[3:], dtype=float) + h * np.vstack(
+        [np.zeros(CONTROL_SIZE), np.cumsum(controls, axis=0)])
+    theta = start[2] + h * np.concatenate([[0.0], np.cumsum(velocities[:-1, 2])])
+    c, s = np.cos(theta[:-1]), np.sin(theta[:-1])
+    v_f, v_o = velocities[:-1, 0], velocities[:-1, 1]
+    x = start[0] + h * np.concatenate([[0.0], np.cumsum(c * v_f - s * v_o)])
+    y = start[1] + h * np.concatenate([[0.0], np.cumsum(s * v_f + c * v_o)])
+    return np.column_stack([x, y, theta, velocities])
 
 
 def defects(states: np.ndarray, controls: np.ndarray, h: np.ndarray | float) -> np.ndarray:
