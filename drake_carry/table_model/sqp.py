@@ -167,10 +167,11 @@ class NewtonShooting:
         step = np.eye(STATE_SIZE) + h * state_jacobian(states[:-1])
         sens = np.zeros((n + 1, STATE_SIZE, self.n_params))
         sens[0, :, :STATE_SIZE] = np.eye(STATE_SIZE)
+        velocity_rows = np.arange(3, STATE_SIZE)
         for k in range(n):
             sens[k + 1] = step[k] @ sens[k]
             first = STATE_SIZE + CONTROL_SIZE * k
-            sens[k + 1, 3:, first:first + CONTROL_SIZE] += h * np.eye(CONTROL_SIZE)
+            sens[k + 1, velocity_rows, first + np.arange(CONTROL_SIZE)] += h
             sens[k + 1, :, -1] += derivative[k]
         dz_dp = np.zeros((self.problem.layout.size, self.n_params))
         dz_dp[:(n + 1) * STATE_SIZE] = sens.reshape(-1, self.n_params)
