@@ -1,0 +1,168 @@
+"""The walking pattern generator's state: NMPC updates and the interpolated plan.
+
+`WalkingPlanner` is the one core shared by the LeafSystem and the offline
+`plan_walk`: `update(t, reference)` runs one NMPC iteration (every period), and
+`sample(t)` evaluates the plan at any time (the CoM is the exact LIPM cubic, swing
+feet are quintics re-planned at each update from their current state, with the lift
+profile of `interpolation.lift_profile`). A failed QP keeps the previous plan.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from drake_carry.walking.config import GRAVITY, WalkingConfig
+from drake_carry.walking.footsteps import Footstep, rotation
+from drake_carry.walking.gait import Gait
+from drake_carry.walking.interpolation import Quintic, lift_profile
+from drake_carry.walking.lipm import step as lipm_step
+from drake_carry.walking.nmpc import WalkingNmpc
+from drake_carry.walking.reference_paths import ReferencePath
+
+SIDES = ("left", "right")
+
+
+@dataclasses.dataclass
+class WalkSample:
+    """The plan at one instant (world frame). Feet: sole centre (x, y, z, yaw)."""
+
+    com: np.ndarray  # (3, 3): rows position, velocity, acceleration; columns x, y, z
+    zmp: np.ndarray  # (2,)
+    feet: dict[str, np.ndarray]  # side -> (3, 4): rows pos, vel, acc of (x, y, z, yaw)
+    contact: dict[str, bool]
+
+
+class WalkingPlanner:
+    """NMPC walking pattern generator state for one configuration."""
+
+    def __init__(self, config: WalkingConfig, n_steps: int | None = None):
+        self.config = config.validate()
+        self.gait = Gait(config, n_steps)
+        self.nmpc = WalkingNmpc(config, self.gait)
+        self.steps: dict[int, Footstep] = {}
+        self.t_update: float | None = None
+        self.com_state = np.zeros((3, 2))  # at t_update
+        self.jerk = np.zeros((config.horizon, 2))  # from t_update, one per period
+        self.swings: dict[int, Quintic] = {}
+        self.solve_times: list[float] = []
+        self.failures = 0
+        self.last_ok = True
+
+    # -- initial state ------------------------------------------------------------------
+
+    def _initialise(self, t: float, reference: ReferencePath) -> None:
+        x, y, yaw = reference.pose(t)
+        half = self.config.foot_separation_m / 2
+        for index in (-2, -1):
+            side = self.gait.side(index)
+            sign = 1.0 if side == "left" else -1.0
+            px, py = np.array([x, y]) + rotation(yaw)[:, 1] * sign * half
+            self.steps[index] = Footstep(side, float(px), float(py), float(yaw), -np.inf)
+        self.com_state = np.zeros((3, 2))
+        self.com_state[0] = (x, y)
+
+    # -- NMPC update --------------------------------------------------------------------
+
+    def update(self, t: float, reference: ReferencePath,
+               com_measured: np.ndarray | None = None) -> bool:
+        """One NMPC iteration at time t; `com_measured` = (p_xy, v_xy) replaces the
+        planned CoM position and velocity (feedback). Returns whether the QP succeeded."""
+        if self.t_update is None:
+            self._initialise(t, reference)
+        else:
+            self.com_state = self._com_state(t)
+        if com_measured is not None:
+            self.com_state[:2] = np.asarray(com_measured, dtype=float).reshape(2, 2)
+        swing_state = {i: self.swings[i](t) for i in self._swinging_steps(t) if i in self.swings}
+        result = self.nmpc.solve(t, self.com_state, self.steps, reference)
+        self.solve_times.append(result.solve_time_s)
+        self.last_ok = result.ok
+        elapsed = 0 if self.t_update is None else round((t - self.t_update) / self.config.period_s)
+        if result.ok:
+            self.jerk = result.jerk
+            for j, footstep in enumerate(result.footsteps):
+                self.steps[result.first_free + j] = footstep
+        else:
+            self.failures += 1
+            self.jerk = np.vstack([self.jerk[elapsed:], np.zeros((elapsed, 2))])
+        self.t_update = t
+        self._replan_swings(t, swing_state)
+        return result.ok
+
+    def _swinging_steps(self, t: float) -> list[int]:
+        """Steps whose foot is in the air at some time in [t, t + period]."""
+        i = max(self.gait.step_index(t), 0)
+        horizon = t + self.config.period_s
+        return [s for s in (i, i + 1) if self.gait.exists(s)
+                and self.gait.liftoff(s) < horizon and self.gait.touchdown(s) > t]
+
+    def _replan_swings(self, t: float, state_at_t: dict[int, np.ndarray]) -> None:
+        for i in self._swinging_steps(t):
+            target = self._pose(self.steps[i])
+            liftoff = self.gait.liftoff(i)
+            if i in state_at_t and t > liftoff:
+                p0, v0, a0 = state_at_t[i]
+                self.swings[i] = Quintic(t, self.gait.touchdown(i), p0, v0, a0, target)
+            else:
+                p0 = self._pose(self.steps[i - 2])
+                self.swings[i] = Quintic(liftoff, self.gait.touchdown(i), p0, 0 * p0, 0 * p0,
+                                         target)
+        for old in [i for i in self.swings if i < self.gait.step_index(t) - 1]:
+            del self.swings[old]
+
+    # -- sampling -----------------------------------------------------------------------
+
+    @staticmethod
+    def _pose(step: Footstep) -> np.ndarray:
+        return np.array([step.x, step.y, step.yaw])
+
+    def _com_state(self, t: float) -> np.ndarray:
+        """CoM state (3, 2) at t, integrating the planned jerks from the last update."""
+        period = self.config.period_s
+        x, t0 = self.com_state.copy(), self.t_update
+        k = 0
+        while t - t0 > period + 1e-12 and k < len(self.jerk):
+            x = lipm_step(x, self.jerk[k], period)
+            t0, k = t0 + period, k + 1
+        jerk = self.jerk[k] if k < len(self.jerk) else np.zeros(2)
+        return lipm_step(x, jerk, max(t - t0, 0.0))
+
+    def _foot_state(self, step: int, t: float) -> np.ndarray:
+        """(3, 3): pos, vel, acc of (x, y, yaw) of the foot making `step` at time t."""
+        if step in self.swings and self.gait.liftoff(step) <= t:
+            return np.array(self.swings[step](t))
+        pose = self._pose(self.steps[step - 2] if t < self.gait.liftoff(step) else self.steps[step])
+        return np.array([pose, 0 * pose, 0 * pose])
+
+    def _current_step(self, side: str, t: float) -> int:
+        """The latest footstep of `side` that has lifted off by t."""
+        i = self.gait.step_index(t)
+        j = i if self.gait.side(i) == side else i - 1
+        while not self.gait.exists(j):
+            j -= 2
+        return j
+
+    def sample(self, t: float) -> WalkSample:
+        """The plan at time t (call `update` first)."""
+        h = self.config.com_height_m
+        state = self._com_state(t)
+        com = np.zeros((3, 3))
+        com[:, :2], com[0, 2] = state, h
+        zmp = state[0] - h / GRAVITY * state[2]
+        feet, contact = {}, {}
+        for side in SIDES:
+            j = self._current_step(side, t)
+            in_air = j >= 0 and t < self.gait.touchdown(j)
+            planar = self._foot_state(j, t) if in_air else np.array(
+                [self._pose(self.steps[j]), np.zeros(3), np.zeros(3)])
+            z = lift_profile(t, self.gait.liftoff(j), self.gait.touchdown(j),
+                             self.config.swing_height_m) if in_air else (0.0, 0.0, 0.0)
+            feet[side] = np.column_stack([planar[:, :2], z, planar[:, 2]])
+            contact[side] = not in_air
+        return WalkSample(com, zmp, feet, contact)
+
+    def footsteps(self) -> list[Footstep]:
+        """Every footstep so far and planned, in order (the initial feet first)."""
+        return [self.steps[i] for i in sorted(self.steps) if self.gait.exists(i)]

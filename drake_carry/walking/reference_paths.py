@@ -1,0 +1,104 @@
+"""Reference paths: planar poses (x, y, theta) over time, and the standard test paths."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from pydrake.trajectories import PiecewisePolynomial
+
+from drake_carry.errors import BadInput
+
+STANDARD_PATHS = ("straight", "turn", "sideways", "backward")
+
+
+class ReferencePath:
+    """Poses (x, y, theta) in the world frame over time, wrapping a PiecewisePolynomial
+    (theta unwrapped). Before its start and after its end the pose is held."""
+
+    def __init__(self, trajectory: PiecewisePolynomial):
+        if trajectory.rows() != 3 or trajectory.cols() != 1:
+            raise BadInput("a reference path needs 3 rows (x, y, theta)")
+        self.trajectory = trajectory
+        self._velocity = trajectory.derivative(1)
+
+    @classmethod
+    def from_samples(cls, t, poses) -> "ReferencePath":
+        """A shape-preserving cubic through poses (n, 3) at strictly increasing times."""
+        t, poses = np.asarray(t, dtype=float), np.asarray(poses, dtype=float)
+        if poses.ndim != 2 or poses.shape[1] != 3 or len(t) != len(poses) or len(t) < 2:
+            raise BadInput("a reference path needs at least 2 samples of (t, x, y, theta)")
+        if not (np.all(np.isfinite(t)) and np.all(np.isfinite(poses))):
+            raise BadInput("a reference path has NaN or infinite values")
+        if np.any(np.diff(t) <= 0):
+            raise BadInput("reference path times must be strictly increasing")
+        poses = poses.copy()
+        poses[:, 2] = np.unwrap(poses[:, 2])
+        if len(t) == 2:
+            return cls(PiecewisePolynomial.FirstOrderHold(t, poses.T))
+        return cls(PiecewisePolynomial.CubicShapePreserving(t, poses.T, True))
+
+    @property
+    def start_time(self) -> float:
+        return self.trajectory.start_time()
+
+    @property
+    def end_time(self) -> float:
+        return self.trajectory.end_time()
+
+    def pose(self, t: float) -> np.ndarray:
+        """(x, y, theta) at time t."""
+        t = min(max(t, self.start_time), self.end_time)
+        return self.trajectory.value(t)[:, 0]
+
+    def velocity(self, t: float) -> np.ndarray:
+        """(x_dot, y_dot, theta_dot) at time t; zero outside the path's time span."""
+        if not self.start_time <= t <= self.end_time:
+            return np.zeros(3)
+        return self._velocity.value(t)[:, 0]
+
+    def length(self) -> float:
+        """Length of the (x, y) path."""
+        t = np.linspace(self.start_time, self.end_time, 2001)
+        xy = np.array([self.pose(s)[:2] for s in t])
+        return float(np.linalg.norm(np.diff(xy, axis=0), axis=1).sum())
+
+
+def standard_path(name: str, speed: float, start_time: float = 0.0) -> ReferencePath:
+    """`straight` 3 m forward, `turn` a 90-degree left turn of radius 1 m, `sideways`
+    1.5 m to the left, `backward` 1.5 m back; from the origin facing +x, travelled at
+    `speed` (m/s) from `start_time`."""
+    if not (math.isfinite(speed) and speed > 0):
+        raise BadInput(f"--speed must be a positive number, got {speed}")
+    if name not in STANDARD_PATHS:
+        raise BadInput(f"unknown path {name!r}: use one of {', '.join(STANDARD_PATHS)} "
+                       f"or a CSV file of t,x,y,theta")
+    length = {"straight": 3.0, "turn": math.pi / 2, "sideways": 1.5, "backward": 1.5}[name]
+    s = np.linspace(0.0, length, max(int(length / 0.02), 2) + 1)
+    if name == "turn":
+        poses = np.stack([np.sin(s), 1 - np.cos(s), s], axis=1)
+    else:
+        direction = {"straight": (1, 0), "sideways": (0, 1), "backward": (-1, 0)}[name]
+        poses = np.stack([s * direction[0], s * direction[1], 0 * s], axis=1)
+    return ReferencePath.from_samples(start_time + s / speed, poses)
+
+
+def path_from_csv(path: str | Path) -> ReferencePath:
+    """A path from a CSV file with the columns t, x, y, theta (SI units, radians)."""
+    try:
+        frame = pd.read_csv(path)
+    except (OSError, ValueError) as error:
+        raise BadInput(f"cannot read path file {path}: {error}") from error
+    missing = {"t", "x", "y", "theta"} - set(frame.columns)
+    if missing:
+        raise BadInput(f"path file {path}: missing columns {', '.join(sorted(missing))}")
+    try:
+        values = frame[["t", "x", "y", "theta"]].to_numpy(dtype=float)
+    except ValueError as error:
+        raise BadInput(f"path file {path}: non-numeric values ({error})") from error
+    try:
+        return ReferencePath.from_samples(values[:, 0], values[:, 1:])
+    except BadInput as error:
+        raise BadInput(f"path file {path}: {error}") from error
