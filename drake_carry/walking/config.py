@@ -45,7 +45,7 @@ class WalkingConfig:
     w_position: float = 0.5
     w_zmp: float = 100.0
     w_jerk: float = 1e-4
-    w_footstep: float = 1.0
+    w_footstep: float = 10.0
     w_yaw: float = 1.0
     w_yaw_smooth: float = 0.1
     solver: str = "osqp"

@@ -18,8 +18,11 @@ a linear inner approximation of the convex hull of the two soles.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import math
+import os
+import sys
 import time
 
 import numpy as np
@@ -45,6 +48,20 @@ class NmpcResult:
     first_free: int
     footsteps: list[Footstep]
     solve_time_s: float
+
+
+@contextlib.contextmanager
+def _silenced_stdout():
+    """OSQP prints a polishing notice even when not verbose: drop C-level stdout."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    with open(os.devnull, "wb") as devnull:
+        os.dup2(devnull.fileno(), 1)
+    try:
+        yield
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
 
 
 class WalkingNmpc:
@@ -91,7 +108,7 @@ class WalkingNmpc:
         nv = 2 * self.nv_axis
         self.cost = self.prog.AddQuadraticCost(
             np.eye(nv), np.zeros(nv), self.vars, is_convex=True).evaluator()
-        rows = len(self.check_k) * 8 + 4 * nf
+        rows = len(self.check_k) * 8 + 2 * nf
         self.constraint = self.prog.AddLinearConstraint(
             np.zeros((rows, nv)), -np.full(rows, _INF), np.full(rows, _INF),
             self.vars).evaluator()
@@ -100,7 +117,7 @@ class WalkingNmpc:
         if self.config.solver == "osqp":
             self.solver = OsqpSolver()
             self.options = SolverOptions()
-            for name, value in (("eps_abs", 1e-6), ("eps_rel", 1e-6), ("polishing", 0),
+            for name, value in (("eps_abs", 1e-5), ("eps_rel", 1e-5), ("polishing", 1),
                                 ("max_iter", 20000), ("verbose", 0)):
                 self.options.SetOption(OsqpSolver.id(), name, value)
         else:
@@ -152,7 +169,7 @@ class WalkingNmpc:
         self.yaw_pin.set_bounds(np.where(exists, -_INF, previous_yaw),
                                 np.where(exists, _INF, previous_yaw))
         self.yaw_prog.SetInitialGuess(self.yaw_vars, target)
-        result = self.solver.Solve(self.yaw_prog, None, self.options)
+        result = self._solve(self.yaw_prog)
         return result.GetSolution(self.yaw_vars), result.is_success()
 
     def _solve_positions(self, t0, i0, exists, yaws, com_state, steps, reference):
@@ -165,15 +182,19 @@ class WalkingNmpc:
                 return steps[index].position, None, steps[index].yaw
             return None, index - i0, float(yaws[index - i0])
 
-        # ZMP polygon at each check: centre = const + coef @ F, normals of both soles.
+        # ZMP polygon at each check: centre = const + coef @ F, normals of both soles
+        # (the second sole's rows only where its yaw differs from the first's).
         times = t0 + self.check_k * c.period_s + self.check_tau
         m = len(times)
         centre_const = np.zeros((m, 2))
         centre_coef = np.zeros((m, nf))
         normals = np.zeros((m, 8, 2))
         offsets = np.zeros((m, 8))
+        keep = np.ones((m, 8), dtype=bool)
+        halfspaces = {}
         for row, t in enumerate(times):
             phase = gait.phase(t)
+            yaw_first = None
             for part, (index, weight) in enumerate(((phase.from_step, 1 - phase.blend),
                                                     (phase.to_step, phase.blend))):
                 known, slot, yaw = source(index)
@@ -181,22 +202,28 @@ class WalkingNmpc:
                     centre_const[row] += weight * known
                 else:
                     centre_coef[row, slot] += weight
-                nrm, off = sole_halfspaces(yaw, c.sole_length_m, c.sole_width_m)
-                normals[row, 4 * part:4 * part + 4], offsets[row, 4 * part:4 * part + 4] = nrm, off
+                if part == 1 and abs(yaw - yaw_first) < 1e-9:
+                    keep[row, 4:] = False
+                    continue
+                yaw_first = yaw
+                if yaw not in halfspaces:
+                    halfspaces[yaw] = sole_halfspaces(yaw, c.sole_length_m, c.sole_width_m)
+                normals[row, 4 * part:4 * part + 4], offsets[row, 4 * part:4 * part + 4] = \
+                    halfspaces[yaw]
 
         x0x, x0y = com_state[:, 0], com_state[:, 1]
         nx, ny = normals[..., 0, None], normals[..., 1, None]
         zu, cf = self.zmp_u[:, None, :], centre_coef[:, None, :]
-        a_zmp = np.concatenate([nx * zu, -nx * cf, ny * zu, -ny * cf], axis=2).reshape(m * 8, -1)
+        a_zmp = np.concatenate([nx * zu, -nx * cf, ny * zu, -ny * cf], axis=2)[keep]
         free_x = self.zmp_x @ x0x - centre_const[:, 0]
         free_y = self.zmp_x @ x0y - centre_const[:, 1]
         ub_zmp = (offsets - normals[..., 0] * free_x[:, None]
-                  - normals[..., 1] * free_y[:, None]).reshape(-1)
+                  - normals[..., 1] * free_y[:, None])[keep]
 
         # Reachability box of each free footstep in its support sole's frame.
-        a_reach = np.zeros((4 * nf, 2 * nva))
-        lb_reach = np.full(4 * nf, -_INF)
-        ub_reach = np.full(4 * nf, _INF)
+        a_reach = np.zeros((2 * nf, 2 * nva))
+        lb_reach = np.full(2 * nf, -_INF)
+        ub_reach = np.full(2 * nf, _INF)
         for j in np.flatnonzero(exists):
             known, slot, yaw = source(i0 + j - 1)
             r = rotation(yaw)
@@ -213,10 +240,11 @@ class WalkingNmpc:
                 else:
                     a_reach[row, n + slot], a_reach[row, nva + n + slot] = -u
                 lb_reach[row], ub_reach[row] = low + shift, high + shift
+        used = np.repeat(exists, 2)
         self.constraint.UpdateCoefficients(
-            np.vstack([a_zmp, a_reach]),
-            np.concatenate([np.full(m * 8, -_INF), lb_reach]),
-            np.concatenate([ub_zmp, ub_reach]))
+            np.vstack([a_zmp, a_reach[used]]),
+            np.concatenate([np.full(len(ub_zmp), -_INF), lb_reach[used]]),
+            np.concatenate([ub_zmp, ub_reach[used]]))
 
         # Cost: the same rows on (U, F) for both axes, different targets.
         sample_t = t0 + (np.arange(n) + 1) * c.period_s
@@ -250,12 +278,16 @@ class WalkingNmpc:
         pin = np.concatenate([np.full(n, _INF), np.where(exists, _INF, 0.0)] * 2)
         self.pin.set_bounds(np.where(np.isinf(pin), -_INF, pin), pin)
         self.prog.SetInitialGuess(self.vars, self._warm_start(i0, nominal))
-        result = self.solver.Solve(self.prog, None, self.options)
+        result = self._solve(self.prog)
         solution = result.GetSolution(self.vars)
         ok = result.is_success() and bool(np.all(np.isfinite(solution)))
         if ok:
             self._previous = (i0, solution)
         return solution, ok
+
+    def _solve(self, prog: MathematicalProgram):
+        with _silenced_stdout():
+            return self.solver.Solve(prog, None, self.options)
 
     def _warm_start(self, i0: int, nominal: np.ndarray) -> np.ndarray:
         """The previous solution shifted by one period (jerks) and to the new slots."""
