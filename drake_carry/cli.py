@@ -20,6 +20,7 @@ from drake_carry.errors import BadInput
 COMMANDS: dict[str, tuple[str, str]] = {
     "generate": ("generate", "Generate one table trajectory with the OC model."),
     "compare": ("compare", "Compare OC trajectories with every measured mean path."),
+    "walk-plan": ("walk_plan", "Plan CoM and footsteps along a path with the NMPC WPG."),
 }
 
 

@@ -66,6 +66,40 @@ class ReferencePath:
         return float(np.linalg.norm(np.diff(xy, axis=0), axis=1).sum())
 
 
+def offset_path(path: ReferencePath, offset, t_from: float | None = None,
+                step_s: float = 0.05) -> tuple[np.ndarray, np.ndarray]:
+    """(times, poses (n, 3)) of `path` from `t_from` to its end, each pose moved by
+    `offset` = (forward, left, yaw) expressed in the path's own frame."""
+    t0 = path.start_time if t_from is None else min(max(t_from, path.start_time), path.end_time)
+    times = np.append(np.arange(t0, path.end_time, step_s), path.end_time)
+    poses = np.array([path.pose(t) for t in times])
+    dx, dy, dyaw = offset
+    c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
+    moved = poses + np.stack([c * dx - s * dy, s * dx + c * dy, np.full(len(c), dyaw)], 1)
+    return times, moved
+
+
+def retime_at_speed(path: ReferencePath | tuple[np.ndarray, np.ndarray], speed: float,
+                    start_time: float, turn_radius_m: float = 0.5,
+                    step_s: float = 0.05) -> ReferencePath:
+    """The same poses travelled at constant `speed` from `start_time`. Progress is the
+    arc length of (x, y, turn_radius_m * theta), so turning on the spot also advances."""
+    if not (math.isfinite(speed) and speed > 0):
+        raise BadInput(f"speed must be a positive number, got {speed}")
+    if isinstance(path, ReferencePath):
+        times = np.append(np.arange(path.start_time, path.end_time, step_s), path.end_time)
+        poses = np.array([path.pose(t) for t in times])
+    else:
+        poses = np.asarray(path[1], dtype=float)
+    increments = np.diff(poses * [1.0, 1.0, turn_radius_m], axis=0)
+    progress = np.concatenate([[0.0], np.cumsum(np.linalg.norm(increments, axis=1))])
+    moving = np.concatenate([[True], np.diff(progress) > 1e-9])
+    if moving.sum() < 2:
+        poses = np.vstack([poses[:1], poses[:1]])
+        return ReferencePath.from_samples([start_time, start_time + step_s], poses)
+    return ReferencePath.from_samples(start_time + progress[moving] / speed, poses[moving])
+
+
 def standard_path(name: str, speed: float, start_time: float = 0.0) -> ReferencePath:
     """`straight` 3 m forward, `turn` a 90-degree left turn of radius 1 m, `sideways`
     1.5 m to the left, `backward` 1.5 m back; from the origin facing +x, travelled at
