@@ -60,4 +60,4 @@ def plan_walk(reference: ReferencePath, config: WalkingConfig,
             feet[side][ms] = sample.feet[side]
             contact[side][ms] = sample.contact[side]
     return WalkPlan(config, reference, np.arange(n) / RATE_HZ, com, zmp, feet, contact,
-                    planner.footsteps(), np.array(planner.solve_times), planner.failures)
+                    planner.footsteps(), np.array(planner.solve_times), planner.state.failures)

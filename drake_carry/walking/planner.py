@@ -34,21 +34,34 @@ class WalkSample:
     contact: dict[str, bool]
 
 
+@dataclasses.dataclass
+class PlanState:
+    """Everything the plan depends on (deep-copyable: a Drake abstract state)."""
+
+    horizon: int
+    steps: dict[int, Footstep] = dataclasses.field(default_factory=dict)
+    t_update: float | None = None
+    com_state: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros((3, 2)))
+    jerk: np.ndarray | None = None  # (horizon, 2) from t_update, one per period
+    swings: dict[int, Quintic] = dataclasses.field(default_factory=dict)
+    failures: int = 0
+    last_ok: bool = True
+
+    def __post_init__(self):
+        if self.jerk is None:
+            self.jerk = np.zeros((self.horizon, 2))
+
+
 class WalkingPlanner:
-    """NMPC walking pattern generator state for one configuration."""
+    """NMPC walking pattern generator for one configuration: the QP workspace (reused
+    across iterations, with its warm start) and a `PlanState`."""
 
     def __init__(self, config: WalkingConfig, n_steps: int | None = None):
         self.config = config.validate()
         self.gait = Gait(config, n_steps)
         self.nmpc = WalkingNmpc(config, self.gait)
-        self.steps: dict[int, Footstep] = {}
-        self.t_update: float | None = None
-        self.com_state = np.zeros((3, 2))  # at t_update
-        self.jerk = np.zeros((config.horizon, 2))  # from t_update, one per period
-        self.swings: dict[int, Quintic] = {}
+        self.state = PlanState(config.horizon)
         self.solve_times: list[float] = []
-        self.failures = 0
-        self.last_ok = True
 
     # -- initial state ------------------------------------------------------------------
 
@@ -59,9 +72,9 @@ class WalkingPlanner:
             side = self.gait.side(index)
             sign = 1.0 if side == "left" else -1.0
             px, py = np.array([x, y]) + rotation(yaw)[:, 1] * sign * half
-            self.steps[index] = Footstep(side, float(px), float(py), float(yaw), -np.inf)
-        self.com_state = np.zeros((3, 2))
-        self.com_state[0] = (x, y)
+            self.state.steps[index] = Footstep(side, float(px), float(py), float(yaw), -np.inf)
+        self.state.com_state = np.zeros((3, 2))
+        self.state.com_state[0] = (x, y)
 
     # -- NMPC update --------------------------------------------------------------------
 
@@ -69,25 +82,25 @@ class WalkingPlanner:
                com_measured: np.ndarray | None = None) -> bool:
         """One NMPC iteration at time t; `com_measured` = (p_xy, v_xy) replaces the
         planned CoM position and velocity (feedback). Returns whether the QP succeeded."""
-        if self.t_update is None:
+        if self.state.t_update is None:
             self._initialise(t, reference)
         else:
-            self.com_state = self._com_state(t)
+            self.state.com_state = self._com_state(t)
         if com_measured is not None:
-            self.com_state[:2] = np.asarray(com_measured, dtype=float).reshape(2, 2)
-        swing_state = {i: self.swings[i](t) for i in self._swinging_steps(t) if i in self.swings}
-        result = self.nmpc.solve(t, self.com_state, self.steps, reference)
+            self.state.com_state[:2] = np.asarray(com_measured, dtype=float).reshape(2, 2)
+        swing_state = {i: self.state.swings[i](t) for i in self._swinging_steps(t) if i in self.state.swings}
+        result = self.nmpc.solve(t, self.state.com_state, self.state.steps, reference)
         self.solve_times.append(result.solve_time_s)
-        self.last_ok = result.ok
-        elapsed = 0 if self.t_update is None else round((t - self.t_update) / self.config.period_s)
+        self.state.last_ok = result.ok
+        elapsed = 0 if self.state.t_update is None else round((t - self.state.t_update) / self.config.period_s)
         if result.ok:
-            self.jerk = result.jerk
+            self.state.jerk = result.jerk
             for j, footstep in enumerate(result.footsteps):
-                self.steps[result.first_free + j] = footstep
+                self.state.steps[result.first_free + j] = footstep
         else:
-            self.failures += 1
-            self.jerk = np.vstack([self.jerk[elapsed:], np.zeros((elapsed, 2))])
-        self.t_update = t
+            self.state.failures += 1
+            self.state.jerk = np.vstack([self.state.jerk[elapsed:], np.zeros((elapsed, 2))])
+        self.state.t_update = t
         self._replan_swings(t, swing_state)
         return result.ok
 
@@ -100,17 +113,17 @@ class WalkingPlanner:
 
     def _replan_swings(self, t: float, state_at_t: dict[int, np.ndarray]) -> None:
         for i in self._swinging_steps(t):
-            target = self._pose(self.steps[i])
+            target = self._pose(self.state.steps[i])
             liftoff = self.gait.liftoff(i)
             if i in state_at_t and t > liftoff:
                 p0, v0, a0 = state_at_t[i]
-                self.swings[i] = Quintic(t, self.gait.touchdown(i), p0, v0, a0, target)
+                self.state.swings[i] = Quintic(t, self.gait.touchdown(i), p0, v0, a0, target)
             else:
-                p0 = self._pose(self.steps[i - 2])
-                self.swings[i] = Quintic(liftoff, self.gait.touchdown(i), p0, 0 * p0, 0 * p0,
+                p0 = self._pose(self.state.steps[i - 2])
+                self.state.swings[i] = Quintic(liftoff, self.gait.touchdown(i), p0, 0 * p0, 0 * p0,
                                          target)
-        for old in [i for i in self.swings if i < self.gait.step_index(t) - 1]:
-            del self.swings[old]
+        for old in [i for i in self.state.swings if i < self.gait.step_index(t) - 1]:
+            del self.state.swings[old]
 
     # -- sampling -----------------------------------------------------------------------
 
@@ -121,19 +134,19 @@ class WalkingPlanner:
     def _com_state(self, t: float) -> np.ndarray:
         """CoM state (3, 2) at t, integrating the planned jerks from the last update."""
         period = self.config.period_s
-        x, t0 = self.com_state.copy(), self.t_update
+        x, t0 = self.state.com_state.copy(), self.state.t_update
         k = 0
-        while t - t0 > period + 1e-12 and k < len(self.jerk):
-            x = lipm_step(x, self.jerk[k], period)
+        while t - t0 > period + 1e-12 and k < len(self.state.jerk):
+            x = lipm_step(x, self.state.jerk[k], period)
             t0, k = t0 + period, k + 1
-        jerk = self.jerk[k] if k < len(self.jerk) else np.zeros(2)
+        jerk = self.state.jerk[k] if k < len(self.state.jerk) else np.zeros(2)
         return lipm_step(x, jerk, max(t - t0, 0.0))
 
     def _foot_state(self, step: int, t: float) -> np.ndarray:
         """(3, 3): pos, vel, acc of (x, y, yaw) of the foot making `step` at time t."""
-        if step in self.swings and self.gait.liftoff(step) <= t:
-            return np.array(self.swings[step](t))
-        pose = self._pose(self.steps[step - 2] if t < self.gait.liftoff(step) else self.steps[step])
+        if step in self.state.swings and self.gait.liftoff(step) <= t:
+            return np.array(self.state.swings[step](t))
+        pose = self._pose(self.state.steps[step - 2] if t < self.gait.liftoff(step) else self.state.steps[step])
         return np.array([pose, 0 * pose, 0 * pose])
 
     def _current_step(self, side: str, t: float) -> int:
@@ -156,7 +169,7 @@ class WalkingPlanner:
             j = self._current_step(side, t)
             in_air = j >= 0 and t < self.gait.touchdown(j)
             planar = self._foot_state(j, t) if in_air else np.array(
-                [self._pose(self.steps[j]), np.zeros(3), np.zeros(3)])
+                [self._pose(self.state.steps[j]), np.zeros(3), np.zeros(3)])
             z = lift_profile(t, self.gait.liftoff(j), self.gait.touchdown(j),
                              self.config.swing_height_m) if in_air else (0.0, 0.0, 0.0)
             feet[side] = np.column_stack([planar[:, :2], z, planar[:, 2]])
@@ -165,4 +178,4 @@ class WalkingPlanner:
 
     def footsteps(self) -> list[Footstep]:
         """Every footstep so far and planned, in order (the initial feet first)."""
-        return [self.steps[i] for i in sorted(self.steps) if self.gait.exists(i)]
+        return [self.state.steps[i] for i in sorted(self.state.steps) if self.gait.exists(i)]
