@@ -22,6 +22,8 @@ class WalkingConfig:
     The reachability box is expressed in the support-foot frame: forward/backward
     offsets of the new sole centre, and its lateral distance from the support sole
     between `min_separation_m` and `foot_separation_m + reach_outward_m`.
+    The QP checks the ZMP `zmp_checks_per_period` times per period, `zmp_inset_m`
+    inside the polygon so that it stays inside between checks too.
     """
 
     period_s: float = 0.1
@@ -40,6 +42,8 @@ class WalkingConfig:
     reach_outward_m: float = 0.4
     max_step_yaw_rad: float = 0.35
     zmp_checks_per_period: int = 3
+    zmp_inset_m: float = 0.001
+    capture_margin_m: float = 0.01
     first_swing: str = "right"
     w_velocity: float = 1.0
     w_position: float = 0.5
@@ -48,7 +52,7 @@ class WalkingConfig:
     w_footstep: float = 10.0
     w_yaw: float = 1.0
     w_yaw_smooth: float = 0.1
-    solver: str = "osqp"
+    solver: str = "osqp"  # osqp (warm-started, Clarabel when it fails) or clarabel
 
     def validate(self) -> "WalkingConfig":
         """Raise `BadInput` for settings the generator cannot run with."""

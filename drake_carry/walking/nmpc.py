@@ -8,7 +8,9 @@ the footstep positions: velocity and position tracking, ZMP centring, jerk and
 footstep regularisation; ZMP inside the support polygon at several points per
 period, footsteps inside the reachability box. Both programs are built once; each
 iteration updates their coefficients in place and warm-starts from the shifted
-previous solution. Footsteps landing within the next period are frozen.
+previous solution. Footsteps landing within the next period are frozen. A terminal
+constraint keeps the capture point at the horizon end `capture_margin_m` inside the
+support polygon then, so that the next iteration stays feasible.
 
 ZMP polygon: a single sole in single support. In double support the ZMP is kept in
 c(s) + K, with c(s) the centre blended from the old to the new sole by the phase
@@ -29,7 +31,7 @@ import numpy as np
 from pydrake.solvers import (ClarabelSolver, MathematicalProgram, OsqpSolver,
                              SolverOptions)
 
-from drake_carry.walking.config import WalkingConfig
+from drake_carry.walking.config import GRAVITY, WalkingConfig
 from drake_carry.walking.footsteps import Footstep, rotation, sole_halfspaces, step_offset
 from drake_carry.walking.gait import Gait
 from drake_carry.walking.lipm import Preview
@@ -74,9 +76,14 @@ class WalkingNmpc:
         self.nf = math.ceil(n * t / config.step_duration_s) + 1
         self.preview = Preview(t, n, config.com_height_m)
         m = config.zmp_checks_per_period
-        self.check_k = np.repeat(np.arange(n), m)
-        self.check_tau = np.tile(t * np.arange(1, m + 1) / m, n)
-        self.zmp_x, self.zmp_u = self._rows(self.check_k, self.check_tau, "zmp")
+        # ZMP checks at m points per period, then the capture point at the horizon end.
+        self.check_k = np.append(np.repeat(np.arange(n), m), n - 1)
+        self.check_tau = np.append(np.tile(t * np.arange(1, m + 1) / m, n), t)
+        self.zmp_x, self.zmp_u = self._rows(self.check_k[:-1], self.check_tau[:-1], "zmp")
+        omega = math.sqrt(config.com_height_m / GRAVITY)
+        (px, pu), (vx, vu) = (self.preview.rows(n - 1, t, q) for q in ("pos", "vel"))
+        self.zmp_x = np.vstack([self.zmp_x, px + omega * vx])
+        self.zmp_u = np.vstack([self.zmp_u, pu + omega * vu])
         samples = np.arange(n)
         self.vel_x, self.vel_u = self._rows(samples, np.full(n, t), "vel")
         self.pos_x, self.pos_u = self._rows(samples, np.full(n, t), "pos")
@@ -114,14 +121,12 @@ class WalkingNmpc:
             self.vars).evaluator()
         self.pin = self.prog.AddBoundingBoxConstraint(-_INF, _INF, self.vars).evaluator()
 
-        if self.config.solver == "osqp":
-            self.solver = OsqpSolver()
-            self.options = SolverOptions()
-            for name, value in (("eps_abs", 1e-5), ("eps_rel", 1e-5), ("polishing", 1),
-                                ("max_iter", 20000), ("verbose", 0)):
-                self.options.SetOption(OsqpSolver.id(), name, value)
-        else:
-            self.solver, self.options = ClarabelSolver(), SolverOptions()
+        self.fallback = ClarabelSolver()
+        self.solver = OsqpSolver() if self.config.solver == "osqp" else self.fallback
+        self.options = SolverOptions()
+        for name, value in (("eps_abs", 1e-6), ("eps_rel", 1e-6), ("polishing", 1),
+                            ("max_iter", 4000), ("verbose", 0)):
+            self.options.SetOption(OsqpSolver.id(), name, value)
 
     # -- one iteration ----------------------------------------------------------------
 
@@ -211,6 +216,8 @@ class WalkingNmpc:
                 normals[row, 4 * part:4 * part + 4], offsets[row, 4 * part:4 * part + 4] = \
                     halfspaces[yaw]
 
+        offsets[:-1] -= c.zmp_inset_m  # covers the ZMP's excursions between checks
+        offsets[-1] -= c.capture_margin_m  # slack for the next iteration's feasibility
         x0x, x0y = com_state[:, 0], com_state[:, 1]
         nx, ny = normals[..., 0, None], normals[..., 1, None]
         zu, cf = self.zmp_u[:, None, :], centre_coef[:, None, :]
@@ -286,8 +293,12 @@ class WalkingNmpc:
         return solution, ok
 
     def _solve(self, prog: MathematicalProgram):
+        """OSQP, warm-started from the program's initial guess; Clarabel if it fails."""
         with _silenced_stdout():
-            return self.solver.Solve(prog, None, self.options)
+            result = self.solver.Solve(prog, None, self.options)
+        if not result.is_success() and self.solver is not self.fallback:
+            result = self.fallback.Solve(prog, None, None)
+        return result
 
     def _warm_start(self, i0: int, nominal: np.ndarray) -> np.ndarray:
         """The previous solution shifted by one period (jerks) and to the new slots."""

@@ -100,9 +100,21 @@ class WalkingPlanner:
         else:
             self.state.failures += 1
             self.state.jerk = np.vstack([self.state.jerk[elapsed:], np.zeros((elapsed, 2))])
+            self._step_in_place_until(result.first_free + self.nmpc.nf)
         self.state.t_update = t
         self._replan_swings(t, swing_state)
         return result.ok
+
+    def _step_in_place_until(self, last: int) -> None:
+        """Fill never-planned footsteps (after failed QPs) beside their support foot."""
+        for i in range(last):
+            if i not in self.state.steps and self.gait.exists(i):
+                support = self.state.steps[i - 1]
+                sign = 1.0 if self.gait.side(i) == "left" else -1.0
+                x, y = support.position + rotation(support.yaw)[:, 1] * sign * \
+                    self.config.foot_separation_m
+                self.state.steps[i] = Footstep(self.gait.side(i), float(x), float(y),
+                                               support.yaw, self.gait.touchdown(i))
 
     def _swinging_steps(self, t: float) -> list[int]:
         """Steps whose foot is in the air at some time in [t, t + period]."""
