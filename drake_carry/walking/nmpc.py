@@ -67,10 +67,13 @@ def _silenced_stdout():
 
 
 class WalkingNmpc:
-    """The NMPC of one configuration and gait; call `solve` once per period."""
+    """The NMPC of one configuration and gait; call `solve` once per period.
+    `fixed_footsteps` (step index -> Footstep) pins those steps instead of planning them."""
 
-    def __init__(self, config: WalkingConfig, gait: Gait):
+    def __init__(self, config: WalkingConfig, gait: Gait,
+                 fixed_footsteps: dict[int, Footstep] | None = None):
         self.config, self.gait = config, gait
+        self.fixed = fixed_footsteps or {}
         n, t = config.horizon, config.period_s
         self.n = n
         self.nf = math.ceil(n * t / config.step_duration_s) + 1
@@ -171,8 +174,9 @@ class WalkingNmpc:
         self.yaw_cost.UpdateCoefficients(q, b)
         limit = np.where(exists, c.max_step_yaw_rad, _INF)
         self.yaw_limit.set_bounds(anchor - limit, anchor + limit)
-        self.yaw_pin.set_bounds(np.where(exists, -_INF, previous_yaw),
-                                np.where(exists, _INF, previous_yaw))
+        fixed = self._fixed_slots(i0, lambda step: step.yaw, previous_yaw, exists)
+        self.yaw_pin.set_bounds(np.where(np.isnan(fixed), -_INF, fixed),
+                                np.where(np.isnan(fixed), _INF, fixed))
         self.yaw_prog.SetInitialGuess(self.yaw_vars, target)
         result = self._solve(self.yaw_prog)
         return result.GetSolution(self.yaw_vars), result.is_success()
@@ -282,8 +286,9 @@ class WalkingNmpc:
         q = np.kron(np.eye(2), q_axis) + 1e-9 * np.eye(2 * nva)
         self.cost.UpdateCoefficients(q, b_axes.reshape(-1))
 
-        pin = np.concatenate([np.full(n, _INF), np.where(exists, _INF, 0.0)] * 2)
-        self.pin.set_bounds(np.where(np.isinf(pin), -_INF, pin), pin)
+        pin = np.concatenate([np.full(n, np.nan), self._fixed_slots(i0, lambda f: f.x, 0.0, exists),
+                              np.full(n, np.nan), self._fixed_slots(i0, lambda f: f.y, 0.0, exists)])
+        self.pin.set_bounds(np.where(np.isnan(pin), -_INF, pin), np.where(np.isnan(pin), _INF, pin))
         self.prog.SetInitialGuess(self.vars, self._warm_start(i0, nominal))
         result = self._solve(self.prog)
         solution = result.GetSolution(self.vars)
@@ -291,6 +296,12 @@ class WalkingNmpc:
         if ok:
             self._previous = (i0, solution)
         return solution, ok
+
+    def _fixed_slots(self, i0, value, unused, exists) -> np.ndarray:
+        """Per slot: the pinned value (fixed footsteps; `unused` for steps that do not
+        exist), NaN where free."""
+        return np.array([value(self.fixed[i0 + j]) if (i0 + j) in self.fixed
+                         else (np.nan if exists[j] else unused) for j in range(self.nf)])
 
     def _solve(self, prog: MathematicalProgram):
         """OSQP, warm-started from the program's initial guess; Clarabel if it fails."""

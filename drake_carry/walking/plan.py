@@ -39,10 +39,13 @@ def default_step_count(reference: ReferencePath, config: WalkingConfig) -> int:
 
 
 def plan_walk(reference: ReferencePath, config: WalkingConfig,
-              duration: float | None = None, n_steps: int | None = None) -> WalkPlan:
+              duration: float | None = None, n_steps: int | None = None,
+              footsteps: list[Footstep] | None = None) -> WalkPlan:
     """Plan a walk along `reference` from t = 0 for `duration` seconds (default: until
-    the robot has made `n_steps` steps and stood still for one step duration)."""
-    planner = WalkingPlanner(config, n_steps or default_step_count(reference, config))
+    the robot has made `n_steps` steps and stood still for one step duration).
+    `footsteps` (initial feet, then each step) fixes the footstep plan."""
+    planner = WalkingPlanner(config, n_steps or default_step_count(reference, config),
+                             footsteps)
     if duration is None:
         duration = planner.gait.liftoff(planner.gait.n_steps) + config.step_duration_s
     period_ms = round(config.period_s * RATE_HZ)

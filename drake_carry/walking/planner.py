@@ -56,10 +56,16 @@ class WalkingPlanner:
     """NMPC walking pattern generator for one configuration: the QP workspace (reused
     across iterations, with its warm start) and a `PlanState`."""
 
-    def __init__(self, config: WalkingConfig, n_steps: int | None = None):
+    def __init__(self, config: WalkingConfig, n_steps: int | None = None,
+                 fixed_footsteps: list[Footstep] | None = None):
+        """`fixed_footsteps`: the initial left/right feet then every step, to follow a
+        given footstep plan (sets n_steps) instead of planning the footsteps."""
         self.config = config.validate()
+        self.fixed = {} if fixed_footsteps is None else dict(enumerate(fixed_footsteps, -2))
+        if fixed_footsteps is not None:
+            n_steps = len(fixed_footsteps) - 2
         self.gait = Gait(config, n_steps)
-        self.nmpc = WalkingNmpc(config, self.gait)
+        self.nmpc = WalkingNmpc(config, self.gait, self.fixed)
         self.state = PlanState(config.horizon)
         self.solve_times: list[float] = []
 
@@ -68,7 +74,12 @@ class WalkingPlanner:
     def _initialise(self, t: float, reference: ReferencePath) -> None:
         x, y, yaw = reference.pose(t)
         half = self.config.foot_separation_m / 2
+        if self.fixed:
+            self.state.steps.update({i: self.fixed[i] for i in (-2, -1)})
+            x, y = (self.fixed[-2].position + self.fixed[-1].position) / 2
         for index in (-2, -1):
+            if index in self.state.steps:
+                continue
             side = self.gait.side(index)
             sign = 1.0 if side == "left" else -1.0
             px, py = np.array([x, y]) + rotation(yaw)[:, 1] * sign * half
