@@ -6,13 +6,14 @@ import numpy as np
 from pydrake.planning import ZmpPlanner
 from pydrake.trajectories import PiecewisePolynomial
 
-from drake_carry.walking import load_walking_config, plan_walk, standard_path
+from drake_carry.walking import ReferencePath, load_walking_config, plan_walk
 from drake_carry.walking.gait import Gait
 
 
 def test_com_agrees_with_drake_zmp_planner_for_the_same_footsteps():
     config = load_walking_config("fast")
-    reference = standard_path("straight", 0.3, config.initial_double_support_s)
+    start = config.initial_double_support_s
+    reference = ReferencePath.from_samples([start, start + 4.0], [[0, 0, 0], [1.2, 0, 0]])
     footsteps = plan_walk(reference, config).footsteps
     # Follow those footsteps with the ZMP-centring objective of Drake's planner.
     config = dataclasses.replace(config, w_velocity=0.0, w_position=0.0)

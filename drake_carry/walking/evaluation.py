@@ -74,7 +74,7 @@ def summary(plan: WalkPlan) -> dict:
     """The walk-plan report (JSON keys of the `walk-plan` command)."""
     steps = step_table(plan)
     end = plan.reference.pose(plan.reference.end_time)[:2]
-    times_ms = 1e3 * plan.solve_times_s
+    times_ms, cpu_ms = 1e3 * plan.solve_times_s, 1e3 * plan.solve_cpu_times_s
     return dict(
         zmp_margin_min_m=float(zmp_margins(plan).min()),
         max_step_m=max((s["size"] for s in steps), default=0.0),
@@ -89,6 +89,8 @@ def summary(plan: WalkPlan) -> dict:
         qp_failures=plan.qp_failures,
         nmpc_ms_median=float(np.median(times_ms)),
         nmpc_ms_p95=float(np.percentile(times_ms, 95)),
+        nmpc_cpu_ms_median=float(np.median(cpu_ms)),
+        nmpc_cpu_ms_p95=float(np.percentile(cpu_ms, 95)),
         sole_length_m=plan.config.sole_length_m,
         sole_width_m=plan.config.sole_width_m,
         footsteps=len(plan.footsteps),

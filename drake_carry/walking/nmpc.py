@@ -39,26 +39,31 @@ from drake_carry.walking.reference_paths import ReferencePath
 
 _INF = math.inf
 _REACH_FLAG_TOL = 1e-3
+_DEVNULL: int | None = None
 
 
 @dataclasses.dataclass
 class NmpcResult:
-    """Jerks (N, 2) over the horizon, the free footsteps (from step `first_free`)."""
+    """Jerks (N, 2) over the horizon, the free footsteps (from step `first_free`), and
+    the iteration's wall-clock and CPU times."""
 
     ok: bool
     jerk: np.ndarray
     first_free: int
     footsteps: list[Footstep]
     solve_time_s: float
+    cpu_time_s: float
 
 
 @contextlib.contextmanager
 def _silenced_stdout():
     """OSQP prints a polishing notice even when not verbose: drop C-level stdout."""
+    global _DEVNULL
+    if _DEVNULL is None:
+        _DEVNULL = os.open(os.devnull, os.O_WRONLY)
     sys.stdout.flush()
     saved = os.dup(1)
-    with open(os.devnull, "wb") as devnull:
-        os.dup2(devnull.fileno(), 1)
+    os.dup2(_DEVNULL, 1)
     try:
         yield
     finally:
@@ -127,7 +132,7 @@ class WalkingNmpc:
         self.fallback = ClarabelSolver()
         self.solver = OsqpSolver() if self.config.solver == "osqp" else self.fallback
         self.options = SolverOptions()
-        for name, value in (("eps_abs", 1e-6), ("eps_rel", 1e-6), ("polishing", 1),
+        for name, value in (("eps_abs", 1e-4), ("eps_rel", 1e-4), ("polishing", 1),
                             ("max_iter", 4000), ("verbose", 0)):
             self.options.SetOption(OsqpSolver.id(), name, value)
 
@@ -144,12 +149,13 @@ class WalkingNmpc:
               reference: ReferencePath) -> NmpcResult:
         """Plan from time t0 and CoM state (3, 2) = (c, c_dot, c_ddot) x (x, y), given
         the footsteps known so far (at least every step before the first free one)."""
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.process_time()
         i0 = self.first_free_step(t0)
         exists = np.array([self.gait.exists(i0 + j) for j in range(self.nf)])
         yaws, ok = self._solve_yaws(i0, exists, steps, reference)
         if not ok:
-            return NmpcResult(False, np.zeros((self.n, 2)), i0, [], time.perf_counter() - start)
+            return NmpcResult(False, np.zeros((self.n, 2)), i0, [], time.perf_counter() - start,
+                              time.process_time() - start_cpu)
         solution, ok = self._solve_positions(t0, i0, exists, yaws, com_state, steps, reference)
         footsteps = []
         if ok:
@@ -160,7 +166,8 @@ class WalkingNmpc:
                                           float(yaws[j]), self.gait.touchdown(i0 + j)))
             footsteps = self._flag_reach_limits(i0, footsteps, steps)
         jerk = np.stack([solution[:self.n], solution[self.nv_axis:self.nv_axis + self.n]], 1)
-        return NmpcResult(ok, jerk, i0, footsteps, time.perf_counter() - start)
+        return NmpcResult(ok, jerk, i0, footsteps, time.perf_counter() - start,
+                          time.process_time() - start_cpu)
 
     def _solve_yaws(self, i0, exists, steps, reference):
         c, nf = self.config, self.nf

@@ -28,7 +28,8 @@ class WalkPlan:
     feet: dict[str, np.ndarray]
     contact: dict[str, np.ndarray]  # side -> (n,) bool
     footsteps: list[Footstep]
-    solve_times_s: np.ndarray
+    solve_times_s: np.ndarray  # wall clock of each NMPC iteration
+    solve_cpu_times_s: np.ndarray  # CPU time of each NMPC iteration
     qp_failures: int
 
 
@@ -63,4 +64,5 @@ def plan_walk(reference: ReferencePath, config: WalkingConfig,
             feet[side][ms] = sample.feet[side]
             contact[side][ms] = sample.contact[side]
     return WalkPlan(config, reference, np.arange(n) / RATE_HZ, com, zmp, feet, contact,
-                    planner.footsteps(), np.array(planner.solve_times), planner.state.failures)
+                    planner.footsteps(), np.array(planner.solve_times), np.array(planner.cpu_times),
+                    planner.state.failures)

@@ -67,7 +67,8 @@ class WalkingPlanner:
         self.gait = Gait(config, n_steps)
         self.nmpc = WalkingNmpc(config, self.gait, self.fixed)
         self.state = PlanState(config.horizon)
-        self.solve_times: list[float] = []
+        self.solve_times: list[float] = []  # wall clock, per NMPC iteration
+        self.cpu_times: list[float] = []
 
     # -- initial state ------------------------------------------------------------------
 
@@ -102,6 +103,7 @@ class WalkingPlanner:
         swing_state = {i: self.state.swings[i](t) for i in self._swinging_steps(t) if i in self.state.swings}
         result = self.nmpc.solve(t, self.state.com_state, self.state.steps, reference)
         self.solve_times.append(result.solve_time_s)
+        self.cpu_times.append(result.cpu_time_s)
         self.state.last_ok = result.ok
         elapsed = 0 if self.state.t_update is None else round((t - self.state.t_update) / self.config.period_s)
         if result.ok:
