@@ -39,6 +39,7 @@ from drake_carry.walking.reference_paths import ReferencePath
 
 _INF = math.inf
 _REACH_FLAG_TOL = 1e-3
+_REACH_INSET_M = 2e-4  # OSQP's tolerance is 1e-4: keep the box's faces strict
 _DEVNULL: int | None = None
 
 
@@ -257,7 +258,8 @@ class WalkingNmpc:
                     shift = u @ known
                 else:
                     a_reach[row, n + slot], a_reach[row, nva + n + slot] = -u
-                lb_reach[row], ub_reach[row] = low + shift, high + shift
+                lb_reach[row] = low + shift + _REACH_INSET_M
+                ub_reach[row] = high + shift - _REACH_INSET_M
         used = np.repeat(exists, 2)
         self.constraint.UpdateCoefficients(
             np.vstack([a_zmp, a_reach[used]]),
