@@ -13,8 +13,9 @@ from drake_carry.walking.reference_paths import retime_at_speed
 
 
 def test_standard_paths_have_their_length_and_speed():
-    for name, length, end in (("straight", 3.0, (3, 0, 0)), ("turn", math.pi / 2, (1, 1, math.pi / 2)),
-                              ("sideways", 1.5, (0, 1.5, 0)), ("backward", 1.5, (-1.5, 0, 0))):
+    cases = (("straight", 3.0, (3, 0, 0)), ("turn", math.pi / 2, (1, 1, math.pi / 2)),
+             ("sideways", 1.5, (0, 1.5, 0)), ("backward", 1.5, (-1.5, 0, 0)))
+    for name, length, end in cases:
         path = standard_path(name, 0.25, start_time=1.0)
         assert path.length() == pytest.approx(length, rel=1e-3)
         assert path.end_time - path.start_time == pytest.approx(length / 0.25)

@@ -295,9 +295,11 @@ class WalkingNmpc:
         q = np.kron(np.eye(2), q_axis) + 1e-9 * np.eye(2 * nva)
         self.cost.UpdateCoefficients(q, b_axes.reshape(-1))
 
-        pin = np.concatenate([np.full(n, np.nan), self._fixed_slots(i0, lambda f: f.x, 0.0, exists),
-                              np.full(n, np.nan), self._fixed_slots(i0, lambda f: f.y, 0.0, exists)])
-        self.pin.set_bounds(np.where(np.isnan(pin), -_INF, pin), np.where(np.isnan(pin), _INF, pin))
+        free_u = np.full(n, np.nan)
+        pin = np.concatenate([free_u, self._fixed_slots(i0, lambda f: f.x, 0.0, exists),
+                              free_u, self._fixed_slots(i0, lambda f: f.y, 0.0, exists)])
+        free = np.isnan(pin)
+        self.pin.set_bounds(np.where(free, -_INF, pin), np.where(free, _INF, pin))
         self.prog.SetInitialGuess(self.vars, self._warm_start(i0, nominal))
         result = self._solve(self.prog)
         solution = result.GetSolution(self.vars)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import math
 
 import numpy as np
@@ -13,6 +14,7 @@ from drake_carry.walking.planner import SIDES, WalkingPlanner
 from drake_carry.walking.reference_paths import ReferencePath
 
 RATE_HZ = 1000
+MAX_EXTRA_STEPS = 20
 
 
 @dataclasses.dataclass
@@ -33,36 +35,38 @@ class WalkPlan:
     qp_failures: int
 
 
-def default_step_count(reference: ReferencePath, config: WalkingConfig) -> int:
-    """Enough steps to follow the reference to its end, plus two to close the feet."""
-    walking_time = max(reference.end_time - config.initial_double_support_s, 0.0)
-    return math.ceil(walking_time / config.step_duration_s) + 2
-
-
 def plan_walk(reference: ReferencePath, config: WalkingConfig,
               duration: float | None = None, n_steps: int | None = None,
               footsteps: list[Footstep] | None = None) -> WalkPlan:
-    """Plan a walk along `reference` from t = 0 for `duration` seconds (default: until
-    the robot has made `n_steps` steps and stood still for one step duration).
-    `footsteps` (initial feet, then each step) fixes the footstep plan."""
-    planner = WalkingPlanner(config, n_steps or default_step_count(reference, config),
-                             footsteps)
-    if duration is None:
-        duration = planner.gait.liftoff(planner.gait.n_steps) + config.step_duration_s
+    """Plan a walk along `reference` from t = 0, sampled at 1 kHz.
+
+    By default the robot walks until the reference has ended and its next stance is
+    centred on the path's end (`WalkingPlanner.arrived`; at most
+    `MAX_EXTRA_STEPS` steps after the reference ends), then closes its feet and stands
+    for one step duration. `n_steps` fixes the number of steps instead, `duration` the
+    planned time; `footsteps` (initial feet, then each step) fixes the footstep plan.
+    """
+    planner = WalkingPlanner(config, n_steps, footsteps)
+    gait = planner.gait
     period_ms = round(config.period_s * RATE_HZ)
-    total_ms = round(duration * RATE_HZ)
-    n = total_ms + 1
-    com, zmp = np.zeros((n, 3, 3)), np.zeros((n, 2))
-    feet = {side: np.zeros((n, 3, 4)) for side in SIDES}
-    contact = {side: np.zeros(n, dtype=bool) for side in SIDES}
-    for ms in range(n):
+    give_up = reference.end_time + MAX_EXTRA_STEPS * config.step_duration_s
+    samples = []
+    for ms in itertools.count():
+        t = ms / RATE_HZ
+        end = duration if duration is not None else (
+            gait.liftoff(gait.n_steps) + config.step_duration_s if gait.n_steps is not None
+            else math.inf)
+        if t > end + 1e-9:
+            break
         if ms % period_ms == 0:
-            planner.update(ms / RATE_HZ, reference)
-        sample = planner.sample(ms / RATE_HZ)
-        com[ms], zmp[ms] = sample.com, sample.zmp
-        for side in SIDES:
-            feet[side][ms] = sample.feet[side]
-            contact[side][ms] = sample.contact[side]
-    return WalkPlan(config, reference, np.arange(n) / RATE_HZ, com, zmp, feet, contact,
-                    planner.footsteps(), np.array(planner.solve_times), np.array(planner.cpu_times),
-                    planner.state.failures)
+            planner.update(t, reference)
+            if (gait.n_steps is None and t >= reference.end_time
+                    and (planner.arrived(reference) or t >= give_up)):
+                planner.stop(t)
+        samples.append(planner.sample(t))
+    feet = {side: np.array([s.feet[side] for s in samples]) for side in SIDES}
+    contact = {side: np.array([s.contact[side] for s in samples]) for side in SIDES}
+    return WalkPlan(config, reference, np.arange(len(samples)) / RATE_HZ,
+                    np.array([s.com for s in samples]), np.array([s.zmp for s in samples]),
+                    feet, contact, planner.footsteps(), np.array(planner.solve_times),
+                    np.array(planner.cpu_times), planner.state.failures)

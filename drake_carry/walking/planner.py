@@ -22,6 +22,7 @@ from drake_carry.walking.nmpc import WalkingNmpc
 from drake_carry.walking.reference_paths import ReferencePath
 
 SIDES = ("left", "right")
+ARRIVAL_TOLERANCE_M = 0.03
 
 
 @dataclasses.dataclass
@@ -100,12 +101,14 @@ class WalkingPlanner:
             self.state.com_state = self._com_state(t)
         if com_measured is not None:
             self.state.com_state[:2] = np.asarray(com_measured, dtype=float).reshape(2, 2)
-        swing_state = {i: self.state.swings[i](t) for i in self._swinging_steps(t) if i in self.state.swings}
+        swing_state = {i: self.state.swings[i](t) for i in self._swinging_steps(t)
+                       if i in self.state.swings}
         result = self.nmpc.solve(t, self.state.com_state, self.state.steps, reference)
         self.solve_times.append(result.solve_time_s)
         self.cpu_times.append(result.cpu_time_s)
         self.state.last_ok = result.ok
-        elapsed = 0 if self.state.t_update is None else round((t - self.state.t_update) / self.config.period_s)
+        elapsed = (0 if self.state.t_update is None
+                   else round((t - self.state.t_update) / self.config.period_s))
         if result.ok:
             self.state.jerk = result.jerk
             for j, footstep in enumerate(result.footsteps):
@@ -137,6 +140,7 @@ class WalkingPlanner:
                 and self.gait.liftoff(s) < horizon and self.gait.touchdown(s) > t]
 
     def _replan_swings(self, t: float, state_at_t: dict[int, np.ndarray]) -> None:
+        """Swing quintics to the (possibly moved) targets, from the foot's state at t."""
         for i in self._swinging_steps(t):
             target = self._pose(self.state.steps[i])
             liftoff = self.gait.liftoff(i)
@@ -145,8 +149,8 @@ class WalkingPlanner:
                 self.state.swings[i] = Quintic(t, self.gait.touchdown(i), p0, v0, a0, target)
             else:
                 p0 = self._pose(self.state.steps[i - 2])
-                self.state.swings[i] = Quintic(liftoff, self.gait.touchdown(i), p0, 0 * p0, 0 * p0,
-                                         target)
+                self.state.swings[i] = Quintic(liftoff, self.gait.touchdown(i), p0, 0 * p0,
+                                               0 * p0, target)
         for old in [i for i in self.state.swings if i < self.gait.step_index(t) - 1]:
             del self.state.swings[old]
 
@@ -167,12 +171,15 @@ class WalkingPlanner:
         jerk = self.state.jerk[k] if k < len(self.state.jerk) else np.zeros(2)
         return lipm_step(x, jerk, max(t - t0, 0.0))
 
-    def _foot_state(self, step: int, t: float) -> np.ndarray:
-        """(3, 3): pos, vel, acc of (x, y, yaw) of the foot making `step` at time t."""
-        if step in self.state.swings and self.gait.liftoff(step) <= t:
-            return np.array(self.state.swings[step](t))
-        pose = self._pose(self.state.steps[step - 2] if t < self.gait.liftoff(step) else self.state.steps[step])
-        return np.array([pose, 0 * pose, 0 * pose])
+    def _swing_state(self, step: int, t: float) -> np.ndarray:
+        """(3, 3): pos, vel, acc of (x, y, yaw) of the foot in the air for `step`."""
+        swing = self.state.swings.get(step)
+        if swing is None:  # no update since lift-off: from the old to the planned pose
+            zero = np.zeros(3)
+            swing = Quintic(self.gait.liftoff(step), self.gait.touchdown(step),
+                            self._pose(self.state.steps[step - 2]), zero, zero,
+                            self._pose(self.state.steps[step]))
+        return np.array(swing(t))
 
     def _current_step(self, side: str, t: float) -> int:
         """The latest footstep of `side` that has lifted off by t."""
@@ -190,16 +197,32 @@ class WalkingPlanner:
         com[:, :2], com[0, 2] = state, h
         zmp = state[0] - h / GRAVITY * state[2]
         feet, contact = {}, {}
+        swing_step = self.gait.phase(t).swing_step
         for side in SIDES:
             j = self._current_step(side, t)
-            in_air = j >= 0 and t < self.gait.touchdown(j)
-            planar = self._foot_state(j, t) if in_air else np.array(
+            in_air = swing_step == j
+            planar = self._swing_state(j, t) if in_air else np.array(
                 [self._pose(self.state.steps[j]), np.zeros(3), np.zeros(3)])
             z = lift_profile(t, self.gait.liftoff(j), self.gait.touchdown(j),
                              self.config.swing_height_m) if in_air else (0.0, 0.0, 0.0)
             feet[side] = np.column_stack([planar[:, :2], z, planar[:, 2]])
             contact[side] = not in_air
         return WalkSample(com, zmp, feet, contact)
+
+    def arrived(self, reference: ReferencePath) -> bool:
+        """Whether the stance after the current step is centred on the reference's end
+        (within `ARRIVAL_TOLERANCE_M`)."""
+        i = max(self.gait.step_index(self.state.t_update), 0)
+        stance = [self.state.steps.get(j) for j in (i - 1, i)]
+        if None in stance:
+            return False
+        middle = (stance[0].position + stance[1].position) / 2
+        end = reference.pose(reference.end_time)[:2]
+        return bool(np.linalg.norm(middle - end) < ARRIVAL_TOLERANCE_M)
+
+    def stop(self, t: float) -> None:
+        """Make the step after the current one the last (it closes the feet)."""
+        self.gait.n_steps = max(self.gait.step_index(t), 0) + 2
 
     def footsteps(self) -> list[Footstep]:
         """Every footstep so far and planned, in order (the initial feet first)."""
