@@ -1,0 +1,34 @@
+import pytest
+
+from drake_carry.errors import BadInput
+from drake_carry.walking import load_walking_config
+from drake_carry.walking.config import named_configs
+
+
+def test_shipped_configurations():
+    assert set(named_configs()) >= {"paper", "fast"}
+    paper, fast = load_walking_config("paper"), load_walking_config("fast")
+    assert (paper.period_s, paper.horizon, paper.step_duration_s, paper.double_support_s) == \
+        (0.3, 16, 2.4, 0.3)
+    assert (fast.period_s, fast.horizon, fast.step_duration_s) == (0.1, 16, 0.8)
+
+
+def test_yaml_file_overrides_defaults(tmp_path):
+    path = tmp_path / "walk.yaml"
+    path.write_text("period_s: 0.2\nstep_duration_s: 1.2\ncom_height_m: 0.9\n")
+    config = load_walking_config(str(path))
+    assert (config.period_s, config.com_height_m, config.horizon) == (0.2, 0.9, 16)
+
+
+@pytest.mark.parametrize("text", ["period_s: -0.1\n", "double_support_s: 5.0\n",
+                                  "first_swing: middle\n", "no_such_field: 1\n"])
+def test_bad_yaml_configs_are_bad_input(tmp_path, text):
+    path = tmp_path / "walk.yaml"
+    path.write_text(text)
+    with pytest.raises(BadInput):
+        load_walking_config(str(path))
+
+
+def test_unknown_config_name_is_bad_input():
+    with pytest.raises(BadInput):
+        load_walking_config("slow")
