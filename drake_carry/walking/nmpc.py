@@ -1,9 +1,12 @@
 """One NMPC iteration after Naveau et al. (RA-L 2017), as two QPs built once.
 
 The problem is nonlinear only through the footstep yaws, which rotate the ZMP and
-reachability constraints. Like Naveau et al. we split it: (1) a small QP for the
-yaws of the free footsteps (track the reference heading, limit the yaw change per
-step); (2) with those yaws fixed, a QP in the CoM jerks (x, y over the horizon) and
+reachability constraints. We solve the orientations first, then the positions:
+(1) a small QP for the yaws of the free footsteps (track the reference heading,
+limit the yaw change per step); it does not depend on the positions, so solving it
+first loses nothing of its own optimum; (2) with those yaws fixed the rest is
+exactly convex (no linearisation error, no SQP iterations): a QP in the CoM jerks
+(x, y over the horizon) and
 the footstep positions: velocity and position tracking, ZMP centring, jerk and
 footstep regularisation; ZMP inside the support polygon at several points per
 period, footsteps inside the reachability box. Both programs are built once; each
@@ -40,7 +43,7 @@ from drake_carry.walking.reference_paths import ReferencePath
 _INF = math.inf
 _REACH_FLAG_TOL = 1e-3
 _REACH_INSET_M = 2e-4  # OSQP's tolerance is 1e-4: keep the box's faces strict
-_DEVNULL: int | None = None
+_DEVNULL_FD = os.open(os.devnull, os.O_WRONLY)
 
 
 @dataclasses.dataclass
@@ -58,13 +61,11 @@ class NmpcResult:
 
 @contextlib.contextmanager
 def _silenced_stdout():
-    """OSQP prints a polishing notice even when not verbose: drop C-level stdout."""
-    global _DEVNULL
-    if _DEVNULL is None:
-        _DEVNULL = os.open(os.devnull, os.O_WRONLY)
+    """OSQP prints a polishing notice even when not verbose: drop C-level stdout (of
+    the whole process, for the duration of one solve)."""
     sys.stdout.flush()
     saved = os.dup(1)
-    os.dup2(_DEVNULL, 1)
+    os.dup2(_DEVNULL_FD, 1)
     try:
         yield
     finally:
