@@ -6,7 +6,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantValueSource, ConstantVectorSource
 
 from drake_carry.systems.walking_pattern_generator import WalkingPatternGenerator
-from drake_carry.walking import load_walking_config, plan_walk, standard_path
+from drake_carry.walking import ReferencePath, load_walking_config, plan_walk, standard_path
 
 VECTOR_OUTPUTS = {"com_reference": 9, "left_foot_reference": 12, "right_foot_reference": 12,
                   "contact_phase": 2, "zmp_reference": 2, "status": 2}
@@ -75,3 +75,20 @@ def test_measured_com_feeds_back_into_the_plan():
     simulator.Initialize()
     context = wpg.GetMyContextFromRoot(simulator.get_context())
     assert wpg.GetOutputPort("com_reference").Eval(context)[0] == pytest.approx(0.02)
+
+
+def test_stops_at_the_path_end_when_asked():
+    config = load_walking_config("fast")
+    start = config.initial_double_support_s
+    reference = ReferencePath.from_samples([start, start + 1.0], [[0, 0, 0], [0.3, 0, 0]])
+    builder = DiagramBuilder()
+    wpg = builder.AddSystem(WalkingPatternGenerator(config, stop_at_path_end=True))
+    source = builder.AddSystem(ConstantValueSource(AbstractValue.Make(reference)))
+    builder.Connect(source.get_output_port(), wpg.GetInputPort("reference_path"))
+    simulator = Simulator(builder.Build())
+    simulator.AdvanceTo(8.0)
+    context = wpg.GetMyContextFromRoot(simulator.get_context())
+    assert context.get_abstract_state(0).get_value().n_steps is not None
+    assert list(wpg.GetOutputPort("contact_phase").Eval(context)) == [1.0, 1.0]
+    com = wpg.GetOutputPort("com_reference").Eval(context)
+    assert np.hypot(com[0] - 0.3, com[1]) < 0.05 and np.abs(com[3:]).max() < 0.05

@@ -33,18 +33,22 @@ class WalkingPatternGenerator(LeafSystem):
     (list of Footstep), `status` (2: last_solve_ok, qp_failure_count).
 
     `n_steps=None` keeps stepping (in place once the reference stops); an integer
-    makes that many steps and then stands in double support.
+    makes that many steps and then stands in double support. `stop_at_path_end` stops
+    for good (feet closed, standing) once the reference has ended and the robot is
+    centred on its end, as `plan_walk` does.
     """
 
-    def __init__(self, config: WalkingConfig, n_steps: int | None = None):
+    def __init__(self, config: WalkingConfig, n_steps: int | None = None,
+                 stop_at_path_end: bool = False):
         super().__init__()
         self._planner = WalkingPlanner(config, n_steps)
+        self._stop_at_path_end = stop_at_path_end
         self._memo: tuple | None = None
         model_path = ReferencePath.from_samples([0.0, 1.0], np.zeros((2, 3)))
         self._reference = self.DeclareAbstractInputPort(
             "reference_path", AbstractValue.Make(model_path))
         self._com_measured = self.DeclareVectorInputPort("com_state_measured", 6)
-        self._state = self.DeclareAbstractState(AbstractValue.Make(PlanState(config.horizon)))
+        self._state = self.DeclareAbstractState(AbstractValue.Make(self._planner.state))
         self.DeclareInitializationUnrestrictedUpdateEvent(self._update)
         self.DeclarePeriodicUnrestrictedUpdateEvent(config.period_s, 0.0, self._update)
         self.DeclareVectorOutputPort("com_reference", 9, self._calc_com)
@@ -75,6 +79,8 @@ class WalkingPatternGenerator(LeafSystem):
             value = self._com_measured.Eval(context)
             measured = np.array([value[0:2], value[3:5]])
         planner.update(context.get_time(), reference, measured)
+        if self._stop_at_path_end:
+            planner.stop_when_arrived(context.get_time(), reference)
         state.get_mutable_abstract_state(self._state).set_value(planner.state)
         return EventStatus.Succeeded()
 

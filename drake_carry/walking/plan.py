@@ -14,7 +14,6 @@ from drake_carry.walking.planner import SIDES, WalkingPlanner
 from drake_carry.walking.reference_paths import ReferencePath
 
 RATE_HZ = 1000
-MAX_EXTRA_STEPS = 20
 
 
 @dataclasses.dataclass
@@ -41,15 +40,13 @@ def plan_walk(reference: ReferencePath, config: WalkingConfig,
     """Plan a walk along `reference` from t = 0, sampled at 1 kHz.
 
     By default the robot walks until the reference has ended and its next stance is
-    centred on the path's end (`WalkingPlanner.arrived`; at most
-    `MAX_EXTRA_STEPS` steps after the reference ends), then closes its feet and stands
-    for one step duration. `n_steps` fixes the number of steps instead, `duration` the
+    centred on the path's end (`WalkingPlanner.stop_when_arrived`), then closes its
+    feet and stands for one step duration. `n_steps` fixes the number of steps instead, `duration` the
     planned time; `footsteps` (initial feet, then each step) fixes the footstep plan.
     """
     planner = WalkingPlanner(config, n_steps, footsteps)
     gait = planner.gait
     period_ms = round(config.period_s * RATE_HZ)
-    give_up = reference.end_time + MAX_EXTRA_STEPS * config.step_duration_s
     samples = []
     for ms in itertools.count():
         t = ms / RATE_HZ
@@ -60,9 +57,8 @@ def plan_walk(reference: ReferencePath, config: WalkingConfig,
             break
         if ms % period_ms == 0:
             planner.update(t, reference)
-            if (gait.n_steps is None and t >= reference.end_time
-                    and (planner.arrived(reference) or t >= give_up)):
-                planner.stop(t)
+            if n_steps is None:
+                planner.stop_when_arrived(t, reference)
         samples.append(planner.sample(t))
     feet = {side: np.array([s.feet[side] for s in samples]) for side in SIDES}
     contact = {side: np.array([s.contact[side] for s in samples]) for side in SIDES}

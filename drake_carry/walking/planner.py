@@ -23,6 +23,7 @@ from drake_carry.walking.reference_paths import ReferencePath
 
 SIDES = ("left", "right")
 ARRIVAL_TOLERANCE_M = 0.03
+MAX_EXTRA_STEPS = 20
 
 
 @dataclasses.dataclass
@@ -40,6 +41,7 @@ class PlanState:
     """Everything the plan depends on (deep-copyable: a Drake abstract state)."""
 
     horizon: int
+    n_steps: int | None = None  # None: keep stepping
     steps: dict[int, Footstep] = dataclasses.field(default_factory=dict)
     t_update: float | None = None
     com_state: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros((3, 2)))
@@ -67,9 +69,18 @@ class WalkingPlanner:
             n_steps = len(fixed_footsteps) - 2
         self.gait = Gait(config, n_steps)
         self.nmpc = WalkingNmpc(config, self.gait, self.fixed)
-        self.state = PlanState(config.horizon)
+        self.state = PlanState(config.horizon, n_steps)
         self.solve_times: list[float] = []  # wall clock, per NMPC iteration
         self.cpu_times: list[float] = []
+
+    @property
+    def state(self) -> PlanState:
+        return self._state
+
+    @state.setter
+    def state(self, value: PlanState) -> None:
+        self._state = value
+        self.gait.n_steps = value.n_steps
 
     # -- initial state ------------------------------------------------------------------
 
@@ -222,7 +233,16 @@ class WalkingPlanner:
 
     def stop(self, t: float) -> None:
         """Make the step after the current one the last (it closes the feet)."""
-        self.gait.n_steps = max(self.gait.step_index(t), 0) + 2
+        self.state.n_steps = self.gait.n_steps = max(self.gait.step_index(t), 0) + 2
+
+    def stop_when_arrived(self, t: float, reference: ReferencePath) -> None:
+        """Stop once the reference has ended and the robot has `arrived` (or
+        `MAX_EXTRA_STEPS` step durations after the end, if it cannot get there)."""
+        if self.state.n_steps is not None or t < reference.end_time:
+            return
+        give_up = reference.end_time + MAX_EXTRA_STEPS * self.config.step_duration_s
+        if self.arrived(reference) or t >= give_up:
+            self.stop(t)
 
     def footsteps(self) -> list[Footstep]:
         """Every footstep so far and planned, in order (the initial feet first)."""
