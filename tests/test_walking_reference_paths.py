@@ -62,3 +62,27 @@ def test_robot_path_adapter_offsets_in_the_table_frame_and_retimes():
     assert robot.pose(0.0) == pytest.approx([0, -0.9, math.pi / 2], abs=1e-9)  # behind
     assert robot.end_time == pytest.approx(2.0)  # 2 m at the measured 1 m/s
     assert robot.pose(2.0) == pytest.approx([0, 1.1, math.pi / 2], abs=1e-9)
+
+
+def test_adapter_feeds_the_walking_pattern_generator():
+    from pydrake.systems.analysis import Simulator
+
+    from drake_carry.systems.walking_pattern_generator import WalkingPatternGenerator
+    from drake_carry.walking import load_walking_config
+
+    config = load_walking_config("fast")
+    table = standard_path("straight", 0.3, start_time=config.initial_double_support_s)
+    builder = DiagramBuilder()
+    adapter = builder.AddSystem(RobotPathAdapter(offset=(-0.9, 0.0, 0.0)))
+    wpg = builder.AddSystem(WalkingPatternGenerator(config))
+    source = builder.AddSystem(ConstantValueSource(AbstractValue.Make(table)))
+    speed = builder.AddSystem(ConstantVectorSource([0.3]))
+    builder.Connect(source.get_output_port(), adapter.GetInputPort("table_path"))
+    builder.Connect(speed.get_output_port(), adapter.GetInputPort("table_speed"))
+    builder.Connect(adapter.GetOutputPort("reference_path"), wpg.GetInputPort("reference_path"))
+    simulator = Simulator(builder.Build())
+    simulator.AdvanceTo(3.0)
+    context = wpg.GetMyContextFromRoot(simulator.get_context())
+    assert list(wpg.GetOutputPort("status").Eval(context)) == [1.0, 0.0]
+    com = wpg.GetOutputPort("com_reference").Eval(context)
+    assert -0.9 < com[0] < 0.0  # walking forward from behind the table
