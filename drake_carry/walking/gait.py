@@ -10,11 +10,13 @@ half-way between the feet and the robot stands.
 from __future__ import annotations
 
 import dataclasses
-import math
+
+import numpy as np
 
 from drake_carry.walking.config import WalkingConfig
 
 _EPS = 1e-9
+NO_SWING = -100  # `phases`' swing_step where both feet are down
 
 
 @dataclasses.dataclass(frozen=True)
@@ -52,22 +54,39 @@ class Gait:
 
     def step_index(self, t: float) -> int:
         """The step whose cycle (single then double support) contains t; -1 before."""
-        if t < self.start - _EPS:
-            return -1
-        return int(math.floor((t - self.start) / self.config.step_duration_s + _EPS))
+        return int(self._step_indices(np.array([t]))[0])
+
+    def _step_indices(self, times: np.ndarray) -> np.ndarray:
+        cycles = np.floor((times - self.start) / self.config.step_duration_s + _EPS)
+        return np.where(times < self.start - _EPS, -1, cycles).astype(int)
 
     def phase(self, t: float) -> Phase:
         """The support phase at time t."""
+        from_step, to_step, blend, swing = (a[0] for a in self.phases(np.array([t])))
+        return Phase(int(from_step), int(to_step), float(blend),
+                     None if swing == NO_SWING else int(swing))
+
+    def phases(self, times: np.ndarray) -> tuple[np.ndarray, ...]:
+        """`phase` at many times: arrays (from_step, to_step, blend, swing_step), with
+        NO_SWING where no foot is in the air."""
         c = self.config
-        if t < self.start - _EPS:
-            return Phase(-2, -1, 0.5 + 0.5 * max(t, 0.0) / self.start, None)
-        i = self.step_index(t)
-        if not self.exists(i):
-            return Phase(self.n_steps - 2, self.n_steps - 1, 0.5, None)
-        local = t - self.liftoff(i)
-        if local < c.single_support_s - _EPS:
-            return Phase(i - 1, i - 1, 0.0, i)
-        blend = min(max((local - c.single_support_s) / c.double_support_s, 0.0), 1.0)
-        if not self.exists(i + 1):
-            blend *= 0.5
-        return Phase(i - 1, i, blend, None)
+        i = self._step_indices(times)
+        local = times - (self.start + i * c.step_duration_s)
+        single = local < c.single_support_s - _EPS
+        blend = np.where(single, 0.0,
+                         np.clip((local - c.single_support_s) / c.double_support_s, 0.0, 1.0))
+        from_step, to_step = i - 1, np.where(single, i - 1, i)
+        swing = np.where(single, i, NO_SWING)
+        if self.n_steps is not None:
+            n = self.n_steps
+            blend = np.where(i == n - 1, 0.5 * blend, blend)  # the last transfer: half-way
+            standing = i >= n
+            from_step = np.where(standing, n - 2, from_step)
+            to_step = np.where(standing, n - 1, to_step)
+            blend = np.where(standing, 0.5, blend)
+            swing = np.where(standing, NO_SWING, swing)
+        before = i < 0
+        from_step, to_step = np.where(before, -2, from_step), np.where(before, -1, to_step)
+        blend = np.where(before, 0.5 + 0.5 * np.maximum(times, 0.0) / self.start, blend)
+        swing = np.where(before, NO_SWING, swing)
+        return from_step, to_step, blend, swing

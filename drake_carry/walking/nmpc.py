@@ -175,7 +175,7 @@ class WalkingNmpc:
         c, nf = self.config, self.nf
         last = i0 - 1 if self.gait.exists(i0 - 1) else self.gait.n_steps - 1
         previous_yaw = steps[last].yaw
-        target = np.array([reference.pose(self.gait.touchdown(i0 + j))[2] for j in range(nf)])
+        target = reference.poses([self.gait.touchdown(i0 + j) for j in range(nf)])[:, 2]
         anchor = np.zeros(nf)
         anchor[0] = previous_yaw
         q = 2 * (c.w_yaw * np.eye(nf) + c.w_yaw_smooth * self.yaw_diff.T @ self.yaw_diff)
@@ -204,30 +204,32 @@ class WalkingNmpc:
         # (the second sole's rows only where its yaw differs from the first's).
         times = t0 + self.check_k * c.period_s + self.check_tau
         m = len(times)
-        centre_const = np.zeros((m, 2))
+        from_step, to_step, blend, _ = gait.phases(times)
+        parts = np.stack([from_step, to_step], axis=1)  # (m, 2) footstep indices
+        weights = np.stack([1 - blend, blend], axis=1)
+        indices, where = np.unique(parts, return_inverse=True)
+        where = where.reshape(m, 2)
+        known_xy, slots, index_yaw = np.zeros((len(indices), 2)), [], []
+        for u, index in enumerate(indices):
+            known, slot, yaw = source(int(index))
+            if known is not None:
+                known_xy[u] = known
+            slots.append(-1 if slot is None else slot)
+            index_yaw.append(yaw)
+        slots, index_yaw = np.array(slots), np.array(index_yaw)
+        halfspaces = [sole_halfspaces(yaw, c.sole_length_m, c.sole_width_m) for yaw in index_yaw]
+        index_normals = np.array([h[0] for h in halfspaces])
+        index_offsets = np.array([h[1] for h in halfspaces])
+        part_slots = slots[where]
+        centre_const = np.einsum("mp,mpk->mk", weights * (part_slots < 0), known_xy[where])
         centre_coef = np.zeros((m, nf))
-        normals = np.zeros((m, 8, 2))
-        offsets = np.zeros((m, 8))
+        for p in range(2):
+            free = part_slots[:, p] >= 0
+            np.add.at(centre_coef, (np.flatnonzero(free), part_slots[free, p]), weights[free, p])
+        normals = index_normals[where].reshape(m, 8, 2)
+        offsets = index_offsets[where].reshape(m, 8)
         keep = np.ones((m, 8), dtype=bool)
-        halfspaces = {}
-        for row, t in enumerate(times):
-            phase = gait.phase(t)
-            yaw_first = None
-            for part, (index, weight) in enumerate(((phase.from_step, 1 - phase.blend),
-                                                    (phase.to_step, phase.blend))):
-                known, slot, yaw = source(index)
-                if known is not None:
-                    centre_const[row] += weight * known
-                else:
-                    centre_coef[row, slot] += weight
-                if part == 1 and abs(yaw - yaw_first) < 1e-9:
-                    keep[row, 4:] = False
-                    continue
-                yaw_first = yaw
-                if yaw not in halfspaces:
-                    halfspaces[yaw] = sole_halfspaces(yaw, c.sole_length_m, c.sole_width_m)
-                normals[row, 4 * part:4 * part + 4], offsets[row, 4 * part:4 * part + 4] = \
-                    halfspaces[yaw]
+        keep[:, 4:] = (np.abs(index_yaw[where[:, 1]] - index_yaw[where[:, 0]]) > 1e-9)[:, None]
 
         offsets[:-1] -= c.zmp_inset_m  # covers the ZMP's excursions between checks
         offsets[-1] -= c.capture_margin_m  # slack for the next iteration's feasibility
@@ -269,8 +271,8 @@ class WalkingNmpc:
 
         # Cost: the same rows on (U, F) for both axes, different targets.
         sample_t = t0 + (np.arange(n) + 1) * c.period_s
-        ref = np.array([reference.pose(t)[:2] for t in sample_t])
-        ref_v = np.array([reference.velocity(t)[:2] for t in sample_t])
+        ref = reference.poses(sample_t)[:, :2]
+        ref_v = reference.velocities(sample_t)[:, :2]
         nominal = np.zeros((nf, 2))
         for j in np.flatnonzero(exists):
             step_t = gait.touchdown(i0 + j)

@@ -53,6 +53,18 @@ class ReferencePath:
         t = min(max(t, self.start_time), self.end_time)
         return self.trajectory.value(t)[:, 0]
 
+    def poses(self, times: np.ndarray) -> np.ndarray:
+        """(n, 3) poses at several times (held outside the time span)."""
+        clipped = np.clip(np.asarray(times, dtype=float), self.start_time, self.end_time)
+        return self.trajectory.vector_values(clipped).T
+
+    def velocities(self, times: np.ndarray) -> np.ndarray:
+        """(n, 3) velocities at several times (zero outside the time span)."""
+        times = np.asarray(times, dtype=float)
+        inside = (times >= self.start_time) & (times <= self.end_time)
+        clipped = np.clip(times, self.start_time, self.end_time)
+        return self._velocity.vector_values(clipped).T * inside[:, None]
+
     def velocity(self, t: float) -> np.ndarray:
         """(x_dot, y_dot, theta_dot) at time t; zero outside the path's time span."""
         if not self.start_time <= t <= self.end_time:
