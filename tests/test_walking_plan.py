@@ -56,3 +56,28 @@ def test_a_5_m_jump_in_the_reference_gives_bounded_flagged_steps():
     for array in (plan.com, plan.zmp, plan.feet["left"], plan.feet["right"]):
         assert np.all(np.isfinite(array))
     assert summary(plan)["zmp_margin_min_m"] >= 0.0
+
+
+def test_a_failed_qp_keeps_the_previous_plan():
+    from drake_carry.walking import WalkingPlanner
+    from drake_carry.walking.nmpc import NmpcResult
+
+    config = load_walking_config("fast")
+    reference = standard_path("straight", 0.3, config.initial_double_support_s)
+    planner = WalkingPlanner(config)
+    for k in range(20):
+        planner.update(k * config.period_s, reference)
+    t = 20 * config.period_s
+    expected = planner.sample(t + 0.05)
+    steps_before = dict(planner.state.steps)
+    planner.nmpc.solve = lambda *args: NmpcResult(False, np.full((16, 2), np.nan), 0, [], 0, 0)
+    assert not planner.update(t, reference)
+    assert (planner.state.failures, planner.state.last_ok) == (1, False)
+    sample = planner.sample(t + 0.05)
+    assert sample.com == pytest.approx(expected.com, abs=1e-12)
+    assert planner.state.steps == steps_before
+    for k in range(21, 60):  # keeps failing: still no NaN, steps in place
+        planner.update(k * config.period_s, reference)
+        sample = planner.sample(k * config.period_s + 0.05)
+        assert np.all(np.isfinite(sample.com)) and np.all(np.isfinite(sample.zmp))
+    assert planner.state.failures == 40

@@ -127,7 +127,7 @@ class WalkingPlanner:
         else:
             self.state.failures += 1
             self.state.jerk = np.vstack([self.state.jerk[elapsed:], np.zeros((elapsed, 2))])
-            self._step_in_place_until(result.first_free + self.nmpc.nf)
+            self._step_in_place_until(self.nmpc.first_free_step(t) + self.nmpc.nf)
         self.state.t_update = t
         self._replan_swings(t, swing_state)
         return result.ok
