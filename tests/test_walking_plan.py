@@ -2,9 +2,12 @@
 
 import numpy as np
 import pytest
+from pydrake.trajectories import PiecewisePolynomial
 
-from drake_carry.walking import ReferencePath, load_walking_config, plan_walk, standard_path
+from drake_carry.walking import (ReferencePath, WalkingPlanner, load_walking_config, plan_walk,
+                                 standard_path)
 from drake_carry.walking.evaluation import step_table, summary
+from drake_carry.walking.nmpc import NmpcResult
 
 
 def _check_bars(report):
@@ -46,8 +49,7 @@ def test_a_5_m_jump_in_the_reference_gives_bounded_flagged_steps():
     config = load_walking_config("fast")
     t = np.array([0.0, 1.0, 1.001, 6.0])
     poses = np.array([[0, 0, 0], [0, 0, 0], [5.0, 0, 0], [5.0, 0, 0]], dtype=float)
-    jump = ReferencePath(__import__("pydrake.trajectories", fromlist=["x"])
-                         .PiecewisePolynomial.FirstOrderHold(t, poses.T))
+    jump = ReferencePath(PiecewisePolynomial.FirstOrderHold(t, poses.T))
     plan = plan_walk(jump, config, duration=6.0)
     steps = step_table(plan)
     assert all(s["inside"] for s in steps)
@@ -59,9 +61,6 @@ def test_a_5_m_jump_in_the_reference_gives_bounded_flagged_steps():
 
 
 def test_a_failed_qp_keeps_the_previous_plan():
-    from drake_carry.walking import WalkingPlanner
-    from drake_carry.walking.nmpc import NmpcResult
-
     config = load_walking_config("fast")
     reference = standard_path("straight", 0.3, config.initial_double_support_s)
     planner = WalkingPlanner(config)
