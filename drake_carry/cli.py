@@ -21,6 +21,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "generate": ("generate", "Generate one table trajectory with the OC model."),
     "compare": ("compare", "Compare OC trajectories with every measured mean path."),
     "report": ("report", "Regenerate the paper's results as one Markdown page."),
+    "walk-plan": ("walk_plan", "Plan CoM and footsteps along a path with the NMPC WPG."),
 }
 
 

@@ -1,0 +1,82 @@
+"""Bars of issue 5 on the offline plans; the full sweep is marked slow."""
+
+import numpy as np
+import pytest
+from pydrake.trajectories import PiecewisePolynomial
+
+from drake_carry.walking import (ReferencePath, WalkingPlanner, load_walking_config, plan_walk,
+                                 standard_path)
+from drake_carry.walking.evaluation import step_table, summary
+from drake_carry.walking.nmpc import NmpcResult
+
+
+def _check_bars(report):
+    assert report["zmp_margin_min_m"] >= 0.0
+    assert report["steps_outside_box"] == 0
+    assert report["com_end_error_m"] <= 0.10
+    assert not report["feet_crossed"]
+    assert report["qp_failures"] == 0
+
+
+def test_straight_walk_at_0_4_meets_the_bars():
+    config = load_walking_config("fast")
+    plan = plan_walk(standard_path("straight", 0.4, config.initial_double_support_s), config)
+    report = summary(plan)
+    _check_bars(report)
+    assert report["mean_speed_mps"] == pytest.approx(0.4, rel=0.10)
+    assert np.all(np.isfinite(plan.com)) and np.all(np.isfinite(plan.zmp))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("config_name,speed", [("fast", 0.3), ("paper", 0.15)])
+@pytest.mark.parametrize("path", ["straight", "turn", "sideways", "backward"])
+def test_standard_paths_meet_the_bars(path, config_name, speed):
+    config = load_walking_config(config_name)
+    report = summary(plan_walk(standard_path(path, speed, config.initial_double_support_s),
+                               config))
+    _check_bars(report)
+
+
+@pytest.mark.slow
+def test_fast_config_tracks_0_2():
+    config = load_walking_config("fast")
+    report = summary(plan_walk(standard_path("straight", 0.2, config.initial_double_support_s),
+                               config))
+    assert report["mean_speed_mps"] == pytest.approx(0.2, rel=0.10)
+
+
+def test_a_5_m_jump_in_the_reference_gives_bounded_flagged_steps():
+    config = load_walking_config("fast")
+    t = np.array([0.0, 1.0, 1.001, 6.0])
+    poses = np.array([[0, 0, 0], [0, 0, 0], [5.0, 0, 0], [5.0, 0, 0]], dtype=float)
+    jump = ReferencePath(PiecewisePolynomial.FirstOrderHold(t, poses.T))
+    plan = plan_walk(jump, config, duration=6.0)
+    steps = step_table(plan)
+    assert all(s["inside"] for s in steps)
+    assert max(s["size"] for s in steps) <= config.reach_forward_m + 1e-5
+    assert sum(s["at_reach_limit"] for s in steps) >= 3
+    for array in (plan.com, plan.zmp, plan.feet["left"], plan.feet["right"]):
+        assert np.all(np.isfinite(array))
+    assert summary(plan)["zmp_margin_min_m"] >= 0.0
+
+
+def test_a_failed_qp_keeps_the_previous_plan():
+    config = load_walking_config("fast")
+    reference = standard_path("straight", 0.3, config.initial_double_support_s)
+    planner = WalkingPlanner(config)
+    for k in range(20):
+        planner.update(k * config.period_s, reference)
+    t = 20 * config.period_s
+    expected = planner.sample(t + 0.05)
+    steps_before = dict(planner.state.steps)
+    planner.nmpc.solve = lambda *args: NmpcResult(False, np.full((16, 2), np.nan), 0, [], 0, 0)
+    assert not planner.update(t, reference)
+    assert (planner.state.failures, planner.state.last_ok) == (1, False)
+    sample = planner.sample(t + 0.05)
+    assert sample.com == pytest.approx(expected.com, abs=1e-12)
+    assert planner.state.steps == steps_before
+    for k in range(21, 60):  # keeps failing: still no NaN, steps in place
+        planner.update(k * config.period_s, reference)
+        sample = planner.sample(k * config.period_s + 0.05)
+        assert np.all(np.isfinite(sample.com)) and np.all(np.isfinite(sample.zmp))
+    assert planner.state.failures == 40
