@@ -71,6 +71,15 @@ class TableTrajectory:
         return self.states[-1, :3]
 
 
+def control_scale(weights: CostWeights, dt_ref: float) -> np.ndarray:
+    """c such that an interval's running control cost is (h / dt_ref) |c * U|^2.
+
+    c_i = dt_ref sqrt(a_i): the controls enter as velocity increments per dt_ref.
+    Generation and prediction share this scaling.
+    """
+    return dt_ref * np.sqrt(np.asarray(weights.alpha[1:4], dtype=float))
+
+
 def bearing(states: np.ndarray, goal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """psi = atan2(y_f - y, x_f - x) - theta wrapped to [-pi, pi), and d psi/d(x, y, theta)."""
     dx = goal[0] - states[:, 0]
@@ -92,7 +101,7 @@ class GenerationProblem:
         n = settings.n_intervals
         a, b = np.asarray(weights.alpha), np.asarray(weights.beta)
         self._weights = weights
-        self._control_scale = settings.dt_ref * np.sqrt(a[1:4])
+        self._control_scale = control_scale(weights, settings.dt_ref)
         self._psi_scale = np.sqrt(a[4])
         self._terminal_scale = np.sqrt(np.array([b[0], b[0], b[1], b[2], b[2], b[3]]))
         layout = self.layout
