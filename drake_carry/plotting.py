@@ -43,3 +43,25 @@ def plot_paths(path: str | os.PathLike, title: str, measured: np.ndarray,
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     return save_figure(fig, path)
+
+
+def plot_prediction(path: str | os.PathLike, title: str, measured: np.ndarray,
+                    subjects: dict[str, np.ndarray], past: np.ndarray, predicted: np.ndarray
+                    ) -> Path:
+    """Fig. 7 style: measured paths in green, the fitted past window in yellow and the
+    predicted path in purple."""
+    fig, ax = plt.subplots(figsize=(6, 5))
+    ax.plot(measured[:, 0], measured[:, 1], color="green", lw=2, label="table (measured)")
+    for label, poses in subjects.items():
+        ax.plot(poses[:, 0], poses[:, 1], color="green", lw=0.8, ls="--", label=label)
+    ax.plot(past[:, 0], past[:, 1], color="gold", lw=4, label=f"past {len(past)} poses")
+    ax.plot(predicted[:, 0], predicted[:, 1], color="purple", lw=2, label="prediction")
+    heading_arrows(ax, predicted, "purple", count=6)
+    ax.plot(*predicted[[0, -1], :2].T, color="purple", lw=0.8, ls=":", label="d_pred")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title(title)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return save_figure(fig, path)

@@ -1,0 +1,1 @@
+"""Drake LeafSystems: thin adapters with declared ports around the numerical cores."""
