@@ -27,6 +27,10 @@ from drake_carry.table_model.dynamics import (CONTROL_SIZE, STATE_SIZE, defect_j
 from drake_carry.table_model.sqp import BlockPattern, OptimalControlProblem, SolveResult
 
 QP_SOLVERS = {"clarabel": ClarabelSolver, "osqp": OsqpSolver}
+# The step QPs have only equality constraints: Clarabel solves them with one KKT
+# factorisation, and its equilibration and presolve cost more time than they save.
+DEFAULT_QP_OPTIONS = {"clarabel": (("equilibrate_enable", False), ("presolve_enable", False)),
+                      "osqp": ()}
 
 
 @dataclass(frozen=True)
@@ -34,7 +38,7 @@ class CollocationSettings:
     """QP solver and the feasibility tolerance that makes a step a success."""
 
     qp_solver: str = "clarabel"
-    qp_options: tuple[tuple[str, float | int], ...] = ()  # passed to the QP solver by name
+    qp_options: tuple[tuple[str, float | int], ...] | None = None  # None: DEFAULT_QP_OPTIONS
     defect_tolerance: float = 1e-5   # max |Euler defect| (m, rad, m/s, rad/s) of a success
 
 
@@ -79,13 +83,16 @@ class CollocationGaussNewton:
             self._defect_matrix(z), np.zeros(n * STATE_SIZE), self._x)
         self._solver = QP_SOLVERS[settings.qp_solver]()
         self._options = SolverOptions()
-        for name, value in settings.qp_options:
+        options = settings.qp_options
+        for name, value in DEFAULT_QP_OPTIONS[settings.qp_solver] if options is None else options:
             self._options.SetOption(self._solver.solver_id(), name, value)
 
     def _defect_matrix(self, z: np.ndarray) -> sp.csc_matrix:
         states, controls, h = self.problem.layout.split(z)
         d_state, d_next, d_control, _ = defect_jacobian_blocks(states, controls, h)
-        return self._pattern.matrix(np.concatenate([d_state, d_next, d_control], axis=2))
+        matrix = self._pattern.matrix(np.concatenate([d_state, d_next, d_control], axis=2))
+        matrix.eliminate_zeros()  # a quarter of the blocks' entries are structural zeros
+        return matrix
 
     def max_defect(self, z: np.ndarray) -> float:
         states, controls, h = self.problem.layout.split(z)
@@ -118,7 +125,7 @@ class CollocationGaussNewton:
             gradient = 2.0 * (self._jacobian.T @ offset) + self.problem.linear_gradient()[:-1]
             self._linear.evaluator().UpdateCoefficients(gradient, 0.0)
             result = self._solver.Solve(self._prog, None, self._options)
-            solution = result.GetSolution(self._x)
+            solution = result.get_x_val()  # the program has no other variables
             if not result.is_success() or not np.all(np.isfinite(solution)):
                 message = f"QP failed ({result.get_solution_result()})"
                 break
