@@ -1,0 +1,63 @@
+"""`drake-carry assess-prediction` and the assessment it runs."""
+
+import json
+
+import numpy as np
+import pytest
+
+from drake_carry.assessment import PAPER_TABLE_I, score
+from drake_carry.cli import main
+from drake_carry.commands.assess_prediction import markdown_table
+from drake_carry.data import Dataset
+from drake_carry.systems.prediction_recorder import PredictionRecord
+from drake_carry.table_model.prediction import PredictedPath
+
+CONTRACT_KEYS = {"n0", "noc", "predictions", "d_xy_mean", "d_xy_std", "d_theta_mean",
+                 "d_theta_std", "d_pred_mean", "d_pred_std", "solve_ms_median", "solve_ms_p95"}
+
+
+def last_json(capsys) -> dict:
+    return json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+
+
+def test_contract_keys_and_plot_on_a_synthetic_folder(synthetic_folder, tmp_path, capsys):
+    status = main(["assess-prediction", "--n0", "10", "--noc", "30", "--data",
+                   str(synthetic_folder), "--plots", str(tmp_path), "--json"])
+    assert status == 0
+    report = last_json(capsys)
+    assert CONTRACT_KEYS <= set(report)
+    assert report["predictions"] == 498 - 9 + 1 and report["failures"] == 0  # k = 9 .. 498
+    assert report["d_xy_mean"] < 0.02 and report["d_theta_mean"] < 0.01  # a straight line
+    assert (tmp_path / "prediction_d1_p4_gris_1.png").stat().st_size > 0
+
+
+@pytest.mark.parametrize("n0, noc", [("50", "50"), ("60", "40"), ("1", "10")])
+def test_bad_sizes_exit_2(n0, noc, synthetic_folder, capsys):
+    assert main(["assess-prediction", "--n0", n0, "--noc", noc,
+                 "--data", str(synthetic_folder)]) == 2
+    assert "--n" in capsys.readouterr().err
+
+
+def test_unknown_data_exits_2(tmp_path, capsys):
+    assert main(["assess-prediction", "--n0", "10", "--noc", "20",
+                 "--data", str(tmp_path / "missing")]) == 2
+    assert "does not exist" in capsys.readouterr().err
+
+
+def test_score_cuts_the_future_where_the_recording_ends(synthetic_folder):
+    trajectory = Dataset(synthetic_folder).trajectories()[0]
+    k = 495
+    path = PredictedPath(t=trajectory.t[k] + trajectory.dt * np.arange(20),
+                         poses=np.vstack([trajectory.table[k:], np.repeat(
+                             trajectory.table[-1:], 15, axis=0)]))
+    result = score(PredictionRecord(t=path.t[0], path=path, status=np.array([1, 0, 1.0])),
+                   trajectory)
+    assert result.sample == k and result.d_xy == pytest.approx(0.0, abs=1e-9)
+    assert result.d_theta == 0.0 and result.d_xy_time == pytest.approx(0.0, abs=1e-12)
+
+
+def test_markdown_table_labels_the_paper_values():
+    row = {name: 0.01 for name in ("d_xy_mean", "d_xy_std", "d_xy_time_mean", "d_xy_time_std",
+                                   "d_theta_mean", "d_theta_std", "d_pred_mean", "d_pred_std")}
+    text = markdown_table([dict(row, n0=n0, noc=noc) for n0, noc in PAPER_TABLE_I])
+    assert "paper d_xy (m)" in text and "0.45 ± 0.11" in text and len(text.splitlines()) == 5

@@ -1,0 +1,117 @@
+"""The prediction core: problem, collocation Gauss-Newton solver, online predictor."""
+
+import numpy as np
+import pytest
+
+from drake_carry.metrics import wrap_angle
+from drake_carry.table_model.dynamics import rollout
+from drake_carry.table_model.prediction import (PathPredictor, PredictionSettings,
+                                                shift_solution)
+from drake_carry.table_model.sqp import NewtonShooting
+
+STEP = 0.015
+N0, N_OC = 50, 100
+
+
+def model_path(n_nodes: int = N_OC + 40, start_heading: float = 3.0) -> np.ndarray:
+    """States of the model's own dynamics: varied controls while measured, then least
+    effort (zero controls), the motion the prediction problem extrapolates."""
+    t = np.arange(N0 - 1) * STEP
+    controls = np.zeros((n_nodes - 1, 3))
+    controls[:N0 - 1] = np.column_stack([0.4 * np.cos(3 * t), 0.2 * np.sin(2 * t),
+                                         0.8 * np.cos(4 * t)])
+    return rollout(np.array([0.5, -0.2, start_heading, 0.3, 0.1, 0.4]), controls, STEP)
+
+
+@pytest.fixture(scope="module")
+def predictor() -> PathPredictor:
+    return PathPredictor(PredictionSettings(n0=N0, n_oc=N_OC, step=STEP))
+
+
+def test_recovers_the_future_of_a_model_path(predictor):
+    states = model_path()
+    update = predictor.update(states[:N0, :3], (N0 - 1) * STEP)
+    assert update.success, update.message
+    future = states[N0 - 1:N_OC]
+    assert update.path.poses.shape == (N_OC - N0 + 1, 3)
+    error = np.linalg.norm(update.path.poses[:, :2] - future[:, :2], axis=1)
+    assert error.max() < 0.01
+    assert np.abs(update.path.poses[:, 2] - future[:, 2]).max() < 0.05
+    np.testing.assert_allclose(update.path.t, (N0 - 1 + np.arange(N_OC - N0 + 1)) * STEP)
+    assert update.path.d_pred == pytest.approx(np.hypot(*(future[-1, :2] - future[0, :2])),
+                                               abs=0.01)
+
+
+def test_one_warm_step_matches_the_converged_solution(predictor):
+    states = model_path()
+    previous = predictor.update(states[:N0, :3], (N0 - 1) * STEP).z
+    for k in range(N0, N0 + 20):
+        update = predictor.update(states[k - N0 + 1:k + 1, :3], k * STEP, previous)
+        assert update.success and update.iterations == 1
+        previous = update.z
+    cold = predictor.update(states[k - N0 + 1:k + 1, :3], k * STEP, max_iterations=20)
+    np.testing.assert_allclose(update.path.poses, cold.path.poses, atol=1e-4)
+
+
+def test_agrees_with_the_newton_shooting_solver(predictor):
+    """The same PredictionProblem, solved in shooting form, has the same optimum."""
+    states = model_path()
+    update = predictor.update(states[:N0, :3], (N0 - 1) * STEP)
+    shooting = NewtonShooting(predictor.problem).solve(update.z, max_iterations=5)
+    assert shooting.cost == pytest.approx(predictor.solver.cost(update.z), rel=1e-4)
+    np.testing.assert_allclose(shooting.z[:6 * N_OC], update.z[:6 * N_OC], atol=1e-4)
+
+
+def test_a_2pi_jump_in_the_measured_heading_changes_nothing(predictor):
+    states = model_path(start_heading=3.0)  # crosses theta = pi
+    poses = states[:N0 + 5, :3].copy()
+    wrapped = poses.copy()
+    wrapped[:, 2] = wrap_angle(wrapped[:, 2])
+    assert np.abs(np.diff(wrapped[:, 2])).max() > 6.0  # the jump is in the window
+    reference = predictor.update(poses[:N0], (N0 - 1) * STEP)
+    jumped = predictor.update(wrapped[:N0], (N0 - 1) * STEP)
+    assert jumped.success
+    np.testing.assert_allclose(jumped.path.poses[:, :2], reference.path.poses[:, :2], atol=1e-6)
+    np.testing.assert_allclose(wrap_angle(jumped.path.poses[:, 2] - reference.path.poses[:, 2]),
+                               0.0, atol=1e-6)
+    assert abs(jumped.path.poses[0, 2] - wrapped[N0 - 1, 2]) < 0.1  # on the input's branch
+    # warm-started updates across the jump
+    previous = reference.z
+    for k in range(N0, N0 + 5):
+        update = predictor.update(wrapped[k - N0 + 1:k + 1], k * STEP, previous)
+        assert update.success
+        assert abs(wrap_angle(update.path.poses[0, 2] - poses[k, 2])) < 0.05
+        previous = update.z
+
+
+def test_non_finite_poses_fail_cleanly(predictor):
+    poses = model_path()[:N0, :3].copy()
+    poses[10, 1] = np.nan
+    update = predictor.update(poses, 1.0)
+    assert not update.success and update.path is None and update.z is None
+
+
+def test_an_iteration_limit_is_a_failure(predictor):
+    """One step from a far-off guess leaves the dynamics violated: not a success."""
+    poses = model_path()[:N0, :3]
+    update = predictor.update(poses, 1.0, previous=np.zeros(predictor.layout.size),
+                              max_iterations=1)
+    assert not update.success
+    assert update.message == "iteration limit"
+
+
+def test_shift_solution_drops_the_first_node(predictor):
+    layout = predictor.layout
+    states = model_path(N_OC)
+    controls = np.zeros((N_OC - 1, 3))
+    z = layout.join(states, controls, STEP)
+    shifted_states, shifted_controls, h = layout.split(shift_solution(layout, z))
+    np.testing.assert_allclose(shifted_states[:-1], states[1:])
+    np.testing.assert_allclose(shifted_states[-1], rollout(states[-1], controls[:1], STEP)[-1])
+    assert h == STEP and not shifted_controls.any()
+
+
+@pytest.mark.parametrize("n0, n_oc", [(1, 10), (10, 10), (20, 5)])
+def test_bad_sizes_are_rejected(n0, n_oc):
+    with pytest.raises(ValueError):
+        PredictionSettings(n0=n0, n_oc=n_oc)
