@@ -78,7 +78,18 @@ class CollocationGaussNewton:
         rows = np.arange(n * STATE_SIZE).reshape(n, STATE_SIZE)
         cols = np.concatenate([layout.state_cols[:-1], layout.state_cols[1:],
                                layout.control_cols], axis=1)
-        self._pattern = BlockPattern(rows, cols, (n * STATE_SIZE, layout.size - 1))
+        pattern = BlockPattern(rows, cols, (n * STATE_SIZE, layout.size - 1))
+        # The defect Jacobian's structural non-zeros, from a state where none vanishes by
+        # chance; its CSC matrix is built once and only its values change.
+        probe = layout.join(0.3 + 0.1 * np.arange((n + 1) * STATE_SIZE).reshape(n + 1, -1),
+                            np.ones((n, CONTROL_SIZE)), self.step)
+        self._mask = np.any(self._defect_blocks(probe) != 0, axis=0)
+        block_rows = pattern.rows.reshape(n, *self._mask.shape)[:, self._mask].ravel()
+        block_cols = pattern.cols.reshape(n, *self._mask.shape)[:, self._mask].ravel()
+        self._matrix = sp.csc_matrix((np.arange(1.0, len(block_rows) + 1), (block_rows,
+                                                                            block_cols)),
+                                     shape=pattern.shape)
+        self._order = self._matrix.data.astype(int) - 1
         self._dynamics = self._prog.AddLinearEqualityConstraint(
             self._defect_matrix(z), np.zeros(n * STATE_SIZE), self._x)
         self._solver = QP_SOLVERS[settings.qp_solver]()
@@ -87,12 +98,16 @@ class CollocationGaussNewton:
         for name, value in DEFAULT_QP_OPTIONS[settings.qp_solver] if options is None else options:
             self._options.SetOption(self._solver.solver_id(), name, value)
 
-    def _defect_matrix(self, z: np.ndarray) -> sp.csc_matrix:
+    def _defect_blocks(self, z: np.ndarray) -> np.ndarray:
+        """d defect_k / d(X[k], X[k+1], U[k]), shape (N, 6, 15)."""
         states, controls, h = self.problem.layout.split(z)
         d_state, d_next, d_control, _ = defect_jacobian_blocks(states, controls, h)
-        matrix = self._pattern.matrix(np.concatenate([d_state, d_next, d_control], axis=2))
-        matrix.eliminate_zeros()  # a quarter of the blocks' entries are structural zeros
-        return matrix
+        return np.concatenate([d_state, d_next, d_control], axis=2)
+
+    def _defect_matrix(self, z: np.ndarray) -> sp.csc_matrix:
+        """The defect Jacobian w.r.t. z without h, on its fixed sparsity."""
+        self._matrix.data = self._defect_blocks(z)[:, self._mask].ravel()[self._order]
+        return self._matrix
 
     def max_defect(self, z: np.ndarray) -> float:
         states, controls, h = self.problem.layout.split(z)
