@@ -61,3 +61,13 @@ def test_markdown_table_labels_the_paper_values():
                                    "d_theta_mean", "d_theta_std", "d_pred_mean", "d_pred_std")}
     text = markdown_table([dict(row, n0=n0, noc=noc) for n0, noc in PAPER_TABLE_I])
     assert "paper d_xy (m)" in text and "0.45 ± 0.11" in text and len(text.splitlines()) == 5
+
+
+@pytest.mark.slow
+def test_table_runs_the_three_paper_rows(synthetic_folder, capsys):
+    assert main(["assess-prediction", "--n0", "50", "--noc", "100", "--table", "--json",
+                 "--data", str(synthetic_folder)]) == 0
+    output = capsys.readouterr().out
+    report = json.loads(output.strip().splitlines()[-1])
+    assert [(row["n0"], row["noc"]) for row in report["table"]] == list(PAPER_TABLE_I)
+    assert "| 50 | 200 |" in output

@@ -70,7 +70,7 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
     report["weights"] = cost_weights.as_dict()
     text = format_summary(report)
     if args.table:
-        rows = [report if (n0, n_oc) == (args.n0, args.noc)
+        rows = [dict(report) if (n0, n_oc) == (args.n0, args.noc)
                 else assess(trajectories, n0, n_oc, cost_weights)[0]
                 for n0, n_oc in PAPER_TABLE_I]
         report["table"] = rows
