@@ -71,13 +71,11 @@ class PredictionProblem:
                                         settings.heading_weight])
         self._control_scale = np.sqrt(settings.step / settings.dt_ref) * control_scale(
             weights, settings.dt_ref)
-        n_tracking = 3 * n0
         cols = np.concatenate([layout.state_cols[:n0, :3].ravel(), layout.control_cols.ravel()])
         values = np.concatenate([np.tile(self._tracking_scale, n0),
                                  np.tile(self._control_scale, layout.n_intervals)])
         self._jacobian = sp.csc_matrix((values, (np.arange(len(cols)), cols)),
                                        shape=(len(cols), layout.size))
-        self._n_tracking = n_tracking
 
     def set_measurements(self, poses: np.ndarray) -> None:
         """The N0 measured poses (x, y, theta), oldest first, theta on one branch."""
