@@ -4,10 +4,13 @@ import numpy as np
 import pytest
 
 from drake_carry.metrics import wrap_angle
+from drake_carry.table_model.collocation import CollocationGaussNewton
+from drake_carry.table_model.generation import GenerationProblem, GeneratorSettings
 from drake_carry.table_model.dynamics import rollout
 from drake_carry.table_model.prediction import (PathPredictor, PredictionSettings,
                                                 shift_solution)
 from drake_carry.table_model.sqp import NewtonShooting
+from drake_carry.table_model.weights import PAPER_WEIGHTS
 
 STEP = 0.015
 N0, N_OC = 50, 100
@@ -115,3 +118,8 @@ def test_shift_solution_drops_the_first_node(predictor):
 def test_bad_sizes_are_rejected(n0, n_oc):
     with pytest.raises(ValueError):
         PredictionSettings(n0=n0, n_oc=n_oc)
+
+
+def test_the_collocation_form_rejects_a_free_step_problem():
+    with pytest.raises(ValueError, match="fixed step"):
+        CollocationGaussNewton(GenerationProblem(GeneratorSettings(), PAPER_WEIGHTS))

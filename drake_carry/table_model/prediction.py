@@ -13,7 +13,8 @@ controls are zero and the prediction extrapolates the fitted state at the last
 measurement with least effort.
 
 `PathPredictor` solves it online: warm-started from the previous solution shifted by
-one sample, one Gauss-Newton step per update (`CollocationGaussNewton`).
+one sample, one Gauss-Newton step per update (`CollocationGaussNewton`), a second one
+only when the first leaves the dynamics violated beyond tolerance.
 """
 
 from __future__ import annotations
