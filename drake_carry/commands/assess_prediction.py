@@ -67,7 +67,6 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
     trajectories = dataset(args).trajectories()
     cost_weights = weights(args)
     report, scores, records = assess(trajectories, args.n0, args.noc, cost_weights)
-    report["weights"] = cost_weights.as_dict()
     text = format_summary(report)
     if args.table:
         rows = [dict(report) if (n0, n_oc) == (args.n0, args.noc)
@@ -75,6 +74,7 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
                 for n0, n_oc in PAPER_TABLE_I]
         report["table"] = rows
         text += "\n\n" + markdown_table(rows)
+    report["weights"] = cost_weights.as_dict()
     if args.plots:
         for trajectory in trajectories:
             fresh = [s for s in scores if s.trajectory == trajectory.name]
