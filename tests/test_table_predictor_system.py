@@ -1,5 +1,7 @@
 """TablePredictor, TablePoseSensor, TrajectoryReplay and PredictionRecorder systems."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from pydrake.common.value import AbstractValue
@@ -89,6 +91,20 @@ def test_a_failed_solve_keeps_the_last_prediction(predictor):
         step(predictor, context, arc_pose(k))
     _, _, status = outputs(predictor, context)
     assert status[0] == PredictorStatus.OK and status[1] == SETTINGS.n0
+
+
+def test_an_iteration_limit_keeps_the_last_prediction():
+    """With one step allowed, a sudden half-radian heading jump is not solved in one."""
+    system = TablePredictor(replace(SETTINGS, update_iterations=1))
+    context = system.CreateDefaultContext()
+    for k in range(SETTINGS.n0 + 3):
+        step(system, context, arc_pose(k))
+    good_path, _, _ = outputs(system, context)
+    step(system, context, arc_pose(SETTINGS.n0 + 3) + [0.0, 0.0, 0.5])
+    path, _, status = outputs(system, context)
+    assert status[0] == PredictorStatus.FAILED and status[1] == 1
+    np.testing.assert_array_equal(path.poses, good_path.poses)
+    np.testing.assert_array_equal(path.t, good_path.t)
 
 
 def test_nan_while_warming_up_never_reaches_the_outputs(predictor):
