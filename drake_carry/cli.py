@@ -22,6 +22,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "compare": ("compare", "Compare OC trajectories with every measured mean path."),
     "report": ("report", "Regenerate the paper's results as one Markdown page."),
     "walk-plan": ("walk_plan", "Plan CoM and footsteps along a path with the NMPC WPG."),
+    "assess-prediction": ("assess_prediction", "Assess the table path predictor (Table I)."),
 }
 
 
