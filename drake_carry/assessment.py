@@ -3,12 +3,19 @@
 Each mean trajectory is replayed in a Drake Diagram, TrajectoryReplay -> TablePredictor
 -> PredictionRecorder, with one prediction node per dataset sample (T_OC = the sample
 spacing). Every fresh prediction, made at sample k, is compared with the measured
-future over the same span, samples k .. k + N_OC - N0, cut where the recording ends:
+future from sample k on, three ways:
 
-- `d_xy`: the authors' way, both paths resampled evenly along their length (shape);
-- `d_xy_time`: point by point in time (sample j of the prediction against sample k + j);
-- `d_theta`: headings by index (time);
+- `d_xy`, `d_theta`: the authors' way (their compute_dist_prediction): the prediction
+  and the measured rest of the trajectory cut to the stretch both cover along the main
+  axis of travel (`metrics.travel_overlap`), positions resampled evenly along their
+  length (path shape), headings by index;
+- `d_xy_span`, `d_theta_span`: both cut to the prediction's time span instead, samples
+  k .. k + N_OC - N0 (and the recording's end), positions along their length;
+- `d_xy_time`: that time span point by point (sample j of the prediction against k + j);
 - `d_pred`: distance between the first and the last predicted point (uncut).
+
+Predictions whose overlap is shorter than `MIN_OVERLAP` samples (at the very end of a
+trajectory) are not scored, as in the authors' assessment.
 """
 
 from __future__ import annotations
@@ -20,7 +27,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
 from drake_carry.data import MeanTrajectory
-from drake_carry.metrics import d_theta, d_xy, d_xy_time
+from drake_carry.metrics import d_theta, d_xy, d_xy_time, travel_overlap
 from drake_carry.systems.prediction_recorder import PredictionRecord, PredictionRecorder
 from drake_carry.systems.table_predictor import PredictorStatus, TablePredictor
 from drake_carry.systems.trajectory_replay import TrajectoryReplay
@@ -34,6 +41,9 @@ PAPER_TABLE_I = {  # (N0, N_OC): (d_xy, d_theta, d_pred), mean and std, on indiv
 }
 
 
+MIN_OVERLAP = 16  # samples
+
+
 @dataclass(frozen=True)
 class PredictionScore:
     """The distances of one prediction made at `sample` of `trajectory`."""
@@ -42,6 +52,8 @@ class PredictionScore:
     sample: int
     d_xy: float
     d_theta: float
+    d_xy_span: float
+    d_theta_span: float
     d_xy_time: float
     d_pred: float
     solve_ms: float
@@ -86,15 +98,21 @@ def sample_of(path: PredictedPath, trajectory: MeanTrajectory) -> int:
 
 
 def score(record: PredictionRecord, trajectory: MeanTrajectory) -> PredictionScore | None:
-    """The distances of one prediction; None if fewer than 2 measured samples follow it."""
+    """The distances of one prediction; None if the paths overlap on too few samples."""
     k = sample_of(record.path, trajectory)
-    span = min(len(record.path.poses), len(trajectory.table) - k)
-    if span < 2:
+    future = trajectory.table[k:]
+    span = min(len(record.path.poses), len(future))
+    n_predicted, n_measured = travel_overlap(record.path.poses, future)
+    if min(n_predicted, n_measured, span) < MIN_OVERLAP:
         return None
-    predicted, real = record.path.poses[:span], trajectory.table[k:k + span]
+    predicted, measured = record.path.poses[:n_predicted], future[:n_measured]
+    predicted_span, real_span = record.path.poses[:span], future[:span]
     return PredictionScore(
-        trajectory=trajectory.name, sample=k, d_xy=d_xy(predicted, real),
-        d_theta=d_theta(predicted[:, 2], real[:, 2]), d_xy_time=d_xy_time(predicted, real),
+        trajectory=trajectory.name, sample=k, d_xy=d_xy(predicted, measured),
+        d_theta=d_theta(predicted[:, 2], measured[:, 2]),
+        d_xy_span=d_xy(predicted_span, real_span),
+        d_theta_span=d_theta(predicted_span[:, 2], real_span[:, 2]),
+        d_xy_time=d_xy_time(predicted_span, real_span),
         d_pred=record.path.d_pred, solve_ms=float(record.status[2]))
 
 
@@ -119,7 +137,7 @@ def summarise(scores: list[PredictionScore], n0: int, n_oc: int, failures: int,
 
     report = {"n0": n0, "noc": n_oc, "predictions": len(scores), "failures": failures,
               "trajectories": n_trajectories}
-    for name in ("d_xy", "d_theta", "d_xy_time", "d_pred"):
+    for name in ("d_xy", "d_theta", "d_xy_span", "d_theta_span", "d_xy_time", "d_pred"):
         values = column(name)
         report[f"{name}_mean"] = float(values.mean()) if len(values) else float("nan")
         report[f"{name}_std"] = float(values.std()) if len(values) else float("nan")

@@ -94,3 +94,22 @@ def path_distances(poses_a: np.ndarray, poses_b: np.ndarray, n_points: int = N_P
         d_theta=d_theta(poses_a[:, 2], poses_b[:, 2], n_points),
         d_xy_time=d_xy_time(poses_a, poses_b, n_points),
     )
+
+
+def travel_overlap(predicted: np.ndarray, measured: np.ndarray) -> tuple[int, int]:
+    """Lengths of the predicted and measured paths over the stretch both cover.
+
+    As the authors' assessment does: along the main axis of the prediction's travel (x
+    or y, whichever it moves more on), the path that goes farther is cut where it first
+    passes the other's end. Both paths start at the same instant.
+    """
+    predicted, measured = np.asarray(predicted), np.asarray(measured)
+    axis = int(np.argmax(np.abs(predicted[-1, :2] - predicted[0, :2])))
+    sign = 1.0 if predicted[-1, axis] >= predicted[0, axis] else -1.0
+    along_predicted = sign * predicted[:, axis]
+    along_measured = sign * measured[:, axis]
+    if along_measured[-1] >= along_predicted[-1]:  # the measured path goes farther
+        passed = np.flatnonzero(along_measured >= along_predicted[-1])
+        return len(predicted), int(passed[0]) + 1
+    passed = np.flatnonzero(along_predicted >= along_measured[-1])
+    return int(passed[0]) + 1, len(measured)

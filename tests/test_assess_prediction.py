@@ -26,7 +26,9 @@ def test_contract_keys_and_plot_on_a_synthetic_folder(synthetic_folder, tmp_path
     assert status == 0
     report = last_json(capsys)
     assert CONTRACT_KEYS <= set(report)
-    assert report["predictions"] == 498 - 9 + 1 and report["failures"] == 0  # k = 9 .. 498
+    # predictions exist for k = 9 .. 498; the last ones, where the table brakes and the
+    # constant-speed prediction passes the end within 16 samples, are not scored
+    assert 400 < report["predictions"] <= 484 - 9 + 1 and report["failures"] == 0
     assert report["d_xy_mean"] < 0.02 and report["d_theta_mean"] < 0.01  # a straight line
     assert (tmp_path / "prediction_d1_p4_gris_1.png").stat().st_size > 0
 
@@ -44,21 +46,41 @@ def test_unknown_data_exits_2(tmp_path, capsys):
     assert "does not exist" in capsys.readouterr().err
 
 
+def record(trajectory, k: int, poses: np.ndarray) -> PredictionRecord:
+    path = PredictedPath(t=trajectory.t[k] + trajectory.dt * np.arange(len(poses)), poses=poses)
+    return PredictionRecord(t=path.t[0], path=path, status=np.array([1, 0, 1.0]))
+
+
 def test_score_cuts_the_future_where_the_recording_ends(synthetic_folder):
     trajectory = Dataset(synthetic_folder).trajectories()[0]
-    k = 495
-    path = PredictedPath(t=trajectory.t[k] + trajectory.dt * np.arange(20),
-                         poses=np.vstack([trajectory.table[k:], np.repeat(
-                             trajectory.table[-1:], 15, axis=0)]))
-    result = score(PredictionRecord(t=path.t[0], path=path, status=np.array([1, 0, 1.0])),
-                   trajectory)
+    k = 470  # 30 samples left; the prediction holds the end pose 15 samples more
+    poses = np.vstack([trajectory.table[k:], np.repeat(trajectory.table[-1:], 15, axis=0)])
+    result = score(record(trajectory, k, poses), trajectory)
     assert result.sample == k and result.d_xy == pytest.approx(0.0, abs=1e-9)
     assert result.d_theta == 0.0 and result.d_xy_time == pytest.approx(0.0, abs=1e-12)
+    assert result.d_xy_span == pytest.approx(0.0, abs=1e-9)
+
+
+def test_score_skips_a_future_too_short_to_compare(synthetic_folder):
+    trajectory = Dataset(synthetic_folder).trajectories()[0]
+    assert score(record(trajectory, 495, trajectory.table[495:]), trajectory) is None
+
+
+def test_an_overshooting_prediction_is_cut_where_it_passes_the_measured_end(synthetic_folder):
+    """Straight ahead at the right heading, but too far: the authors' d_xy forgives the
+    overshoot (path shape), the time-span distances do not."""
+    trajectory = Dataset(synthetic_folder).trajectories()[0]
+    k = 300
+    future = trajectory.table[k:]
+    overshoot = np.column_stack([np.linspace(future[0, 0], 4.0, 150), np.zeros((150, 2))])
+    result = score(record(trajectory, k, overshoot), trajectory)
+    assert result.d_xy < 0.01
+    assert result.d_xy_time > 0.2
 
 
 def test_markdown_table_labels_the_paper_values():
-    row = {name: 0.01 for name in ("d_xy_mean", "d_xy_std", "d_xy_time_mean", "d_xy_time_std",
-                                   "d_theta_mean", "d_theta_std", "d_pred_mean", "d_pred_std")}
+    row = {f"{name}_{statistic}": 0.01 for statistic in ("mean", "std")
+           for name in ("d_xy", "d_xy_span", "d_xy_time", "d_theta", "d_pred")}
     text = markdown_table([dict(row, n0=n0, noc=noc) for n0, noc in PAPER_TABLE_I])
     assert "paper d_xy (m)" in text and "0.45 ± 0.11" in text and len(text.splitlines()) == 5
 

@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from drake_carry.metrics import (d_pred, d_theta, d_xy, d_xy_time, path_distances,
-                                 resample_by_length)
+                                 resample_by_length, travel_overlap)
 
 
 def curve(n: int = 300) -> np.ndarray:
@@ -50,3 +50,13 @@ def test_resampled_points_are_evenly_spaced_even_with_a_pause():
 
 def test_d_pred_is_the_distance_between_the_ends():
     assert d_pred(np.array([[0.0, 0.0, 1.0], [5.0, 5.0, 0.0], [3.0, 4.0, 2.0]])) == 5.0
+
+
+def test_travel_overlap_cuts_the_path_that_goes_farther():
+    s = np.linspace(0.0, 1.0, 101)
+    far = np.column_stack([2.0 * s, 0.1 * s])       # reaches x = 2
+    near = np.column_stack([s, np.zeros_like(s)])   # reaches x = 1
+    assert travel_overlap(far, near) == (51, 101)   # far passes x = 1 at its 51st sample
+    assert travel_overlap(near, far) == (101, 51)
+    backwards = -far
+    assert travel_overlap(backwards, -near) == (51, 101)

@@ -34,10 +34,12 @@ def format_summary(report: dict) -> str:
     return (f"N0={report['n0']} N_OC={report['noc']}: {report['predictions']} predictions "
             f"on {report['trajectories']} trajectories, {report['failures']} failed solves\n"
             f"  d_xy      {report['d_xy_mean']:.3f} +- {report['d_xy_std']:.3f} m "
-            f"(along the path length)\n"
-            f"  d_xy_time {report['d_xy_time_mean']:.3f} +- {report['d_xy_time_std']:.3f} m "
-            f"(point by point in time)\n"
+            f"(authors' way: overlap along the travel, along the path length)\n"
             f"  d_theta   {report['d_theta_mean']:.3f} +- {report['d_theta_std']:.3f} rad\n"
+            f"  d_xy_span {report['d_xy_span_mean']:.3f} +- {report['d_xy_span_std']:.3f} m "
+            f"(the prediction's time span, along the path length)\n"
+            f"  d_xy_time {report['d_xy_time_mean']:.3f} +- {report['d_xy_time_std']:.3f} m "
+            f"(the prediction's time span, point by point)\n"
             f"  d_pred    {report['d_pred_mean']:.3f} +- {report['d_pred_std']:.3f} m\n"
             f"  solve     {report['solve_ms_median']:.2f} ms median, "
             f"{report['solve_ms_p95']:.2f} ms p95")
@@ -48,15 +50,16 @@ def markdown_table(rows: list[dict]) -> str:
     def pm(mean: float, std: float) -> str:
         return f"{mean:.3f} ± {std:.3f}"
 
-    lines = ["| N0 | N_OC | d_xy (m) | d_xy_time (m) | d_theta (rad) | d_pred (m) "
-             "| paper d_xy (m) | paper d_theta (rad) | paper d_pred (m) |",
-             "|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| N0 | N_OC | d_xy (m) | d_theta (rad) | d_xy_span (m) | d_xy_time (m) "
+             "| d_pred (m) | paper d_xy (m) | paper d_theta (rad) | paper d_pred (m) |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for row in rows:
         paper = PAPER_TABLE_I[(row["n0"], row["noc"])]
         lines.append(
             f"| {row['n0']} | {row['noc']} | {pm(row['d_xy_mean'], row['d_xy_std'])} "
-            f"| {pm(row['d_xy_time_mean'], row['d_xy_time_std'])} "
             f"| {pm(row['d_theta_mean'], row['d_theta_std'])} "
+            f"| {pm(row['d_xy_span_mean'], row['d_xy_span_std'])} "
+            f"| {pm(row['d_xy_time_mean'], row['d_xy_time_std'])} "
             f"| {pm(row['d_pred_mean'], row['d_pred_std'])} "
             + "".join(f"| {m:.2f} ± {s:.2f} " for m, s in paper) + "|")
     return "\n".join(lines)
