@@ -1,0 +1,1 @@
+"""Whole-body inverse-dynamics QP core (no Drake systems code)."""
