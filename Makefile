@@ -6,7 +6,7 @@ STAMP := $(VENV)/.installed
 BENCH_STAMP := $(VENV)/.installed-bench
 OUT ?= out
 
-.PHONY: demo test test-all bench clean
+.PHONY: demo test test-all bench clean screenshot
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -29,6 +29,13 @@ test-all: $(STAMP)
 
 bench: $(BENCH_STAMP)
 	$(PY) benchmarks/run.py
+
+# Render a Meshcat replay to PNG in headless Chromium (apt-get install chromium).
+# `make screenshot REPLAY=file.html` renders an existing replay; by default a short stand.
+REPLAY ?= $(OUT)/stand.html
+screenshot: $(STAMP)
+	test -f $(REPLAY) || $(VENV)/bin/drake-carry stand --duration 2 --push 30 --html $(REPLAY)
+	scripts/screenshot.sh $(REPLAY) $(basename $(REPLAY)).png
 
 clean:
 	rm -rf $(VENV) $(OUT)

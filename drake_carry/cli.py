@@ -20,6 +20,8 @@ from drake_carry.errors import BadInput
 COMMANDS: dict[str, tuple[str, str]] = {
     "generate": ("generate", "Generate one table trajectory with the OC model."),
     "compare": ("compare", "Compare OC trajectories with every measured mean path."),
+    "stand": ("stand", "TALOS standing under the whole-body controller, optionally pushed."),
+    "walk": ("walk", "TALOS walking a fixed path under the whole-body controller."),
 }
 
 

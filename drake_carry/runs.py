@@ -1,0 +1,70 @@
+"""Running a built simulation: wall-clock timing, fall detection, logs and the replay."""
+
+import dataclasses
+import time
+
+import numpy as np
+from pydrake.systems.analysis import Simulator
+
+from drake_carry import replay
+from drake_carry.scenarios import Simulation
+
+FALL_DROP_M = 0.3  # a pelvis this much below its start height has fallen
+
+
+@dataclasses.dataclass
+class RunResult:
+    """Logged signals at 1 kHz and summary timings of one simulation."""
+
+    t: np.ndarray
+    state: np.ndarray  # (nq + nv, n)
+    status: np.ndarray  # (3, n): ok, failures, solve_time_s
+    foot_fz: np.ndarray  # (2, n)
+    duration_s: float
+    wall_s: float
+    fell: bool
+    html_bytes: int | None
+
+    @property
+    def realtime_factor(self) -> float:
+        return self.duration_s / self.wall_s
+
+    @property
+    def pelvis_z(self) -> np.ndarray:
+        return self.state[6]
+
+    @property
+    def wbc_ms_median(self) -> float:
+        return float(np.median(self.status[2, 1:]) * 1e3)
+
+    @property
+    def qp_failures(self) -> int:
+        return int(self.status[1, -1])
+
+
+def run(sim: Simulation, duration: float, html: str | None = None, camera=None, target=None) -> RunResult:
+    """Simulate `duration` seconds from the half-sitting default; write the replay if asked."""
+    simulator = Simulator(sim.diagram)
+    if sim.meshcat is not None:
+        replay.start(sim.meshcat)
+    simulator.Initialize()
+    start = time.perf_counter()
+    simulator.AdvanceTo(duration)
+    wall = time.perf_counter() - start
+    context = simulator.get_context()
+    state_log = sim.state_log.FindLog(context)
+    state = state_log.data()
+    fell = bool(state[6].min() < state[6, 0] - FALL_DROP_M)
+    html_bytes = None
+    if html is not None:
+        html_bytes = replay.write_replay(sim.meshcat, html, camera, target)
+    return RunResult(
+        t=state_log.sample_times(),
+        state=state,
+        status=sim.status_log.FindLog(context).data(),
+        foot_fz=sim.foot_force_log.FindLog(context).data(),
+        duration_s=duration,
+        wall_s=wall,
+        fell=fell,
+        html_bytes=html_bytes,
+    )
