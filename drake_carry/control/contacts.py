@@ -32,8 +32,9 @@ class FootContact:
         """Sole spatial Jacobian and bias, and the stacked corner point Jacobians (12, nv)."""
         self.J, self.bias = model.frame_jacobian(self.frame)
         R = model.frame_pose(self.frame).rotation().matrix()
-        Jw, Jv = self.J[:3], self.J[3:]
-        self.corner_jacobian = np.vstack([Jv - _skew(R @ c) @ Jw for c in self.corners])
+        # v_corner = v + w x r = v - [r]x w, with r the corner offset in world.
+        skews = np.vstack([_skew(R @ c) for c in self.corners])
+        self.corner_jacobian = np.tile(self.J[3:], (4, 1)) - skews @ self.J[:3]
 
     def acceleration_constraint(self, model: RobotModel) -> tuple[np.ndarray, np.ndarray]:
         """(A, b) with A vdot = b: the sole's spatial acceleration damps its velocity to zero."""

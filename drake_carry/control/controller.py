@@ -57,7 +57,8 @@ class WholeBodyController:
             config.regularization,
             config.force_regularization,
         )
-        self.com = ComTask(config.com)
+        mass = plant.CalcTotalMass(self.model.context)
+        self.com = ComTask(config.com, mass, FootContact.num_forces * len(self.contacts))
         self.swing = [FrameTask(f, config.swing_foot) for f in self.soles]
         self.waist = FrameTask(frame(model.base_body), config.waist, orientation_only=True)
         self.torso = FrameTask(frame(model.torso_body), config.torso, orientation_only=True)
@@ -66,8 +67,10 @@ class WholeBodyController:
         self.hand_tasks: list[FrameTask] = []  # hook: hand pose tasks for carrying
 
     def step(self, q: np.ndarray, v: np.ndarray, ref: References) -> QpSolution:
-        """Update the dynamics and the references, then solve the QP."""
+        """Update the dynamics and the references, then solve the QP (a failure if the state is not finite)."""
         m = self.model
+        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
+            return QpSolution.failure(m.nv, len(self.contacts))
         m.update(q, v)
         self.com.set_reference(ref.com)
         tasks = [self.com, self.waist, self.torso, self.posture, *self.hand_tasks]
@@ -83,10 +86,9 @@ class WholeBodyController:
         self.torso.set_reference(trunk)
         if ref.posture is not None:
             self.posture.set_reference(ref.posture)
-        external = None
+        external, self.com.external_force = None, np.zeros(3)
         if ref.hand_wrench is not None:
-            external = sum(
-                m.frame_jacobian(frame)[0].T @ w
-                for frame, w in zip(self.hands, np.reshape(ref.hand_wrench, (2, 6)))
-            )
+            wrenches = np.reshape(ref.hand_wrench, (2, 6))
+            external = sum(m.frame_jacobian(f)[0].T @ w for f, w in zip(self.hands, wrenches))
+            self.com.external_force = wrenches[:, 3:].sum(axis=0)
         return self.qp.solve(tasks, list(ref.contact), external)

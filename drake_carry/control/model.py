@@ -68,16 +68,11 @@ class RobotModel:
         )
         return J, np.concatenate([bias.rotational(), bias.translational()])
 
-    def com(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """CoM position in world, its Jacobian (3, nv) and bias acceleration Jdot v."""
+    def com(self) -> tuple[np.ndarray, np.ndarray]:
+        """CoM position and velocity in world."""
         p = self.plant.CalcCenterOfMassPositionInWorld(self.context)
-        J = self.plant.CalcJacobianCenterOfMassTranslationalVelocity(
-            self.context, _WRT, self.world, self.world
-        )
-        bias = self.plant.CalcBiasCenterOfMassTranslationalAcceleration(
-            self.context, _WRT, self.world, self.world
-        )
-        return p, J, bias
+        v = self.plant.CalcCenterOfMassTranslationalVelocityInWorld(self.context)
+        return p, v
 
     def torques(self, vdot: np.ndarray, generalized_contact: np.ndarray) -> np.ndarray:
         """Actuation u solving the actuated rows of the dynamics for given vdot and J^T F."""

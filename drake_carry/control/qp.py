@@ -33,6 +33,11 @@ class QpSolution:
     solve_time_s: float
     exitflag: int
 
+    @classmethod
+    def failure(cls, nv: int, num_contacts: int, exitflag: int = 0) -> "QpSolution":
+        """A flagged non-solution (no torques, zero accelerations and forces)."""
+        return cls(False, None, np.zeros(nv), np.zeros((num_contacts, 4, 3)), 0.0, exitflag)
+
 
 class WholeBodyQP:
     """The QP's fixed layout and buffers, built once; `solve` refills them each tick."""
@@ -75,8 +80,9 @@ class WholeBodyQP:
         c = np.zeros(nx)
         for task in tasks:
             objective = task.objective(m)
-            H[:nv, :nv] += objective.H
-            c[:nv] += objective.c
+            block = slice(nv, nx) if objective.over_forces else slice(0, nv)
+            H[block, block] += objective.H
+            c[block] += objective.c
         for contact in self.contacts:
             contact.update(m)
         contact_map = np.hstack([k.generalized_force_matrix() for k in self.contacts])

@@ -1,8 +1,9 @@
-"""Acceleration tasks of the whole-body QP.
+"""Tasks of the whole-body QP.
 
 Each task asks `J vdot + Jdot v` to equal a desired acceleration
 `a* = a_ref + kd (v_ref - v) + kp e`; its QP objective is the weighted least-squares
-`w |J vdot - (a* - Jdot v)|^2` over the generalized accelerations, as `(H, c)`.
+`w |J vdot - (a* - Jdot v)|^2`, as `(H, c)` over the generalized accelerations, or
+over the contact forces for the CoM task (see `ComTask`).
 """
 
 import dataclasses
@@ -14,6 +15,8 @@ from pydrake.multibody.tree import Frame
 from drake_carry.control.config import TaskGains
 from drake_carry.control.model import RobotModel
 
+GRAVITY = np.array([0.0, 0.0, -9.81])
+
 
 @dataclasses.dataclass(frozen=True)
 class Objective:
@@ -21,6 +24,7 @@ class Objective:
 
     H: np.ndarray
     c: np.ndarray
+    over_forces: bool = False  # True: x is the stacked contact forces, not vdot
 
 
 class Task:
@@ -63,29 +67,42 @@ class Task:
 
 
 class ComTask(Task):
-    """Centre-of-mass position, velocity and acceleration in world."""
+    """Centre-of-mass position, velocity and acceleration in world.
 
-    def __init__(self, gains: TaskGains):
+    Newton's law for the whole robot gives the CoM acceleration exactly and linearly in
+    the contact forces, `a_com = (S f + f_ext) / m + g` with S summing the corner forces,
+    so the task is posed on the forces (Drake's CoM bias acceleration costs about 0.3 ms).
+    """
+
+    def __init__(self, gains: TaskGains, mass: float, num_forces: int):
         super().__init__(gains)
+        self.mass = mass
+        self.S = np.tile(np.eye(3), num_forces // 3) / mass
         self.reference = np.zeros(9)
-        self._p = self._J = self._bias = None
+        self.external_force = np.zeros(3)
+        self._p = self._v = None
 
     def set_reference(self, pva: np.ndarray) -> None:
         """[p (3), v (3), a (3)] of the CoM in world."""
         self.reference = np.asarray(pva, dtype=float)
 
     def compute_jacobian(self, model):
-        self._p, self._J, self._bias = model.com()
-        return self._J, self._bias
+        """Map from contact forces to CoM acceleration, and the force-free CoM acceleration."""
+        self._p, self._v = model.com()
+        return self.S, GRAVITY + self.external_force / self.mass
 
     def compute_error(self, model):
         return self.reference[:3] - self._p
 
     def compute_velocity_error(self, model):
-        return self.reference[3:6] - self._J @ model.v
+        return self.reference[3:6] - self._v
 
     def reference_acceleration(self):
         return self.reference[6:]
+
+    def objective(self, model: RobotModel) -> Objective:
+        base = super().objective(model)
+        return Objective(base.H, base.c, over_forces=True)
 
 
 class FrameTask(Task):

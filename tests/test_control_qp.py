@@ -1,0 +1,109 @@
+import numpy as np
+import pytest
+
+from drake_carry import robots
+from drake_carry.control.config import load_controller_config
+from drake_carry.control.controller import References, WholeBodyController
+
+G = 9.81
+
+
+@pytest.fixture(scope="module")
+def core():
+    model = robots.load_model_config()
+    return WholeBodyController(robots.build_control_plant(model), model, load_controller_config())
+
+
+def standing_references(core, contact=(True, True)):
+    m = core.model
+    m.update(core.default_posture, np.zeros(m.nv))
+    feet = []
+    for sole in core.soles:
+        ref = np.zeros(12)
+        ref[:3] = m.frame_pose(sole).translation()
+        feet.append(ref)
+    com, _ = m.com()
+    if contact == (True, False):  # CoM above the left sole
+        com = np.array([*feet[0][:2], com[2]])
+    return References(np.concatenate([com, np.zeros(6)]), feet[0], feet[1], contact)
+
+
+def inside_sole(core, k, cop):
+    m, config = core.model, robots.load_model_config()
+    X = m.frame_pose(core.soles[k])
+    local = X.inverse().multiply(np.array([*cop, 0.0]))
+    return abs(local[0]) <= config.sole_length / 2 + 1e-9 and abs(local[1]) <= config.sole_width / 2 + 1e-9
+
+
+def test_standing_forces_balance_gravity_with_cop_inside_soles(core):
+    ref = standing_references(core)
+    solution = core.step(core.default_posture, np.zeros(core.model.nv), ref)
+    assert solution.ok
+    mass = core.model.plant.CalcTotalMass(core.model.context)
+    assert solution.forces[:, :, 2].sum() == pytest.approx(mass * G, rel=0.02)
+    for k, contact in enumerate(core.contacts):
+        assert inside_sole(core, k, contact.centre_of_pressure(solution.forces[k], core.model))
+    assert np.all(np.abs(solution.torques) <= core.model.effort_limits + 1e-6)
+    assert np.all(np.isfinite(solution.torques))
+
+
+def test_single_support_loads_only_the_stance_foot(core):
+    ref = standing_references(core, contact=(True, False))
+    solution = core.step(core.default_posture, np.zeros(core.model.nv), ref)
+    assert solution.ok
+    np.testing.assert_allclose(solution.forces[1], 0.0, atol=1e-9)
+    mass = core.model.plant.CalcTotalMass(core.model.context)
+    # The CoM is accelerated towards the left sole, so the vertical force is only near m g.
+    assert solution.forces[0, :, 2].sum() == pytest.approx(mass * G, rel=0.05)
+    assert inside_sole(core, 0, core.contacts[0].centre_of_pressure(solution.forces[0], core.model))
+    friction = load_controller_config().friction
+    tangential = np.linalg.norm(solution.forces[0, :, :2], axis=1)
+    assert np.all(tangential <= friction * solution.forces[0, :, 2] * np.sqrt(2) + 1e-6)
+
+
+def test_hand_wrench_feed_forward_is_carried_by_the_feet(core):
+    ref = standing_references(core)
+    ref.hand_wrench = np.array([0, 0, 0, 0, 0, -50.0, 0, 0, 0, 0, 0, -50.0])
+    solution = core.step(core.default_posture, np.zeros(core.model.nv), ref)
+    assert solution.ok
+    mass = core.model.plant.CalcTotalMass(core.model.context)
+    assert solution.forces[:, :, 2].sum() == pytest.approx(mass * G + 100.0, rel=0.02)
+
+
+def test_com_task_on_forces_matches_the_kinematic_com_acceleration(core):
+    """Newton's law (the CoM task's model) agrees with J_com vdot + Jdot_com v of the QP's vdot."""
+    from pydrake.multibody.tree import JacobianWrtVariable
+
+    rng = np.random.default_rng(0)
+    m = core.model
+    v = 0.3 * rng.standard_normal(m.nv)
+    ref = standing_references(core)
+    solution = core.step(core.default_posture, v, ref)
+    assert solution.ok
+    plant, world, wrt = m.plant, m.plant.world_frame(), JacobianWrtVariable.kV
+    J = plant.CalcJacobianCenterOfMassTranslationalVelocity(m.context, wrt, world, world)
+    bias = plant.CalcBiasCenterOfMassTranslationalAcceleration(m.context, wrt, world, world)
+    kinematic = J @ solution.vdot + bias
+    mass = plant.CalcTotalMass(m.context)
+    newton = solution.forces.reshape(-1, 3).sum(axis=0) / mass + np.array([0, 0, -G])
+    np.testing.assert_allclose(kinematic, newton, atol=1e-6)
+
+
+def test_infeasible_problem_is_reported_without_torques(core):
+    ref = standing_references(core)
+    effort, upper = core.qp.torque_limit.effort, core.qp.acceleration_limit.upper
+    # No torque and rigid joints with both feet fixed: gravity cannot be held.
+    core.qp.torque_limit.effort = np.zeros_like(effort)
+    core.qp.acceleration_limit.upper = np.where(upper < 1e10, 0.0, upper)
+    try:
+        solution = core.step(core.default_posture, np.zeros(core.model.nv), ref)
+    finally:
+        core.qp.torque_limit.effort, core.qp.acceleration_limit.upper = effort, upper
+    assert not solution.ok and solution.torques is None
+
+
+def test_non_finite_state_is_a_failure_not_a_crash(core):
+    v = np.zeros(core.model.nv)
+    v[3] = np.nan
+    solution = core.step(core.default_posture, v, standing_references(core))
+    assert not solution.ok and solution.torques is None

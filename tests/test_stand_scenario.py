@@ -1,0 +1,33 @@
+import numpy as np
+import pytest
+
+from drake_carry import runs
+from drake_carry.scenarios import StandScenario, build_stand_diagram
+
+
+def test_stands_for_two_seconds():
+    result = runs.run(build_stand_diagram(StandScenario(duration_s=2.0)), 2.0)
+    assert not result.fell
+    assert np.max(np.abs(result.pelvis_z - result.pelvis_z[0])) < 0.01
+    assert result.qp_failures == 0
+    assert result.foot_fz.sum(axis=0)[-1] == pytest.approx(90.27 * 9.81, rel=0.02)
+
+
+def test_html_replay_is_written_self_contained_and_non_trivial(tmp_path):
+    path = tmp_path / "stand.html"
+    sim = build_stand_diagram(StandScenario(duration_s=0.3), html=True)
+    result = runs.run(sim, 0.3, str(path), camera=[1.8, -1.8, 1.3], target=[0, 0, 0.75])
+    text = path.read_text()
+    assert result.html_bytes == len(text.encode()) > 1_000_000  # the robot's meshes are inside
+    assert "<html" in text.lower() and "animation" in text
+    assert 'src="http' not in text  # nothing to fetch: opens with no server
+
+
+@pytest.mark.slow
+def test_recovers_from_a_30_newton_push_on_the_pelvis():
+    scenario = StandScenario(duration_s=4.0, push_force_n=30.0, push_start_s=1.0)
+    result = runs.run(build_stand_diagram(scenario), scenario.duration_s)
+    assert not result.fell
+    assert np.max(np.abs(result.pelvis_z - result.pelvis_z[0])) < 0.05
+    base_xy = result.state[4:6]
+    assert np.linalg.norm(base_xy[:, -1] - base_xy[:, 0]) < 0.05  # back over its feet
