@@ -97,7 +97,7 @@ class WalkPlan:
         for step in steps:
             stance = 1 - step.foot
             zmp_t += [t0, t0 + ss]
-            zmp += [pose[stance, :2]] * 2
+            zmp += [pose[stance, :2].copy()] * 2
             lift, land = t0, t0 + ss
             idx = (self.t >= lift) & (self.t < land)
             tau = (self.t[idx] - lift) / ss
