@@ -26,8 +26,9 @@ controller:
   max_joint_acceleration: 200.0
   regularization: 1.0e-6
   force_regularization: 1.0e-5
+  # The CoM must outweigh the other tasks by far, or it lags sideways by centimetres.
   com:
-    weight: 100.0
+    weight: 10000.0
     kp: 100.0
     kd: 20.0
   swing_foot:
