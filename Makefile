@@ -6,7 +6,7 @@ STAMP := $(VENV)/.installed
 BENCH_STAMP := $(VENV)/.installed-bench
 OUT ?= out
 
-.PHONY: demo test test-all bench clean screenshot
+.PHONY: demo test test-all bench bench-controller clean screenshot
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -29,6 +29,9 @@ test-all: $(STAMP)
 
 bench: $(BENCH_STAMP)
 	$(PY) benchmarks/run.py
+
+bench-controller: $(STAMP)
+	$(PY) benchmarks/bench_controller.py
 
 # Render a Meshcat replay to PNG in headless Chromium (apt-get install chromium).
 # `make screenshot REPLAY=file.html` renders an existing replay; by default a short stand.

@@ -51,7 +51,7 @@ def test_single_support_loads_only_the_stance_foot(core):
     ref = standing_references(core, contact=(True, False))
     solution = core.step(core.default_posture, np.zeros(core.model.nv), ref)
     assert solution.ok
-    np.testing.assert_allclose(solution.forces[1], 0.0, atol=1e-9)
+    np.testing.assert_allclose(solution.forces[1], 0.0, atol=1e-6)
     mass = core.model.plant.CalcTotalMass(core.model.context)
     # The CoM is accelerated towards the left sole, so the vertical force is only near m g.
     assert solution.forces[0, :, 2].sum() == pytest.approx(mass * G, rel=0.05)

@@ -45,8 +45,7 @@ class RobotModel:
     def update(self, q: np.ndarray, v: np.ndarray) -> None:
         """Set the state and recompute the mass matrix and the generalized forces `h`."""
         self.q, self.v = q, v
-        self.plant.SetPositions(self.context, q)
-        self.plant.SetVelocities(self.context, v)
+        self.plant.SetPositionsAndVelocities(self.context, np.concatenate([q, v]))
         self.M = self.plant.CalcMassMatrix(self.context)
         self.h = (
             self.plant.CalcBiasTerm(self.context)

@@ -83,9 +83,11 @@ class WholeBodyQP:
             block = slice(nv, nx) if objective.over_forces else slice(0, nv)
             H[block, block] += objective.H
             c[block] += objective.c
-        for contact in self.contacts:
-            contact.update(m)
-        contact_map = np.hstack([k.generalized_force_matrix() for k in self.contacts])
+        contact_map = np.zeros((nv, self.nf))
+        for k, (contact, active) in enumerate(zip(self.contacts, in_contact)):
+            if active:  # a swing foot's forces are fixed to zero: its columns stay zero
+                contact.update(m)
+                contact_map[:, 12 * k : 12 * (k + 1)] = contact.generalized_force_matrix()
         h = m.h if external_force is None else m.h - external_force
         A, lo, up, sense = self.A, self.lower, self.upper, self.sense
         A[:] = 0.0
