@@ -13,11 +13,11 @@ class TorqueLimit:
     def __init__(self, effort: np.ndarray):
         self.effort = np.asarray(effort, float)
 
-    def constraint(self, model: RobotModel, contact_map: np.ndarray):
-        """(A, lower, upper) with lower <= A [vdot; f] <= upper."""
+    def constraint(self, model: RobotModel, contact_map: np.ndarray, h: np.ndarray):
+        """(A, lower, upper) with lower <= A [vdot; f] <= upper; `h` as in `M vdot + h`."""
         Bt = model.B.T
         A = np.hstack([Bt @ model.M, -Bt @ contact_map])
-        offset = Bt @ model.h
+        offset = Bt @ h
         return A, -self.effort - offset, self.effort - offset
 
 

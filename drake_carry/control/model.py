@@ -72,7 +72,3 @@ class RobotModel:
         p = self.plant.CalcCenterOfMassPositionInWorld(self.context)
         v = self.plant.CalcCenterOfMassTranslationalVelocityInWorld(self.context)
         return p, v
-
-    def torques(self, vdot: np.ndarray, generalized_contact: np.ndarray) -> np.ndarray:
-        """Actuation u solving the actuated rows of the dynamics for given vdot and J^T F."""
-        return self.B.T @ (self.M @ vdot + self.h - generalized_contact)

@@ -19,7 +19,7 @@ from drake_carry.control.limits import INFINITY, JointAccelerationLimit, TorqueL
 from drake_carry.control.model import RobotModel
 from drake_carry.control.tasks import Task
 
-_EQUALITY, _INEQUALITY = 5, 0
+_EQUALITY = 5  # daqp sense flag of an equality row
 
 
 @dataclasses.dataclass(frozen=True)
@@ -40,7 +40,7 @@ class QpSolution:
 
 
 class WholeBodyQP:
-    """The QP's fixed layout and buffers, built once; `solve` refills them each tick."""
+    """The QP's layout and settings, fixed at construction; `solve` fills it for one tick."""
 
     def __init__(
         self,
@@ -57,15 +57,13 @@ class WholeBodyQP:
         self.min_normal_force = min_normal_force
         nv, nf = model.nv, FootContact.num_forces * len(contacts)
         self.nv, self.nf, self.nx = nv, nf, nv + nf
-        self.n_base, self.nu = len(model.unactuated), model.B.shape[1]
-        n_rows = self.n_base + 6 * len(contacts) + 16 * len(contacts) + self.nu
-        self.A = np.zeros((n_rows, self.nx))
-        self.lower = np.zeros(self.nx + n_rows)
-        self.upper = np.zeros(self.nx + n_rows)
-        self.sense = np.zeros(self.nx + n_rows, dtype=np.int32)
-        self.regularization = np.concatenate(
-            [np.full(nv, regularization), np.full(nf, force_regularization)]
+        self.regularization = np.diag(
+            np.concatenate([np.full(nv, regularization), np.full(nf, force_regularization)])
         )
+
+    def _forces(self, k: int) -> slice:
+        start = self.nv + FootContact.num_forces * k
+        return slice(start, start + FootContact.num_forces)
 
     def solve(
         self,
@@ -73,59 +71,50 @@ class WholeBodyQP:
         in_contact: list[bool],
         external_force: np.ndarray | None = None,
     ) -> QpSolution:
-        """Solve for the model's current state (call `model.update` and set task references first)."""
+        """Solve for the model's current state (call `model.update` and set task references first).
+
+        `external_force` (nv) is a known generalized force on the robot, e.g. J^T of a hand wrench.
+        """
         start = time.perf_counter()
         m, nv, nx = self.model, self.nv, self.nx
-        H = np.diag(self.regularization)
-        c = np.zeros(nx)
+        H, c = self.regularization.copy(), np.zeros(nx)
         for task in tasks:
             objective = task.objective(m)
             block = slice(nv, nx) if objective.over_forces else slice(0, nv)
             H[block, block] += objective.H
             c[block] += objective.c
-        contact_map = np.zeros((nv, self.nf))
-        for k, (contact, active) in enumerate(zip(self.contacts, in_contact)):
-            if active:  # a swing foot's forces are fixed to zero: its columns stay zero
-                contact.update(m)
-                contact_map[:, 12 * k : 12 * (k + 1)] = contact.generalized_force_matrix()
         h = m.h if external_force is None else m.h - external_force
-        A, lo, up, sense = self.A, self.lower, self.upper, self.sense
-        A[:] = 0.0
-        sense[:] = _INEQUALITY
-        # Simple bounds: joint accelerations, then corner forces.
-        lo[:nv], up[:nv] = self.acceleration_limit.bounds()
-        base = m.unactuated
-        A[:self.n_base, :nv] = m.M[base]
-        A[:self.n_base, nv:] = -contact_map[base]
-        lo[nx : nx + self.n_base] = up[nx : nx + self.n_base] = -h[base]
-        sense[nx : nx + self.n_base] = _EQUALITY
-        row = self.n_base
+        # Simple bounds on x: joint accelerations, corner forces (zero on swing feet).
+        lower, upper = np.full(nx, -INFINITY), np.full(nx, INFINITY)
+        lower[:nv], upper[:nv] = self.acceleration_limit.bounds()
+        contact_map = np.zeros((nv, self.nf))
+        equalities, friction = [], []
         for k, (contact, active) in enumerate(zip(self.contacts, in_contact)):
-            f = slice(nv + 12 * k, nv + 12 * (k + 1))
-            fz = np.arange(f.start + 2, f.stop, 3)
-            if active:
-                lo[f], up[f] = -INFINITY, INFINITY
-                lo[fz] = self.min_normal_force
-                J, b = contact.acceleration_constraint(m)
-                A[row : row + 6, :nv] = J
-                lo[nx + row : nx + row + 6] = up[nx + row : nx + row + 6] = b
-                sense[nx + row : nx + row + 6] = _EQUALITY
-            else:
-                lo[f] = up[f] = 0.0
-                lo[nx + row : nx + row + 6], up[nx + row : nx + row + 6] = -INFINITY, INFINITY
-            row += 6
-            A[row : row + 16, f] = contact.friction_matrix
-            lo[nx + row : nx + row + 16], up[nx + row : nx + row + 16] = -INFINITY, 0.0
-            row += 16
-        A_tau, tau_lo, tau_up = self.torque_limit.constraint(m, contact_map)
-        if external_force is not None:
-            shift = m.B.T @ external_force
-            tau_lo, tau_up = tau_lo + shift, tau_up + shift
-        A[row:] = A_tau
-        lo[nx + row :], up[nx + row :] = tau_lo, tau_up
+            f = self._forces(k)
+            if not active:
+                lower[f] = upper[f] = 0.0
+                continue
+            contact.update(m)
+            contact_map[:, f.start - nv : f.stop - nv] = contact.generalized_force_matrix()
+            lower[f.start + 2 : f.stop : 3] = self.min_normal_force
+            J, b = contact.acceleration_constraint(m)
+            equalities.append((np.hstack([J, np.zeros((6, self.nf))]), b))
+            rows = np.zeros((contact.friction_matrix.shape[0], nx))
+            rows[:, f] = contact.friction_matrix
+            friction.append(rows)
+        base = m.unactuated  # Newton-Euler of the floating base: no actuation
+        equalities.insert(0, (np.hstack([m.M[base], -contact_map[base]]), -h[base]))
+        A_tau, tau_lo, tau_up = self.torque_limit.constraint(m, contact_map, h)
+        n_eq = sum(len(b) for _, b in equalities)
+        n_friction = sum(len(r) for r in friction)
+        A = np.vstack([a for a, _ in equalities] + friction + [A_tau])
+        b_eq = np.concatenate([b for _, b in equalities])
+        lo = np.concatenate([lower, b_eq, np.full(n_friction, -INFINITY), tau_lo])
+        up = np.concatenate([upper, b_eq, np.zeros(n_friction), tau_up])
+        sense = np.zeros(len(lo), dtype=np.int32)
+        sense[nx : nx + n_eq] = _EQUALITY
         x, _, exitflag, _ = daqp.solve(H, c, A, up, lo, sense)
         ok = exitflag > 0 and bool(np.all(np.isfinite(x)))
         vdot, forces = x[:nv], x[nv:].reshape(len(self.contacts), 4, 3)
-        applied = contact_map @ x[nv:] if external_force is None else contact_map @ x[nv:] + external_force
-        torques = m.torques(vdot, applied) if ok else None
+        torques = m.B.T @ (m.M @ vdot + h - contact_map @ x[nv:]) if ok else None
         return QpSolution(ok, torques, vdot, forces, time.perf_counter() - start, int(exitflag))
