@@ -85,8 +85,7 @@ def make_plan(path: str, distance: float, speed: float, gait: GaitConfig) -> Wal
     """The stand-in walker's plan from the half-sitting stance."""
     feet_xy, feet_yaw, com = _initial_feet_and_com()
     half_width = (feet_xy[0, 1] - feet_xy[1, 1]) / 2
-    step = max(speed, 1e-3) * (gait.single_support_s + gait.double_support_s)
-    steps = plan_footsteps(path, distance, step, half_width, gait)
+    steps = plan_footsteps(path, distance, speed, half_width, gait)
     origin = feet_xy.mean(axis=0)
     steps = [dataclasses.replace(s, xy=s.xy + origin) for s in steps]
     return WalkPlan(feet_xy, feet_yaw, com, steps, gait)

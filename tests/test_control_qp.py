@@ -91,14 +91,14 @@ def test_com_task_on_forces_matches_the_kinematic_com_acceleration(core):
 
 def test_infeasible_problem_is_reported_without_torques(core):
     ref = standing_references(core)
-    effort, upper = core.qp.torque_limit.effort, core.qp.acceleration_limit.upper
+    effort, limit = core.qp.torque_limit.effort, core.qp.acceleration_limit.max_acceleration
     # No torque and rigid joints with both feet fixed: gravity cannot be held.
     core.qp.torque_limit.effort = np.zeros_like(effort)
-    core.qp.acceleration_limit.upper = np.where(upper < 1e10, 0.0, upper)
+    core.qp.acceleration_limit.max_acceleration = 0.0
     try:
         solution = core.step(core.default_posture, np.zeros(core.model.nv), ref)
     finally:
-        core.qp.torque_limit.effort, core.qp.acceleration_limit.upper = effort, upper
+        core.qp.torque_limit.effort, core.qp.acceleration_limit.max_acceleration = effort, limit
     assert not solution.ok and solution.torques is None
 
 
@@ -107,3 +107,19 @@ def test_non_finite_state_is_a_failure_not_a_crash(core):
     v[3] = np.nan
     solution = core.step(core.default_posture, v, standing_references(core))
     assert not solution.ok and solution.torques is None
+
+
+def test_joint_accelerations_stop_joints_before_their_limits(core):
+    m = core.model
+    limit = core.qp.acceleration_limit
+    q = core.default_posture.copy()
+    v = np.zeros(m.nv)
+    i = list(m.joint_q).index(m.plant.GetJointByName("leg_left_4_joint").position_start())
+    q[m.joint_q[i]] = limit.q_upper[i] - 0.01  # knee 1 cm below its upper limit, moving up
+    v[m.joint_v[i]] = 1.0
+    m.update(q, v)
+    lower, upper = limit.bounds(m)
+    T = limit.horizon
+    assert upper[m.joint_v[i]] == pytest.approx(2 * (0.01 - T) / T**2)
+    assert lower[m.joint_v[i]] <= upper[m.joint_v[i]]
+    assert lower[0] < -1e10 and upper[0] > 1e10  # the floating base is free

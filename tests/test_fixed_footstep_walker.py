@@ -8,7 +8,7 @@ from drake_carry.systems.fixed_footstep_walker import FixedFootstepWalker, GaitC
 
 @pytest.mark.parametrize("path", ["straight", "backward", "sideways", "turn"])
 def test_footsteps_keep_the_feet_apart_and_end_side_by_side(path):
-    steps = plan_footsteps(path, 1.0, 0.16, 0.085, GaitConfig())
+    steps = plan_footsteps(path, 1.0, 0.2, 0.085, GaitConfig())
     last = {step.foot: step for step in steps}
     assert set(last) == {0, 1}
     gap = last[0].xy - last[1].xy
@@ -21,7 +21,7 @@ def test_footsteps_keep_the_feet_apart_and_end_side_by_side(path):
 
 def test_unknown_path_is_bad_input():
     with pytest.raises(BadInput, match="unknown path"):
-        plan_footsteps("zigzag", 1.0, 0.16, 0.085, GaitConfig())
+        plan_footsteps("zigzag", 1.0, 0.2, 0.085, GaitConfig())
 
 
 def test_plan_signals_are_consistent():

@@ -22,12 +22,25 @@ class TorqueLimit:
 
 
 class JointAccelerationLimit:
-    """|vdot_j| <= max for the one-dof joints; the floating base is free."""
+    """Joint accelerations within +-max, and small enough to stop before a position limit.
 
-    def __init__(self, model: RobotModel, max_acceleration: float):
-        self.upper = np.full(model.nv, INFINITY)
-        self.upper[model.joint_v] = max_acceleration
+    With `T` the horizon, `q + v T + vdot T^2 / 2` must stay within the joint limits.
+    The floating base is free.
+    """
 
-    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
-        """(lower, upper) simple bounds on vdot."""
-        return -self.upper, self.upper
+    def __init__(self, model: RobotModel, max_acceleration: float, horizon_s: float = 0.05):
+        self.joint_q, self.joint_v = model.joint_q, model.joint_v
+        self.q_lower = model.plant.GetPositionLowerLimits()[self.joint_q]
+        self.q_upper = model.plant.GetPositionUpperLimits()[self.joint_q]
+        self.max_acceleration, self.horizon = max_acceleration, horizon_s
+        self.nv = model.nv
+
+    def bounds(self, model: RobotModel) -> tuple[np.ndarray, np.ndarray]:
+        """(lower, upper) simple bounds on vdot at the model's current state."""
+        q, v, T = model.q[self.joint_q], model.v[self.joint_v], self.horizon
+        upper = np.minimum(self.max_acceleration, 2 * (self.q_upper - q - v * T) / T**2)
+        lower = np.maximum(-self.max_acceleration, 2 * (self.q_lower - q - v * T) / T**2)
+        lower = np.minimum(lower, upper)  # past a limit: decelerate as hard as allowed
+        lo, up = np.full(self.nv, -INFINITY), np.full(self.nv, INFINITY)
+        lo[self.joint_v], up[self.joint_v] = lower, upper
+        return lo, up

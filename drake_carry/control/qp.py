@@ -86,7 +86,7 @@ class WholeBodyQP:
         h = m.h if external_force is None else m.h - external_force
         # Simple bounds on x: joint accelerations, corner forces (zero on swing feet).
         lower, upper = np.full(nx, -INFINITY), np.full(nx, INFINITY)
-        lower[:nv], upper[:nv] = self.acceleration_limit.bounds()
+        lower[:nv], upper[:nv] = self.acceleration_limit.bounds(m)
         contact_map = np.zeros((nv, self.nf))
         equalities, friction = [], []
         for k, (contact, active) in enumerate(zip(self.contacts, in_contact)):

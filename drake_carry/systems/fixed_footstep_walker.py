@@ -48,12 +48,17 @@ def _centre(path: str, s: float, radius: float) -> tuple[np.ndarray, float]:
     return s * np.array(direction, float), 0.0
 
 
-def plan_footsteps(path: str, distance: float, step: float, half_width: float, gait: GaitConfig) -> list[Footstep]:
-    """Footsteps along a path: alternating strides, or paired side steps for `sideways`."""
+def plan_footsteps(path: str, distance: float, speed: float, half_width: float, gait: GaitConfig) -> list[Footstep]:
+    """Footsteps along a path at `speed`: alternating strides, or paired side steps for `sideways`.
+
+    A stride advances the feet's midpoint by `speed * T` per step (T = single + double
+    support); a pair of side steps (leading foot, then trailing foot) by `2 speed T`.
+    """
     if path not in PATHS:
         raise BadInput(f"unknown path {path!r}; choose from {', '.join(PATHS)}")
     if path == "stand" or distance <= 0:
         return []
+    step = speed * (gait.single_support_s + gait.double_support_s) * (2 if path == "sideways" else 1)
     n = int(np.ceil(distance / step - 1e-9))
     stops = np.minimum(np.arange(1, n + 1) * step, distance)
     if path == "sideways":  # leading (left) foot then trailing foot to the same stop
