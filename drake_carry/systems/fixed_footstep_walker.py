@@ -17,6 +17,7 @@ from drake_carry.errors import BadInput
 
 PATHS = ("stand", "straight", "turn", "sideways", "backward")
 GRAVITY = 9.81
+ZMP_PLANNER_R = 1e-4  # weight of the CoM acceleration against the ZMP error (Qy = I)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -130,7 +131,8 @@ class WalkPlan:
         zmp += [pose[:, :2].mean(axis=0)] * 2
         zmp_d = PiecewisePolynomial.FirstOrderHold(zmp_t, np.array(zmp).T)
         planner = ZmpPlanner()
-        planner.Plan(zmp_d, np.concatenate([com[:2], np.zeros(2)]), com[2], GRAVITY)
+        # A light CoM-acceleration weight, so the planned ZMP stays on the footsteps.
+        planner.Plan(zmp_d, np.concatenate([com[:2], np.zeros(2)]), com[2], GRAVITY, np.eye(2), ZMP_PLANNER_R * np.eye(2))
         self.com = np.zeros((n, 9))
         self.com[:, 2] = com[2]
         for k, trajectory in enumerate((planner.get_nominal_com(), planner.get_nominal_comd(), planner.get_nominal_comdd())):
