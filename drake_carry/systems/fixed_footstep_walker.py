@@ -75,74 +75,79 @@ def plan_footsteps(path: str, distance: float, speed: float, half_width: float, 
     return steps
 
 
-def _quintic(tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Smooth 0->1 blend and its first two derivatives in tau."""
-    return (
-        10 * tau**3 - 15 * tau**4 + 6 * tau**5,
-        30 * tau**2 - 60 * tau**3 + 30 * tau**4,
-        60 * tau - 180 * tau**2 + 120 * tau**3,
-    )
+def _swing(tau: np.ndarray, start: np.ndarray, target: np.ndarray, duration: float, height: float) -> np.ndarray:
+    """Foot reference rows (len(tau), 12) from pose start to target [x, y, yaw], tau in [0, 1).
+
+    x, y and yaw follow a quintic blend; z = 64 h tau^3 (1 - tau)^3 peaks at h mid-swing.
+    All start and end with zero velocity and acceleration.
+    """
+    blend = np.stack([10 * tau**3 - 15 * tau**4 + 6 * tau**5,
+                      (30 * tau**2 - 60 * tau**3 + 30 * tau**4) / duration,
+                      (60 * tau - 180 * tau**2 + 120 * tau**3) / duration**2])
+    u, w = tau, 1 - tau
+    bump = 64 * height * np.stack([u**3 * w**3,
+                                   (3 * u**2 * w**3 - 3 * u**3 * w**2) / duration,
+                                   (6 * u * w**3 - 18 * u**2 * w**2 + 6 * u**3 * w) / duration**2])
+    delta = target - start
+    rows = np.zeros((len(tau), 12))
+    for k in range(3):  # position, velocity, acceleration blocks of [x, y, z, yaw]
+        rows[:, 4 * k : 4 * k + 2] = (k == 0) * start[:2] + blend[k][:, None] * delta[:2]
+        rows[:, 4 * k + 2] = bump[k]
+        rows[:, 4 * k + 3] = (k == 0) * start[2] + blend[k] * delta[2]
+    return rows
+
+
+def _com_from_zmp(t: np.ndarray, zmp_t: list[float], zmp: list[np.ndarray], com: np.ndarray) -> np.ndarray:
+    """CoM [p, v, a] (len(t), 9) at constant height tracking a piecewise-linear ZMP."""
+    planner = ZmpPlanner()
+    zmp_d = PiecewisePolynomial.FirstOrderHold(zmp_t, np.array(zmp).T)
+    # A light CoM-acceleration weight, so the planned ZMP stays on the footsteps.
+    planner.Plan(zmp_d, np.concatenate([com[:2], np.zeros(2)]), com[2], GRAVITY, np.eye(2), ZMP_PLANNER_R * np.eye(2))
+    samples = np.zeros((len(t), 9))
+    samples[:, 2] = com[2]
+    trajectories = (planner.get_nominal_com(), planner.get_nominal_comd(), planner.get_nominal_comdd())
+    for k, trajectory in enumerate(trajectories):
+        samples[:, 3 * k : 3 * k + 2] = np.array([trajectory.value(ti).ravel() for ti in t])
+    return samples
 
 
 class WalkPlan:
-    """The reference signals sampled at `dt`: CoM (n, 9), feet (2, n, 12), contact (n, 2)."""
+    """The reference signals sampled at `dt`: CoM (n, 9), feet (2, n, 12), contact (n, 2).
+
+    Double support `start_s`, then per footstep single support (the swing) and double
+    support, then `end_s`; the ZMP moves to the next stance foot in each double support.
+    """
 
     def __init__(self, feet_xy: np.ndarray, feet_yaw: np.ndarray, com: np.ndarray, steps: list[Footstep], gait: GaitConfig, dt: float = 1e-3):
         ss, ds = gait.single_support_s, gait.double_support_s
         self.dt, self.steps = dt, steps
-        duration = gait.start_s + len(steps) * (ss + ds) + gait.end_s
-        self.t = np.arange(0.0, duration + dt / 2, dt)
-        n = len(self.t)
-        pose = np.array([[*feet_xy[i], feet_yaw[i]] for i in range(2)])  # current x, y, yaw
-        feet = np.zeros((2, n, 12))
-        feet[:, :, :2], feet[:, :, 3] = pose[:, None, :2], pose[:, None, 2]
-        contact = np.ones((n, 2))
+        self.t = np.arange(0.0, gait.start_s + len(steps) * (ss + ds) + gait.end_s + dt / 2, dt)
+        pose = np.column_stack([feet_xy, feet_yaw])  # current [x, y, yaw] of each foot
+        self.feet = np.zeros((2, len(self.t), 12))
+        self.feet[:, :, :2], self.feet[:, :, 3] = pose[:, None, :2], pose[:, None, 2]
+        self.contact = np.ones((len(self.t), 2))
         zmp_t, zmp = [0.0, gait.start_s - ds], [feet_xy.mean(axis=0)] * 2
         self.landing_times = []
-        t0 = gait.start_s
+        lift = gait.start_s
         for step in steps:
-            stance = 1 - step.foot
-            zmp_t += [t0, t0 + ss]
-            zmp += [pose[stance, :2].copy()] * 2
-            lift, land = t0, t0 + ss
-            idx = (self.t >= lift) & (self.t < land)
-            tau = (self.t[idx] - lift) / ss
-            blend, dblend, ddblend = _quintic(tau)
+            zmp_t += [lift, lift + ss]
+            zmp += [pose[1 - step.foot, :2].copy()] * 2
+            swing = (self.t >= lift) & (self.t < lift + ss)
             target = np.array([*step.xy, step.yaw])
-            delta = target - pose[step.foot]
-            f = feet[step.foot]
-            f[idx, 0:2] = pose[step.foot, :2] + blend[:, None] * delta[:2]
-            f[idx, 3] = pose[step.foot, 2] + blend * delta[2]
-            f[idx, 4:6] = dblend[:, None] * delta[:2] / ss
-            f[idx, 7] = dblend * delta[2] / ss
-            f[idx, 8:10] = ddblend[:, None] * delta[:2] / ss**2
-            f[idx, 11] = ddblend * delta[2] / ss**2
-            h = gait.step_height_m
-            f[idx, 2] = 64 * h * tau**3 * (1 - tau) ** 3
-            f[idx, 6] = 64 * h * (3 * tau**2 * (1 - tau) ** 3 - 3 * tau**3 * (1 - tau) ** 2) / ss
-            f[idx, 10] = 64 * h * (6 * tau * (1 - tau) ** 3 - 18 * tau**2 * (1 - tau) ** 2 + 6 * tau**3 * (1 - tau)) / ss**2
-            contact[idx, step.foot] = 0.0
+            self.feet[step.foot, swing] = _swing((self.t[swing] - lift) / ss, pose[step.foot], target, ss, gait.step_height_m)
+            self.contact[swing, step.foot] = 0.0
+            landed = self.t >= lift + ss  # held there until a later swing overwrites
+            self.feet[step.foot, landed] = np.concatenate([target[:2], [0.0], target[2:], np.zeros(8)])
             pose[step.foot] = target
-            after = self.t >= land
-            f[after, 0:2], f[after, 3], f[after, 4:] = target[:2], target[2], 0.0
-            self.landing_times.append(land)
-            t0 = land + ds
-        zmp_t += [t0, self.t[-1] + 1.0]
+            self.landing_times.append(lift + ss)
+            lift += ss + ds
+        zmp_t += [lift, self.t[-1] + 1.0]
         zmp += [pose[:, :2].mean(axis=0)] * 2
-        zmp_d = PiecewisePolynomial.FirstOrderHold(zmp_t, np.array(zmp).T)
-        planner = ZmpPlanner()
-        # A light CoM-acceleration weight, so the planned ZMP stays on the footsteps.
-        planner.Plan(zmp_d, np.concatenate([com[:2], np.zeros(2)]), com[2], GRAVITY, np.eye(2), ZMP_PLANNER_R * np.eye(2))
-        self.com = np.zeros((n, 9))
-        self.com[:, 2] = com[2]
-        for k, trajectory in enumerate((planner.get_nominal_com(), planner.get_nominal_comd(), planner.get_nominal_comdd())):
-            self.com[:, 3 * k : 3 * k + 2] = np.array([trajectory.value(ti).ravel() for ti in self.t])
-        self.feet, self.contact = feet, contact
+        self.com = _com_from_zmp(self.t, zmp_t, zmp, com)
 
     def index(self, t: float) -> int:
         """Sample index at time t (held after the end)."""
         return min(int(round(t / self.dt)), len(self.t) - 1)
-
 
 class FixedFootstepWalker(LeafSystem):
     """Outputs `com_reference` (9), `left_foot_reference`, `right_foot_reference` (12), `contact_phase` (2)."""
