@@ -1,11 +1,15 @@
 """One weighted inverse-dynamics QP per control tick, solved with daqp.
 
-Decision variables x = [vdot (nv); f_left (12); f_right (12)], torques eliminated:
+Decision variables x = [vdot (nv); f_left (12); f_right (12)] (corner forces, world),
+torques eliminated:
   minimise   sum_tasks w |J vdot + Jdot v - a*|^2 + regularisation
   subject to floating-base rows of  M vdot + h = J_c^T f + tau_ext   (6 equalities)
              stance sole spatial acceleration = -kd V_sole            (6 per stance foot)
-             friction pyramids, f_z >= f_min on stance corners; f = 0 on swing feet
-             |B^T (M vdot + h - J_c^T f - tau_ext)| <= effort,  |vdot_joint| <= max
+             friction pyramids and f_z >= f_min on stance corners; f = 0 on swing feet
+             |B^T (M vdot + h - J_c^T f - tau_ext)| <= effort
+             |vdot_joint| <= max, and no joint overshoots its position limits
+The QP's rows are rebuilt from the model each tick (daqp refactorises anyway: the
+Hessian changes with the state).
 """
 
 import dataclasses
