@@ -47,7 +47,7 @@ controller:
     weight: 0.05
     kp: 30.0
     kd: 10.0
-  hand:
-    weight: 0.0
+  hand:  # used only when hand poses are given
+    weight: 10.0
     kp: 100.0
     kd: 20.0

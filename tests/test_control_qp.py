@@ -123,3 +123,18 @@ def test_joint_accelerations_stop_joints_before_their_limits(core):
     assert upper[m.joint_v[i]] == pytest.approx(2 * (0.01 - T) / T**2)
     assert lower[m.joint_v[i]] <= upper[m.joint_v[i]]
     assert lower[0] < -1e10 and upper[0] > 1e10  # the floating base is free
+
+
+def test_hand_pose_task_moves_the_hand_towards_its_reference(core):
+    ref = standing_references(core)
+    m = core.model
+    poses = []
+    for frame in core.hands:
+        X = m.frame_pose(frame)
+        poses.append(np.concatenate([X.translation() + [0.0, 0.0, 0.05], X.rotation().ToQuaternion().wxyz()]))
+    ref.hand_poses = np.concatenate(poses)
+    solution = core.step(core.default_posture, np.zeros(m.nv), ref)
+    assert solution.ok
+    for frame in core.hands:
+        J, bias = m.frame_jacobian(frame)
+        assert (J @ solution.vdot + bias)[5] > 1.0  # the hand accelerates up, m/s^2

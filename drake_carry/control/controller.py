@@ -3,6 +3,7 @@
 import dataclasses
 
 import numpy as np
+from pydrake.common.eigen_geometry import Quaternion
 from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.multibody.plant import MultibodyPlant
 
@@ -34,6 +35,7 @@ class References:
     contact: tuple[bool, bool]  # left, right
     posture: np.ndarray | None = None  # (nq,) full configuration whose joints are tracked
     hand_wrench: np.ndarray | None = None  # (12,) [torque, force] on left then right hand, world
+    hand_poses: np.ndarray | None = None  # (14,) [x y z qw qx qy qz] of the left then right hand frame
 
 
 class WholeBodyController:
@@ -64,7 +66,7 @@ class WholeBodyController:
         self.torso = FrameTask(frame(model.torso_body), config.torso, orientation_only=True)
         self.default_posture = plant.GetPositions(plant.CreateDefaultContext())
         self.posture = PostureTask(self.model, self.default_posture, config.posture)
-        self.hand_tasks: list[FrameTask] = []  # hook: hand pose tasks for carrying
+        self.hand_tasks = [FrameTask(f, config.hand) for f in self.hands]  # active with hand_poses
 
     def step(self, q: np.ndarray, v: np.ndarray, ref: References) -> QpSolution:
         """Update the dynamics and the references, then solve the QP (a failure if the state is not finite)."""
@@ -73,7 +75,11 @@ class WholeBodyController:
             return QpSolution.failure(m.nv, len(self.contacts))
         m.update(q, v)
         self.com.set_reference(ref.com)
-        tasks = [self.com, self.waist, self.torso, self.posture, *self.hand_tasks]
+        tasks = [self.com, self.waist, self.torso, self.posture]
+        if ref.hand_poses is not None:
+            for task, pose in zip(self.hand_tasks, np.reshape(ref.hand_poses, (2, 7))):
+                task.set_reference(RigidTransform(Quaternion(pose[3:] / np.linalg.norm(pose[3:])), pose[:3]))
+                tasks.append(task)
         yaws = []
         for foot_ref, task, in_contact in zip((ref.left_foot, ref.right_foot), self.swing, ref.contact):
             yaws.append(foot_ref[3])

@@ -16,7 +16,9 @@ class WholeBodyController(LeafSystem):
 
     Inputs: `plant_state` (q, v of the robot-only `plant`), `com_reference` (9),
     `left_foot_reference`, `right_foot_reference` (12 each, sole centres), `contact_phase`
-    (2: left, right in contact), optional `posture_reference` (nq) and `hand_wrench` (12).
+    (2: left, right in contact); optional `posture_reference` (nq), `hand_wrench` (12:
+    [torque, force] on the left then right hand frame, world) and `hand_poses` (14: [x y z
+    qw qx qy qz] of each hand frame in world; the hand pose tasks run only when connected).
     Outputs: `actuation` (nu) and `status` [ok, failures, solve_time_s]. A failed solve
     keeps the previous torques and counts the failure.
     """
@@ -38,6 +40,7 @@ class WholeBodyController(LeafSystem):
         self.contact_phase = self.DeclareVectorInputPort("contact_phase", 2)
         self.posture_reference = self.DeclareVectorInputPort("posture_reference", self.nq)
         self.hand_wrench = self.DeclareVectorInputPort("hand_wrench", 12)
+        self.hand_poses = self.DeclareVectorInputPort("hand_poses", 14)
         self._state = self.DeclareDiscreteState(self.nu + STATUS_SIZE)
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
         self.DeclareInitializationDiscreteUpdateEvent(self._update)
@@ -45,7 +48,10 @@ class WholeBodyController(LeafSystem):
         self.DeclareVectorOutputPort("status", STATUS_SIZE, self._status, {self.xd_ticket()})
 
     def _references(self, context) -> References:
-        optional = [p.Eval(context) if p.HasValue(context) else None for p in (self.posture_reference, self.hand_wrench)]
+        optional = [
+            p.Eval(context) if p.HasValue(context) else None
+            for p in (self.posture_reference, self.hand_wrench, self.hand_poses)
+        ]
         contact = self.contact_phase.Eval(context) > 0.5
         return References(
             com=self.com_reference.Eval(context),
@@ -54,6 +60,7 @@ class WholeBodyController(LeafSystem):
             contact=(bool(contact[0]), bool(contact[1])),
             posture=optional[0],
             hand_wrench=optional[1],
+            hand_poses=optional[2],
         )
 
     def _update(self, context, discrete_state) -> None:
