@@ -25,6 +25,7 @@ from drake_carry.systems.whole_body_controller import WholeBodyController
 
 DIAGRAMS_DIR = Path(__file__).resolve().parent.parent / "diagrams"
 LOG_PERIOD = 1e-3
+REFERENCE_PORTS = ("com_reference", "left_foot_reference", "right_foot_reference", "contact_phase")
 
 
 @dataclasses.dataclass
@@ -64,8 +65,9 @@ class Simulation:
     state_log: VectorLogSink
     status_log: VectorLogSink
     foot_force_log: VectorLogSink
+    reference_logs: dict[str, VectorLogSink]  # the walking references, by port name
     meshcat: Meshcat | None
-    plan: WalkPlan
+    duration_s: float  # how long the references last
 
 
 def _initial_feet_and_com():
@@ -97,9 +99,12 @@ def _build(plan: WalkPlan, push: StandScenario | None, html: bool) -> Simulation
     plant.Finalize()
     model = load_model_config()
     controller = builder.AddSystem(WholeBodyController(build_control_plant(model), model))
-    walker = builder.AddSystem(FixedFootstepWalker(plan))
-    for name in ("com_reference", "left_foot_reference", "right_foot_reference", "contact_phase"):
+    walker = builder.AddSystem(FixedFootstepWalker(plan))  # the walking pattern generator's place
+    reference_logs = {}
+    for name in REFERENCE_PORTS:
         builder.Connect(walker.GetOutputPort(name), controller.GetInputPort(name))
+        reference_logs[name] = builder.AddSystem(VectorLogSink(walker.GetOutputPort(name).size(), LOG_PERIOD))
+        builder.Connect(walker.GetOutputPort(name), reference_logs[name].get_input_port())
     builder.Connect(plant.get_state_output_port(talos), controller.GetInputPort("plant_state"))
     builder.Connect(controller.GetOutputPort("actuation"), plant.get_actuation_input_port(talos))
     if push is not None and push.push_force_n:
@@ -118,7 +123,7 @@ def _build(plan: WalkPlan, push: StandScenario | None, html: bool) -> Simulation
         logs.append(log)
     meshcat = replay.add_recorder(builder, scene_graph) if html else None
     diagram = builder.Build()
-    return Simulation(diagram, plant, talos, controller, *logs, meshcat, plan)
+    return Simulation(diagram, plant, talos, controller, *logs, reference_logs, meshcat, float(plan.t[-1]))
 
 
 def build_stand_diagram(scenario: StandScenario, html: bool = False) -> Simulation:

@@ -1,11 +1,14 @@
-"""Tracking metrics of a simulated walk against its plan (CoM, footsteps, distance)."""
+"""Tracking metrics of a simulated walk against its logged references (CoM, footsteps, distance).
+
+They read only the walking references' port signals, so they hold for any pattern
+generator that drives the whole-body controller.
+"""
 
 import dataclasses
 
 import numpy as np
 
 from drake_carry.robots import build_control_plant, load_model_config
-from drake_carry.systems.fixed_footstep_walker import WalkPlan
 
 
 @dataclasses.dataclass
@@ -32,28 +35,41 @@ def kinematics(state: np.ndarray) -> Kinematics:
     return Kinematics(com, soles)
 
 
-def com_rmse(t: np.ndarray, com: np.ndarray, plan: WalkPlan) -> float:
-    """Root-mean-square 3D distance between the simulated and the planned CoM."""
-    reference = plan.com[[plan.index(ti) for ti in t], :3]
-    return float(np.sqrt(np.mean(np.sum((com - reference) ** 2, axis=1))))
+@dataclasses.dataclass(frozen=True)
+class Landing:
+    """A planned touchdown: foot (0 left, 1 right), sample index, planned sole centre xy."""
+
+    foot: int
+    index: int
+    xy: np.ndarray
 
 
-def settled_indices(t: np.ndarray, plan: WalkPlan, settle_s: float) -> list[int]:
-    """Sample index `settle_s` after each planned landing."""
-    return [int(np.searchsorted(t, land + settle_s)) for land in plan.landing_times]
-
-
-def landing_errors(t: np.ndarray, soles: np.ndarray, plan: WalkPlan, settle_s: float) -> np.ndarray:
-    """Horizontal distance of each landed sole from its planned footstep."""
-    errors = [
-        np.linalg.norm(soles[step.foot, min(k, soles.shape[1] - 1), :2] - step.xy)
-        for step, k in zip(plan.steps, settled_indices(t, plan, settle_s))
+def landings(references: dict[str, np.ndarray]) -> list[Landing]:
+    """Touchdowns where `contact_phase` switches a foot from 0 to 1, in time order."""
+    phase = references["contact_phase"] > 0.5
+    feet = (references["left_foot_reference"], references["right_foot_reference"])
+    found = [
+        Landing(foot, int(k), feet[foot][:2, k])
+        for foot in range(2)
+        for k in np.flatnonzero(~phase[foot, :-1] & phase[foot, 1:]) + 1
     ]
-    return np.array(errors)
+    return sorted(found, key=lambda landing: landing.index)
 
 
-def travelled_distance(t: np.ndarray, soles: np.ndarray, plan: WalkPlan, settle_s: float) -> float:
-    """Path length of the simulated feet midpoint, sampled at the start and after each landing."""
-    indices = [0, *settled_indices(t, plan, settle_s), soles.shape[1] - 1]
-    midpoints = soles[:, np.minimum(indices, soles.shape[1] - 1), :2].mean(axis=0)
+def com_rmse(com: np.ndarray, references: dict[str, np.ndarray]) -> float:
+    """Root-mean-square 3D distance between the simulated and the reference CoM."""
+    return float(np.sqrt(np.mean(np.sum((com - references["com_reference"][:3].T) ** 2, axis=1))))
+
+
+def landing_errors(soles: np.ndarray, steps: list[Landing], settle: int) -> np.ndarray:
+    """Horizontal distance of each sole, `settle` samples after touchdown, from its planned spot."""
+    last = soles.shape[1] - 1
+    return np.array([np.linalg.norm(soles[s.foot, min(s.index + settle, last), :2] - s.xy) for s in steps])
+
+
+def travelled_distance(soles: np.ndarray, steps: list[Landing], settle: int) -> float:
+    """Path length of the simulated feet midpoint, sampled at the start and after each touchdown."""
+    last = soles.shape[1] - 1
+    indices = [0, *(min(s.index + settle, last) for s in steps), last]
+    midpoints = soles[:, indices, :2].mean(axis=0)
     return float(np.sum(np.linalg.norm(np.diff(midpoints, axis=0), axis=1)))

@@ -8,10 +8,12 @@ from drake_carry.scenarios import WalkScenario, build_walk_diagram
 @pytest.mark.slow
 def test_walks_half_a_metre_tracking_the_plan():
     sim = build_walk_diagram(WalkScenario(path="straight", speed_mps=0.3, distance_m=0.5))
-    result = runs.run(sim, float(sim.plan.t[-1]))
+    result = runs.run(sim, sim.duration_s)
     assert not result.fell and result.qp_failures == 0
     kin = tracking.kinematics(result.state)
-    assert tracking.com_rmse(result.t, kin.com, sim.plan) < 0.01
-    assert tracking.landing_errors(result.t, kin.soles, sim.plan, 0.1).max() < 0.01
-    assert tracking.travelled_distance(result.t, kin.soles, sim.plan, 0.1) == pytest.approx(0.5, abs=0.02)
+    steps = tracking.landings(result.references)
+    assert [s.foot for s in steps] == [0, 1, 0, 1, 0][: len(steps)] and len(steps) >= 3
+    assert tracking.com_rmse(kin.com, result.references) < 0.01
+    assert tracking.landing_errors(kin.soles, steps, 100).max() < 0.01
+    assert tracking.travelled_distance(kin.soles, steps, 100) == pytest.approx(0.5, abs=0.02)
     assert np.all(result.foot_fz.sum(axis=0)[-100:] > 0.9 * 90.27 * 9.81)  # standing again at the end

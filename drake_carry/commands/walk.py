@@ -8,8 +8,8 @@ import pandas as pd
 from drake_carry import runs, tracking
 from drake_carry.errors import BadInput
 from drake_carry.files import atomic_write
-from drake_carry.scenarios import WalkScenario, build_walk_diagram, load_scenario
-from drake_carry.systems.fixed_footstep_walker import PATHS
+from drake_carry.scenarios import LOG_PERIOD, WalkScenario, build_walk_diagram, load_scenario
+from drake_carry.systems.fixed_footstep_walker import PATHS, path_centre
 
 CSV_COLUMNS = ["t", "com_x", "com_y", "com_z", "com_ref_x", "com_ref_y", "com_ref_z",
                "lf_x", "lf_y", "rf_x", "rf_y", "lf_fz", "rf_fz", "pelvis_z"]
@@ -33,11 +33,10 @@ def _scenario(args: argparse.Namespace) -> WalkScenario:
     return scenario
 
 
-def _camera(plan) -> tuple[np.ndarray, np.ndarray]:
-    """A side view of the whole path."""
-    xy = np.array([s.xy for s in plan.steps] or [[0.0, 0.0]])
-    centre = (xy.min(axis=0) + xy.max(axis=0)) / 2
-    span = max(np.ptp(xy, axis=0).max(), 1.0)
+def _camera(scenario: WalkScenario) -> tuple[np.ndarray, np.ndarray]:
+    """A side view of the whole path, from its start and end."""
+    end, _ = path_centre(scenario.path, scenario.distance_m, scenario.gait.turn_radius_m)
+    centre, span = end / 2, max(np.linalg.norm(end), 1.0)
     target = np.array([*centre, 0.6])
     return target + [0.4 * span, -1.6 * span - 1.2, 0.6 + 0.3 * span], target
 
@@ -45,29 +44,29 @@ def _camera(plan) -> tuple[np.ndarray, np.ndarray]:
 def run(args: argparse.Namespace) -> tuple[dict, str]:
     scenario = _scenario(args)
     sim = build_walk_diagram(scenario, html=args.html is not None)
-    plan = sim.plan
-    camera, target = _camera(plan)
-    result = runs.run(sim, float(plan.t[-1]), args.html, camera, target)
+    camera, target = _camera(scenario)
+    result = runs.run(sim, sim.duration_s, args.html, camera, target)
     kin = tracking.kinematics(result.state)
-    settle = scenario.gait.double_support_s / 2
-    landing = tracking.landing_errors(result.t, kin.soles, plan, settle)
+    steps = tracking.landings(result.references)
+    settle = int(scenario.gait.double_support_s / 2 / LOG_PERIOD)
+    landing = tracking.landing_errors(kin.soles, steps, settle)
     report = {
         "fell": result.fell,
         "path": scenario.path,
         "speed_mps": scenario.speed_mps,
-        "distance_m": tracking.travelled_distance(result.t, kin.soles, plan, settle),
-        "com_tracking_rmse_m": tracking.com_rmse(result.t, kin.com, plan),
+        "distance_m": tracking.travelled_distance(kin.soles, steps, settle),
+        "com_tracking_rmse_m": tracking.com_rmse(kin.com, result.references),
         "foot_landing_error_max_m": float(landing.max()) if len(landing) else 0.0,
         "qp_failures": result.qp_failures,
         "realtime_factor": result.realtime_factor,
         "nmpc_ms_median": None,  # the stand-in walker precomputes its plan: no NMPC
         "wbc_ms_median": result.wbc_ms_median,
-        "steps": len(plan.steps),
+        "steps": len(steps),
         "duration_s": result.duration_s,
     }
     if args.csv:
-        reference = plan.com[[plan.index(ti) for ti in result.t], :3]
-        columns = [result.t, *kin.com.T, *reference.T, *kin.soles[0, :, :2].T, *kin.soles[1, :, :2].T,
+        reference = result.references["com_reference"][:3]
+        columns = [result.t, *kin.com.T, *reference, *kin.soles[0, :, :2].T, *kin.soles[1, :, :2].T,
                    *result.foot_fz, result.pelvis_z]
         with atomic_write(args.csv) as stream:
             pd.DataFrame(dict(zip(CSV_COLUMNS, columns))).to_csv(stream, index=False)
@@ -75,7 +74,7 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
         report["html_bytes"] = result.html_bytes
     text = (
         f"walk {scenario.path} at {scenario.speed_mps:g} m/s: {'FELL' if result.fell else 'stayed up'}, "
-        f"{report['distance_m']:.2f} m in {len(plan.steps)} steps, CoM RMSE {report['com_tracking_rmse_m'] * 100:.2f} cm, "
+        f"{report['distance_m']:.2f} m in {len(steps)} steps, CoM RMSE {report['com_tracking_rmse_m'] * 100:.2f} cm, "
         f"worst landing {report['foot_landing_error_max_m'] * 100:.2f} cm, {result.qp_failures} QP failures, "
         f"QP {result.wbc_ms_median:.3f} ms median, real-time factor {result.realtime_factor:.2f}"
     )

@@ -41,7 +41,7 @@ class GaitConfig:
     turn_radius_m: float = 1.0
 
 
-def _centre(path: str, s: float, radius: float) -> tuple[np.ndarray, float]:
+def path_centre(path: str, s: float, radius: float) -> tuple[np.ndarray, float]:
     """Pose (xy, yaw) of the feet's midpoint after travelling s along a path, start frame."""
     if path == "turn":
         return np.array([radius * np.sin(s / radius), radius * (1 - np.cos(s / radius))]), s / radius
@@ -69,7 +69,7 @@ def plan_footsteps(path: str, distance: float, speed: float, half_width: float, 
         order.append((distance, n % 2))
     steps = []
     for s, foot in order:
-        xy, yaw = _centre(path, s, gait.turn_radius_m)
+        xy, yaw = path_centre(path, s, gait.turn_radius_m)
         side = half_width if foot == 0 else -half_width
         steps.append(Footstep(foot, xy + side * np.array([-np.sin(yaw), np.cos(yaw)]), yaw))
     return steps
