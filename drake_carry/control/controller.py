@@ -4,7 +4,7 @@ import dataclasses
 
 import numpy as np
 from pydrake.common.eigen_geometry import Quaternion
-from pydrake.math import RigidTransform, RollPitchYaw
+from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.plant import MultibodyPlant
 
 from drake_carry.control.config import ControllerConfig
@@ -19,7 +19,7 @@ from drake_carry.robots import TalosModelConfig
 def foot_reference_to_pose(reference: np.ndarray) -> tuple[RigidTransform, np.ndarray, np.ndarray]:
     """[x y z yaw, vx vy vz yaw_rate, ax ay az yaw_acc] -> X_WS, V [w; v], A [w; v]."""
     r = np.asarray(reference, float)
-    pose = RigidTransform(RollPitchYaw(0.0, 0.0, r[3]), r[:3])
+    pose = RigidTransform(RotationMatrix.MakeZRotation(r[3]), r[:3])
     velocity = np.array([0.0, 0.0, r[7], *r[4:7]])
     acceleration = np.array([0.0, 0.0, r[11], *r[8:11]])
     return pose, velocity, acceleration
@@ -71,7 +71,7 @@ class WholeBodyController:
     def step(self, q: np.ndarray, v: np.ndarray, ref: References) -> QpSolution:
         """Update the dynamics and the references, then solve the QP (a failure if the state is not finite)."""
         m = self.model
-        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
+        if not np.isfinite(q.sum() + v.sum()):  # any NaN or infinity
             return QpSolution.failure(m.nv, len(self.contacts))
         m.update(q, v)
         self.com.set_reference(ref.com)
@@ -87,7 +87,7 @@ class WholeBodyController:
                 task.set_reference(*foot_reference_to_pose(foot_ref))
                 tasks.append(task)
         yaw = np.arctan2(np.sin(yaws).sum(), np.cos(yaws).sum())
-        trunk = RigidTransform(RollPitchYaw(0.0, 0.0, yaw), np.zeros(3))
+        trunk = RigidTransform(RotationMatrix.MakeZRotation(yaw), np.zeros(3))
         self.waist.set_reference(trunk)
         self.torso.set_reference(trunk)
         if ref.posture is not None:

@@ -118,7 +118,7 @@ class WholeBodyQP:
         sense = np.zeros(len(lo), dtype=np.int32)
         sense[nx : nx + n_eq] = _EQUALITY
         x, _, exitflag, _ = daqp.solve(H, c, A, up, lo, sense)
-        ok = exitflag > 0 and bool(np.all(np.isfinite(x)))
+        ok = exitflag > 0 and bool(np.isfinite(x.sum()))
         vdot, forces = x[:nv], x[nv:].reshape(len(self.contacts), 4, 3)
         torques = m.B.T @ (m.M @ vdot + h - contact_map @ x[nv:]) if ok else None
         return QpSolution(ok, torques, vdot, forces, time.perf_counter() - start, int(exitflag))
