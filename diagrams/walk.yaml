@@ -9,3 +9,4 @@ gait:
   end_s: 1.0
   step_height_m: 0.05
   turn_radius_m: 1.0
+  max_step_m: 0.35

@@ -17,6 +17,7 @@ from drake_carry.systems.fixed_footstep_walker import (
     FixedFootstepWalker,
     GaitConfig,
     WalkPlan,
+    gait_for_speed,
     plan_footsteps,
 )
 from drake_carry.systems.foot_force_sensor import FootForceSensor
@@ -85,6 +86,7 @@ def _initial_feet_and_com():
 
 def make_plan(path: str, distance: float, speed: float, gait: GaitConfig) -> WalkPlan:
     """The stand-in walker's plan from the half-sitting stance."""
+    gait = gait_for_speed(gait, path, speed)
     feet_xy, feet_yaw, com = _initial_feet_and_com()
     half_width = (feet_xy[0, 1] - feet_xy[1, 1]) / 2
     steps = plan_footsteps(path, distance, speed, half_width, gait)

@@ -43,3 +43,16 @@ def test_walker_ports_have_the_pattern_generator_layout():
     assert sizes == {"com_reference": 9, "left_foot_reference": 12, "right_foot_reference": 12, "contact_phase": 2}
     context = walker.CreateDefaultContext()
     np.testing.assert_array_equal(walker.GetOutputPort("contact_phase").Eval(context), [1.0, 1.0])
+
+
+def test_fast_gaits_shorten_the_step_period_not_lengthen_the_stride():
+    from drake_carry.systems.fixed_footstep_walker import gait_for_speed
+
+    gait = GaitConfig(max_step_m=0.3)
+    assert gait_for_speed(gait, "straight", 0.2) is gait
+    fast = gait_for_speed(gait, "straight", 0.6)
+    period = fast.single_support_s + fast.double_support_s
+    assert 0.6 * period == pytest.approx(0.3)
+    assert fast.double_support_s / period == pytest.approx(0.25)
+    side = gait_for_speed(gait, "sideways", 0.3)
+    assert 2 * 0.3 * (side.single_support_s + side.double_support_s) == pytest.approx(0.3)

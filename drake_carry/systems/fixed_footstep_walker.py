@@ -39,6 +39,24 @@ class GaitConfig:
     end_s: float = 1.0
     step_height_m: float = 0.05
     turn_radius_m: float = 1.0
+    max_step_m: float = 0.35  # faster walks shorten the step period instead of lengthening steps
+
+
+def _advance_per_step(path: str) -> int:
+    """How many step periods the feet's midpoint travels per footstep stride (side steps go in pairs)."""
+    return 2 if path == "sideways" else 1
+
+
+def gait_for_speed(gait: GaitConfig, path: str, speed: float) -> GaitConfig:
+    """The gait with its support phases shortened so that no stride exceeds `max_step_m`."""
+    period = gait.single_support_s + gait.double_support_s
+    stride = speed * period * _advance_per_step(path)
+    if stride <= gait.max_step_m:
+        return gait
+    scale = gait.max_step_m / stride
+    return dataclasses.replace(
+        gait, single_support_s=gait.single_support_s * scale, double_support_s=gait.double_support_s * scale
+    )
 
 
 def path_centre(path: str, s: float, radius: float) -> tuple[np.ndarray, float]:
@@ -59,7 +77,7 @@ def plan_footsteps(path: str, distance: float, speed: float, half_width: float, 
         raise BadInput(f"unknown path {path!r}; choose from {', '.join(PATHS)}")
     if path == "stand" or distance <= 0:
         return []
-    step = speed * (gait.single_support_s + gait.double_support_s) * (2 if path == "sideways" else 1)
+    step = speed * (gait.single_support_s + gait.double_support_s) * _advance_per_step(path)
     n = int(np.ceil(distance / step - 1e-9))
     stops = np.minimum(np.arange(1, n + 1) * step, distance)
     if path == "sideways":  # leading (left) foot then trailing foot to the same stop
