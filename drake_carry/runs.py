@@ -10,6 +10,7 @@ from drake_carry import replay
 from drake_carry.scenarios import Simulation
 
 FALL_DROP_M = 0.3  # a pelvis this much below its start height has fallen
+BASE_Z = 6  # index of the pelvis height in TALOS's q = [qw qx qy qz x y z, joints]
 
 
 @dataclasses.dataclass
@@ -32,7 +33,7 @@ class RunResult:
 
     @property
     def pelvis_z(self) -> np.ndarray:
-        return self.state[6]
+        return self.state[BASE_Z]
 
     @property
     def wbc_ms_median(self) -> float:
@@ -55,7 +56,7 @@ def run(sim: Simulation, duration: float, html: str | None = None, camera=None, 
     context = simulator.get_context()
     state_log = sim.state_log.FindLog(context)
     state = state_log.data()
-    fell = bool(state[6].min() < state[6, 0] - FALL_DROP_M)
+    fell = bool(state[BASE_Z].min() < state[BASE_Z, 0] - FALL_DROP_M)
     html_bytes = None
     if html is not None:
         html_bytes = replay.write_replay(sim.meshcat, html, camera, target)

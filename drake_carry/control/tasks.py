@@ -9,7 +9,7 @@ over the contact forces for the CoM task (see `ComTask`).
 import dataclasses
 
 import numpy as np
-from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.math import RigidTransform
 from pydrake.multibody.tree import Frame
 
 from drake_carry.control.config import TaskGains
