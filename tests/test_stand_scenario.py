@@ -31,3 +31,13 @@ def test_recovers_from_a_30_newton_push_on_the_pelvis():
     assert np.max(np.abs(result.pelvis_z - result.pelvis_z[0])) < 0.05
     base_xy = result.state[4:6]
     assert np.linalg.norm(base_xy[:, -1] - base_xy[:, 0]) < 0.05  # back over its feet
+
+
+def test_stand_rejects_a_non_positive_duration():
+    import argparse
+
+    from drake_carry.commands import stand
+    from drake_carry.errors import BadInput
+
+    with pytest.raises(BadInput, match="--duration"):
+        stand.run(argparse.Namespace(duration=0.0, push=0.0, html=None, json=True))

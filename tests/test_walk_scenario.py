@@ -17,3 +17,15 @@ def test_walks_half_a_metre_tracking_the_plan():
     assert tracking.landing_errors(kin.soles, steps, 100).max() < 0.01
     assert tracking.travelled_distance(kin.soles, steps, 100) == pytest.approx(0.5, abs=0.02)
     assert np.all(result.foot_fz.sum(axis=0)[-100:] > 0.9 * 90.27 * 9.81)  # standing again at the end
+
+
+@pytest.mark.parametrize("speed, distance, flag", [(0.0, 1.0, "--speed"), (0.2, -1.0, "--distance")])
+def test_walk_rejects_bad_speed_or_distance(speed, distance, flag):
+    import argparse
+
+    from drake_carry.commands import walk
+    from drake_carry.errors import BadInput
+
+    args = argparse.Namespace(path="straight", speed=speed, distance=distance, html=None, csv=None, json=True)
+    with pytest.raises(BadInput, match=flag):
+        walk.run(args)
