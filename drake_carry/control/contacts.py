@@ -26,15 +26,16 @@ class FootContact:
         # |f_t| <= mu f_z per tangential axis: 4 rows per corner, A_f f <= 0.
         rows = np.array([[1, 0, -friction], [-1, 0, -friction], [0, 1, -friction], [0, -1, -friction]])
         self.friction_matrix = np.kron(np.eye(4), rows)
+        self._corner_skews = np.vstack([_skew(c) for c in self.corners])  # (12, 3), sole frame
         self.J = self.bias = self.corner_jacobian = None
 
     def update(self, model: RobotModel) -> None:
         """Sole spatial Jacobian and bias, and the stacked corner point Jacobians (12, nv)."""
         self.J, self.bias = model.frame_jacobian(self.frame)
         R = model.frame_pose(self.frame).rotation().matrix()
-        # v_corner = v + w x r = v - [r]x w, with r the corner offset in world.
-        skews = np.vstack([_skew(R @ c) for c in self.corners])
-        self.corner_jacobian = np.tile(self.J[3:], (4, 1)) - skews @ self.J[:3]
+        # v_corner = v + w x r = v - [r]x w with r = R c in world, and [R c]x = R [c]x R^T.
+        rotated = R @ (self._corner_skews @ (R.T @ self.J[:3])).reshape(4, 3, -1)
+        self.corner_jacobian = (self.J[3:] - rotated).reshape(12, -1)
 
     def acceleration_constraint(self, model: RobotModel) -> tuple[np.ndarray, np.ndarray]:
         """(A, b) with A vdot = b: the sole's spatial acceleration damps its velocity to zero."""
