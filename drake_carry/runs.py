@@ -20,7 +20,7 @@ class RunResult:
     t: np.ndarray
     state: np.ndarray  # (nq + nv, n)
     status: np.ndarray  # (3, n): ok, failures, solve_time_s
-    foot_fz: np.ndarray  # (2, n)
+    foot_fz: np.ndarray | None  # (2, n) vertical contact force on each foot, if logged
     references: dict[str, np.ndarray]  # walking references by port name, (size, n) each
     duration_s: float
     wall_s: float
@@ -64,7 +64,7 @@ def run(sim: Simulation, duration: float, html: str | None = None, camera=None, 
         t=state_log.sample_times(),
         state=state,
         status=sim.status_log.FindLog(context).data(),
-        foot_fz=sim.foot_force_log.FindLog(context).data(),
+        foot_fz=None if sim.foot_force_log is None else sim.foot_force_log.FindLog(context).data(),
         references={name: log.FindLog(context).data() for name, log in sim.reference_logs.items()},
         duration_s=duration,
         wall_s=wall,

@@ -65,7 +65,7 @@ class Simulation:
     controller: WholeBodyController
     state_log: VectorLogSink
     status_log: VectorLogSink
-    foot_force_log: VectorLogSink
+    foot_force_log: VectorLogSink | None  # only when asked: contact results cost ~5% of a step
     reference_logs: dict[str, VectorLogSink]  # the walking references, by port name
     meshcat: Meshcat | None
     duration_s: float  # how long the references last
@@ -95,7 +95,7 @@ def make_plan(path: str, distance: float, speed: float, gait: GaitConfig) -> Wal
     return WalkPlan(feet_xy, feet_yaw, com, steps, gait)
 
 
-def _build(plan: WalkPlan, push: StandScenario | None, html: bool) -> Simulation:
+def _build(plan: WalkPlan, push: StandScenario | None, html: bool, foot_forces: bool) -> Simulation:
     builder = DiagramBuilder()
     plant, scene_graph, talos = add_talos_world(builder)
     plant.Finalize()
@@ -105,8 +105,7 @@ def _build(plan: WalkPlan, push: StandScenario | None, html: bool) -> Simulation
     reference_logs = {}
     for name in REFERENCE_PORTS:
         builder.Connect(walker.GetOutputPort(name), controller.GetInputPort(name))
-        reference_logs[name] = builder.AddSystem(VectorLogSink(walker.GetOutputPort(name).size(), LOG_PERIOD))
-        builder.Connect(walker.GetOutputPort(name), reference_logs[name].get_input_port())
+        reference_logs[name] = _log(builder, walker.GetOutputPort(name))
     builder.Connect(plant.get_state_output_port(talos), controller.GetInputPort("plant_state"))
     builder.Connect(controller.GetOutputPort("actuation"), plant.get_actuation_input_port(talos))
     if push is not None and push.push_force_n:
@@ -115,26 +114,35 @@ def _build(plan: WalkPlan, push: StandScenario | None, html: bool) -> Simulation
         pelvis = plant.GetBodyByName(model.base_body, talos).index()
         pusher = builder.AddSystem(PelvisPush(pelvis, force, push.push_start_s, push.push_duration_s))
         builder.Connect(pusher.get_output_port(), plant.get_applied_spatial_force_input_port())
-    feet = [plant.GetFrameByName(f, talos).body().index() for f in (model.left_sole_frame, model.right_sole_frame)]
-    sensor = builder.AddSystem(FootForceSensor(*feet))
-    builder.Connect(plant.get_contact_results_output_port(), sensor.get_input_port())
-    logs = []
-    for port in (plant.get_state_output_port(talos), controller.GetOutputPort("status"), sensor.get_output_port()):
-        log = builder.AddSystem(VectorLogSink(port.size(), LOG_PERIOD))
-        builder.Connect(port, log.get_input_port())
-        logs.append(log)
+    foot_force_log = None
+    if foot_forces:
+        soles = (model.left_sole_frame, model.right_sole_frame)
+        sensor = builder.AddSystem(FootForceSensor(*[plant.GetFrameByName(f, talos).body().index() for f in soles]))
+        builder.Connect(plant.get_contact_results_output_port(), sensor.get_input_port())
+        foot_force_log = _log(builder, sensor.get_output_port())
+    state_log = _log(builder, plant.get_state_output_port(talos))
+    status_log = _log(builder, controller.GetOutputPort("status"))
     meshcat = replay.add_recorder(builder, scene_graph) if html else None
-    diagram = builder.Build()
-    return Simulation(diagram, plant, talos, controller, *logs, reference_logs, meshcat, float(plan.t[-1]))
+    return Simulation(
+        builder.Build(), plant, talos, controller, state_log, status_log, foot_force_log,
+        reference_logs, meshcat, float(plan.t[-1]),
+    )
 
 
-def build_stand_diagram(scenario: StandScenario, html: bool = False) -> Simulation:
+def _log(builder: DiagramBuilder, port) -> VectorLogSink:
+    """A 1 kHz logger of a vector output port."""
+    log = builder.AddSystem(VectorLogSink(port.size(), LOG_PERIOD))
+    builder.Connect(port, log.get_input_port())
+    return log
+
+
+def build_stand_diagram(scenario: StandScenario, html: bool = False, foot_forces: bool = False) -> Simulation:
     """TALOS standing still under the whole-body controller, with an optional push."""
     plan = make_plan("stand", 0.0, 0.0, GaitConfig(start_s=scenario.duration_s, end_s=0.0))
-    return _build(plan, scenario, html)
+    return _build(plan, scenario, html, foot_forces)
 
 
-def build_walk_diagram(scenario: WalkScenario, html: bool = False) -> Simulation:
+def build_walk_diagram(scenario: WalkScenario, html: bool = False, foot_forces: bool = False) -> Simulation:
     """TALOS walking the stand-in walker's fixed footsteps under the whole-body controller."""
     plan = make_plan(scenario.path, scenario.distance_m, scenario.speed_mps, scenario.gait)
-    return _build(plan, None, html)
+    return _build(plan, None, html, foot_forces)

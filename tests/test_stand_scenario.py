@@ -6,7 +6,7 @@ from drake_carry.scenarios import StandScenario, build_stand_diagram
 
 
 def test_stands_for_two_seconds():
-    result = runs.run(build_stand_diagram(StandScenario(duration_s=2.0)), 2.0)
+    result = runs.run(build_stand_diagram(StandScenario(duration_s=2.0), foot_forces=True), 2.0)
     assert not result.fell
     assert np.max(np.abs(result.pelvis_z - result.pelvis_z[0])) < 0.01
     assert result.qp_failures == 0

@@ -43,7 +43,7 @@ def _camera(scenario: WalkScenario) -> tuple[np.ndarray, np.ndarray]:
 
 def run(args: argparse.Namespace) -> tuple[dict, str]:
     scenario = _scenario(args)
-    sim = build_walk_diagram(scenario, html=args.html is not None)
+    sim = build_walk_diagram(scenario, html=args.html is not None, foot_forces=args.csv is not None)
     camera, target = _camera(scenario)
     result = runs.run(sim, sim.duration_s, args.html, camera, target)
     kin = tracking.kinematics(result.state)
