@@ -19,7 +19,7 @@ class RunResult:
 
     t: np.ndarray
     state: np.ndarray  # (nq + nv, n)
-    status: np.ndarray  # (3, n): ok, failures, solve_time_s
+    status: np.ndarray  # (3, n): ok, failures, controller tick time s
     foot_fz: np.ndarray | None  # (2, n) vertical contact force on each foot, if logged
     references: dict[str, np.ndarray]  # walking references by port name, (size, n) each
     duration_s: float

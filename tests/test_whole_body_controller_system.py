@@ -57,5 +57,5 @@ def test_failed_solve_keeps_previous_torques_and_counts_it(controller):
     controller.GetInputPort("plant_state").FixValue(context, bad)
     context.SetDiscreteState(controller.EvalUniquePeriodicDiscreteUpdate(context).get_vector().CopyToVector())
     np.testing.assert_array_equal(controller.GetOutputPort("actuation").Eval(context), torques)
-    ok, failures, solve_time = controller.GetOutputPort("status").Eval(context)
-    assert ok == 0.0 and failures == 1.0 and np.isfinite(solve_time)
+    ok, failures, tick_time = controller.GetOutputPort("status").Eval(context)
+    assert ok == 0.0 and failures == 1.0 and np.isfinite(tick_time)

@@ -13,7 +13,6 @@ Hessian changes with the state).
 """
 
 import dataclasses
-import time
 
 import daqp
 import numpy as np
@@ -34,13 +33,12 @@ class QpSolution:
     torques: np.ndarray | None
     vdot: np.ndarray
     forces: np.ndarray  # (contacts, 4, 3) corner forces in world
-    solve_time_s: float
     exitflag: int
 
     @classmethod
     def failure(cls, nv: int, num_contacts: int, exitflag: int = 0) -> "QpSolution":
         """A flagged non-solution (no torques, zero accelerations and forces)."""
-        return cls(False, None, np.zeros(nv), np.zeros((num_contacts, 4, 3)), 0.0, exitflag)
+        return cls(False, None, np.zeros(nv), np.zeros((num_contacts, 4, 3)), exitflag)
 
 
 class WholeBodyQP:
@@ -79,7 +77,6 @@ class WholeBodyQP:
 
         `external_force` (nv) is a known generalized force on the robot, e.g. J^T of a hand wrench.
         """
-        start = time.perf_counter()
         m, nv, nx = self.model, self.nv, self.nx
         H, c = self.regularization.copy(), np.zeros(nx)
         for task in tasks:
@@ -121,4 +118,4 @@ class WholeBodyQP:
         ok = exitflag > 0 and bool(np.isfinite(x.sum()))
         vdot, forces = x[:nv], x[nv:].reshape(len(self.contacts), 4, 3)
         torques = m.B.T @ (m.M @ vdot + h - contact_map @ x[nv:]) if ok else None
-        return QpSolution(ok, torques, vdot, forces, time.perf_counter() - start, int(exitflag))
+        return QpSolution(ok, torques, vdot, forces, int(exitflag))

@@ -1,5 +1,7 @@
 """WholeBodyController: the whole-body QP as a 1 kHz discrete Drake system."""
 
+import time
+
 import numpy as np
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import BasicVector, LeafSystem
@@ -8,7 +10,7 @@ from drake_carry.control.config import ControllerConfig, load_controller_config
 from drake_carry.control.controller import References, WholeBodyController as Core
 from drake_carry.robots import TalosModelConfig, load_model_config
 
-STATUS_SIZE = 3  # [solve ok (1/0), failure count, solve time s]
+STATUS_SIZE = 3  # [solve ok (1/0), failure count, tick time s (dynamics, tasks and QP)]
 
 
 class WholeBodyController(LeafSystem):
@@ -19,7 +21,7 @@ class WholeBodyController(LeafSystem):
     (2: left, right in contact); optional `posture_reference` (nq), `hand_wrench` (12:
     [torque, force] on the left then right hand frame, world) and `hand_poses` (14: [x y z
     qw qx qy qz] of each hand frame in world; the hand pose tasks run only when connected).
-    Outputs: `actuation` (nu) and `status` [ok, failures, solve_time_s]. A failed solve
+    Outputs: `actuation` (nu) and `status` [ok, failures, tick_time_s]. A failed solve
     keeps the previous torques and counts the failure.
     """
 
@@ -66,11 +68,13 @@ class WholeBodyController(LeafSystem):
     def _update(self, context, discrete_state) -> None:
         x = self.plant_state.Eval(context)
         previous = context.get_discrete_state(self._state).get_value()
+        start = time.perf_counter()
         solution = self.core.step(x[: self.nq], x[self.nq :], self._references(context))
+        tick = time.perf_counter() - start
         failures = previous[self.nu + 1] + (0 if solution.ok else 1)
         torques = solution.torques if solution.ok else previous[: self.nu]
         discrete_state.get_mutable_vector(self._state).SetFromVector(
-            np.concatenate([torques, [float(solution.ok), failures, solution.solve_time_s]])
+            np.concatenate([torques, [float(solution.ok), failures, tick]])
         )
 
     def _actuation(self, context, output: BasicVector) -> None:
