@@ -34,10 +34,10 @@ bench-controller: $(STAMP)
 	$(PY) benchmarks/bench_controller.py
 
 # Render a Meshcat replay to PNG in headless Chromium (apt-get install chromium).
-# `make screenshot REPLAY=file.html` renders an existing replay; by default a short stand.
-REPLAY ?= $(OUT)/stand.html
+# `make screenshot REPLAY=file.html` renders an existing replay; by default a short walk.
+REPLAY ?= $(OUT)/walk.html
 screenshot: $(STAMP)
-	test -f $(REPLAY) || $(VENV)/bin/drake-carry stand --duration 2 --push 30 --html $(REPLAY)
+	test -f $(REPLAY) || $(VENV)/bin/drake-carry walk --path straight --speed 0.4 --distance 1.2 --html $(REPLAY)
 	scripts/screenshot.sh $(REPLAY) $(basename $(REPLAY)).png
 
 clean:

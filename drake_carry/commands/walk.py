@@ -38,7 +38,7 @@ def _camera(scenario: WalkScenario) -> tuple[np.ndarray, np.ndarray]:
     end, _ = path_centre(scenario.path, scenario.distance_m, scenario.gait.turn_radius_m)
     centre, span = end / 2, max(np.linalg.norm(end), 1.0)
     target = np.array([*centre, 0.6])
-    return target + [0.4 * span, -1.6 * span - 1.2, 0.6 + 0.3 * span], target
+    return target + [0.3 * span, -1.2 * span - 1.0, 0.5 + 0.3 * span], target
 
 
 def run(args: argparse.Namespace) -> tuple[dict, str]:
