@@ -7,7 +7,7 @@ from drake_carry.scenarios import WalkScenario, build_walk_diagram
 
 @pytest.mark.slow
 def test_walks_half_a_metre_tracking_the_plan():
-    sim = build_walk_diagram(WalkScenario(path="straight", speed_mps=0.3, distance_m=0.5))
+    sim = build_walk_diagram(WalkScenario(path="straight", speed_mps=0.3, distance_m=0.5), foot_forces=True)
     result = runs.run(sim, sim.duration_s)
     assert not result.fell and result.qp_failures == 0
     kin = tracking.kinematics(result.state)
