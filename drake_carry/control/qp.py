@@ -85,16 +85,17 @@ class WholeBodyQP:
             H[block, block] += objective.H
             c[block] += objective.c
         h = m.h if external_force is None else m.h - external_force
-        # Simple bounds on x: joint accelerations, corner forces (zero on swing feet).
+        # Simple bounds on x: joint accelerations, stance corner forces.
         lower, upper = np.full(nx, -INFINITY), np.full(nx, INFINITY)
         lower[:nv], upper[:nv] = self.acceleration_limit.bounds(m)
         contact_map = np.zeros((nv, self.nf))
         equalities, friction = [], []
+        keep = [np.arange(nv)]  # the variables solved for: swing-foot forces are zero
         for k, (contact, active) in enumerate(zip(self.contacts, in_contact)):
             f = self._forces(k)
             if not active:
-                lower[f] = upper[f] = 0.0
                 continue
+            keep.append(np.arange(f.start, f.stop))
             contact.update(m)
             contact_map[:, f.start - nv : f.stop - nv] = contact.generalized_force_matrix()
             lower[f.start + 2 : f.stop : 3] = self.min_normal_force
@@ -110,11 +111,15 @@ class WholeBodyQP:
         n_friction = sum(len(r) for r in friction)
         A = np.vstack([a for a, _ in equalities] + friction + [A_tau])
         b_eq = np.concatenate([b for _, b in equalities])
-        lo = np.concatenate([lower, b_eq, np.full(n_friction, -INFINITY), tau_lo])
-        up = np.concatenate([upper, b_eq, np.zeros(n_friction), tau_up])
+        keep = np.concatenate(keep)
+        lo = np.concatenate([lower[keep], b_eq, np.full(n_friction, -INFINITY), tau_lo])
+        up = np.concatenate([upper[keep], b_eq, np.zeros(n_friction), tau_up])
         sense = np.zeros(len(lo), dtype=np.int32)
-        sense[nx : nx + n_eq] = _EQUALITY
-        x, _, exitflag, _ = daqp.solve(H, c, A, up, lo, sense)
+        sense[len(keep) : len(keep) + n_eq] = _EQUALITY
+        if len(keep) < nx:
+            H, c, A = H[np.ix_(keep, keep)], c[keep], A[:, keep]
+        x = np.zeros(nx)
+        x[keep], _, exitflag, _ = daqp.solve(H, c, A, up, lo, sense)
         ok = exitflag > 0 and bool(np.isfinite(x.sum()))
         vdot, forces = x[:nv], x[nv:].reshape(len(self.contacts), 4, 3)
         torques = m.B.T @ (m.M @ vdot + h - contact_map @ x[nv:]) if ok else None
