@@ -42,7 +42,7 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
     text = (
         f"stand {scenario.duration_s:g} s, push {scenario.push_force_n:g} N: "
         f"{'FELL' if result.fell else 'stayed up'}, pelvis drift {drift * 100:.2f} cm, "
-        f"QP {result.wbc_ms_median:.3f} ms median, {result.qp_failures} failures, "
+        f"controller tick {result.wbc_ms_median:.3f} ms median, {result.qp_failures} failures, "
         f"real-time factor {result.realtime_factor:.2f}"
     )
     return report, text

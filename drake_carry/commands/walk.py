@@ -76,6 +76,6 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
         f"walk {scenario.path} at {scenario.speed_mps:g} m/s: {'FELL' if result.fell else 'stayed up'}, "
         f"{report['distance_m']:.2f} m in {len(steps)} steps, CoM RMSE {report['com_tracking_rmse_m'] * 100:.2f} cm, "
         f"worst landing {report['foot_landing_error_max_m'] * 100:.2f} cm, {result.qp_failures} QP failures, "
-        f"QP {result.wbc_ms_median:.3f} ms median, real-time factor {result.realtime_factor:.2f}"
+        f"controller tick {result.wbc_ms_median:.3f} ms median, real-time factor {result.realtime_factor:.2f}"
     )
     return report, text
