@@ -6,7 +6,7 @@ STAMP := $(VENV)/.installed
 BENCH_STAMP := $(VENV)/.installed-bench
 OUT ?= out
 
-.PHONY: demo test test-all bench clean
+.PHONY: demo test test-all bench bench-controller clean screenshot
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -29,6 +29,16 @@ test-all: $(STAMP)
 
 bench: $(BENCH_STAMP)
 	$(PY) benchmarks/run.py
+
+bench-controller: $(STAMP)
+	$(PY) benchmarks/bench_controller.py
+
+# Render a Meshcat replay to PNG in headless Chromium (apt-get install chromium).
+# `make screenshot REPLAY=file.html` renders an existing replay; by default a short walk.
+REPLAY ?= $(OUT)/walk.html
+screenshot: $(STAMP)
+	test -f $(REPLAY) || $(VENV)/bin/drake-carry walk --path straight --speed 0.4 --distance 1.2 --html $(REPLAY)
+	scripts/screenshot.sh $(REPLAY) $(basename $(REPLAY)).png
 
 clean:
 	rm -rf $(VENV) $(OUT)

@@ -23,6 +23,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "report": ("report", "Regenerate the paper's results as one Markdown page."),
     "walk-plan": ("walk_plan", "Plan CoM and footsteps along a path with the NMPC WPG."),
     "assess-prediction": ("assess_prediction", "Assess the table path predictor (Table I)."),
+    "stand": ("stand", "TALOS standing under the whole-body controller, optionally pushed."),
+    "walk": ("walk", "TALOS walking a fixed path under the whole-body controller."),
 }
 
 
