@@ -20,6 +20,7 @@ from drake_carry.errors import BadInput, CommandFailed
 COMMANDS: dict[str, tuple[str, str]] = {
     "generate": ("generate", "Generate one table trajectory with the OC model."),
     "compare": ("compare", "Compare OC trajectories with every measured mean path."),
+    "ioc": ("ioc", "Fit the OC model's cost weights to the measured mean paths (IOC)."),
 }
 
 

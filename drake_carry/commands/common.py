@@ -16,7 +16,8 @@ def add_data_argument(parser: argparse.ArgumentParser) -> None:
 
 def add_weights_argument(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--weights", default="paper",
-                        help="'paper' (Eq. 5, the default), 'fitted' (the shipped IOC fit) "
+                        help="'paper' (Eq. 5, the default), 'fitted' or 'fitted-timed' (the shipped "
+                             "IOC fits) "
                              "or a JSON file {\"alpha\": [5], \"beta\": [4]}")
 
 

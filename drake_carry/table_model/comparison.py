@@ -38,9 +38,10 @@ class Comparison:
         }
 
 
-def compare_one(generator: TrajectoryGenerator, measured: MeanTrajectory) -> Comparison:
-    """Generate between the measured end poses and score the result."""
-    generated = generator.generate(measured.table[0], measured.table[-1])
+def compare_one(generator: TrajectoryGenerator, measured: MeanTrajectory,
+                warm_start: TableTrajectory | None = None) -> Comparison:
+    """Generate between the measured end poses (optionally from `warm_start`) and score."""
+    generated = generator.generate(measured.table[0], measured.table[-1], warm_start)
     distances = path_distances(measured.table, generated.poses)
     return Comparison(measured, generated, distances.d_xy, distances.d_theta,
                       distances.d_xy_time)

@@ -14,7 +14,8 @@ from drake_carry.files import atomic_write
 
 PAPER_ALPHA = (3.01e-3, 6.03, 5.99, 8.63e-2, 1.00e-7)
 PAPER_BETA = (9.98, 7.99, 14.99, 0.42)
-FITTED_RESOURCE = "fitted_weights.json"
+# Fits shipped with the package (drake-carry ioc on the full shared data), by name.
+FITTED_RESOURCES = {"fitted": "fitted_weights.json", "fitted-timed": "fitted_timed_weights.json"}
 
 
 @dataclass(frozen=True)
@@ -66,15 +67,18 @@ def weights_from_json(text: str, source: str) -> CostWeights:
 
 
 def load_weights(spec: str) -> CostWeights:
-    """`paper` (Eq. 5), `fitted` (the IOC fit shipped with the package) or a JSON file."""
+    """`paper` (Eq. 5), `fitted` (the IOC fit of d_xy + d_theta shipped with the package),
+    `fitted-timed` (the shipped fit that also matches speed and duration) or a JSON file."""
     if spec == "paper":
         return PAPER_WEIGHTS
-    if spec == "fitted":
-        resource = resources.files("drake_carry.resources").joinpath(FITTED_RESOURCE)
+    if spec in FITTED_RESOURCES:
+        name = FITTED_RESOURCES[spec]
+        resource = resources.files("drake_carry.resources").joinpath(name)
         if not resource.is_file():
-            raise BadInput("no fitted weights ship with this version; use 'paper' or a file")
-        return weights_from_json(resource.read_text(), f"package resource {FITTED_RESOURCE}")
+            raise BadInput(f"no '{spec}' weights ship with this version; use 'paper' or a file")
+        return weights_from_json(resource.read_text(), f"package resource {name}")
     path = Path(spec)
     if not path.is_file():
-        raise BadInput(f"--weights: '{spec}' is neither 'paper', 'fitted' nor a JSON file")
+        raise BadInput(f"--weights: '{spec}' is neither 'paper', 'fitted', 'fitted-timed' "
+                       "nor a JSON file")
     return weights_from_json(path.read_text(), str(path))
