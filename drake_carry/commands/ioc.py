@@ -57,8 +57,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="start weights: 'paper', 'fitted', 'fitted-timed' or a JSON file")
     parser.add_argument("--step", type=float, default=IocSettings.initial_step,
                         help="initial simplex size in natural-log units")
-    parser.add_argument("--no-warm-start", action="store_true",
-                        help="cold-start every inner solve")
+    parser.add_argument("--warm-start", action="store_true",
+                        help="start inner solves from the previous evaluation's solutions")
     parser.add_argument("--n-intervals", type=int, default=GeneratorSettings.n_intervals,
                         help="OC discretisation (keep the default for weights to ship)")
     parser.add_argument("--cv", action="store_true",
@@ -75,7 +75,7 @@ def _settings(args: argparse.Namespace) -> IocSettings:
         raise BadInput("--n-intervals must be at least 2")
     return IocSettings(criterion=args.criterion, method=args.method, seed=args.seed,
                        initial_weights=load_weights(args.init), initial_step=args.step,
-                       warm_start=not args.no_warm_start,
+                       warm_start=args.warm_start,
                        generator=GeneratorSettings(n_intervals=args.n_intervals))
 
 

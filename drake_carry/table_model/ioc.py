@@ -17,10 +17,15 @@ a test), so one weight is redundant: a1 stays at its start value and the search 
 over the natural logarithms of the other eight (positive, scale-free, bounded to
 [1e-9, 1e4]). Weights that the criterion cannot see (e.g. a4 ~ 1e-7) simply stay put.
 
-Inner solves are warm-started, per trajectory, from the last successful solution of
-the previous evaluation (about a third fewer Newton iterations than a cold start); the
-search is deterministic given the seed, which rotates the initial simplex (Nelder-Mead)
-or direction set (Powell).
+Inner solves start cold by default, exactly as `drake-carry compare` solves. Warm
+starts (`warm_start=True`: per trajectory, from the previous evaluation's solution)
+save about a third of the Newton iterations, but the OC problem has nearly equal local
+minima for some trajectories (e.g. the table's heading bulging either way on
+d1_p4_jaune_1: costs 0.40471 and 0.40480, d_theta 0.02 and 0.16 rad), so a warm start
+can keep a basin that a cold start would not reach: the search then optimises what
+`compare` does not see. The search is deterministic given the seed, which rotates the
+initial simplex (Nelder-Mead) or direction set (Powell); resuming a warm-started run
+reproduces it only to the solver's tolerance (its first new evaluation starts cold).
 """
 
 from __future__ import annotations
@@ -59,8 +64,8 @@ class IocSettings:
     method: str = "nelder-mead"
     seed: int = 0
     initial_weights: CostWeights = PAPER_WEIGHTS
-    initial_step: float = 0.7        # natural-log size of the initial simplex / directions
-    warm_start: bool = True
+    initial_step: float = 0.5        # natural-log size of the initial simplex / directions
+    warm_start: bool = False
     generator: GeneratorSettings = field(default_factory=GeneratorSettings)
 
     def __post_init__(self) -> None:

@@ -1,0 +1,225 @@
+"""IOC on synthetic data made by the OC model itself from known weights (coarse grid)."""
+
+import dataclasses
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from conftest import write_durations, write_mean_file
+from drake_carry.data import Dataset
+from drake_carry.errors import BadInput
+from drake_carry.metrics import path_distances, resample_by_time
+from drake_carry.table_model.generation import GeneratorSettings, TrajectoryGenerator
+from drake_carry.table_model.ioc import (FAILURE_PENALTY, IocSettings, cross_validate, fit,
+                                         run_config, weight_vector)
+from drake_carry.table_model.ioc_evaluation import InnerSolver
+from drake_carry.table_model.ioc_log import EvaluationLog, read_log
+from drake_carry.table_model.sqp import SolverSettings
+from drake_carry.table_model.weights import PAPER_WEIGHTS, CostWeights, load_weights
+
+COARSE = GeneratorSettings(n_intervals=12)
+# The paper's weights but a 5x dearer turn rate: paths 0.06-0.11 m from the paper's.
+TRUE_WEIGHTS = CostWeights((3.01e-3, 6.03, 5.99, 0.43, 1e-7), PAPER_WEIGHTS.beta)
+GOALS = {"d1_p1_syn_1": (3.0, 1.5, 1.2), "d1_p2_syn_1": (2.0, -2.0, -1.5),
+         "d1_p3_syn_1": (-1.0, 3.0, 2.5)}
+
+
+def run_cli(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "drake_carry.cli", "ioc", *args],
+                          capture_output=True, text=True)
+
+
+@pytest.fixture(scope="module")
+def synthetic(tmp_path_factory) -> Path:
+    """Three mean files holding OC trajectories made with TRUE_WEIGHTS, and durations."""
+    folder = tmp_path_factory.mktemp("synthetic_ioc")
+    generator = TrajectoryGenerator(TRUE_WEIGHTS, COARSE)
+    durations = {}
+    for name, goal in GOALS.items():
+        trajectory = generator.generate((0.0, 0.0, 0.0), goal)
+        assert trajectory.success
+        write_mean_file(folder, name, resample_by_time(trajectory.poses))
+        durations[name] = trajectory.duration_s
+    write_durations(folder, durations)
+    return folder
+
+
+@pytest.fixture(scope="module")
+def trajectories(synthetic):
+    return Dataset(synthetic).trajectories()
+
+
+@pytest.fixture(scope="module")
+def solver():
+    with InnerSolver(COARSE) as inner:
+        yield inner
+
+
+def _fit(solver, trajectories, settings, evaluations, log_path=None, resume=False):
+    config = run_config(settings, trajectories)
+    with EvaluationLog(log_path, config, resume) as log:
+        result = fit(trajectories, settings, solver, log, evaluations)
+        return result, log.rows
+
+
+@pytest.fixture(scope="module")
+def logged(solver, trajectories, tmp_path_factory) -> tuple[Path, dict]:
+    """A log of three evaluations (read-only for the tests)."""
+    path = tmp_path_factory.mktemp("log") / "log.csv"
+    settings = IocSettings(generator=COARSE)
+    _fit(solver, trajectories, settings, 3, path)
+    return path, run_config(settings, trajectories)
+
+
+def test_scaling_all_weights_changes_no_trajectory():
+    scaled = CostWeights(tuple(7.0 * np.array(PAPER_WEIGHTS.alpha)),
+                         tuple(7.0 * np.array(PAPER_WEIGHTS.beta)))
+    a = TrajectoryGenerator(PAPER_WEIGHTS, COARSE).generate((0, 0, 0), (3.0, 1.0, 1.0))
+    b = TrajectoryGenerator(scaled, COARSE).generate((0, 0, 0), (3.0, 1.0, 1.0))
+    # the same optimum, up to the solver's tolerance
+    np.testing.assert_allclose(a.states, b.states, atol=1e-4)
+    assert a.duration_s == pytest.approx(b.duration_s, rel=1e-5)
+
+
+def test_ioc_recovers_weights_that_reproduce_synthetic_trajectories(solver, trajectories):
+    began, solves = time.perf_counter(), solver.solves
+    settings = IocSettings(generator=COARSE, initial_step=1.0)
+    before = solver.solve(PAPER_WEIGHTS, trajectories)
+    result, _ = _fit(solver, trajectories, settings, 90)
+    after = solver.solve(result.weights, trajectories)
+    assert max(c.d_xy for c in before) > 0.05  # the start point is visibly wrong
+    assert max(c.d_xy for c in after) < 0.02, result.weights
+    # 90 x 3 coarse solves: about 20 s on an idle 2-core machine, 45-80 s when shared
+    assert solver.solves - solves == 3 * 92 and time.perf_counter() - began < 120.0
+
+
+def test_fit_is_deterministic_given_the_seed_whatever_the_workers(solver, trajectories):
+    settings = IocSettings(generator=COARSE, seed=3)
+    _, one = _fit(solver, trajectories, settings, 6)
+    with InnerSolver(COARSE, workers=2) as two_workers:
+        _, two = _fit(two_workers, trajectories, settings, 6)
+    assert [r.weights for r in one] == [r.weights for r in two]
+    assert [r.criterion for r in one] == [r.criterion for r in two]
+    _, other_seed = _fit(solver, trajectories, dataclasses.replace(settings, seed=4), 6)
+    assert [r.weights for r in other_seed][1:] != [r.weights for r in one][1:]
+
+
+def test_resume_replays_the_log_and_continues_as_one_run(solver, trajectories, tmp_path):
+    settings = IocSettings(generator=COARSE)
+    _, straight = _fit(solver, trajectories, settings, 8)
+    log = tmp_path / "log.csv"
+    _fit(solver, trajectories, settings, 4, log)
+    result, rows = _fit(solver, trajectories, settings, 8, log, resume=True)
+    assert result.new_evaluations == 4
+    assert [r.weights for r in rows] == [r.weights for r in straight]
+    assert [r.criterion for r in read_log(log, run_config(settings, trajectories))] == \
+        [r.criterion for r in straight]
+
+
+def test_a_log_of_another_seed_is_refused(solver, trajectories, logged, tmp_path):
+    path, _ = logged
+    settings = IocSettings(generator=COARSE, seed=9)
+    with pytest.raises(BadInput, match="different run"):
+        _fit(solver, trajectories, settings, 3, path, resume=True)
+
+
+def test_edited_weights_in_a_log_are_refused(solver, trajectories, logged, tmp_path):
+    log = tmp_path / "log.csv"
+    settings = IocSettings(generator=COARSE)
+    log.write_text(logged[0].read_text())
+    lines = log.read_text().splitlines(keepends=True)
+    fields = lines[3].split(",")
+    fields[4] = "0.5"  # a0 of evaluation 1
+    log.write_text("".join(lines[:3]) + ",".join(fields) + "".join(lines[4:]))
+    with pytest.raises(BadInput, match="other weights"):
+        _fit(solver, trajectories, settings, 5, log, resume=True)
+
+
+@pytest.mark.parametrize("corrupt, message", [
+    (lambda text: text[:-7], "truncated"),
+    (lambda text: text.replace("fold,evaluation", "fold,evals"), "header"),
+    (lambda text: text.replace(",0,", ",zero,", 1), "not a number"),
+    (lambda text: text + "all,3,nan" + ",1" * 16 + "\n", "not finite"),
+    (lambda text: text + "all,7" + ",1" * 17 + "\n", "out of sequence"),
+    (lambda text: text + "all,3,1\n", "fields"),
+    (lambda text: "garbage\n" + text, "not a drake-carry ioc log"),
+])
+def test_a_corrupt_log_is_refused(logged, tmp_path, corrupt, message):
+    path, config = logged
+    assert len(read_log(path, config)) == 3
+    broken = tmp_path / "broken.csv"
+    broken.write_text(corrupt(path.read_text()))
+    with pytest.raises(BadInput, match=message):
+        read_log(broken, config)
+
+
+def test_cli_refuses_a_truncated_log_with_exit_2_and_leaves_it(synthetic, logged, tmp_path):
+    path, _ = logged
+    broken = tmp_path / "broken.csv"
+    broken.write_text(path.read_text()[:-5])
+    before = broken.read_text()
+    result = run_cli("--data", str(synthetic), "--n-intervals", "12", "--out", str(broken),
+                     "--resume", "--max-evals", "4", "--quiet")
+    assert result.returncode == 2, result.stderr
+    assert "truncated" in result.stderr
+    assert broken.read_text() == before
+
+
+def test_cli_refuses_to_overwrite_a_log_without_resume(synthetic, logged):
+    path, _ = logged
+    result = run_cli("--data", str(synthetic), "--out", str(path), "--quiet")
+    assert result.returncode == 2
+    assert "--resume" in result.stderr
+
+
+def test_failed_inner_solves_are_penalised_and_counted(trajectories):
+    hopeless = dataclasses.replace(COARSE, solver=SolverSettings(max_iterations=1))
+    with InnerSolver(hopeless) as failing:
+        result, rows = _fit(failing, trajectories, IocSettings(generator=hopeless), 2)
+    assert result.failures == 2 * len(trajectories)
+    assert rows[0].criterion == FAILURE_PENALTY * len(trajectories)
+
+
+def test_cross_validation_leaves_each_goal_out(solver, trajectories):
+    settings = IocSettings(generator=COARSE)
+    goals = sorted(name.rsplit("_", 1)[0] for name in GOALS)
+    with EvaluationLog(None, run_config(settings, trajectories), False) as log:
+        folds = cross_validate(trajectories, settings, solver, log, 2)
+    assert [f.goal for f in folds] == goals
+    for f in folds:
+        assert [c.measured.goal for c in f.left_out] == [f.goal]
+    assert {r.fold for r in log.rows} == set(goals)
+    for row in log.rows:  # each fold starts afresh from the initial weights
+        if row.evaluation == 0:
+            np.testing.assert_allclose(row.weights, weight_vector(PAPER_WEIGHTS), rtol=1e-12)
+
+
+@pytest.mark.parametrize("spec", ["fitted", "fitted-timed"])
+def test_the_shipped_fits_load(spec):
+    weights = load_weights(spec)
+    assert weights != PAPER_WEIGHTS
+    assert weight_vector(weights)[1] == PAPER_WEIGHTS.alpha[1]  # a1 fixed for scale
+
+
+@pytest.mark.slow
+def test_ctrl_c_leaves_a_resumable_log(synthetic, tmp_path):
+    log = tmp_path / "log.csv"
+    args = ["--data", str(synthetic), "--n-intervals", "12", "--out", str(log), "--quiet",
+            "--workers", "2"]
+    process = subprocess.Popen([sys.executable, "-m", "drake_carry.cli", "ioc", *args,
+                                "--max-evals", "200"], stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and (not log.exists()
+                                           or len(log.read_text().splitlines()) < 5):
+        time.sleep(0.2)
+    process.send_signal(signal.SIGINT)
+    assert process.wait(30) == 130, process.stderr.read()
+    lines = log.read_text().splitlines()
+    result = run_cli(*args, "--resume", "--max-evals", str(len(lines) - 2 + 2), "--json")
+    assert result.returncode == 0, result.stderr
+    assert '"new_evaluations": 2' in result.stdout
