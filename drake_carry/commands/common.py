@@ -16,9 +16,9 @@ def add_data_argument(parser: argparse.ArgumentParser) -> None:
 
 def add_weights_argument(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--weights", default="paper",
-                        help="'paper' (Eq. 5, the default), 'fitted' or 'fitted-timed' (the shipped "
-                             "IOC fits) "
-                             "or a JSON file {\"alpha\": [5], \"beta\": [4]}")
+                        help="'paper' (Eq. 5, the default), 'fitted' or 'fitted-timed' "
+                             "(the shipped IOC fits) or a JSON file "
+                             "{\"alpha\": [5], \"beta\": [4]}")
 
 
 def dataset(args: argparse.Namespace) -> Dataset:

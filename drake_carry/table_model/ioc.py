@@ -24,8 +24,9 @@ minima for some trajectories (e.g. the table's heading bulging either way on
 d1_p4_jaune_1: costs 0.40471 and 0.40480, d_theta 0.02 and 0.16 rad), so a warm start
 can keep a basin that a cold start would not reach: the search then optimises what
 `compare` does not see. The search is deterministic given the seed, which rotates the
-initial simplex (Nelder-Mead) or direction set (Powell); resuming a warm-started run
-reproduces it only to the solver's tolerance (its first new evaluation starts cold).
+initial simplex (Nelder-Mead) or orders the weights' line searches (Powell); resuming
+a warm-started run reproduces it only to the solver's tolerance (its first new
+evaluation starts cold).
 """
 
 from __future__ import annotations
@@ -204,20 +205,22 @@ def _search(objective: _Objective, settings: IocSettings) -> None:
         raise BadInput("initial weights must be positive to be searched in log space")
     x0 = np.clip(x0, *LOG_BOUNDS)
     n = len(x0)
-    rotation, _ = np.linalg.qr(np.random.default_rng(settings.seed).standard_normal((n, n)))
-    steps = settings.initial_step * rotation.T
-    bounds = [LOG_BOUNDS] * n
+    rng = np.random.default_rng(settings.seed)
     try:
         if settings.method == "nelder-mead":
-            simplex = np.clip(np.vstack([x0, x0 + steps]), *LOG_BOUNDS)
-            scipy.optimize.minimize(objective, x0, method="Nelder-Mead", bounds=bounds,
+            rotation, _ = np.linalg.qr(rng.standard_normal((n, n)))
+            simplex = np.clip(np.vstack([x0, x0 + settings.initial_step * rotation.T]),
+                              *LOG_BOUNDS)
+            scipy.optimize.minimize(objective, x0, method="Nelder-Mead",
+                                    bounds=[LOG_BOUNDS] * n,
                                     options={"initial_simplex": simplex, "adaptive": True,
                                              "maxfev": 10**9, "maxiter": 10**9,
                                              "xatol": 1e-4, "fatol": 1e-7})
-        else:
-            scipy.optimize.minimize(objective, x0, method="Powell", bounds=bounds,
-                                    options={"direc": steps, "maxfev": 10**9,
-                                             "xtol": 1e-4, "ftol": 1e-7})
+        else:  # one weight at a time, in a seeded order; the objective clips to the bounds
+            directions = settings.initial_step * np.eye(n)[rng.permutation(n)]
+            scipy.optimize.minimize(objective, x0, method="Powell",
+                                    options={"direc": directions, "maxfev": 10**9,
+                                             "xtol": 1e-3, "ftol": 1e-6})
     except _BudgetSpent:
         pass
 
