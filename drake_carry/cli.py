@@ -25,6 +25,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "assess-prediction": ("assess_prediction", "Assess the table path predictor (Table I)."),
     "stand": ("stand", "TALOS standing under the whole-body controller, optionally pushed."),
     "walk": ("walk", "TALOS walking a fixed path under the whole-body controller."),
+    "ioc": ("ioc", "Fit the OC model's cost weights to the measured mean paths (IOC)."),
 }
 
 
