@@ -1,7 +1,13 @@
-# drake-carry walk: the stand-in walker's fixed footsteps (flags override path, speed, distance).
+# drake-carry walk (flags override path, speed, distance, generator, walking_config).
 path: straight
 speed_mps: 0.2
 distance_m: 2.0
+# nmpc: the NMPC walking pattern generator; fixed: the stand-in ZmpPlanner walker.
+generator: nmpc
+# The NMPC's shipped config (fast: T = 0.1 s, 0.8 s steps; paper: T = 0.3 s, 2.4 s steps)
+# or a YAML file; CoM height and foot separation are set from TALOS's half-sitting.
+walking_config: fast
+# Timing of the stand-in walker only.
 gait:
   single_support_s: 0.6
   double_support_s: 0.2

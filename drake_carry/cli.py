@@ -24,7 +24,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "walk-plan": ("walk_plan", "Plan CoM and footsteps along a path with the NMPC WPG."),
     "assess-prediction": ("assess_prediction", "Assess the table path predictor (Table I)."),
     "stand": ("stand", "TALOS standing under the whole-body controller, optionally pushed."),
-    "walk": ("walk", "TALOS walking a fixed path under the whole-body controller."),
+    "walk": ("walk", "TALOS walking a path: NMPC walking pattern generator and whole-body controller."),
     "ioc": ("ioc", "Fit the OC model's cost weights to the measured mean paths (IOC)."),
 }
 

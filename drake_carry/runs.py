@@ -2,9 +2,11 @@
 
 import dataclasses
 import time
+from typing import Callable, Sequence
 
 import numpy as np
 from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import EventStatus
 
 from drake_carry import replay
 from drake_carry.scenarios import Simulation
@@ -44,9 +46,30 @@ class RunResult:
         return int(self.status[1, -1])
 
 
-def run(sim: Simulation, duration: float, html: str | None = None, camera=None, target=None) -> RunResult:
-    """Simulate `duration` seconds from the half-sitting default; write the replay if asked."""
+def _stop_when_finished(sim: Simulation, context) -> EventStatus:
+    if sim.finished(context):
+        return EventStatus.ReachedTermination(sim.diagram, "the walk is over")
+    return EventStatus.DidNothing()
+
+
+View = Callable[[dict[str, np.ndarray]], tuple[Sequence[float], Sequence[float]]]
+
+
+def fixed_view(camera: Sequence[float], target: Sequence[float]) -> View:
+    """A replay camera that ignores the run's references."""
+    return lambda references: (camera, target)
+
+
+DEFAULT_VIEW = fixed_view([1.8, -1.8, 1.3], [0.0, 0.0, 0.75])  # TALOS at the origin, from the front left
+
+
+def run(sim: Simulation, duration: float, html: str | None = None, view: View | None = None) -> RunResult:
+    """Simulate `duration` seconds (or until `sim.finished`) from the half-sitting default;
+    write the replay if asked, its camera (position, target) from `view` of the logged
+    references."""
     simulator = Simulator(sim.diagram)
+    if sim.finished is not None:
+        simulator.set_monitor(lambda context: _stop_when_finished(sim, context))
     if sim.meshcat is not None:
         replay.start(sim.meshcat)
     simulator.Initialize()
@@ -54,18 +77,21 @@ def run(sim: Simulation, duration: float, html: str | None = None, camera=None, 
     simulator.AdvanceTo(duration)
     wall = time.perf_counter() - start
     context = simulator.get_context()
+    duration = context.get_time()
     state_log = sim.state_log.FindLog(context)
     state = state_log.data()
     fell = bool(state[BASE_Z].min() < state[BASE_Z, 0] - FALL_DROP_M)
+    references = {name: log.FindLog(context).data() for name, log in sim.reference_logs.items()}
     html_bytes = None
     if html is not None:
+        camera, target = (view or DEFAULT_VIEW)(references)
         html_bytes = replay.write_replay(sim.meshcat, html, camera, target)
     return RunResult(
         t=state_log.sample_times(),
         state=state,
         status=sim.status_log.FindLog(context).data(),
         foot_fz=None if sim.foot_force_log is None else sim.foot_force_log.FindLog(context).data(),
-        references={name: log.FindLog(context).data() for name, log in sim.reference_logs.items()},
+        references=references,
         duration_s=duration,
         wall_s=wall,
         fell=fell,

@@ -2,16 +2,19 @@
 
 import dataclasses
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 from pydrake.common.yaml import yaml_load_typed
 from pydrake.geometry import Meshcat
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import ModelInstanceIndex
-from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import VectorLogSink
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import Context, Diagram, DiagramBuilder, LeafSystem
+from pydrake.systems.primitives import ConstantValueSource, VectorLogSink
 
 from drake_carry import replay
+from drake_carry.errors import BadInput
 from drake_carry.robots import add_talos_world, build_control_plant, load_model_config
 from drake_carry.systems.fixed_footstep_walker import (
     FixedFootstepWalker,
@@ -22,11 +25,15 @@ from drake_carry.systems.fixed_footstep_walker import (
 )
 from drake_carry.systems.foot_force_sensor import FootForceSensor
 from drake_carry.systems.pelvis_push import PelvisPush
+from drake_carry.systems.walking_pattern_generator import WalkingPatternGenerator
 from drake_carry.systems.whole_body_controller import WholeBodyController
+from drake_carry.walking import ReferencePath, WalkingConfig, load_walking_config, standard_path
+from drake_carry.walking.planner import MAX_EXTRA_STEPS
 
 DIAGRAMS_DIR = Path(__file__).resolve().parent.parent / "diagrams"
 LOG_PERIOD = 1e-3
 REFERENCE_PORTS = ("com_reference", "left_foot_reference", "right_foot_reference", "contact_phase")
+GENERATORS = ("nmpc", "fixed")
 
 
 @dataclasses.dataclass
@@ -42,11 +49,18 @@ class StandScenario:
 
 @dataclasses.dataclass
 class WalkScenario:
-    """TALOS walking a fixed path at a constant speed."""
+    """TALOS walking a named path at a constant speed.
+
+    `generator`: `nmpc`, the NMPC walking pattern generator with the shipped
+    `walking_config` (`fast` or `paper`) or a YAML file of one; or `fixed`, the
+    stand-in walker (Drake's ZmpPlanner over fixed footsteps, timed by `gait`).
+    """
 
     path: str = "straight"
     speed_mps: float = 0.2
     distance_m: float = 2.0
+    generator: str = "nmpc"
+    walking_config: str = "fast"
     gait: GaitConfig = dataclasses.field(default_factory=GaitConfig)
 
 
@@ -68,7 +82,10 @@ class Simulation:
     foot_force_log: VectorLogSink | None  # only when asked: contact results cost ~5% of a step
     reference_logs: dict[str, VectorLogSink]  # the walking references, by port name
     meshcat: Meshcat | None
-    duration_s: float  # how long the references last
+    duration_s: float  # how long the references last (at most, if `finished` is set)
+    generator: LeafSystem  # the walking pattern generator feeding the controller
+    double_support_s: float  # of the generator's gait (feet settle within it)
+    finished: Callable[[Context], bool] | None = None  # the walk is over (root context)
 
 
 def _initial_feet_and_com():
@@ -95,17 +112,40 @@ def make_plan(path: str, distance: float, speed: float, gait: GaitConfig) -> Wal
     return WalkPlan(feet_xy, feet_yaw, com, steps, gait)
 
 
-def _build(plan: WalkPlan, push: StandScenario | None, html: bool, foot_forces: bool) -> Simulation:
+def robot_walking_config(name_or_path: str) -> WalkingConfig:
+    """A walking config with TALOS's half-sitting CoM height and foot separation."""
+    config = load_walking_config(name_or_path)
+    feet_xy, _, com = _initial_feet_and_com()
+    config.com_height_m = float(com[2])
+    config.foot_separation_m = float(feet_xy[0, 1] - feet_xy[1, 1])
+    return config.validate()
+
+
+def walk_reference(scenario: "WalkScenario", config: WalkingConfig) -> ReferencePath:
+    """The scenario's path from the half-sitting stance, after the initial double support."""
+    feet_xy, _, _ = _initial_feet_and_com()
+    return standard_path(scenario.path, scenario.speed_mps, config.initial_double_support_s,
+                         length=scenario.distance_m, origin=feet_xy.mean(axis=0))
+
+
+def _build(generator: LeafSystem, duration_s: float, double_support_s: float,
+           push: StandScenario | None, html: bool, foot_forces: bool,
+           reference: ReferencePath | None = None,
+           finished: Callable[[Context], bool] | None = None) -> Simulation:
+    """The plant, controller and `generator` (fed `reference` if given), with loggers."""
     builder = DiagramBuilder()
     plant, scene_graph, talos = add_talos_world(builder)
     plant.Finalize()
     model = load_model_config()
     controller = builder.AddSystem(WholeBodyController(build_control_plant(model), model))
-    walker = builder.AddSystem(FixedFootstepWalker(plan))  # the walking pattern generator's place
+    builder.AddSystem(generator)
+    if reference is not None:
+        source = builder.AddSystem(ConstantValueSource(AbstractValue.Make(reference)))
+        builder.Connect(source.get_output_port(), generator.GetInputPort("reference_path"))
     reference_logs = {}
     for name in REFERENCE_PORTS:
-        builder.Connect(walker.GetOutputPort(name), controller.GetInputPort(name))
-        reference_logs[name] = _log(builder, walker.GetOutputPort(name))
+        builder.Connect(generator.GetOutputPort(name), controller.GetInputPort(name))
+        reference_logs[name] = _log(builder, generator.GetOutputPort(name))
     builder.Connect(plant.get_state_output_port(talos), controller.GetInputPort("plant_state"))
     builder.Connect(controller.GetOutputPort("actuation"), plant.get_actuation_input_port(talos))
     if push is not None and push.push_force_n:
@@ -125,7 +165,7 @@ def _build(plan: WalkPlan, push: StandScenario | None, html: bool, foot_forces: 
     meshcat = replay.add_recorder(builder, scene_graph) if html else None
     return Simulation(
         builder.Build(), plant, talos, controller, state_log, status_log, foot_force_log,
-        reference_logs, meshcat, float(plan.t[-1]),
+        reference_logs, meshcat, duration_s, generator, double_support_s, finished,
     )
 
 
@@ -138,11 +178,24 @@ def _log(builder: DiagramBuilder, port) -> VectorLogSink:
 
 def build_stand_diagram(scenario: StandScenario, html: bool = False, foot_forces: bool = False) -> Simulation:
     """TALOS standing still under the whole-body controller, with an optional push."""
-    plan = make_plan("stand", 0.0, 0.0, GaitConfig(start_s=scenario.duration_s, end_s=0.0))
-    return _build(plan, scenario, html, foot_forces)
+    gait = GaitConfig(start_s=scenario.duration_s, end_s=0.0)
+    plan = make_plan("stand", 0.0, 0.0, gait)
+    return _build(FixedFootstepWalker(plan), float(plan.t[-1]), gait.double_support_s, scenario,
+                  html, foot_forces)
 
 
 def build_walk_diagram(scenario: WalkScenario, html: bool = False, foot_forces: bool = False) -> Simulation:
-    """TALOS walking the stand-in walker's fixed footsteps under the whole-body controller."""
-    plan = make_plan(scenario.path, scenario.distance_m, scenario.speed_mps, scenario.gait)
-    return _build(plan, None, html, foot_forces)
+    """TALOS walking the scenario's path under the whole-body controller, its references
+    from the NMPC walking pattern generator (or the stand-in fixed-footstep walker)."""
+    if scenario.generator not in GENERATORS:
+        raise BadInput(f"unknown generator {scenario.generator!r}; choose from {', '.join(GENERATORS)}")
+    if scenario.generator == "fixed":
+        plan = make_plan(scenario.path, scenario.distance_m, scenario.speed_mps, scenario.gait)
+        ds = gait_for_speed(scenario.gait, scenario.path, scenario.speed_mps).double_support_s
+        return _build(FixedFootstepWalker(plan), float(plan.t[-1]), ds, None, html, foot_forces)
+    config = robot_walking_config(scenario.walking_config)
+    reference = walk_reference(scenario, config)
+    generator = WalkingPatternGenerator(config, stop_at_path_end=True)
+    cap = reference.end_time + (MAX_EXTRA_STEPS + 3) * config.step_duration_s
+    return _build(generator, cap, config.double_support_s, None, html, foot_forces, reference,
+                  lambda root: generator.finished(generator.GetMyContextFromRoot(root)))

@@ -16,7 +16,7 @@ def test_stands_for_two_seconds():
 def test_html_replay_is_written_self_contained_and_non_trivial(tmp_path):
     path = tmp_path / "stand.html"
     sim = build_stand_diagram(StandScenario(duration_s=0.3), html=True)
-    result = runs.run(sim, 0.3, str(path), camera=[1.8, -1.8, 1.3], target=[0, 0, 0.75])
+    result = runs.run(sim, 0.3, str(path))
     text = path.read_text()
     assert result.html_bytes == len(text.encode()) > 1_000_000  # the robot's meshes are inside
     assert "<html" in text.lower() and "animation" in text

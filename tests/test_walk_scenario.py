@@ -6,13 +6,17 @@ from drake_carry.scenarios import WalkScenario, build_walk_diagram
 
 
 @pytest.mark.slow
-def test_walks_half_a_metre_tracking_the_plan():
-    sim = build_walk_diagram(WalkScenario(path="straight", speed_mps=0.3, distance_m=0.5), foot_forces=True)
+@pytest.mark.parametrize("generator", ["nmpc", "fixed"])
+def test_walks_half_a_metre_tracking_the_plan(generator):
+    scenario = WalkScenario(path="straight", speed_mps=0.3, distance_m=0.5, generator=generator)
+    sim = build_walk_diagram(scenario, foot_forces=True)
     result = runs.run(sim, sim.duration_s)
     assert not result.fell and result.qp_failures == 0
+    assert result.duration_s < sim.duration_s or generator == "fixed"  # the NMPC walk ends itself
     kin = tracking.kinematics(result.state)
     steps = tracking.landings(result.references)
-    assert [s.foot for s in steps] == [0, 1, 0, 1, 0][: len(steps)] and len(steps) >= 3
+    feet = [s.foot for s in steps]
+    assert len(steps) >= 3 and all(a != b for a, b in zip(feet, feet[1:-1]))  # alternating
     assert tracking.com_rmse(kin.com, result.references) < 0.01
     assert tracking.landing_errors(kin.soles, steps, 100).max() < 0.01
     assert tracking.travelled_distance(kin.soles, steps, 100) == pytest.approx(0.5, abs=0.02)
@@ -26,6 +30,7 @@ def test_walk_rejects_bad_speed_or_distance(speed, distance, flag):
     from drake_carry.commands import walk
     from drake_carry.errors import BadInput
 
-    args = argparse.Namespace(path="straight", speed=speed, distance=distance, html=None, csv=None, json=True)
+    args = argparse.Namespace(path="straight", speed=speed, distance=distance, generator=None,
+                              config=None, html=None, csv=None, json=True)
     with pytest.raises(BadInput, match=flag):
         walk.run(args)

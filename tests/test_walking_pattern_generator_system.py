@@ -86,9 +86,12 @@ def test_stops_at_the_path_end_when_asked():
     source = builder.AddSystem(ConstantValueSource(AbstractValue.Make(reference)))
     builder.Connect(source.get_output_port(), wpg.GetInputPort("reference_path"))
     simulator = Simulator(builder.Build())
+    simulator.AdvanceTo(2.0)
+    assert not wpg.finished(wpg.GetMyContextFromRoot(simulator.get_context()))
     simulator.AdvanceTo(8.0)
     context = wpg.GetMyContextFromRoot(simulator.get_context())
     assert context.get_abstract_state(0).get_value().n_steps is not None
+    assert wpg.finished(context) and 8.0 >= wpg.planner.end_time() > start + 1.0
     assert list(wpg.GetOutputPort("contact_phase").Eval(context)) == [1.0, 1.0]
     com = wpg.GetOutputPort("com_reference").Eval(context)
     assert np.hypot(com[0] - 0.3, com[1]) < 0.05 and np.abs(com[3:]).max() < 0.05

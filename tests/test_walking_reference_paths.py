@@ -23,6 +23,15 @@ def test_standard_paths_have_their_length_and_speed():
         assert path.velocity(100.0) == pytest.approx(np.zeros(3))
 
 
+def test_standard_paths_take_a_length_and_an_origin():
+    turn = standard_path("turn", 0.5, length=math.pi, origin=(1.0, -2.0))
+    assert turn.length() == pytest.approx(math.pi, rel=1e-3)
+    assert turn.pose(0.0) == pytest.approx([1.0, -2.0, 0.0])
+    assert turn.pose(100.0) == pytest.approx([1.0, 0.0, math.pi], abs=1e-9)
+    with pytest.raises(BadInput, match="length"):
+        standard_path("straight", 0.5, length=0.0)
+
+
 @pytest.mark.parametrize("name,speed", [("zigzag", 0.2), ("straight", 0.0), ("straight", math.nan)])
 def test_bad_standard_path_arguments(name, speed):
     with pytest.raises(BadInput):

@@ -25,7 +25,7 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
     if scenario.push_force_n and scenario.push_start_s >= scenario.duration_s:
         raise BadInput(f"--duration must exceed the push start ({scenario.push_start_s} s) to push")
     sim = build_stand_diagram(scenario, html=args.html is not None)
-    result = runs.run(sim, scenario.duration_s, args.html, camera=[1.8, -1.8, 1.3], target=[0.0, 0.0, 0.75])
+    result = runs.run(sim, scenario.duration_s, args.html)
     drift = float(np.max(np.abs(result.pelvis_z - result.pelvis_z[0])))
     report = {
         "fell": result.fell,

@@ -1,4 +1,5 @@
-"""`drake-carry walk`: TALOS walking a fixed path under the whole-body controller."""
+"""`drake-carry walk`: TALOS walking a named path: NMPC walking pattern generator ->
+whole-body controller -> simulated plant, until the walk is over."""
 
 import argparse
 
@@ -8,8 +9,9 @@ import pandas as pd
 from drake_carry import runs, tracking
 from drake_carry.errors import BadInput
 from drake_carry.files import atomic_write
-from drake_carry.scenarios import LOG_PERIOD, WalkScenario, build_walk_diagram, load_scenario
-from drake_carry.systems.fixed_footstep_walker import PATHS, path_centre
+from drake_carry.scenarios import GENERATORS, LOG_PERIOD, WalkScenario, build_walk_diagram, load_scenario
+from drake_carry.systems.fixed_footstep_walker import PATHS
+from drake_carry.systems.walking_pattern_generator import WalkingPatternGenerator
 
 CSV_COLUMNS = ["t", "com_x", "com_y", "com_z", "com_ref_x", "com_ref_y", "com_ref_z",
                "lf_x", "lf_y", "rf_x", "rf_y", "lf_fz", "rf_fz", "pelvis_z"]
@@ -19,6 +21,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--path", choices=[p for p in PATHS if p != "stand"], default="straight")
     parser.add_argument("--speed", type=float, default=0.2, help="walking speed, m/s")
     parser.add_argument("--distance", type=float, default=2.0, help="distance along the path, m")
+    parser.add_argument("--generator", choices=GENERATORS, default=None,
+                        help="nmpc: the NMPC walking pattern generator (default); fixed: the "
+                             "stand-in ZmpPlanner walker over fixed footsteps")
+    parser.add_argument("--config", default=None,
+                        help="NMPC walking config: fast (T=0.1 s, default), paper (T=0.3 s) "
+                             "or a YAML file")
     parser.add_argument("--html", help="write a self-contained Meshcat replay here")
     parser.add_argument("--csv", help=f"write {', '.join(CSV_COLUMNS)} at 1 kHz here")
 
@@ -26,6 +34,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def _scenario(args: argparse.Namespace) -> WalkScenario:
     scenario: WalkScenario = load_scenario(WalkScenario, "walk")
     scenario.path, scenario.speed_mps, scenario.distance_m = args.path, args.speed, args.distance
+    scenario.generator = args.generator or scenario.generator
+    scenario.walking_config = args.config or scenario.walking_config
     if not 0 < scenario.speed_mps <= 1.5:
         raise BadInput(f"--speed must be in (0, 1.5] m/s, got {scenario.speed_mps}")
     if not 0 < scenario.distance_m <= 20:
@@ -33,22 +43,29 @@ def _scenario(args: argparse.Namespace) -> WalkScenario:
     return scenario
 
 
-def _camera(scenario: WalkScenario) -> tuple[np.ndarray, np.ndarray]:
-    """A side view of the whole path, from its start and end."""
-    end, _ = path_centre(scenario.path, scenario.distance_m, scenario.gait.turn_radius_m)
-    centre, span = end / 2, max(np.linalg.norm(end), 1.0)
+def _camera(references: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """A side view of the whole walk, from the planned CoM's start and end."""
+    com = references["com_reference"][:2]
+    start, end = com[:, 0], com[:, -1]
+    centre, span = (start + end) / 2, max(np.linalg.norm(end - start), 1.0)
     target = np.array([*centre, 0.6])
     return target + [0.3 * span, -1.2 * span - 1.0, 0.5 + 0.3 * span], target
+
+
+def _nmpc_ms_median(generator) -> float | None:
+    """Median CPU time of the NMPC iterations (None for the stand-in walker)."""
+    if not isinstance(generator, WalkingPatternGenerator):
+        return None
+    return float(np.median(generator.planner.cpu_times) * 1e3)
 
 
 def run(args: argparse.Namespace) -> tuple[dict, str]:
     scenario = _scenario(args)
     sim = build_walk_diagram(scenario, html=args.html is not None, foot_forces=args.csv is not None)
-    camera, target = _camera(scenario)
-    result = runs.run(sim, sim.duration_s, args.html, camera, target)
+    result = runs.run(sim, sim.duration_s, args.html, view=_camera)
     kin = tracking.kinematics(result.state)
     steps = tracking.landings(result.references)
-    settle = int(scenario.gait.double_support_s / 2 / LOG_PERIOD)
+    settle = int(sim.double_support_s / 2 / LOG_PERIOD)
     landing = tracking.landing_errors(kin.soles, steps, settle)
     report = {
         "fell": result.fell,
@@ -59,7 +76,8 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
         "foot_landing_error_max_m": float(landing.max()) if len(landing) else 0.0,
         "qp_failures": result.qp_failures,
         "realtime_factor": result.realtime_factor,
-        "nmpc_ms_median": None,  # the stand-in walker precomputes its plan: no NMPC
+        "generator": scenario.generator,
+        "nmpc_ms_median": _nmpc_ms_median(sim.generator),
         "wbc_ms_median": result.wbc_ms_median,
         "steps": len(steps),
         "duration_s": result.duration_s,

@@ -67,6 +67,12 @@ class WalkingPatternGenerator(LeafSystem):
         """The shared core (its `solve_times` log every NMPC iteration of this system)."""
         return self._planner
 
+    def finished(self, context) -> bool:
+        """Whether the walk is over at the context time (`WalkingPlanner.end_time`)."""
+        self._planner.state = self._plan_state(context)
+        end = self._planner.end_time()
+        return end is not None and context.get_time() >= end
+
     def _update(self, context, state) -> EventStatus:
         current = self._plan_state(context)
         if current.t_update == context.get_time():  # initialisation and periodic at t0

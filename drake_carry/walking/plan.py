@@ -45,14 +45,13 @@ def plan_walk(reference: ReferencePath, config: WalkingConfig,
     planned time; `footsteps` (initial feet, then each step) fixes the footstep plan.
     """
     planner = WalkingPlanner(config, n_steps, footsteps)
-    gait = planner.gait
     period_ms = round(config.period_s * RATE_HZ)
     samples = []
     for ms in itertools.count():
         t = ms / RATE_HZ
+        planned_end = planner.end_time()
         end = duration if duration is not None else (
-            gait.liftoff(gait.n_steps) + config.step_duration_s if gait.n_steps is not None
-            else math.inf)
+            math.inf if planned_end is None else planned_end)
         if t > end + 1e-9:
             break
         if ms % period_ms == 0:

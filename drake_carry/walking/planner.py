@@ -244,6 +244,13 @@ class WalkingPlanner:
         if self.arrived(reference) or t >= give_up:
             self.stop(t)
 
+    def end_time(self) -> float | None:
+        """When the walk is over (feet closed, then one step duration standing), once
+        the number of steps is known; None while it keeps stepping."""
+        if self.gait.n_steps is None:
+            return None
+        return self.gait.liftoff(self.gait.n_steps) + self.config.step_duration_s
+
     def footsteps(self) -> list[Footstep]:
         """Every footstep so far and planned, in order (the initial feet first)."""
         return [self.state.steps[i] for i in sorted(self.state.steps) if self.gait.exists(i)]

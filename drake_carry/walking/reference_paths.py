@@ -112,22 +112,30 @@ def retime_at_speed(path: ReferencePath | tuple[np.ndarray, np.ndarray], speed: 
     return ReferencePath.from_samples(start_time + progress[moving] / speed, poses[moving])
 
 
-def standard_path(name: str, speed: float, start_time: float = 0.0) -> ReferencePath:
-    """`straight` 3 m forward, `turn` a 90-degree left turn of radius 1 m, `sideways`
-    1.5 m to the left, `backward` 1.5 m back; from the origin facing +x, travelled at
-    `speed` (m/s) from `start_time`."""
+DEFAULT_LENGTHS_M = {"straight": 3.0, "turn": math.pi / 2, "sideways": 1.5, "backward": 1.5}
+
+
+def standard_path(name: str, speed: float, start_time: float = 0.0,
+                  length: float | None = None, origin=(0.0, 0.0)) -> ReferencePath:
+    """A named path travelled at `speed` (m/s) from `start_time`, starting at `origin`
+    (x, y) facing +x: `straight` forward, `turn` a left arc of radius 1 m, `sideways` to
+    the left, `backward`; `length` (m, along the path) defaults to 3 m straight, a
+    90-degree turn and 1.5 m sideways or backward."""
     if not (math.isfinite(speed) and speed > 0):
         raise BadInput(f"--speed must be a positive number, got {speed}")
     if name not in STANDARD_PATHS:
         raise BadInput(f"unknown path {name!r}: use one of {', '.join(STANDARD_PATHS)} "
                        f"or a CSV file of t,x,y,theta")
-    length = {"straight": 3.0, "turn": math.pi / 2, "sideways": 1.5, "backward": 1.5}[name]
+    length = DEFAULT_LENGTHS_M[name] if length is None else length
+    if not (math.isfinite(length) and length > 0):
+        raise BadInput(f"path length must be a positive number, got {length}")
     s = np.linspace(0.0, length, max(int(length / 0.02), 2) + 1)
     if name == "turn":
         poses = np.stack([np.sin(s), 1 - np.cos(s), s], axis=1)
     else:
         direction = {"straight": (1, 0), "sideways": (0, 1), "backward": (-1, 0)}[name]
         poses = np.stack([s * direction[0], s * direction[1], 0 * s], axis=1)
+    poses[:, :2] += np.asarray(origin, dtype=float)
     return ReferencePath.from_samples(start_time + s / speed, poses)
 
 
