@@ -18,8 +18,11 @@ $(BENCH_STAMP): $(STAMP)
 	$(PY) -m pip install --quiet -e '.[dev,bench]'
 	touch $(BENCH_STAMP)
 
+# The most complete scenario so far: TALOS walks a 2 m left turn at 0.4 m/s, NMPC walking
+# pattern generator -> whole-body controller -> simulated plant, with a Meshcat replay.
 demo: $(STAMP)
-	$(VENV)/bin/drake-carry compare --plots $(OUT)/compare
+	mkdir -p $(OUT)
+	$(VENV)/bin/drake-carry walk --path turn --speed 0.4 --distance 2 --html $(OUT)/walk.html --csv $(OUT)/walk.csv
 
 test: $(STAMP)
 	$(PY) -m pytest -q -m "not slow"
