@@ -79,10 +79,10 @@ def _osqp_tick(H, c, A, upper, lower):
     return tick
 
 
-def main() -> None:
+def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--walk-seconds", type=float, default=4.0, help="simulated seconds of walk to time")
-    args = parser.parse_args()
+    args = parser.parse_args(argv)
     model = robots.load_model_config()
     core = WholeBodyController(robots.build_control_plant(model), model, load_controller_config())
     rows = []

@@ -17,7 +17,8 @@ from drake_carry.table_model.generation import (GeneratorSettings, TrajectoryGen
 from drake_carry.table_model.weights import PAPER_WEIGHTS
 
 
-def main() -> None:
+def main(argv: list[str] | None = None) -> None:
+    """Takes no options (`argv` is accepted for `run.py`)."""
     import crocoddyl_peer  # benchmark-only dependency
 
     trajectories = Dataset().trajectories()

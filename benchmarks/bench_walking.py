@@ -12,7 +12,8 @@ CASES = (("paper", "straight", 0.15), ("paper", "turn", 0.15),
          ("fast", "straight", 0.4), ("fast", "turn", 0.3), ("fast", "sideways", 0.2))
 
 
-def main() -> None:
+def main(argv: list[str] | None = None) -> None:
+    """Takes no options (`argv` is accepted for `run.py`)."""
     header = ("config", "path", "speed_mps", "iterations", "nmpc_ms_median", "nmpc_ms_p95",
               "nmpc_cpu_ms_median", "nmpc_cpu_ms_p95")
     rows = []

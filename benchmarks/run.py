@@ -1,4 +1,5 @@
-"""Runs every benchmark module (`bench_*.py` with a `main()`) in this folder, in order."""
+"""Runs every benchmark module (`bench_*.py` with a `main(argv)`) in this folder, in order,
+with default arguments: `run.py [name ...]` runs only the named ones (e.g. `walk`)."""
 
 from __future__ import annotations
 
@@ -16,7 +17,7 @@ def main(selected: list[str]) -> None:
         if selected and name.removeprefix("bench_") not in selected:
             continue
         print(f"\n=== {name} ===", flush=True)
-        importlib.import_module(name).main()
+        importlib.import_module(name).main([])
 
 
 if __name__ == "__main__":

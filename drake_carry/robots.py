@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 from pydrake.common.yaml import yaml_load_typed
 from pydrake.common.eigen_geometry import Quaternion
-from pydrake.geometry import Box, HalfSpace, Sphere
+from pydrake.geometry import Box, Sphere
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import (
@@ -34,6 +34,8 @@ from drake_carry.meshes import cached_obj
 MODELS_DIR = Path(__file__).resolve().parent.parent / "models"
 TALOS_YAML = MODELS_DIR / "talos.yaml"
 TIME_STEP = 1e-3
+FLOOR_SIZE_M = 40.0  # square floor, centred on the origin
+FLOOR_THICKNESS_M = 1.0
 
 
 @dataclasses.dataclass
@@ -172,10 +174,13 @@ def _set_default_posture(
 
 def add_floor(plant: MultibodyPlant, friction: float = 1.0) -> None:
     """A flat floor: the z = 0 half-space, visual and collision."""
-    X_WF = RigidTransform()
     world = plant.world_body()
-    plant.RegisterCollisionGeometry(world, X_WF, HalfSpace(), "floor", CoulombFriction(friction, friction))
-    plant.RegisterVisualGeometry(world, RigidTransform([0, 0, -0.005]), Box(20.0, 20.0, 0.01), "floor", [0.8, 0.8, 0.75, 1])
+    # A thick box rather than a HalfSpace: same contact, and no warning from Drake that
+    # half-spaces cannot touch deformable bodies.
+    plant.RegisterCollisionGeometry(world, RigidTransform([0, 0, -FLOOR_THICKNESS_M / 2]),
+                                    Box(FLOOR_SIZE_M, FLOOR_SIZE_M, FLOOR_THICKNESS_M), "floor",
+                                    CoulombFriction(friction, friction))
+    plant.RegisterVisualGeometry(world, RigidTransform([0, 0, -0.005]), Box(FLOOR_SIZE_M, FLOOR_SIZE_M, 0.01), "floor", [0.8, 0.8, 0.75, 1])
 
 
 def plant_config(time_step: float = TIME_STEP) -> MultibodyPlantConfig:
