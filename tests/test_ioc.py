@@ -15,6 +15,7 @@ from drake_carry.data import Dataset
 from drake_carry.errors import BadInput
 from drake_carry.metrics import path_distances, resample_by_time
 from drake_carry.table_model.generation import GeneratorSettings, TrajectoryGenerator
+from drake_carry.table_model.comparison import compare_one
 from drake_carry.table_model.ioc import (FAILURE_PENALTY, IocSettings, cross_validate, fit,
                                          run_config, weight_vector)
 from drake_carry.table_model.ioc_evaluation import InnerSolver
@@ -223,3 +224,17 @@ def test_ctrl_c_leaves_a_resumable_log(synthetic, tmp_path):
     result = run_cli(*args, "--resume", "--max-evals", str(len(lines) - 2 + 2), "--json")
     assert result.returncode == 0, result.stderr
     assert '"new_evaluations": 2' in result.stdout
+
+
+@pytest.mark.parametrize("spec", ["fitted", "fitted-timed"])
+def test_the_shipped_fits_beat_the_paper_weights_on_the_shared_data(shared_data, spec):
+    """The IOC criterion (sum of d_xy + d_theta) of each shipped fit is below Eq. 5's."""
+    trajectories = Dataset(shared_data).trajectories()
+
+    def criterion(weights):
+        generator = TrajectoryGenerator(weights)
+        comparisons = [compare_one(generator, m) for m in trajectories]
+        assert all(c.generated.success for c in comparisons)
+        return sum(c.d_xy + c.d_theta for c in comparisons) / len(comparisons)
+
+    assert criterion(load_weights(spec)) < criterion(PAPER_WEIGHTS) - 0.005
