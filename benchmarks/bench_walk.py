@@ -4,7 +4,9 @@
 
 One `drake-carry walk` per row: the issue's cases (straight 2 m at 0.2 m/s, a turn,
 0.4 m/s, sideways, backward, the paper's WPG timing) and faster straight walks to find
-the fastest speed that stays up. Prints whether it fell, the tracking errors, the
+the fastest speed that stays up (`mean_speed`: distance over the stepping time, which
+`speed_2s`: the best 2 s mean CoM speed; the footstep reach caps both below the asked
+speed). Prints whether it fell, the tracking errors, the
 controller tick and NMPC iteration times (medians) and the real-time factor.
 """
 
@@ -21,7 +23,7 @@ CASES = (  # path, speed m/s, distance m, walking config
     ("straight", 0.2, 2.0, "paper"),
     ("straight", 0.6, 3.0, "fast"), ("straight", 0.8, 3.0, "fast"), ("straight", 1.0, 3.0, "fast"),
 )
-COLUMNS = ("path", "speed", "config", "fell", "distance_m", "com_rmse_mm", "landing_max_mm",
+COLUMNS = ("path", "speed", "config", "fell", "distance_m", "mean_speed", "speed_2s", "com_rmse_mm", "landing_max_mm",
            "qp_failures", "nmpc_ms", "wbc_ms", "rtf")
 
 
@@ -41,7 +43,8 @@ def main(argv: list[str] | None = None) -> None:
     print(" ".join(f"{c:>12}" for c in COLUMNS), flush=True)
     for path, speed, distance, config in CASES[:3] if args.quick else CASES:
         r = _walk(path, speed, distance, config)
-        values = (path, f"{speed:g}", config, str(r["fell"]), f"{r['distance_m']:.2f}",
+        values = (path, f"{speed:g}", config, str(r["fell"]), f"{r['distance_m']:.2f}", f"{r['mean_speed_mps']:.2f}",
+                  f"{r['sustained_speed_mps']:.2f}",
                   f"{r['com_tracking_rmse_m'] * 1e3:.1f}", f"{r['foot_landing_error_max_m'] * 1e3:.1f}",
                   str(r["qp_failures"]), f"{r['nmpc_ms_median']:.2f}", f"{r['wbc_ms_median']:.3f}",
                   f"{r['realtime_factor']:.2f}")

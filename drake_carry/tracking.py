@@ -73,3 +73,17 @@ def travelled_distance(soles: np.ndarray, steps: list[Landing], settle: int) -> 
     indices = [0, *(min(s.index + settle, last) for s in steps), last]
     midpoints = soles[:, indices, :2].mean(axis=0)
     return float(np.sum(np.linalg.norm(np.diff(midpoints, axis=0), axis=1)))
+
+
+def stepping_time(references: dict[str, np.ndarray], period: float) -> float:
+    """Seconds from the first lift-off to the last touchdown (0 if no foot ever lifts)."""
+    airborne = np.flatnonzero((references["contact_phase"] < 0.5).any(axis=0))
+    return float((airborne[-1] + 1 - airborne[0]) * period) if len(airborne) else 0.0
+
+
+def sustained_speed(com: np.ndarray, period: float, window_s: float = 2.0) -> float:
+    """The highest mean horizontal CoM speed over any `window_s` of the walk (m/s)."""
+    w = int(round(window_s / period))
+    if len(com) <= w:
+        return 0.0
+    return float(np.linalg.norm(com[w:, :2] - com[:-w, :2], axis=1).max() / window_s)

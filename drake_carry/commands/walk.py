@@ -67,11 +67,15 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
     steps = tracking.landings(result.references)
     settle = int(sim.double_support_s / 2 / LOG_PERIOD)
     landing = tracking.landing_errors(kin.soles, steps, settle)
+    distance = tracking.travelled_distance(kin.soles, steps, settle)
+    stepping = tracking.stepping_time(result.references, LOG_PERIOD)
     report = {
         "fell": result.fell,
         "path": scenario.path,
         "speed_mps": scenario.speed_mps,
-        "distance_m": tracking.travelled_distance(kin.soles, steps, settle),
+        "distance_m": distance,
+        "mean_speed_mps": distance / stepping if stepping > 0 else 0.0,
+        "sustained_speed_mps": tracking.sustained_speed(kin.com, LOG_PERIOD),
         "com_tracking_rmse_m": tracking.com_rmse(kin.com, result.references),
         "foot_landing_error_max_m": float(landing.max()) if len(landing) else 0.0,
         "qp_failures": result.qp_failures,
@@ -92,7 +96,7 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
         report["html_bytes"] = result.html_bytes
     text = (
         f"walk {scenario.path} at {scenario.speed_mps:g} m/s: {'FELL' if result.fell else 'stayed up'}, "
-        f"{report['distance_m']:.2f} m in {len(steps)} steps, CoM RMSE {report['com_tracking_rmse_m'] * 100:.2f} cm, "
+        f"{distance:.2f} m in {len(steps)} steps ({report['mean_speed_mps']:.2f} m/s mean, {report['sustained_speed_mps']:.2f} over 2 s), CoM RMSE {report['com_tracking_rmse_m'] * 100:.2f} cm, "
         f"worst landing {report['foot_landing_error_max_m'] * 100:.2f} cm, {result.qp_failures} QP failures, "
         f"controller tick {result.wbc_ms_median:.3f} ms median, real-time factor {result.realtime_factor:.2f}"
     )
