@@ -18,21 +18,6 @@ from drake_carry.scenarios import WalkScenario, build_walk_diagram
 TICKS = 400
 
 
-def _standing(core: WholeBodyController, contact: tuple[bool, bool]) -> References:
-    m = core.model
-    m.update(core.default_posture, np.zeros(m.nv))
-    feet = []
-    for sole in core.soles:
-        ref = np.zeros(12)
-        ref[:3] = m.frame_pose(sole).translation()
-        feet.append(ref)
-    com, _ = m.com()
-    if contact == (True, False):
-        com = np.array([*feet[0][:2], com[2]])
-        feet[1][2] = 0.03  # swing foot lifted
-    return References(np.concatenate([com, np.zeros(6)]), feet[0], feet[1], contact)
-
-
 def _median_ms(fn, n: int = TICKS) -> tuple[float, float]:
     times = []
     for _ in range(n):
@@ -87,7 +72,7 @@ def main(argv: list[str] | None = None) -> None:
     core = WholeBodyController(robots.build_control_plant(model), model, load_controller_config())
     rows = []
     for label, contact in (("double support", (True, True)), ("single support", (True, False))):
-        ref = _standing(core, contact)
+        ref = core.standing_references(contact, swing_lift_m=0.03)
         q, v = core.default_posture, np.zeros(core.model.nv)
         tick_ms, tick_p95 = _median_ms(lambda: core.step(q, v, ref))
         H, c, A, upper, lower, sense = _captured_qp(core, ref)

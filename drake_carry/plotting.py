@@ -36,6 +36,11 @@ def plot_paths(path: str | os.PathLike, title: str, measured: np.ndarray,
         heading_arrows(ax, poses, color)
     for label, poses in (subjects or {}).items():
         ax.plot(poses[:, 0], poses[:, 1], color="grey", lw=0.8, ls="--", label=label)
+    return _save_plan_view(fig, ax, title, path)
+
+
+def _save_plan_view(fig, ax, title: str, path: str | os.PathLike) -> Path:
+    """Label a top view of paths in metres, equal axes, and save it."""
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_title(title)
@@ -58,10 +63,4 @@ def plot_prediction(path: str | os.PathLike, title: str, measured: np.ndarray,
     ax.plot(predicted[:, 0], predicted[:, 1], color="purple", lw=2, label="prediction")
     heading_arrows(ax, predicted, "purple", count=6)
     ax.plot(*predicted[[0, -1], :2].T, color="purple", lw=0.8, ls=":", label="d_pred")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    ax.set_title(title)
-    ax.set_aspect("equal", adjustable="datalim")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    return save_figure(fig, path)
+    return _save_plan_view(fig, ax, title, path)

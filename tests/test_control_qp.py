@@ -3,7 +3,7 @@ import pytest
 
 from drake_carry import robots
 from drake_carry.control.config import load_controller_config
-from drake_carry.control.controller import References, WholeBodyController
+from drake_carry.control.controller import WholeBodyController
 
 G = 9.81
 
@@ -15,17 +15,7 @@ def core():
 
 
 def standing_references(core, contact=(True, True)):
-    m = core.model
-    m.update(core.default_posture, np.zeros(m.nv))
-    feet = []
-    for sole in core.soles:
-        ref = np.zeros(12)
-        ref[:3] = m.frame_pose(sole).translation()
-        feet.append(ref)
-    com, _ = m.com()
-    if contact == (True, False):  # CoM above the left sole
-        com = np.array([*feet[0][:2], com[2]])
-    return References(np.concatenate([com, np.zeros(6)]), feet[0], feet[1], contact)
+    return core.standing_references(contact)
 
 
 def inside_sole(core, k, cop):

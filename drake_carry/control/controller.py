@@ -68,6 +68,23 @@ class WholeBodyController:
         self.posture = PostureTask(self.model, self.default_posture, config.posture)
         self.hand_tasks = [FrameTask(f, config.hand) for f in self.hands]  # active with hand_poses
 
+    def standing_references(self, contact: tuple[bool, bool] = (True, True),
+                            swing_lift_m: float = 0.0) -> References:
+        """Holding the default posture: feet where they are (a foot out of contact raised
+        by `swing_lift_m`), the CoM at rest, above the left sole in left single support."""
+        m = self.model
+        m.update(self.default_posture, np.zeros(m.nv))
+        feet = []
+        for sole, in_contact in zip(self.soles, contact):
+            reference = np.zeros(12)
+            reference[:3] = m.frame_pose(sole).translation()
+            reference[2] += 0.0 if in_contact else swing_lift_m
+            feet.append(reference)
+        com, _ = m.com()
+        if contact == (True, False):
+            com = np.array([*feet[0][:2], com[2]])
+        return References(np.concatenate([com, np.zeros(6)]), feet[0], feet[1], contact)
+
     def step(self, q: np.ndarray, v: np.ndarray, ref: References) -> QpSolution:
         """Update the dynamics and the references, then solve the QP (a failure if the state is not finite)."""
         m = self.model
