@@ -97,6 +97,14 @@ def sample_of(path: PredictedPath, trajectory: MeanTrajectory) -> int:
     return int(round((path.t[0] - trajectory.t[0]) / trajectory.dt))
 
 
+def prediction_window(trajectory: MeanTrajectory, records: list[PredictionRecord], sample: int,
+                      n0: int) -> tuple[np.ndarray, np.ndarray]:
+    """The `n0` measured poses fitted and the path predicted by the prediction made at
+    `sample` of `trajectory` (one of `records`, the trajectory's)."""
+    record = next(r for r in fresh_predictions(records) if sample_of(r.path, trajectory) == sample)
+    return trajectory.table[sample - n0 + 1:sample + 1], record.path.poses
+
+
 def score(record: PredictionRecord, trajectory: MeanTrajectory) -> PredictionScore | None:
     """The distances of one prediction; None if the paths overlap on too few samples."""
     k = sample_of(record.path, trajectory)
@@ -145,3 +153,25 @@ def summarise(scores: list[PredictionScore], n0: int, n_oc: int, failures: int,
     report["solve_ms_median"] = float(np.median(times)) if len(times) else float("nan")
     report["solve_ms_p95"] = float(np.percentile(times, 95)) if len(times) else float("nan")
     return report
+
+
+def table_i_markdown(rows: list[dict]) -> str:
+    """Our Table I rows (`summarise` reports) beside the paper's, whose values were
+    computed on individual trials."""
+    def pm(mean: float, std: float) -> str:
+        return f"{mean:.3f} ± {std:.3f}"
+
+    lines = ["| N0 | N_OC | d_xy (m) | d_theta (rad) | d_xy_span (m) | d_xy_time (m) "
+             "| d_pred (m) | solve median (ms) | paper d_xy (m) | paper d_theta (rad) "
+             "| paper d_pred (m) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for row in rows:
+        paper = PAPER_TABLE_I[(row["n0"], row["noc"])]
+        lines.append(
+            f"| {row['n0']} | {row['noc']} | {pm(row['d_xy_mean'], row['d_xy_std'])} "
+            f"| {pm(row['d_theta_mean'], row['d_theta_std'])} "
+            f"| {pm(row['d_xy_span_mean'], row['d_xy_span_std'])} "
+            f"| {pm(row['d_xy_time_mean'], row['d_xy_time_std'])} "
+            f"| {pm(row['d_pred_mean'], row['d_pred_std'])} | {row['solve_ms_median']:.2f} "
+            + "".join(f"| {m:.2f} ± {s:.2f} " for m, s in paper) + "|")
+    return "\n".join(lines)

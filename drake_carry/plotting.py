@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
+from typing import Sequence
 
 import matplotlib
 
@@ -51,16 +52,22 @@ def _save_plan_view(fig, ax, title: str, path: str | os.PathLike) -> Path:
 
 
 def plot_prediction(path: str | os.PathLike, title: str, measured: np.ndarray,
-                    subjects: dict[str, np.ndarray], past: np.ndarray, predicted: np.ndarray
-                    ) -> Path:
-    """Fig. 7 style: measured paths in green, the fitted past window in yellow and the
+                    subjects: dict[str, np.ndarray],
+                    windows: Sequence[tuple[np.ndarray, np.ndarray]]) -> Path:
+    """Fig. 7 style: measured paths in green and, for each (past, predicted) window of
+    `windows` (one per prediction instant), the fitted past poses in yellow and the
     predicted path in purple."""
     fig, ax = plt.subplots(figsize=(6, 5))
     ax.plot(measured[:, 0], measured[:, 1], color="green", lw=2, label="table (measured)")
     for label, poses in subjects.items():
         ax.plot(poses[:, 0], poses[:, 1], color="green", lw=0.8, ls="--", label=label)
-    ax.plot(past[:, 0], past[:, 1], color="gold", lw=4, label=f"past {len(past)} poses")
-    ax.plot(predicted[:, 0], predicted[:, 1], color="purple", lw=2, label="prediction")
-    heading_arrows(ax, predicted, "purple", count=6)
-    ax.plot(*predicted[[0, -1], :2].T, color="purple", lw=0.8, ls=":", label="d_pred")
+    for index, (past, predicted) in enumerate(windows):
+        first = index == 0
+        ax.plot(past[:, 0], past[:, 1], color="gold", lw=4,
+                label=f"past {len(past)} poses" if first else None)
+        ax.plot(predicted[:, 0], predicted[:, 1], color="purple", lw=2,
+                label="prediction" if first else None)
+        heading_arrows(ax, predicted, "purple", count=6)
+        ax.plot(*predicted[[0, -1], :2].T, color="purple", lw=0.8, ls=":",
+                label="d_pred" if first else None)
     return _save_plan_view(fig, ax, title, path)

@@ -5,9 +5,8 @@ import json
 import numpy as np
 import pytest
 
-from drake_carry.assessment import PAPER_TABLE_I, score
+from drake_carry.assessment import PAPER_TABLE_I, score, table_i_markdown
 from drake_carry.cli import main
-from drake_carry.commands.assess_prediction import markdown_table
 from drake_carry.data import Dataset
 from drake_carry.systems.prediction_recorder import PredictionRecord
 from drake_carry.table_model.prediction import PredictedPath
@@ -81,8 +80,10 @@ def test_an_overshooting_prediction_is_cut_where_it_passes_the_measured_end(synt
 def test_markdown_table_labels_the_paper_values():
     row = {f"{name}_{statistic}": 0.01 for statistic in ("mean", "std")
            for name in ("d_xy", "d_xy_span", "d_xy_time", "d_theta", "d_pred")}
-    text = markdown_table([dict(row, n0=n0, noc=noc) for n0, noc in PAPER_TABLE_I])
+    row["solve_ms_median"] = 1.25
+    text = table_i_markdown([dict(row, n0=n0, noc=noc) for n0, noc in PAPER_TABLE_I])
     assert "paper d_xy (m)" in text and "0.45 ± 0.11" in text and len(text.splitlines()) == 5
+    assert "| 1.25 |" in text
 
 
 @pytest.mark.slow

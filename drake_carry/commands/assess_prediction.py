@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from drake_carry.assessment import PAPER_TABLE_I, assess, fresh_predictions, sample_of
+from drake_carry.assessment import PAPER_TABLE_I, assess, prediction_window, table_i_markdown
 from drake_carry.commands.common import (add_data_argument, add_weights_argument, dataset,
                                          weights)
 from drake_carry.errors import BadInput
@@ -45,26 +45,6 @@ def format_summary(report: dict) -> str:
             f"{report['solve_ms_p95']:.2f} ms p95")
 
 
-def markdown_table(rows: list[dict]) -> str:
-    """Ours beside the paper's Table I (whose values were computed on individual trials)."""
-    def pm(mean: float, std: float) -> str:
-        return f"{mean:.3f} ± {std:.3f}"
-
-    lines = ["| N0 | N_OC | d_xy (m) | d_theta (rad) | d_xy_span (m) | d_xy_time (m) "
-             "| d_pred (m) | paper d_xy (m) | paper d_theta (rad) | paper d_pred (m) |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
-    for row in rows:
-        paper = PAPER_TABLE_I[(row["n0"], row["noc"])]
-        lines.append(
-            f"| {row['n0']} | {row['noc']} | {pm(row['d_xy_mean'], row['d_xy_std'])} "
-            f"| {pm(row['d_theta_mean'], row['d_theta_std'])} "
-            f"| {pm(row['d_xy_span_mean'], row['d_xy_span_std'])} "
-            f"| {pm(row['d_xy_time_mean'], row['d_xy_time_std'])} "
-            f"| {pm(row['d_pred_mean'], row['d_pred_std'])} "
-            + "".join(f"| {m:.2f} ± {s:.2f} " for m, s in paper) + "|")
-    return "\n".join(lines)
-
-
 def run(args: argparse.Namespace) -> tuple[dict, str]:
     validate_sizes(args.n0, args.noc)
     trajectories = dataset(args).trajectories()
@@ -76,7 +56,7 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
                 else assess(trajectories, n0, n_oc, cost_weights)[0]
                 for n0, n_oc in PAPER_TABLE_I]
         report["table"] = rows
-        text += "\n\n" + markdown_table(rows)
+        text += "\n\n" + table_i_markdown(rows)
     report["weights"] = cost_weights.as_dict()
     if args.plots:
         for trajectory in trajectories:
@@ -84,15 +64,13 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
             if not fresh:
                 continue
             middle = fresh[len(fresh) // 2]
-            k = middle.sample
-            record = next(r for r in fresh_predictions(records[trajectory.name])
-                          if sample_of(r.path, trajectory) == k)
             plot_prediction(
                 Path(args.plots) / f"prediction_{trajectory.name}.png",
-                f"{trajectory.name}, k={k}, N0={args.n0}, N_OC={args.noc}: d_xy "
+                f"{trajectory.name}, k={middle.sample}, N0={args.n0}, N_OC={args.noc}: d_xy "
                 f"{middle.d_xy:.3f} m, d_theta {middle.d_theta:.3f} rad",
                 trajectory.table, {"subject 1": trajectory.subject1,
                                    "subject 2": trajectory.subject2},
-                trajectory.table[k - args.n0 + 1:k + 1], record.path.poses)
+                [prediction_window(trajectory, records[trajectory.name], middle.sample,
+                                   args.n0)])
         report["plots"] = str(Path(args.plots))
     return report, text
