@@ -8,8 +8,9 @@ import numpy as np
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import EventStatus
 
-from drake_carry import replay
-from drake_carry.scenarios import Simulation
+from drake_carry import replay, tracking
+from drake_carry.scenarios import LOG_PERIOD, Simulation, WalkScenario
+from drake_carry.systems.walking_pattern_generator import WalkingPatternGenerator
 
 FALL_DROP_M = 0.3  # a pelvis this much below its start height has fallen
 BASE_Z = 6  # index of the pelvis height in TALOS's q = [qw qx qy qz x y z, joints]
@@ -97,3 +98,39 @@ def run(sim: Simulation, duration: float, html: str | None = None, view: View | 
         fell=fell,
         html_bytes=html_bytes,
     )
+
+
+def _nmpc_ms_median(generator) -> float | None:
+    """Median CPU time of the NMPC iterations (None for the stand-in walker)."""
+    if not isinstance(generator, WalkingPatternGenerator):
+        return None
+    return float(np.median(generator.planner.cpu_times) * 1e3)
+
+
+def walk_report(scenario: WalkScenario, sim: Simulation, result: RunResult,
+                kin: tracking.Kinematics | None = None) -> dict:
+    """The `walk` command's metrics of a finished walk: fall, distance, CoM tracking,
+    landing error, timings. `kin`: the logged states' kinematics, if already computed."""
+    kin = tracking.kinematics(result.state) if kin is None else kin
+    steps = tracking.landings(result.references)
+    settle = int(sim.double_support_s / 2 / LOG_PERIOD)
+    landing = tracking.landing_errors(kin.soles, steps, settle)
+    distance = tracking.travelled_distance(kin.soles, steps, settle)
+    stepping = tracking.stepping_time(result.references, LOG_PERIOD)
+    return {
+        "fell": result.fell,
+        "path": scenario.path,
+        "speed_mps": scenario.speed_mps,
+        "distance_m": distance,
+        "mean_speed_mps": distance / stepping if stepping > 0 else 0.0,
+        "sustained_speed_mps": tracking.sustained_speed(kin.com, LOG_PERIOD),
+        "com_tracking_rmse_m": tracking.com_rmse(kin.com, result.references),
+        "foot_landing_error_max_m": float(landing.max()) if len(landing) else 0.0,
+        "qp_failures": result.qp_failures,
+        "realtime_factor": result.realtime_factor,
+        "generator": scenario.generator,
+        "nmpc_ms_median": _nmpc_ms_median(sim.generator),
+        "wbc_ms_median": result.wbc_ms_median,
+        "steps": len(steps),
+        "duration_s": result.duration_s,
+    }

@@ -9,9 +9,8 @@ import pandas as pd
 from drake_carry import runs, tracking
 from drake_carry.errors import BadInput
 from drake_carry.files import atomic_write
-from drake_carry.scenarios import GENERATORS, LOG_PERIOD, WalkScenario, build_walk_diagram, load_scenario
+from drake_carry.scenarios import GENERATORS, WalkScenario, build_walk_diagram, load_scenario
 from drake_carry.systems.fixed_footstep_walker import PATHS
-from drake_carry.systems.walking_pattern_generator import WalkingPatternGenerator
 
 CSV_COLUMNS = ["t", "com_x", "com_y", "com_z", "com_ref_x", "com_ref_y", "com_ref_z",
                "lf_x", "lf_y", "rf_x", "rf_y", "lf_fz", "rf_fz", "pelvis_z"]
@@ -52,40 +51,12 @@ def _camera(references: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
     return target + [0.3 * span, -1.2 * span - 1.0, 0.5 + 0.3 * span], target
 
 
-def _nmpc_ms_median(generator) -> float | None:
-    """Median CPU time of the NMPC iterations (None for the stand-in walker)."""
-    if not isinstance(generator, WalkingPatternGenerator):
-        return None
-    return float(np.median(generator.planner.cpu_times) * 1e3)
-
-
 def run(args: argparse.Namespace) -> tuple[dict, str]:
     scenario = _scenario(args)
     sim = build_walk_diagram(scenario, html=args.html is not None, foot_forces=args.csv is not None)
     result = runs.run(sim, sim.duration_s, args.html, view=_camera)
     kin = tracking.kinematics(result.state)
-    steps = tracking.landings(result.references)
-    settle = int(sim.double_support_s / 2 / LOG_PERIOD)
-    landing = tracking.landing_errors(kin.soles, steps, settle)
-    distance = tracking.travelled_distance(kin.soles, steps, settle)
-    stepping = tracking.stepping_time(result.references, LOG_PERIOD)
-    report = {
-        "fell": result.fell,
-        "path": scenario.path,
-        "speed_mps": scenario.speed_mps,
-        "distance_m": distance,
-        "mean_speed_mps": distance / stepping if stepping > 0 else 0.0,
-        "sustained_speed_mps": tracking.sustained_speed(kin.com, LOG_PERIOD),
-        "com_tracking_rmse_m": tracking.com_rmse(kin.com, result.references),
-        "foot_landing_error_max_m": float(landing.max()) if len(landing) else 0.0,
-        "qp_failures": result.qp_failures,
-        "realtime_factor": result.realtime_factor,
-        "generator": scenario.generator,
-        "nmpc_ms_median": _nmpc_ms_median(sim.generator),
-        "wbc_ms_median": result.wbc_ms_median,
-        "steps": len(steps),
-        "duration_s": result.duration_s,
-    }
+    report = runs.walk_report(scenario, sim, result, kin)
     if args.csv:
         reference = result.references["com_reference"][:3]
         columns = [result.t, *kin.com.T, *reference, *kin.soles[0, :, :2].T, *kin.soles[1, :, :2].T,
@@ -96,7 +67,7 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
         report["html_bytes"] = result.html_bytes
     text = (
         f"walk {scenario.path} at {scenario.speed_mps:g} m/s: {'FELL' if result.fell else 'stayed up'}, "
-        f"{distance:.2f} m in {len(steps)} steps ({report['mean_speed_mps']:.2f} m/s mean, {report['sustained_speed_mps']:.2f} over 2 s), CoM RMSE {report['com_tracking_rmse_m'] * 100:.2f} cm, "
+        f"{report['distance_m']:.2f} m in {report['steps']} steps ({report['mean_speed_mps']:.2f} m/s mean, {report['sustained_speed_mps']:.2f} over 2 s), CoM RMSE {report['com_tracking_rmse_m'] * 100:.2f} cm, "
         f"worst landing {report['foot_landing_error_max_m'] * 100:.2f} cm, {result.qp_failures} QP failures, "
         f"controller tick {result.wbc_ms_median:.3f} ms median, real-time factor {result.realtime_factor:.2f}"
     )
