@@ -3,9 +3,12 @@ import math
 import subprocess
 import sys
 
+import numpy as np
+
 from drake_carry.data import Dataset
 from drake_carry.report import ReportContext
 from drake_carry.report.model import section_weights
+from drake_carry.report.prediction import chord_deviation, most_curved
 from tests.conftest import straight_poses, write_durations, write_mean_file
 
 TABLE_I = "Prediction accuracy (Table I)"
@@ -82,3 +85,15 @@ def test_weights_that_do_not_load_are_named_with_the_reason(tmp_path, synthetic_
     assert "neither" in numbers["gone"]["unavailable"]
     assert all("alpha" in numbers[name] or "unavailable" in numbers[name]
                for name in ("fitted", "fitted-timed"))
+
+
+def test_the_fig_7_trajectory_is_the_least_straight(tmp_path):
+    write_mean_file(tmp_path, "d1_p4_gris_1", straight_poses([0, 0, 0], [3, 0, 0]))
+    arc = straight_poses([0, 0, 0], [3, 0, 0])
+    arc[:, 1] = 0.4 * np.sin(np.pi * arc[:, 0] / 3)  # 0.4 m off the chord mid-way
+    write_mean_file(tmp_path, "d1_p5_gris_1", arc)
+    write_durations(tmp_path, {"d1_p4_gris_1": 8.0, "d1_p5_gris_1": 8.0})
+    trajectories = Dataset(tmp_path).trajectories()
+    assert chord_deviation(trajectories[0]) < 1e-9
+    assert abs(chord_deviation(trajectories[1]) - 0.4) < 1e-3
+    assert most_curved(trajectories).name == "d1_p5_gris_1"

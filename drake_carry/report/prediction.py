@@ -31,15 +31,22 @@ def section_table_i(context: ReportContext) -> Section:
     return Section(text + "\n\n" + table_i_markdown(rows), numbers)
 
 
-def most_turning(trajectories: list[MeanTrajectory]) -> MeanTrajectory:
-    """The mean path whose table turns the most between its end poses."""
-    return max(trajectories, key=lambda t: abs(t.table[-1, 2] - t.table[0, 2]))
+def chord_deviation(trajectory: MeanTrajectory) -> float:
+    """The table's largest distance (m) from the straight line between its end positions."""
+    xy = trajectory.table[:, :2] - trajectory.table[0, :2]
+    chord = xy[-1] / max(float(np.linalg.norm(xy[-1])), 1e-9)
+    return float(np.abs(xy[:, 0] * chord[1] - xy[:, 1] * chord[0]).max())
+
+
+def most_curved(trajectories: list[MeanTrajectory]) -> MeanTrajectory:
+    """The mean path that strays the furthest from its chord (the least straight)."""
+    return max(trajectories, key=chord_deviation)
 
 
 def section_prediction_figure(context: ReportContext) -> Section:
     """Predictions at a few instants of one trajectory over its measured paths."""
     trajectories = context.data.trajectories()
-    trajectory = trajectories[0] if context.quick else most_turning(trajectories)
+    trajectory = trajectories[0] if context.quick else most_curved(trajectories)
     n0, n_oc = FIGURE_SIZES
     _, scores, records = assess([trajectory], n0, n_oc, PAPER_WEIGHTS)
     if not scores:
