@@ -54,6 +54,8 @@ def section_walk(context: ReportContext) -> Section:
     sim = build_walk_diagram(WALK)
     metrics = runs.walk_report(WALK, sim, runs.run(sim, sim.duration_s))
     rows = [("fell", metrics["fell"]), ("distance (m)", metrics["distance_m"]),
+            ("mean speed over the stepping time (m/s)", metrics["mean_speed_mps"]),
+            ("best 2 s CoM speed (m/s)", metrics["sustained_speed_mps"]),
             ("CoM tracking RMSE (mm)", metrics["com_tracking_rmse_m"] * 1e3),
             ("worst foot landing error (mm)", metrics["foot_landing_error_max_m"] * 1e3),
             ("steps", metrics["steps"]), ("QP failures", metrics["qp_failures"]),
