@@ -107,11 +107,8 @@ def _nmpc_ms_median(generator) -> float | None:
     return float(np.median(generator.planner.cpu_times) * 1e3)
 
 
-def walk_report(scenario: WalkScenario, sim: Simulation, result: RunResult,
-                kin: tracking.Kinematics | None = None) -> dict:
-    """The `walk` command's metrics of a finished walk: fall, distance, CoM tracking,
-    landing error, timings. `kin`: the logged states' kinematics, if already computed."""
-    kin = tracking.kinematics(result.state) if kin is None else kin
+def walking_metrics(sim: Simulation, result: RunResult, kin: tracking.Kinematics) -> dict:
+    """Fall, distance, speeds, CoM tracking, landing error and timings of a simulated walk."""
     steps = tracking.landings(result.references)
     settle = int(sim.double_support_s / 2 / LOG_PERIOD)
     landing = tracking.landing_errors(kin.soles, steps, settle)
@@ -119,8 +116,6 @@ def walk_report(scenario: WalkScenario, sim: Simulation, result: RunResult,
     stepping = tracking.stepping_time(result.references, LOG_PERIOD)
     return {
         "fell": result.fell,
-        "path": scenario.path,
-        "speed_mps": scenario.speed_mps,
         "distance_m": distance,
         "mean_speed_mps": distance / stepping if stepping > 0 else 0.0,
         "sustained_speed_mps": tracking.sustained_speed(kin.com, LOG_PERIOD),
@@ -128,9 +123,17 @@ def walk_report(scenario: WalkScenario, sim: Simulation, result: RunResult,
         "foot_landing_error_max_m": float(landing.max()) if len(landing) else 0.0,
         "qp_failures": result.qp_failures,
         "realtime_factor": result.realtime_factor,
-        "generator": scenario.generator,
         "nmpc_ms_median": _nmpc_ms_median(sim.generator),
         "wbc_ms_median": result.wbc_ms_median,
         "steps": len(steps),
         "duration_s": result.duration_s,
     }
+
+
+def walk_report(scenario: WalkScenario, sim: Simulation, result: RunResult,
+                kin: tracking.Kinematics | None = None) -> dict:
+    """The `walk` command's metrics of a finished walk (see `walking_metrics`).
+    `kin`: the logged states' kinematics, if already computed."""
+    kin = tracking.kinematics(result.state) if kin is None else kin
+    return {"path": scenario.path, "speed_mps": scenario.speed_mps,
+            "generator": scenario.generator, **walking_metrics(sim, result, kin)}

@@ -88,7 +88,7 @@ class Simulation:
     finished: Callable[[Context], bool] | None = None  # the walk is over (root context)
 
 
-def _initial_feet_and_com():
+def initial_feet_and_com():
     """Sole xy, yaw and CoM of the default (half-sitting) posture."""
     model = load_model_config()
     plant = build_control_plant(model)
@@ -104,7 +104,7 @@ def _initial_feet_and_com():
 def make_plan(path: str, distance: float, speed: float, gait: GaitConfig) -> WalkPlan:
     """The stand-in walker's plan from the half-sitting stance."""
     gait = gait_for_speed(gait, path, speed)
-    feet_xy, feet_yaw, com = _initial_feet_and_com()
+    feet_xy, feet_yaw, com = initial_feet_and_com()
     half_width = (feet_xy[0, 1] - feet_xy[1, 1]) / 2
     steps = plan_footsteps(path, distance, speed, half_width, gait)
     origin = feet_xy.mean(axis=0)
@@ -115,7 +115,7 @@ def make_plan(path: str, distance: float, speed: float, gait: GaitConfig) -> Wal
 def robot_walking_config(name_or_path: str) -> WalkingConfig:
     """A walking config with TALOS's half-sitting CoM height and foot separation."""
     config = load_walking_config(name_or_path)
-    feet_xy, _, com = _initial_feet_and_com()
+    feet_xy, _, com = initial_feet_and_com()
     config.com_height_m = float(com[2])
     config.foot_separation_m = float(feet_xy[0, 1] - feet_xy[1, 1])
     return config.validate()
@@ -123,29 +123,39 @@ def robot_walking_config(name_or_path: str) -> WalkingConfig:
 
 def walk_reference(scenario: "WalkScenario", config: WalkingConfig) -> ReferencePath:
     """The scenario's path from the half-sitting stance, after the initial double support."""
-    feet_xy, _, _ = _initial_feet_and_com()
+    feet_xy, _, _ = initial_feet_and_com()
     return standard_path(scenario.path, scenario.speed_mps, config.initial_double_support_s,
                          length=scenario.distance_m, origin=feet_xy.mean(axis=0))
 
 
-def _build(generator: LeafSystem, duration_s: float, double_support_s: float,
+# Wires what feeds the generator's inputs; returns extra 1 kHz logs by name.
+Feed = Callable[[DiagramBuilder, LeafSystem], dict[str, VectorLogSink]]
+
+
+def constant_reference(reference: ReferencePath) -> Feed:
+    """Feed the generator's `reference_path` a fixed path."""
+    def feed(builder: DiagramBuilder, generator: LeafSystem) -> dict[str, VectorLogSink]:
+        source = builder.AddSystem(ConstantValueSource(AbstractValue.Make(reference)))
+        builder.Connect(source.get_output_port(), generator.GetInputPort("reference_path"))
+        return {}
+    return feed
+
+
+def build_simulation(generator: LeafSystem, duration_s: float, double_support_s: float,
            push: StandScenario | None, html: bool, foot_forces: bool,
-           reference: ReferencePath | None = None,
+           feed: Feed | None = None,
            finished: Callable[[Context], bool] | None = None) -> Simulation:
-    """The plant, controller and `generator` (fed `reference` if given), with loggers."""
+    """The plant, controller and `generator` (its inputs wired by `feed`), with loggers."""
     builder = DiagramBuilder()
     plant, scene_graph, talos = add_talos_world(builder)
     plant.Finalize()
     model = load_model_config()
     controller = builder.AddSystem(WholeBodyController(build_control_plant(model), model))
     builder.AddSystem(generator)
-    if reference is not None:
-        source = builder.AddSystem(ConstantValueSource(AbstractValue.Make(reference)))
-        builder.Connect(source.get_output_port(), generator.GetInputPort("reference_path"))
-    reference_logs = {}
+    reference_logs = {} if feed is None else feed(builder, generator)
     for name in REFERENCE_PORTS:
         builder.Connect(generator.GetOutputPort(name), controller.GetInputPort(name))
-        reference_logs[name] = _log(builder, generator.GetOutputPort(name))
+        reference_logs[name] = log_port(builder, generator.GetOutputPort(name))
     builder.Connect(plant.get_state_output_port(talos), controller.GetInputPort("plant_state"))
     builder.Connect(controller.GetOutputPort("actuation"), plant.get_actuation_input_port(talos))
     if push is not None and push.push_force_n:
@@ -159,9 +169,9 @@ def _build(generator: LeafSystem, duration_s: float, double_support_s: float,
         soles = (model.left_sole_frame, model.right_sole_frame)
         sensor = builder.AddSystem(FootForceSensor(*[plant.GetFrameByName(f, talos).body().index() for f in soles]))
         builder.Connect(plant.get_contact_results_output_port(), sensor.get_input_port())
-        foot_force_log = _log(builder, sensor.get_output_port())
-    state_log = _log(builder, plant.get_state_output_port(talos))
-    status_log = _log(builder, controller.GetOutputPort("status"))
+        foot_force_log = log_port(builder, sensor.get_output_port())
+    state_log = log_port(builder, plant.get_state_output_port(talos))
+    status_log = log_port(builder, controller.GetOutputPort("status"))
     meshcat = replay.add_recorder(builder, scene_graph) if html else None
     return Simulation(
         builder.Build(), plant, talos, controller, state_log, status_log, foot_force_log,
@@ -169,7 +179,7 @@ def _build(generator: LeafSystem, duration_s: float, double_support_s: float,
     )
 
 
-def _log(builder: DiagramBuilder, port) -> VectorLogSink:
+def log_port(builder: DiagramBuilder, port) -> VectorLogSink:
     """A 1 kHz logger of a vector output port."""
     log = builder.AddSystem(VectorLogSink(port.size(), LOG_PERIOD))
     builder.Connect(port, log.get_input_port())
@@ -180,7 +190,7 @@ def build_stand_diagram(scenario: StandScenario, html: bool = False, foot_forces
     """TALOS standing still under the whole-body controller, with an optional push."""
     gait = GaitConfig(start_s=scenario.duration_s, end_s=0.0)
     plan = make_plan("stand", 0.0, 0.0, gait)
-    return _build(FixedFootstepWalker(plan), float(plan.t[-1]), gait.double_support_s, scenario,
+    return build_simulation(FixedFootstepWalker(plan), float(plan.t[-1]), gait.double_support_s, scenario,
                   html, foot_forces)
 
 
@@ -192,10 +202,11 @@ def build_walk_diagram(scenario: WalkScenario, html: bool = False, foot_forces: 
     if scenario.generator == "fixed":
         plan = make_plan(scenario.path, scenario.distance_m, scenario.speed_mps, scenario.gait)
         ds = gait_for_speed(scenario.gait, scenario.path, scenario.speed_mps).double_support_s
-        return _build(FixedFootstepWalker(plan), float(plan.t[-1]), ds, None, html, foot_forces)
+        return build_simulation(FixedFootstepWalker(plan), float(plan.t[-1]), ds, None, html, foot_forces)
     config = robot_walking_config(scenario.walking_config)
     reference = walk_reference(scenario, config)
     generator = WalkingPatternGenerator(config, stop_at_path_end=True)
     cap = reference.end_time + (MAX_EXTRA_STEPS + 3) * config.step_duration_s
-    return _build(generator, cap, config.double_support_s, None, html, foot_forces, reference,
+    return build_simulation(generator, cap, config.double_support_s, None, html, foot_forces,
+                  constant_reference(reference),
                   lambda root: generator.finished(generator.GetMyContextFromRoot(root)))

@@ -42,7 +42,9 @@ class TablePredictor(LeafSystem):
     (`PredictorStatus`, failure count, solve ms). Updates every `settings.step` s."""
 
     def __init__(self, settings: PredictionSettings = PredictionSettings(),
-                 weights: CostWeights = PAPER_WEIGHTS) -> None:
+                 weights: CostWeights = PAPER_WEIGHTS,
+                 initial_pose: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> None:
+        """`initial_pose`: what `predicted_path` holds before the first update."""
         super().__init__()
         self.settings = settings
         self.predictor = PathPredictor(settings, weights)
@@ -51,7 +53,8 @@ class TablePredictor(LeafSystem):
         self._window = self.DeclareDiscreteState(3 * settings.n0)
         # received poses, status code, failures, solve ms, warm start valid, path start time
         self._counters = self.DeclareDiscreteState(6)
-        self._path = self.DeclareDiscreteState(3 * self.n_points)
+        self._path = self.DeclareDiscreteState(np.tile(np.asarray(initial_pose, float),
+                                                       self.n_points))
         self._solution = self.DeclareDiscreteState(self.predictor.layout.size)
         self.DeclarePeriodicDiscreteUpdateEvent(settings.step, 0.0, self._update)
         self.DeclareAbstractOutputPort("predicted_path",

@@ -78,6 +78,24 @@ class ReferencePath:
         return float(np.linalg.norm(np.diff(xy, axis=0), axis=1).sum())
 
 
+def planar_transform(poses: np.ndarray, frame_pose) -> np.ndarray:
+    """Poses (n, 3) given in a frame whose pose in world is `frame_pose` (x, y, theta),
+    expressed in world."""
+    x, y, theta = frame_pose
+    c, s = math.cos(theta), math.sin(theta)
+    poses = np.asarray(poses, dtype=float)
+    return np.column_stack([x + c * poses[:, 0] - s * poses[:, 1],
+                            y + s * poses[:, 0] + c * poses[:, 1], poses[:, 2] + theta])
+
+
+def relative_pose(pose, frame_pose) -> np.ndarray:
+    """`pose` (x, y, theta) in world, expressed in the frame at `frame_pose`."""
+    x, y, theta = frame_pose
+    c, s = math.cos(theta), math.sin(theta)
+    dx, dy = pose[0] - x, pose[1] - y
+    return np.array([c * dx + s * dy, -s * dx + c * dy, pose[2] - theta])
+
+
 def offset_path(path: ReferencePath, offset, t_from: float | None = None,
                 step_s: float = 0.05) -> tuple[np.ndarray, np.ndarray]:
     """(times, poses (n, 3)) of `path` from `t_from` to its end, each pose moved by

@@ -1,0 +1,62 @@
+"""`drake-carry follow`: TALOS walks its partner's side of a replayed carriage, guided by
+the table predictor (TrajectoryReplay -> TablePredictor -> RobotPathAdapter -> NMPC WPG ->
+whole-body controller -> plant)."""
+
+import argparse
+
+import numpy as np
+
+from drake_carry import runs
+from drake_carry.commands.common import add_data_argument, add_weights_argument, dataset
+from drake_carry.following import FollowScenario, build_follow_diagram, follow_report
+from drake_carry.scenarios import load_scenario
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    add_data_argument(parser)
+    add_weights_argument(parser)
+    parser.set_defaults(weights=None)
+    parser.add_argument("--trajectory", help="mean trajectory to replay (default from "
+                                             "diagrams/follow.yaml)")
+    parser.add_argument("--robot-side", type=int, choices=(1, 2),
+                        help="the subject whose place TALOS takes")
+    parser.add_argument("--n0", type=int, help="measured table poses the predictor fits")
+    parser.add_argument("--noc", type=int, help="predictor nodes in all (N_OC > N0)")
+    parser.add_argument("--config", help="NMPC walking config: carry (default), fast, paper or a YAML file")
+    parser.add_argument("--html", help="write a self-contained Meshcat replay here")
+
+
+def _scenario(args: argparse.Namespace) -> FollowScenario:
+    scenario: FollowScenario = load_scenario(FollowScenario, "follow")
+    overrides = {"trajectory": args.trajectory, "robot_side": args.robot_side, "n0": args.n0,
+                 "n_oc": args.noc, "weights": args.weights, "walking_config": args.config}
+    for name, value in overrides.items():
+        if value is not None:
+            setattr(scenario, name, value)
+    return scenario.validate()
+
+
+def _view(references: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """From the side of the replayed table path, its whole length in view."""
+    table = references["table_pose"][:2]
+    start, end = table[:, 0], table[:, -1]
+    span = max(float(np.linalg.norm(end - start)), 1.0)
+    target = np.array([*(start + end) / 2, 0.6])
+    return target + [1.2 * span + 1.0, 0.3 * span, 0.5 + 0.3 * span], target
+
+
+def run(args: argparse.Namespace) -> tuple[dict, str]:
+    scenario = _scenario(args)
+    sim, moved = build_follow_diagram(scenario, dataset(args), html=args.html is not None)
+    result = runs.run(sim, sim.duration_s, args.html, view=_view)
+    report = follow_report(scenario, moved, sim, result)
+    if args.html:
+        report["html_bytes"] = result.html_bytes
+    text = (f"follow {scenario.trajectory} as subject {scenario.robot_side} "
+            f"(N0={scenario.n0}, N_OC={scenario.n_oc}): "
+            f"{'FELL' if result.fell else 'stayed up'}, {report['distance_m']:.2f} m in "
+            f"{report['steps']} steps; gap to its grip spot {report['grip_gap_rmse_m']:.2f} m RMSE, "
+            f"{report['grip_gap_max_m']:.2f} m max, {report['grip_gap_final_m']:.2f} m at the end "
+            f"(to the subject {report['partner_gap_rmse_m']:.2f} m RMSE); {report['predictor_failures']} predictor and {report['qp_failures']} QP "
+            f"failures; real-time factor {report['realtime_factor']:.2f}")
+    return report, text

@@ -1,0 +1,142 @@
+"""The follow scenario: TALOS walks its partner's side of a replayed human-human
+carriage, guided by the table predictor, as in the paper's coupling (no physical table
+yet): TrajectoryReplay -> TablePredictor -> PredictedPathReference -> RobotPathAdapter
+-> WalkingPatternGenerator -> WholeBodyController -> plant.
+
+The replayed trajectory is moved rigidly so that the subject the robot replaces starts
+at the robot's half-sitting stance; the robot keeps that subject's pose in the
+table frame at the start (its grip), and is scored against the subject's measured path.
+"""
+
+
+import dataclasses
+import math
+
+import numpy as np
+from pydrake.systems.framework import DiagramBuilder, LeafSystem
+
+from drake_carry import tracking
+from drake_carry.data import Dataset, MeanTrajectory
+from drake_carry.errors import BadInput
+from drake_carry.runs import RunResult, walking_metrics
+from drake_carry.scenarios import (Simulation, build_simulation, initial_feet_and_com, log_port,
+                                   robot_walking_config)
+from drake_carry.systems.predicted_path_reference import PredictedPathReference
+from drake_carry.systems.robot_path_adapter import RobotPathAdapter
+from drake_carry.systems.table_predictor import TablePredictor
+from drake_carry.systems.trajectory_replay import TrajectoryReplay
+from drake_carry.systems.walking_pattern_generator import WalkingPatternGenerator
+from drake_carry.table_model.prediction import PredictionSettings
+from drake_carry.table_model.weights import load_weights
+from drake_carry.walking.reference_paths import planar_transform, relative_pose
+
+
+@dataclasses.dataclass
+class FollowScenario:
+    """Which carriage to replay, which subject the robot replaces, and the predictor."""
+
+    trajectory: str = "d2_p7_jaune_1"
+    robot_side: int = 1        # the subject (1 or 2) whose place the robot takes
+    n0: int = 50               # measured table poses the predictor fits
+    n_oc: int = 150            # nodes in all: n_oc - n0 predicted, one per sample
+    weights: str = "paper"
+    walking_config: str = "carry"
+    settle_s: float = 2.0      # simulated after the replay has ended
+
+    def validate(self) -> "FollowScenario":
+        if self.robot_side not in (1, 2):
+            raise BadInput(f"robot side must be 1 or 2, got {self.robot_side}")
+        if not 2 <= self.n0 < self.n_oc:
+            raise BadInput(f"need 2 <= N0 < N_OC, got N0={self.n0}, N_OC={self.n_oc}")
+        if not (math.isfinite(self.settle_s) and self.settle_s >= 0):
+            raise BadInput(f"settle time must be >= 0 s, got {self.settle_s}")
+        return self
+
+
+def _wrap(angle: float) -> float:
+    return float((angle + math.pi) % (2 * math.pi) - math.pi)
+
+
+def grip_offset(trajectory: MeanTrajectory, side: int) -> tuple[float, float, float]:
+    """The subject's pose (forward, left, yaw) in the table frame at the start."""
+    forward, left, yaw = relative_pose(getattr(trajectory, f"subject{side}")[0],
+                                       trajectory.table[0])
+    return float(forward), float(left), _wrap(yaw)
+
+
+def moved_to_robot(trajectory: MeanTrajectory, side: int, stance) -> MeanTrajectory:
+    """The trajectory moved rigidly so that subject `side` starts at `stance` (x, y, yaw)."""
+    start = getattr(trajectory, f"subject{side}")[0]
+
+    def move(poses: np.ndarray) -> np.ndarray:
+        relative = np.array([relative_pose(p, start) for p in poses])
+        return planar_transform(relative, stance)
+
+    return dataclasses.replace(trajectory, table=move(trajectory.table),
+                               subject1=move(trajectory.subject1),
+                               subject2=move(trajectory.subject2))
+
+
+def build_follow_diagram(scenario: FollowScenario, data: Dataset, html: bool = False
+                         ) -> tuple[Simulation, MeanTrajectory]:
+    """The follow Diagram and the (moved) trajectory it replays."""
+    scenario.validate()
+    measured = data.trajectory(scenario.trajectory)
+    feet_xy, _, _ = initial_feet_and_com()
+    moved = moved_to_robot(measured, scenario.robot_side, (*feet_xy.mean(axis=0), 0.0))
+    settings = PredictionSettings(n0=scenario.n0, n_oc=scenario.n_oc, step=moved.dt)
+    offset = grip_offset(measured, scenario.robot_side)
+    weights = load_weights(scenario.weights)
+
+    def feed(builder: DiagramBuilder, generator: LeafSystem) -> dict:
+        replay = builder.AddSystem(TrajectoryReplay(moved))
+        predictor = builder.AddSystem(TablePredictor(settings, weights, moved.table[0]))
+        to_reference = builder.AddSystem(PredictedPathReference(predictor.n_points))
+        adapter = builder.AddSystem(RobotPathAdapter(offset))
+        builder.Connect(replay.GetOutputPort("table_pose"), predictor.GetInputPort("table_pose"))
+        builder.Connect(predictor.GetOutputPort("predicted_path"),
+                        to_reference.GetInputPort("predicted_path"))
+        builder.Connect(to_reference.GetOutputPort("table_path"),
+                        adapter.GetInputPort("table_path"))
+        builder.Connect(adapter.GetOutputPort("reference_path"),
+                        generator.GetInputPort("reference_path"))
+        return {"table_pose": log_port(builder, replay.GetOutputPort("table_pose")),
+                "partner_pose": log_port(
+                    builder, replay.GetOutputPort(f"subject{scenario.robot_side}_pose")),
+                "predictor_status": log_port(builder, predictor.GetOutputPort("status"))}
+
+    config = robot_walking_config(scenario.walking_config)
+    generator = WalkingPatternGenerator(config)
+    duration = float(moved.t[-1]) + scenario.settle_s
+    return build_simulation(generator, duration, config.double_support_s, None, html, False,
+                            feed), moved
+
+
+def follow_report(scenario: FollowScenario, moved: MeanTrajectory, sim: Simulation,
+                  result: RunResult) -> dict:
+    """Walking metrics; how far the robot's CoM was from the replaced subject (partner
+    gap) and from its grip spot beside the measured table (grip gap: the lag of the
+    predictor-led walk), horizontal distances over time; the predictor's health."""
+    kin = tracking.kinematics(result.state)
+    partner = result.references["partner_pose"][:2].T
+    gap = np.linalg.norm(kin.com[:, :2] - partner, axis=1)
+    table = result.references["table_pose"].T
+    forward, left, _ = grip_offset(moved, scenario.robot_side)
+    c, s = np.cos(table[:, 2]), np.sin(table[:, 2])
+    target = table[:, :2] + np.column_stack([c * forward - s * left, s * forward + c * left])
+    lag = np.linalg.norm(kin.com[:, :2] - target, axis=1)
+    status = result.references["predictor_status"]
+    return {
+        "trajectory": scenario.trajectory, "robot_side": scenario.robot_side,
+        "n0": scenario.n0, "noc": scenario.n_oc,
+        **walking_metrics(sim, result, kin),
+        "partner_gap_rmse_m": float(np.sqrt(np.mean(gap**2))),
+        "partner_gap_max_m": float(gap.max()),
+        "partner_gap_final_m": float(gap[-1]),
+        "grip_gap_rmse_m": float(np.sqrt(np.mean(lag**2))),
+        "grip_gap_max_m": float(lag.max()),
+        "grip_gap_final_m": float(lag[-1]),
+        "predictor_failures": int(status[1, -1]),
+        "prediction_ms_median": float(np.median(status[2][status[2] > 0]))
+        if np.any(status[2] > 0) else 0.0,
+    }

@@ -1,0 +1,95 @@
+import math
+
+import numpy as np
+import pytest
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantValueSource
+
+from drake_carry import runs
+from drake_carry.data import Dataset
+from drake_carry.errors import BadInput
+from drake_carry.following import (FollowScenario, build_follow_diagram, follow_report,
+                                   grip_offset, moved_to_robot)
+from drake_carry.systems.predicted_path_reference import PredictedPathReference
+from drake_carry.systems.table_predictor import TablePredictor
+from drake_carry.table_model.prediction import PredictedPath, PredictionSettings
+from drake_carry.walking.reference_paths import planar_transform, relative_pose
+
+
+def test_relative_pose_inverts_planar_transform():
+    frame = (1.0, -2.0, 0.7)
+    poses = np.array([[0.3, 0.4, 0.1], [-1.0, 2.0, -3.0]])
+    world = planar_transform(poses, frame)
+    back = np.array([relative_pose(p, frame) for p in world])
+    assert back == pytest.approx(poses)
+    assert planar_transform([[1.0, 0.0, 0.0]], (0, 0, math.pi / 2))[0] == pytest.approx(
+        [0, 1, math.pi / 2])
+
+
+def test_the_moved_trajectory_starts_the_subject_at_the_stance(shared_data):
+    measured = Dataset(shared_data).trajectory("d1_p4_gris_1")
+    stance = (0.1, -0.2, 0.0)
+    for side in (1, 2):
+        moved = moved_to_robot(measured, side, stance)
+        assert getattr(moved, f"subject{side}")[0] == pytest.approx(stance, abs=1e-12)
+        # a rigid move: the grip in the table frame and the path lengths are unchanged
+        assert grip_offset(moved, side) == pytest.approx(grip_offset(measured, side))
+        length = lambda p: np.linalg.norm(np.diff(p[:, :2], axis=0), axis=1).sum()
+        assert length(moved.table) == pytest.approx(length(measured.table))
+    forward, _, yaw = grip_offset(measured, 1)
+    assert forward > 0.5 and abs(abs(yaw) - math.pi) < 0.5  # in front, facing the table
+
+
+def test_predicted_path_reference_ports_and_values():
+    system = PredictedPathReference(n_points=3)
+    builder = DiagramBuilder()
+    path = PredictedPath(t=np.array([1.0, 1.1, 1.2]),
+                         poses=np.array([[0, 0, 0], [0.1, 0, 0.1], [0.2, 0, 0.2]]))
+    source = builder.AddSystem(ConstantValueSource(AbstractValue.Make(path)))
+    builder.AddSystem(system)
+    builder.Connect(source.get_output_port(), system.GetInputPort("predicted_path"))
+    diagram = builder.Build()
+    context = system.GetMyContextFromRoot(diagram.CreateDefaultContext())
+    reference = system.GetOutputPort("table_path").Eval(context)
+    assert (reference.start_time, reference.end_time) == pytest.approx((1.0, 1.2))
+    assert reference.pose(1.1) == pytest.approx([0.1, 0, 0.1])
+
+
+def test_the_predictor_holds_its_initial_pose_before_any_update():
+    predictor = TablePredictor(PredictionSettings(n0=5, n_oc=10), initial_pose=(1.0, 2.0, 3.0))
+    context = predictor.CreateDefaultContext()
+    path = predictor.GetOutputPort("predicted_path").Eval(context)
+    assert np.all(path.poses == [1.0, 2.0, 3.0]) and len(path.poses) == 6
+
+
+@pytest.mark.parametrize("changes", [{"robot_side": 3}, {"n0": 100, "n_oc": 100},
+                                     {"settle_s": -1.0}])
+def test_bad_follow_scenarios_are_rejected(changes):
+    scenario = FollowScenario(**changes)
+    with pytest.raises(BadInput):
+        scenario.validate()
+
+
+def test_an_unknown_trajectory_is_bad_input(shared_data):
+    with pytest.raises(BadInput, match="no trajectory"):
+        build_follow_diagram(FollowScenario(trajectory="d9_nowhere_1"), Dataset(shared_data))
+
+
+@pytest.mark.slow
+def test_talos_follows_the_predicted_table_and_stays_up(shared_data):
+    scenario = FollowScenario(trajectory="d2_p7_jaune_1", robot_side=2, settle_s=2.0)
+    sim, moved = build_follow_diagram(scenario, Dataset(shared_data))
+    result = runs.run(sim, sim.duration_s)
+    report = follow_report(scenario, moved, sim, result)
+    assert not report["fell"] and report["qp_failures"] == 0
+    assert report["predictor_failures"] == 0
+    assert report["grip_gap_final_m"] < 0.3  # caught up once the table stopped
+    assert report["distance_m"] > 3.5
+
+
+def test_follow_cli_rejects_n0_not_below_noc(capsys):
+    from drake_carry.cli import main
+
+    assert main(["follow", "--n0", "200", "--noc", "100"]) == 2
+    assert "N0" in capsys.readouterr().err
