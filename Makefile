@@ -18,11 +18,13 @@ $(BENCH_STAMP): $(STAMP)
 	$(PY) -m pip install --quiet -e '.[dev,bench]'
 	touch $(BENCH_STAMP)
 
-# The most complete scenario so far: TALOS walks a 2 m left turn at 0.4 m/s, NMPC walking
-# pattern generator -> whole-body controller -> simulated plant, with a Meshcat replay.
+# The most complete scenario so far: TALOS takes a subject's place in a replayed
+# human-human carriage and walks where the table predictor says the table is going
+# (predictor -> NMPC walking pattern generator -> whole-body controller -> plant),
+# with a Meshcat replay.
 demo: $(STAMP)
 	mkdir -p $(OUT)
-	$(VENV)/bin/drake-carry walk --path turn --speed 0.4 --distance 2 --html $(OUT)/walk.html --csv $(OUT)/walk.csv
+	$(VENV)/bin/drake-carry follow --html $(OUT)/follow.html
 
 test: $(STAMP)
 	$(PY) -m pytest -q -m "not slow"
