@@ -212,8 +212,10 @@ def test_ctrl_c_leaves_a_resumable_log(synthetic, tmp_path):
     log = tmp_path / "log.csv"
     args = ["--data", str(synthetic), "--n-intervals", "12", "--out", str(log), "--quiet",
             "--workers", "2"]
+    # As from a terminal: a background job (e.g. CI under nohup) inherits SIGINT ignored.
     process = subprocess.Popen([sys.executable, "-m", "drake_carry.cli", "ioc", *args,
-                                "--max-evals", "200"], stderr=subprocess.PIPE, text=True)
+                                "--max-evals", "200"], stderr=subprocess.PIPE, text=True,
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline and (not log.exists()
                                            or len(log.read_text().splitlines()) < 5):
