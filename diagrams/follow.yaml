@@ -7,3 +7,5 @@ n_oc: 150
 weights: paper
 walking_config: carry
 settle_s: 2.0
+# The robot turns toward its direction of travel by up to this (rad), as the humans do.
+turn_to_travel_rad: 1.0

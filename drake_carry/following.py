@@ -42,6 +42,7 @@ class FollowScenario:
     weights: str = "paper"
     walking_config: str = "carry"
     settle_s: float = 2.0      # simulated after the replay has ended
+    turn_to_travel_rad: float = 1.0  # the robot turns toward its travel by up to this
 
     def validate(self) -> "FollowScenario":
         if self.robot_side not in (1, 2):
@@ -92,7 +93,8 @@ def build_follow_diagram(scenario: FollowScenario, data: Dataset, html: bool = F
         replay = builder.AddSystem(TrajectoryReplay(moved))
         predictor = builder.AddSystem(TablePredictor(settings, weights, moved.table[0]))
         to_reference = builder.AddSystem(PredictedPathReference(predictor.n_points))
-        adapter = builder.AddSystem(RobotPathAdapter(offset))
+        adapter = builder.AddSystem(RobotPathAdapter(
+            offset, turn_to_travel_rad=scenario.turn_to_travel_rad))
         builder.Connect(replay.GetOutputPort("table_pose"), predictor.GetInputPort("table_pose"))
         builder.Connect(predictor.GetOutputPort("predicted_path"),
                         to_reference.GetInputPort("predicted_path"))

@@ -95,3 +95,17 @@ def test_adapter_feeds_the_walking_pattern_generator():
     assert list(wpg.GetOutputPort("status").Eval(context)) == [1.0, 0.0]
     com = wpg.GetOutputPort("com_reference").Eval(context)
     assert -0.9 < com[0] < 0.0  # walking forward from behind the table
+
+
+def test_turned_toward_travel_limits_and_scales_the_turn():
+    from drake_carry.walking.reference_paths import turned_toward_travel
+
+    t = np.linspace(0, 2, 21)
+    sideways = np.column_stack([0 * t, 0.5 * t, 0 * t])  # 0.5 m/s to the left, facing +x
+    assert turned_toward_travel(t, sideways, 1.0)[:, 2] == pytest.approx(1.0)
+    assert turned_toward_travel(t, sideways, 2.0)[:, 2] == pytest.approx(math.pi / 2)
+    backward = np.column_stack([-0.5 * t, 0.02 * t, 0 * t])  # nearly straight back: keep facing
+    assert np.abs(turned_toward_travel(t, backward, 1.0)[:, 2]).max() < 0.05
+    slow = np.column_stack([0 * t, 0.05 * t, 0 * t])  # 0.05 m/s: a quarter of the full turn
+    assert turned_toward_travel(t, slow, 1.0)[:, 2] == pytest.approx(0.25)
+    assert turned_toward_travel(t, sideways, 0.0) == pytest.approx(sideways)

@@ -13,14 +13,14 @@ fast:
   step_duration_s: 0.8
   double_support_s: 0.2
   initial_double_support_s: 0.8
-# `carry`: quicker 0.6 s steps of at most 0.3 m forward or backward and 0.25 m outward,
-# which TALOS's legs reach at speed while the path turns (0.4 m steps at 0.5 m/s with
-# a sideways component left the swing foot short of its target and TALOS fell).
+# `carry`: quicker 0.5 s steps of at most 0.3 m forward or backward and 0.25 m outward
+# (0.6 m/s at most), which TALOS's legs reach at speed while the path turns (0.4 m steps
+# at 0.5 m/s with a sideways component left the swing foot short and TALOS fell).
 carry:
   period_s: 0.1
   horizon: 16
-  step_duration_s: 0.6
-  double_support_s: 0.15
+  step_duration_s: 0.5
+  double_support_s: 0.1
   initial_double_support_s: 0.8
   reach_forward_m: 0.3
   reach_backward_m: 0.3

@@ -12,7 +12,8 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
-from drake_carry.walking.reference_paths import ReferencePath, offset_path, retime_at_speed
+from drake_carry.walking.reference_paths import (ReferencePath, offset_path, retime_at_speed,
+                                                 turned_toward_travel)
 
 _STILL_MPS = 1e-3
 
@@ -28,8 +29,12 @@ class RobotPathAdapter(LeafSystem):
     path's timing.
     """
 
-    def __init__(self, offset: tuple[float, float, float], turn_radius_m: float = 0.5):
+    def __init__(self, offset: tuple[float, float, float], turn_radius_m: float = 0.5,
+                 turn_to_travel_rad: float = 0.0):
+        """`turn_to_travel_rad` > 0 turns the robot's heading toward its direction of
+        travel by up to that much (see `turned_toward_travel`)."""
         super().__init__()
+        self._turn_to_travel = float(turn_to_travel_rad)
         if len(offset) != 3 or not all(math.isfinite(v) for v in offset):
             raise ValueError(f"offset must be 3 finite numbers, got {offset}")
         self._offset = tuple(float(v) for v in offset)
@@ -44,6 +49,7 @@ class RobotPathAdapter(LeafSystem):
                    speed: float | None) -> ReferencePath:
         """The robot's reference from time t (see the class docstring)."""
         times, poses = offset_path(table_path, self._offset, t_from=t)
+        poses = turned_toward_travel(times, poses, self._turn_to_travel)
         if speed is None:
             if len(times) < 2:
                 times, poses = np.array([t, t + 1.0]), np.vstack([poses[:1], poses[:1]])

@@ -109,6 +109,24 @@ def offset_path(path: ReferencePath, offset, t_from: float | None = None,
     return times, moved
 
 
+def turned_toward_travel(times: np.ndarray, poses: np.ndarray, limit_rad: float,
+                         full_turn_speed: float = 0.2) -> np.ndarray:
+    """Poses (n, 3) whose headings turn toward their direction of travel, forward or
+    backward whichever is nearer, by at most `limit_rad`, scaled down below
+    `full_turn_speed` (m/s): as a person carrying a table turns to walk rather than
+    side-step."""
+    poses = np.array(poses, dtype=float)
+    if limit_rad <= 0 or len(times) < 2:
+        return poses
+    velocity = np.gradient(poses[:, :2], np.asarray(times, dtype=float), axis=0)
+    speed = np.linalg.norm(velocity, axis=1)
+    error = np.arctan2(velocity[:, 1], velocity[:, 0]) - poses[:, 2]
+    error = (error + math.pi) % (2 * math.pi) - math.pi
+    error -= math.pi * np.round(error / math.pi)  # the nearer of forward/backward (ties: forward)
+    poses[:, 2] += np.clip(error, -limit_rad, limit_rad) * np.clip(speed / full_turn_speed, 0, 1)
+    return poses
+
+
 def retime_at_speed(path: ReferencePath | tuple[np.ndarray, np.ndarray], speed: float,
                     start_time: float, turn_radius_m: float = 0.5,
                     step_s: float = 0.05) -> ReferencePath:
