@@ -114,31 +114,55 @@ def build_follow_diagram(scenario: FollowScenario, data: Dataset, html: bool = F
                             feed), moved
 
 
-def follow_report(scenario: FollowScenario, moved: MeanTrajectory, sim: Simulation,
-                  result: RunResult) -> dict:
-    """Walking metrics; how far the robot's CoM was from the replaced subject (partner
-    gap) and from its grip spot beside the measured table (grip gap: the lag of the
-    predictor-led walk), horizontal distances over time; the predictor's health."""
-    kin = tracking.kinematics(result.state)
-    partner = result.references["partner_pose"][:2].T
-    gap = np.linalg.norm(kin.com[:, :2] - partner, axis=1)
+@dataclasses.dataclass(frozen=True)
+class FollowTraces:
+    """What a follow run did, at the 1 kHz log samples (world frame, horizontal)."""
+
+    table: np.ndarray    # (n, 3) replayed table poses
+    partner: np.ndarray  # (n, 2) the subject the robot replaces
+    grip: np.ndarray     # (n, 2) the robot's spot beside the measured table
+    kinematics: tracking.Kinematics  # simulated CoM and soles
+
+    @property
+    def grip_gap(self) -> np.ndarray:
+        return np.linalg.norm(self.kinematics.com[:, :2] - self.grip, axis=1)
+
+    @property
+    def partner_gap(self) -> np.ndarray:
+        return np.linalg.norm(self.kinematics.com[:, :2] - self.partner, axis=1)
+
+
+def follow_traces(scenario: FollowScenario, moved: MeanTrajectory, result: RunResult
+                  ) -> FollowTraces:
+    """The table, partner and grip-spot paths beside the simulated CoM and soles."""
     table = result.references["table_pose"].T
     forward, left, _ = grip_offset(moved, scenario.robot_side)
     c, s = np.cos(table[:, 2]), np.sin(table[:, 2])
-    target = table[:, :2] + np.column_stack([c * forward - s * left, s * forward + c * left])
-    lag = np.linalg.norm(kin.com[:, :2] - target, axis=1)
+    grip = table[:, :2] + np.column_stack([c * forward - s * left, s * forward + c * left])
+    return FollowTraces(table, result.references["partner_pose"][:2].T, grip,
+                        tracking.kinematics(result.state))
+
+
+def _rms(values: np.ndarray) -> float:
+    return float(np.sqrt(np.mean(values**2)))
+
+
+def follow_report(scenario: FollowScenario, sim: Simulation, result: RunResult,
+                  traces: FollowTraces) -> dict:
+    """Walking metrics; how far the robot's CoM was from the replaced subject (partner
+    gap) and from its grip spot beside the measured table (grip gap: the lag of the
+    predictor-led walk), horizontal distances over time; the predictor's health."""
+    grip, partner = traces.grip_gap, traces.partner_gap
     status = result.references["predictor_status"]
+    solved = status[2][status[2] > 0]
     return {
         "trajectory": scenario.trajectory, "robot_side": scenario.robot_side,
         "n0": scenario.n0, "noc": scenario.n_oc,
-        **walking_metrics(sim, result, kin),
-        "partner_gap_rmse_m": float(np.sqrt(np.mean(gap**2))),
-        "partner_gap_max_m": float(gap.max()),
-        "partner_gap_final_m": float(gap[-1]),
-        "grip_gap_rmse_m": float(np.sqrt(np.mean(lag**2))),
-        "grip_gap_max_m": float(lag.max()),
-        "grip_gap_final_m": float(lag[-1]),
+        **walking_metrics(sim, result, traces.kinematics),
+        "partner_gap_rmse_m": _rms(partner), "partner_gap_max_m": float(partner.max()),
+        "partner_gap_final_m": float(partner[-1]),
+        "grip_gap_rmse_m": _rms(grip), "grip_gap_max_m": float(grip.max()),
+        "grip_gap_final_m": float(grip[-1]),
         "predictor_failures": int(status[1, -1]),
-        "prediction_ms_median": float(np.median(status[2][status[2] > 0]))
-        if np.any(status[2] > 0) else 0.0,
+        "prediction_ms_median": float(np.median(solved)) if len(solved) else 0.0,
     }

@@ -71,3 +71,19 @@ def plot_prediction(path: str | os.PathLike, title: str, measured: np.ndarray,
         ax.plot(*predicted[[0, -1], :2].T, color="purple", lw=0.8, ls=":",
                 label="d_pred" if first else None)
     return _save_plan_view(fig, ax, title, path)
+
+
+def plot_follow(path: str | os.PathLike, title: str, table: np.ndarray, partner: np.ndarray,
+                grip: np.ndarray, com: np.ndarray, footsteps: np.ndarray) -> Path:
+    """Top view of a follow run: the replayed table (green, heading arrows), the subject
+    the robot replaces (dashed), the robot's grip spot (orange), its CoM (red) and
+    footsteps (dots)."""
+    fig, ax = plt.subplots(figsize=(6, 5))
+    ax.plot(table[:, 0], table[:, 1], color="green", lw=2, label="table (replayed)")
+    heading_arrows(ax, table, "green", count=8)
+    ax.plot(partner[:, 0], partner[:, 1], color="grey", lw=1, ls="--", label="replaced subject")
+    ax.plot(grip[:, 0], grip[:, 1], color="orange", lw=1.5, label="grip spot beside the table")
+    ax.plot(com[:, 0], com[:, 1], color="red", lw=1.5, label="TALOS CoM (simulated)")
+    if len(footsteps):
+        ax.plot(footsteps[:, 0], footsteps[:, 1], "k.", ms=4, label="footsteps")
+    return _save_plan_view(fig, ax, title, path)

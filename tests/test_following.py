@@ -10,7 +10,7 @@ from drake_carry import runs
 from drake_carry.data import Dataset
 from drake_carry.errors import BadInput
 from drake_carry.following import (FollowScenario, build_follow_diagram, follow_report,
-                                   grip_offset, moved_to_robot)
+                                   follow_traces, grip_offset, moved_to_robot)
 from drake_carry.systems.predicted_path_reference import PredictedPathReference
 from drake_carry.systems.table_predictor import TablePredictor
 from drake_carry.table_model.prediction import PredictedPath, PredictionSettings
@@ -81,7 +81,9 @@ def test_talos_follows_the_predicted_table_and_stays_up(shared_data):
     scenario = FollowScenario(trajectory="d2_p7_jaune_1", robot_side=2, settle_s=2.0)
     sim, moved = build_follow_diagram(scenario, Dataset(shared_data))
     result = runs.run(sim, sim.duration_s)
-    report = follow_report(scenario, moved, sim, result)
+    traces = follow_traces(scenario, moved, result)
+    report = follow_report(scenario, sim, result, traces)
+    assert traces.grip[0] == pytest.approx(traces.partner[0], abs=1e-9)  # starts at its grip
     assert not report["fell"] and report["qp_failures"] == 0
     assert report["predictor_failures"] == 0
     assert report["grip_gap_final_m"] < 0.3  # caught up once the table stopped
@@ -93,3 +95,16 @@ def test_follow_cli_rejects_n0_not_below_noc(capsys):
 
     assert main(["follow", "--n0", "200", "--noc", "100"]) == 2
     assert "N0" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_follow_cli_writes_its_csv_and_plot(shared_data, tmp_path):
+    from drake_carry.cli import main
+    from drake_carry.commands.follow import CSV_COLUMNS
+
+    csv, plots = tmp_path / "follow.csv", tmp_path / "plots"
+    assert main(["follow", "--trajectory", "d2_p7_jaune_1", "--noc", "100", "--csv", str(csv),
+                 "--plots", str(plots), "--json"]) == 0
+    header, *rows = csv.read_text().splitlines()
+    assert header.split(",") == list(CSV_COLUMNS) and len(rows) > 8000
+    assert (plots / "follow.png").stat().st_size > 10_000

@@ -3,13 +3,21 @@ the table predictor (TrajectoryReplay -> TablePredictor -> RobotPathAdapter -> N
 whole-body controller -> plant)."""
 
 import argparse
+from pathlib import Path
 
 import numpy as np
 
 from drake_carry import runs
 from drake_carry.commands.common import add_data_argument, add_weights_argument, dataset
-from drake_carry.following import FollowScenario, build_follow_diagram, follow_report
+from drake_carry import tracking
+from drake_carry.files import atomic_write
+from drake_carry.following import (FollowScenario, FollowTraces, build_follow_diagram,
+                                   follow_report, follow_traces)
+from drake_carry.plotting import plot_follow
 from drake_carry.scenarios import load_scenario
+
+CSV_COLUMNS = ("t", "table_x", "table_y", "table_theta", "partner_x", "partner_y",
+               "grip_x", "grip_y", "com_x", "com_y", "com_z", "lf_x", "lf_y", "rf_x", "rf_y")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -24,6 +32,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--noc", type=int, help="predictor nodes in all (N_OC > N0)")
     parser.add_argument("--config", help="NMPC walking config: carry (default), fast, paper or a YAML file")
     parser.add_argument("--html", help="write a self-contained Meshcat replay here")
+    parser.add_argument("--csv", help=f"write {', '.join(CSV_COLUMNS)} at 1 kHz here")
+    parser.add_argument("--plots", help="write follow.png (top view of the run) in this folder")
 
 
 def _scenario(args: argparse.Namespace) -> FollowScenario:
@@ -45,11 +55,30 @@ def _view(references: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
     return target + [1.2 * span + 1.0, 0.3 * span, 0.5 + 0.3 * span], target
 
 
+def _write_csv(target: str, t: np.ndarray, traces: FollowTraces) -> None:
+    soles = traces.kinematics.soles
+    table = np.column_stack([t, traces.table, traces.partner, traces.grip, traces.kinematics.com,
+                             soles[0, :, :2], soles[1, :, :2]])
+    with atomic_write(target) as stream:
+        stream.write(",".join(CSV_COLUMNS) + "\n")
+        np.savetxt(stream, table, delimiter=",", fmt="%.6g")
+
+
 def run(args: argparse.Namespace) -> tuple[dict, str]:
     scenario = _scenario(args)
     sim, moved = build_follow_diagram(scenario, dataset(args), html=args.html is not None)
     result = runs.run(sim, sim.duration_s, args.html, view=_view)
-    report = follow_report(scenario, moved, sim, result)
+    traces = follow_traces(scenario, moved, result)
+    report = follow_report(scenario, sim, result, traces)
+    if args.csv:
+        _write_csv(args.csv, result.t, traces)
+    if args.plots:
+        landings = tracking.landings(result.references)
+        plot_follow(Path(args.plots) / "follow.png",
+                    f"{scenario.trajectory}, TALOS as subject {scenario.robot_side}: grip gap "
+                    f"{report['grip_gap_rmse_m']:.2f} m RMSE",
+                    traces.table, traces.partner, traces.grip, traces.kinematics.com,
+                    np.array([s.xy for s in landings]).reshape(-1, 2))
     if args.html:
         report["html_bytes"] = result.html_bytes
     text = (f"follow {scenario.trajectory} as subject {scenario.robot_side} "
