@@ -18,6 +18,7 @@ from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from drake_carry import tracking
 from drake_carry.data import Dataset, MeanTrajectory
 from drake_carry.errors import BadInput
+from drake_carry.plotting import plot_follow
 from drake_carry.runs import RunResult, walking_metrics
 from drake_carry.scenarios import (Simulation, build_simulation, initial_feet_and_com, log_port,
                                    robot_walking_config)
@@ -166,3 +167,13 @@ def follow_report(scenario: FollowScenario, sim: Simulation, result: RunResult,
         "predictor_failures": int(status[1, -1]),
         "prediction_ms_median": float(np.median(solved)) if len(solved) else 0.0,
     }
+
+
+def save_follow_plot(path, scenario: FollowScenario, report: dict, traces: FollowTraces,
+                     result: RunResult):
+    """The run's top view (`plotting.plot_follow`) as a PNG at `path`."""
+    landings = tracking.landings(result.references)
+    return plot_follow(path, f"{scenario.trajectory}, TALOS as subject {scenario.robot_side}: "
+                             f"grip gap {report['grip_gap_rmse_m']:.2f} m RMSE",
+                       traces.table, traces.partner, traces.grip, traces.kinematics.com,
+                       np.array([s.xy for s in landings]).reshape(-1, 2))

@@ -9,11 +9,9 @@ import numpy as np
 
 from drake_carry import runs
 from drake_carry.commands.common import add_data_argument, add_weights_argument, dataset
-from drake_carry import tracking
 from drake_carry.files import atomic_write
 from drake_carry.following import (FollowScenario, FollowTraces, build_follow_diagram,
-                                   follow_report, follow_traces)
-from drake_carry.plotting import plot_follow
+                                   follow_report, follow_traces, save_follow_plot)
 from drake_carry.scenarios import load_scenario
 
 CSV_COLUMNS = ("t", "table_x", "table_y", "table_theta", "partner_x", "partner_y",
@@ -73,12 +71,7 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
     if args.csv:
         _write_csv(args.csv, result.t, traces)
     if args.plots:
-        landings = tracking.landings(result.references)
-        plot_follow(Path(args.plots) / "follow.png",
-                    f"{scenario.trajectory}, TALOS as subject {scenario.robot_side}: grip gap "
-                    f"{report['grip_gap_rmse_m']:.2f} m RMSE",
-                    traces.table, traces.partner, traces.grip, traces.kinematics.com,
-                    np.array([s.xy for s in landings]).reshape(-1, 2))
+        save_follow_plot(Path(args.plots) / "follow.png", scenario, report, traces, result)
     if args.html:
         report["html_bytes"] = result.html_bytes
     text = (f"follow {scenario.trajectory} as subject {scenario.robot_side} "

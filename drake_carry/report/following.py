@@ -1,0 +1,41 @@
+"""Report section: TALOS following a replayed carriage, led by the table predictor."""
+
+from __future__ import annotations
+
+from drake_carry import runs
+from drake_carry.following import (FollowScenario, build_follow_diagram, follow_report,
+                                   follow_traces, save_follow_plot)
+from drake_carry.report.page import ReportContext, Section, markdown_table
+
+FOLLOW = FollowScenario(trajectory="d2_p7_jaune_1", robot_side=1)
+
+
+def section_follow(context: ReportContext) -> Section:
+    """`drake-carry follow` on one trajectory (about 20 s of simulation); full only."""
+    if context.quick:
+        return Section("Skipped in --quick (about 20 s of simulation).", {"skipped": "quick"})
+    sim, moved = build_follow_diagram(FOLLOW, context.data)
+    result = runs.run(sim, sim.duration_s)
+    traces = follow_traces(FOLLOW, moved, result)
+    metrics = follow_report(FOLLOW, sim, result, traces)
+    figure = save_follow_plot(context.out / f"follow_{FOLLOW.trajectory}.png", FOLLOW, metrics,
+                              traces, result)
+    rows = [("fell", metrics["fell"]),
+            ("grip gap RMSE / max / at the end (m)",
+             f"{metrics['grip_gap_rmse_m']:.2f} / {metrics['grip_gap_max_m']:.2f} / "
+             f"{metrics['grip_gap_final_m']:.2f}"),
+            ("gap to the replaced subject, RMSE (m)", metrics["partner_gap_rmse_m"]),
+            ("best 2 s CoM speed (m/s)", metrics["sustained_speed_mps"]),
+            ("steps", metrics["steps"]), ("QP / predictor failures",
+                                          f"{metrics['qp_failures']} / "
+                                          f"{metrics['predictor_failures']}"),
+            ("prediction update median (ms)", metrics["prediction_ms_median"]),
+            ("real-time factor", metrics["realtime_factor"])]
+    text = (f"`drake-carry follow --trajectory {FOLLOW.trajectory} --robot-side "
+            f"{FOLLOW.robot_side}`: TALOS takes subject {FOLLOW.robot_side}'s place; the table "
+            f"predictor (N0 = {FOLLOW.n0}, N_OC = {FOLLOW.n_oc}) fits the replayed table and the "
+            f"NMPC generator ({FOLLOW.walking_config} timing) walks the prediction moved to the "
+            "subject's grip (no physical table yet). The paper's robot followed at 0.2 m/s at "
+            "most; these humans carried the table at up to 0.8 m/s.")
+    return Section(f"{text}\n\n{markdown_table(['metric', 'value'], rows)}\n\n"
+                   f"![follow]({figure.name})", metrics)
