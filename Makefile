@@ -24,7 +24,7 @@ $(BENCH_STAMP): $(STAMP)
 # with a Meshcat replay.
 demo: $(STAMP)
 	mkdir -p $(OUT)
-	$(VENV)/bin/drake-carry follow --html $(OUT)/follow.html
+	$(VENV)/bin/drake-carry follow --html $(OUT)/follow.html --plots $(OUT)
 
 test: $(STAMP)
 	$(PY) -m pytest -q -m "not slow"
