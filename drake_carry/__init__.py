@@ -1,7 +1,7 @@
 """drake_carry: a pro-active humanoid partner for carrying a table, on Drake."""
 
-import numpy
-import scipy.linalg
+import numpy  # noqa: F401  (loads its BLAS for the limit below)
+import scipy.linalg  # noqa: F401  (loads its BLAS for the limit below)
 from threadpoolctl import threadpool_limits
 
 # The solvers work on small dense matrices (about 150-300 wide), for which BLAS threads

@@ -327,7 +327,7 @@ class WalkingNmpc:
 
     def _warm_start(self, i0: int, nominal: np.ndarray) -> np.ndarray:
         """The previous solution shifted by one period (jerks) and to the new slots."""
-        n, nf, nva = self.n, self.nf, self.nv_axis
+        n, nva = self.n, self.nv_axis
         guess = np.zeros(2 * nva)
         guess[n:nva], guess[nva + n:] = nominal[:, 0], nominal[:, 1]
         if self._previous is None:
