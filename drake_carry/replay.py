@@ -11,6 +11,18 @@ from drake_carry.files import atomic_write
 FRAMES_PER_SECOND = 30.0
 
 
+def side_view(start_xy, end_xy) -> tuple[np.ndarray, np.ndarray]:
+    """Camera position and target (world) looking at the stretch from `start_xy` to
+    `end_xy` from its right-hand side, slightly ahead and above, all of it in view."""
+    start, end = np.asarray(start_xy, float), np.asarray(end_xy, float)
+    span = max(float(np.linalg.norm(end - start)), 1.0)
+    along = (end - start) / span if np.linalg.norm(end - start) > 1e-6 else np.array([1.0, 0.0])
+    right = np.array([along[1], -along[0]])
+    target = np.array([*(start + end) / 2, 0.6])
+    offset = (1.2 * span + 1.0) * right + 0.3 * span * along
+    return target + [offset[0], offset[1], 0.5 + 0.3 * span], target
+
+
 def add_recorder(builder: DiagramBuilder, scene_graph: SceneGraph) -> Meshcat:
     """A Meshcat (own local server) drawing the illustration geometry; call `start` before simulating."""
     meshcat = Meshcat()

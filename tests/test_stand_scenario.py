@@ -41,3 +41,13 @@ def test_stand_rejects_a_non_positive_duration():
 
     with pytest.raises(BadInput, match="--duration"):
         stand.run(argparse.Namespace(duration=0.0, push=0.0, html=None, json=True))
+
+
+def test_side_view_frames_a_path_from_its_right():
+    from drake_carry.replay import side_view
+
+    camera, target = side_view([0.0, 0.0], [4.0, 0.0])
+    assert target[:2] == pytest.approx([2.0, 0.0])
+    assert camera[1] < -4.0 and camera[2] > target[2]  # right of a +x walk, above
+    camera, _ = side_view([0.0, 0.0], [0.0, 4.0])
+    assert camera[0] > 4.0  # right of a +y walk

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_carry import runs
+from drake_carry import replay, runs
 from drake_carry.commands.common import add_data_argument, add_weights_argument, dataset
 from drake_carry.files import atomic_write
 from drake_carry.following import (FollowScenario, FollowTraces, build_follow_diagram,
@@ -45,12 +45,9 @@ def _scenario(args: argparse.Namespace) -> FollowScenario:
 
 
 def _view(references: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
-    """From the side of the replayed table path, its whole length in view."""
+    """A side view of the replayed table's whole path."""
     table = references["table_pose"][:2]
-    start, end = table[:, 0], table[:, -1]
-    span = max(float(np.linalg.norm(end - start)), 1.0)
-    target = np.array([*(start + end) / 2, 0.6])
-    return target + [1.2 * span + 1.0, 0.3 * span, 0.5 + 0.3 * span], target
+    return replay.side_view(table[:, 0], table[:, -1])
 
 
 def _write_csv(target: str, t: np.ndarray, traces: FollowTraces) -> None:

@@ -6,7 +6,7 @@ import argparse
 import numpy as np
 import pandas as pd
 
-from drake_carry import runs, tracking
+from drake_carry import replay, runs, tracking
 from drake_carry.errors import BadInput
 from drake_carry.files import atomic_write
 from drake_carry.scenarios import GENERATORS, WalkScenario, build_walk_diagram, load_scenario
@@ -45,10 +45,7 @@ def _scenario(args: argparse.Namespace) -> WalkScenario:
 def _camera(references: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
     """A side view of the whole walk, from the planned CoM's start and end."""
     com = references["com_reference"][:2]
-    start, end = com[:, 0], com[:, -1]
-    centre, span = (start + end) / 2, max(np.linalg.norm(end - start), 1.0)
-    target = np.array([*centre, 0.6])
-    return target + [0.3 * span, -1.2 * span - 1.0, 0.5 + 0.3 * span], target
+    return replay.side_view(com[:, 0], com[:, -1])
 
 
 def run(args: argparse.Namespace) -> tuple[dict, str]:
