@@ -27,6 +27,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "walk": ("walk", "TALOS walking a path: NMPC walking pattern generator and whole-body controller."),
     "ioc": ("ioc", "Fit the OC model's cost weights to the measured mean paths (IOC)."),
     "follow": ("follow", "TALOS walking its partner's side of a replayed carriage, led by the predictor."),
+    "carry": ("carry", "TALOS and a simulated human carrying the table (physical), led by the predictor."),
 }
 
 

@@ -90,7 +90,7 @@ def build_follow_diagram(scenario: FollowScenario, data: Dataset, html: bool = F
     offset = grip_offset(measured, scenario.robot_side)
     weights = load_weights(scenario.weights)
 
-    def feed(builder: DiagramBuilder, generator: LeafSystem) -> dict:
+    def feed(builder: DiagramBuilder, generator: LeafSystem, *_) -> dict:
         replay = builder.AddSystem(TrajectoryReplay(moved))
         predictor = builder.AddSystem(TablePredictor(settings, weights, moved.table[0]))
         to_reference = builder.AddSystem(PredictedPathReference(predictor.n_points))

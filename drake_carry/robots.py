@@ -26,7 +26,7 @@ from pydrake.multibody.plant import (
     MultibodyPlant,
     MultibodyPlantConfig,
 )
-from pydrake.multibody.tree import ModelInstanceIndex, RevoluteJoint
+from pydrake.multibody.tree import ModelInstanceIndex, RevoluteJoint, RigidBody, SpatialInertia
 from pydrake.systems.framework import DiagramBuilder
 
 from drake_carry.meshes import cached_obj
@@ -34,6 +34,9 @@ from drake_carry.meshes import cached_obj
 MODELS_DIR = Path(__file__).resolve().parent.parent / "models"
 TALOS_YAML = MODELS_DIR / "talos.yaml"
 TIME_STEP = 1e-3
+# The study's table (data README): 1.22 x 0.8 x 0.77 m, 20.7 kg.
+TABLE_LENGTH_M, TABLE_WIDTH_M, TABLE_HEIGHT_M, TABLE_MASS_KG = 1.22, 0.8, 0.77, 20.7
+TABLE_TOP_THICKNESS_M, TABLE_LEG_SIDE_M = 0.05, 0.05
 FLOOR_SIZE_M = 40.0  # square floor, centred on the origin
 FLOOR_THICKNESS_M = 1.0
 
@@ -181,6 +184,28 @@ def add_floor(plant: MultibodyPlant, friction: float = 1.0) -> None:
                                     Box(FLOOR_SIZE_M, FLOOR_SIZE_M, FLOOR_THICKNESS_M), "floor",
                                     CoulombFriction(friction, friction))
     plant.RegisterVisualGeometry(world, RigidTransform([0, 0, -0.005]), Box(FLOOR_SIZE_M, FLOOR_SIZE_M, 0.01), "floor", [0.8, 0.8, 0.75, 1])
+
+
+def add_table(plant: MultibodyPlant) -> RigidBody:
+    """The study's table as a free body (frame at the centre of its top surface, x along
+    its length), its mass spread as a solid top; visual only (it never touches the floor
+    while carried)."""
+    instance = plant.AddModelInstance("table")
+    p_TCm = np.array([0.0, 0.0, -TABLE_TOP_THICKNESS_M / 2])
+    M_TCm = SpatialInertia.SolidBoxWithMass(TABLE_MASS_KG, TABLE_LENGTH_M, TABLE_WIDTH_M,
+                                            TABLE_TOP_THICKNESS_M)
+    table = plant.AddRigidBody("table", instance, M_TCm.Shift(-p_TCm))
+    wood = [0.6, 0.4, 0.2, 1.0]
+    plant.RegisterVisualGeometry(table, RigidTransform(p_TCm), Box(
+        TABLE_LENGTH_M, TABLE_WIDTH_M, TABLE_TOP_THICKNESS_M), "top", wood)
+    leg = Box(TABLE_LEG_SIDE_M, TABLE_LEG_SIDE_M, TABLE_HEIGHT_M - TABLE_TOP_THICKNESS_M)
+    inset = TABLE_LEG_SIDE_M
+    for sx in (-1, 1):
+        for sy in (-1, 1):
+            X_TL = RigidTransform([sx * (TABLE_LENGTH_M / 2 - inset), sy * (TABLE_WIDTH_M / 2 - inset),
+                                   -(TABLE_HEIGHT_M + TABLE_TOP_THICKNESS_M) / 2])
+            plant.RegisterVisualGeometry(table, X_TL, leg, f"leg_{sx}_{sy}", wood)
+    return table
 
 
 def plant_config(time_step: float = TIME_STEP) -> MultibodyPlantConfig:

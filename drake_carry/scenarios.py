@@ -128,13 +128,17 @@ def walk_reference(scenario: "WalkScenario", config: WalkingConfig) -> Reference
                          length=scenario.distance_m, origin=feet_xy.mean(axis=0))
 
 
-# Wires what feeds the generator's inputs; returns extra 1 kHz logs by name.
-Feed = Callable[[DiagramBuilder, LeafSystem], dict[str, VectorLogSink]]
+# Wires what feeds the generator's inputs (and any other inputs of the plant or the
+# controller); returns extra 1 kHz logs by name.
+Feed = Callable[[DiagramBuilder, LeafSystem, MultibodyPlant, WholeBodyController],
+                dict[str, VectorLogSink]]
+# Adds bodies or constraints to the plant before it is finalized.
+AddModels = Callable[[MultibodyPlant, ModelInstanceIndex], None]
 
 
 def constant_reference(reference: ReferencePath) -> Feed:
     """Feed the generator's `reference_path` a fixed path."""
-    def feed(builder: DiagramBuilder, generator: LeafSystem) -> dict[str, VectorLogSink]:
+    def feed(builder: DiagramBuilder, generator: LeafSystem, *_) -> dict[str, VectorLogSink]:
         source = builder.AddSystem(ConstantValueSource(AbstractValue.Make(reference)))
         builder.Connect(source.get_output_port(), generator.GetInputPort("reference_path"))
         return {}
@@ -144,15 +148,19 @@ def constant_reference(reference: ReferencePath) -> Feed:
 def build_simulation(generator: LeafSystem, duration_s: float, double_support_s: float,
            push: StandScenario | None, html: bool, foot_forces: bool,
            feed: Feed | None = None,
-           finished: Callable[[Context], bool] | None = None) -> Simulation:
-    """The plant, controller and `generator` (its inputs wired by `feed`), with loggers."""
+           finished: Callable[[Context], bool] | None = None,
+           add_models: AddModels | None = None) -> Simulation:
+    """The plant (with `add_models`' additions), controller and `generator` (its inputs
+    wired by `feed`), with loggers."""
     builder = DiagramBuilder()
     plant, scene_graph, talos = add_talos_world(builder)
+    if add_models is not None:
+        add_models(plant, talos)
     plant.Finalize()
     model = load_model_config()
     controller = builder.AddSystem(WholeBodyController(build_control_plant(model), model))
     builder.AddSystem(generator)
-    reference_logs = {} if feed is None else feed(builder, generator)
+    reference_logs = {} if feed is None else feed(builder, generator, plant, controller)
     for name in REFERENCE_PORTS:
         builder.Connect(generator.GetOutputPort(name), controller.GetInputPort(name))
         reference_logs[name] = log_port(builder, generator.GetOutputPort(name))

@@ -1,0 +1,17 @@
+# drake-carry carry (flags override): TALOS takes subject `robot_side`'s end of the
+# 20.7 kg table; a spring-damper human holds the other end and leads it along the
+# replayed mean carriage `trajectory`.
+trajectory: d2_p7_jaune_1
+robot_side: 1
+n0: 50
+n_oc: 150
+weights: paper
+walking_config: carry
+settle_s: 2.0
+partner:
+  stiffness_n_per_m: 150.0
+  damping_n_s_per_m: 60.0
+  max_force_n: 40.0
+  height_stiffness_n_per_m: 2000.0
+  height_damping_n_s_per_m: 200.0
+  load_share: 0.5

@@ -1,0 +1,201 @@
+"""The carry scenario: TALOS and a simulated human carry the study's table.
+
+The table (20.7 kg) is a free body; TALOS's hands are welded to its near corners where
+they are in half-sitting (their height, 0.78 m, is the table's). The `HumanPartner`
+holds the far edge: it carries `load_share` of the weight and pulls, with a limited
+force, toward where a replayed human-human carriage had the table (moved rigidly to
+start at the simulated table). TALOS only sees the table: TablePoseSensor ->
+TablePredictor -> PredictedPathReference -> RobotPathAdapter -> WalkingPatternGenerator
+-> WholeBodyController, the controller told the hands' share of the weight.
+"""
+
+import dataclasses
+import math
+
+import numpy as np
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.multibody.tree import ModelInstanceIndex
+from pydrake.systems.framework import DiagramBuilder, LeafSystem
+from pydrake.systems.primitives import ConstantVectorSource
+
+from drake_carry import tracking
+from drake_carry.data import Dataset, MeanTrajectory
+from drake_carry.errors import BadInput
+from drake_carry.robots import (TABLE_LENGTH_M, TABLE_MASS_KG, add_table, build_control_plant,
+                                load_model_config)
+from drake_carry.runs import RunResult, walking_metrics
+from drake_carry.scenarios import (Simulation, build_simulation, initial_feet_and_com, log_port,
+                                   robot_walking_config)
+from drake_carry.systems.human_partner import GRAVITY, HumanPartner, PartnerGains
+from drake_carry.systems.predicted_path_reference import PredictedPathReference
+from drake_carry.systems.robot_path_adapter import RobotPathAdapter
+from drake_carry.systems.table_pose_sensor import TablePoseSensor
+from drake_carry.systems.table_predictor import TablePredictor
+from drake_carry.systems.trajectory_replay import TrajectoryReplay
+from drake_carry.systems.walking_pattern_generator import WalkingPatternGenerator
+from drake_carry.table_model.prediction import PredictionSettings
+from drake_carry.table_model.weights import load_weights
+from drake_carry.walking.reference_paths import planar_transform, relative_pose
+
+
+@dataclasses.dataclass
+class CarryScenario:
+    """Which carriage the human replays, which subject TALOS replaces, the predictor and
+    the human's gains."""
+
+    trajectory: str = "d2_p7_jaune_1"
+    robot_side: int = 1          # TALOS takes subject 1's end (1) or subject 2's (2)
+    n0: int = 50
+    n_oc: int = 150
+    weights: str = "paper"
+    walking_config: str = "carry"
+    settle_s: float = 2.0
+    partner: PartnerGains = dataclasses.field(default_factory=PartnerGains)
+
+    def validate(self) -> "CarryScenario":
+        if self.robot_side not in (1, 2):
+            raise BadInput(f"robot side must be 1 or 2, got {self.robot_side}")
+        if not 2 <= self.n0 < self.n_oc:
+            raise BadInput(f"need 2 <= N0 < N_OC, got N0={self.n0}, N_OC={self.n_oc}")
+        if not (math.isfinite(self.settle_s) and self.settle_s >= 0):
+            raise BadInput(f"settle time must be >= 0 s, got {self.settle_s}")
+        if not 0 <= self.partner.load_share <= 1:
+            raise BadInput(f"the partner's load share must be in [0, 1], got "
+                           f"{self.partner.load_share}")
+        if not self.partner.max_force_n >= 0:
+            raise BadInput(f"the partner's force limit must be >= 0 N, got "
+                           f"{self.partner.max_force_n}")
+        return self
+
+
+@dataclasses.dataclass(frozen=True)
+class Grasp:
+    """Where the table starts (held in half-sitting) and where each partner holds it."""
+
+    X_WT: RigidTransform           # the table frame (top centre) at the start
+    hands_in_table: list[RigidTransform]
+    human_grip: np.ndarray         # the human's grip point, table frame
+    height: float                  # of the table top
+
+    @property
+    def planar(self) -> np.ndarray:
+        """(x, y, theta) of the table at the start."""
+        R = self.X_WT.rotation().matrix()
+        return np.array([*self.X_WT.translation()[:2], math.atan2(R[1, 0], R[0, 0])])
+
+
+def grasp(robot_side: int) -> Grasp:
+    """The table with its near edge in TALOS's half-sitting hands. Its x axis points
+    toward subject 1's end, as in the data: toward TALOS if it replaces subject 1."""
+    model = load_model_config()
+    plant = build_control_plant(model)
+    context = plant.CreateDefaultContext()
+    hands = [plant.GetFrameByName(f).CalcPoseInWorld(context)
+             for f in (model.left_hand_frame, model.right_hand_frame)]
+    edge = np.mean([h.translation() for h in hands], axis=0)
+    yaw = math.pi if robot_side == 1 else 0.0
+    X_WT = RigidTransform(RotationMatrix.MakeZRotation(yaw),
+                          [edge[0] + TABLE_LENGTH_M / 2, 0.0, edge[2]])
+    human = np.array([-TABLE_LENGTH_M / 2 if robot_side == 1 else TABLE_LENGTH_M / 2, 0.0, 0.0])
+    return Grasp(X_WT, [X_WT.inverse() @ h for h in hands], human, float(edge[2]))
+
+
+def replay_from(trajectory: MeanTrajectory, table_start) -> MeanTrajectory:
+    """The trajectory moved rigidly so that its table starts at `table_start` (x, y, theta)."""
+    def move(poses: np.ndarray) -> np.ndarray:
+        return planar_transform(np.array([relative_pose(p, trajectory.table[0]) for p in poses]),
+                                table_start)
+    return dataclasses.replace(trajectory, table=move(trajectory.table),
+                               subject1=move(trajectory.subject1),
+                               subject2=move(trajectory.subject2))
+
+
+def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = False
+                        ) -> tuple[Simulation, MeanTrajectory, Grasp]:
+    """The carry Diagram, the replay the human follows and the grasp."""
+    scenario.validate()
+    hold = grasp(scenario.robot_side)
+    replay_trajectory = replay_from(data.trajectory(scenario.trajectory), hold.planar)
+    feet_xy, _, _ = initial_feet_and_com()
+    robot_in_table = relative_pose([*feet_xy.mean(axis=0), 0.0], hold.planar)
+    settings = PredictionSettings(n0=scenario.n0, n_oc=scenario.n_oc, step=replay_trajectory.dt)
+    weights = load_weights(scenario.weights)
+    model = load_model_config()
+    hand_load = (1 - scenario.partner.load_share) * TABLE_MASS_KG * GRAVITY / 2
+
+    def add_models(plant: MultibodyPlant, talos: ModelInstanceIndex) -> None:
+        table = add_table(plant)
+        for name, X_TH in zip((model.left_hand_frame, model.right_hand_frame),
+                              hold.hands_in_table):
+            hand = plant.GetFrameByName(name, talos)
+            plant.AddWeldConstraint(hand.body(), hand.GetFixedPoseInBodyFrame(), table, X_TH)
+        plant.SetDefaultFloatingBaseBodyPose(table, hold.X_WT)
+
+    def feed(builder: DiagramBuilder, generator: LeafSystem, plant: MultibodyPlant,
+             controller: LeafSystem) -> dict:
+        replay = builder.AddSystem(TrajectoryReplay(replay_trajectory))
+        human = builder.AddSystem(HumanPartner(plant, "table", hold.human_grip, hold.height,
+                                               TABLE_MASS_KG, scenario.partner))
+        builder.Connect(plant.get_body_poses_output_port(), human.GetInputPort("body_poses"))
+        builder.Connect(plant.get_body_spatial_velocities_output_port(),
+                        human.GetInputPort("body_spatial_velocities"))
+        builder.Connect(replay.GetOutputPort("table_pose"), human.GetInputPort("table_target"))
+        builder.Connect(human.GetOutputPort("applied_force"),
+                        plant.get_applied_spatial_force_input_port())
+        sensor = builder.AddSystem(TablePoseSensor(plant, "table"))
+        builder.Connect(plant.get_body_poses_output_port(), sensor.get_input_port(0))
+        predictor = builder.AddSystem(TablePredictor(settings, weights, hold.planar))
+        to_reference = builder.AddSystem(PredictedPathReference(predictor.n_points))
+        adapter = builder.AddSystem(RobotPathAdapter(tuple(robot_in_table)))
+        builder.Connect(sensor.get_output_port(0), predictor.GetInputPort("table_pose"))
+        builder.Connect(predictor.GetOutputPort("predicted_path"),
+                        to_reference.GetInputPort("predicted_path"))
+        builder.Connect(to_reference.GetOutputPort("table_path"),
+                        adapter.GetInputPort("table_path"))
+        builder.Connect(adapter.GetOutputPort("reference_path"),
+                        generator.GetInputPort("reference_path"))
+        load = builder.AddSystem(ConstantVectorSource(  # [torque, force] on each hand, world
+            np.array([0, 0, 0, 0, 0, -hand_load] * 2, dtype=float)))
+        builder.Connect(load.get_output_port(), controller.GetInputPort("hand_wrench"))
+        return {"table_pose": log_port(builder, sensor.get_output_port(0)),
+                "table_target": log_port(builder, replay.GetOutputPort("table_pose")),
+                "human_force": log_port(builder, human.GetOutputPort("force")),
+                "human_grip": log_port(builder, human.GetOutputPort("grip_position")),
+                "predictor_status": log_port(builder, predictor.GetOutputPort("status"))}
+
+    config = robot_walking_config(scenario.walking_config)
+    generator = WalkingPatternGenerator(config)
+    duration = float(replay_trajectory.t[-1]) + scenario.settle_s
+    sim = build_simulation(generator, duration, config.double_support_s, None, html, False,
+                           feed, add_models=add_models)
+    return sim, replay_trajectory, hold
+
+
+def _wrap(angle: float) -> float:
+    return float((angle + math.pi) % (2 * math.pi) - math.pi)
+
+
+def carry_report(scenario: CarryScenario, sim: Simulation, result: RunResult,
+                 replay_trajectory: MeanTrajectory) -> dict:
+    """The DESIGN's `carry` keys, the table's lag behind the replay, the human's forces
+    and the walking metrics."""
+    table = result.references["table_pose"]
+    target = result.references["table_target"]
+    force = result.references["human_force"]
+    goal = replay_trajectory.table[-1]
+    lag = np.linalg.norm(table[:2] - target[:2], axis=0)
+    weight = TABLE_MASS_KG * GRAVITY
+    return {
+        "trajectory": scenario.trajectory, "robot_side": scenario.robot_side,
+        **walking_metrics(sim, result, tracking.kinematics(result.state)),
+        "table_goal_error_m": float(np.linalg.norm(table[:2, -1] - goal[:2])),
+        "table_goal_error_rad": abs(_wrap(table[2, -1] - goal[2])),
+        "table_height_mean_m": float(np.mean(result.references["human_grip"][2])),
+        "hand_vertical_force_mean_n": float(np.mean(weight - force[2])),
+        "human_horizontal_force_mean_n": float(np.mean(np.linalg.norm(force[:2], axis=0))),
+        "table_lag_rmse_m": float(np.sqrt(np.mean(lag**2))),
+        "table_speed_mean_mps": float(np.linalg.norm(table[:2, -1] - table[:2, 0])
+                                      / result.duration_s),
+        "predictor_failures": int(result.references["predictor_status"][1, -1]),
+    }

@@ -1,0 +1,72 @@
+"""`drake-carry carry`: TALOS and a simulated human carry the table; TALOS walks where
+its table predictor says the table is going, the human leads along a replayed carriage."""
+
+import argparse
+
+import numpy as np
+
+from drake_carry import replay, runs
+from drake_carry.carrying import CarryScenario, build_carry_diagram, carry_report
+from drake_carry.commands.common import add_data_argument, add_weights_argument, dataset
+from drake_carry.files import atomic_write
+from drake_carry.scenarios import load_scenario
+
+LOG_COLUMNS = ("t", "table_x", "table_y", "table_theta", "table_height", "target_x",
+               "target_y", "target_theta", "human_fx", "human_fy", "human_fz", "pelvis_z")
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    add_data_argument(parser)
+    add_weights_argument(parser)
+    parser.set_defaults(weights=None)
+    parser.add_argument("--trajectory", help="the carriage the human replays (default from "
+                                             "diagrams/carry.yaml)")
+    parser.add_argument("--robot-side", type=int, choices=(1, 2),
+                        help="the subject whose end of the table TALOS takes")
+    parser.add_argument("--human-force", type=float,
+                        help="the human's horizontal force limit, N (default 40)")
+    parser.add_argument("--html", help="write a self-contained Meshcat replay here")
+    parser.add_argument("--log", help=f"write {', '.join(LOG_COLUMNS)} at 1 kHz here")
+
+
+def _scenario(args: argparse.Namespace) -> CarryScenario:
+    scenario: CarryScenario = load_scenario(CarryScenario, "carry")
+    for name, value in (("trajectory", args.trajectory), ("robot_side", args.robot_side),
+                        ("weights", args.weights)):
+        if value is not None:
+            setattr(scenario, name, value)
+    if args.human_force is not None:
+        scenario.partner.max_force_n = args.human_force
+    return scenario.validate()
+
+
+def _view(references: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    table = references["table_pose"][:2]
+    return replay.side_view(table[:, 0], table[:, -1])
+
+
+def run(args: argparse.Namespace) -> tuple[dict, str]:
+    scenario = _scenario(args)
+    sim, replayed, _ = build_carry_diagram(scenario, dataset(args), html=args.html is not None)
+    result = runs.run(sim, sim.duration_s, args.html, view=_view)
+    report = carry_report(scenario, sim, result, replayed)
+    if args.log:
+        r = result.references
+        table = np.column_stack([result.t, r["table_pose"].T, r["human_grip"][2],
+                                 r["table_target"].T, r["human_force"].T, result.pelvis_z])
+        with atomic_write(args.log) as stream:
+            stream.write(",".join(LOG_COLUMNS) + "\n")
+            np.savetxt(stream, table, delimiter=",", fmt="%.6g")
+    if args.html:
+        report["html_bytes"] = result.html_bytes
+    text = (f"carry {scenario.trajectory}, TALOS at subject {scenario.robot_side}'s end, human "
+            f"force <= {scenario.partner.max_force_n:g} N: "
+            f"{'FELL' if report['fell'] else 'stayed up'}; table moved at "
+            f"{report['table_speed_mean_mps']:.2f} m/s, {report['table_lag_rmse_m']:.2f} m RMSE "
+            f"behind the replay, {report['table_goal_error_m']:.2f} m / "
+            f"{report['table_goal_error_rad']:.2f} rad from its goal; height "
+            f"{report['table_height_mean_m']:.2f} m; TALOS's hands carried "
+            f"{report['hand_vertical_force_mean_n']:.0f} N; {report['qp_failures']} QP and "
+            f"{report['predictor_failures']} predictor failures; real-time factor "
+            f"{report['realtime_factor']:.2f}")
+    return report, text

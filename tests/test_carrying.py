@@ -1,0 +1,88 @@
+import numpy as np
+import pytest
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.math import SpatialVelocity
+from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
+from pydrake.systems.framework import DiagramBuilder
+
+from drake_carry import runs
+from drake_carry.carrying import CarryScenario, build_carry_diagram, carry_report, grasp
+from drake_carry.data import Dataset
+from drake_carry.errors import BadInput
+from drake_carry.robots import TABLE_LENGTH_M, TABLE_MASS_KG, add_table
+from drake_carry.systems.human_partner import GRAVITY, HumanPartner, PartnerGains
+
+
+def _partner(gains=PartnerGains()):
+    plant, _ = AddMultibodyPlantSceneGraph(DiagramBuilder(), 1e-3)
+    add_table(plant)
+    plant.Finalize()
+    grip = [-TABLE_LENGTH_M / 2, 0.0, 0.0]
+    return plant, HumanPartner(plant, "table", grip, 0.78, TABLE_MASS_KG, gains)
+
+
+def _force(plant, partner, X_WT, target, velocity=np.zeros(6)):
+    context = partner.CreateDefaultContext()
+    poses = [RigidTransform()] * plant.num_bodies()
+    velocities = [SpatialVelocity(np.zeros(6))] * plant.num_bodies()
+    body = plant.GetBodyByName("table").index()
+    poses[body], velocities[body] = X_WT, SpatialVelocity(velocity)
+    partner.GetInputPort("body_poses").FixValue(context, poses)
+    partner.GetInputPort("body_spatial_velocities").FixValue(context, velocities)
+    partner.GetInputPort("table_target").FixValue(context, target)
+    applied = partner.GetOutputPort("applied_force").Eval(context)
+    return partner.GetOutputPort("force").Eval(context), applied, context
+
+
+def test_the_partner_carries_its_share_at_rest_on_target():
+    plant, partner = _partner()
+    X_WT = RigidTransform([1.0, 2.0, 0.78])
+    force, applied, context = _force(plant, partner, X_WT, [1.0, 2.0, 0.0])
+    assert force == pytest.approx([0, 0, 0.5 * TABLE_MASS_KG * GRAVITY])
+    assert len(applied) == 1 and applied[0].p_BoBq_B == pytest.approx([-TABLE_LENGTH_M / 2, 0, 0])
+    grip = partner.GetOutputPort("grip_position").Eval(context)
+    assert grip == pytest.approx([1.0 - TABLE_LENGTH_M / 2, 2.0, 0.78])
+
+
+def test_the_partner_pulls_toward_the_target_within_its_limit():
+    plant, partner = _partner(PartnerGains(max_force_n=30.0))
+    X_WT = RigidTransform(RotationMatrix.MakeZRotation(np.pi / 2), [0.0, 0.0, 0.78])
+    force, _, _ = _force(plant, partner, X_WT, [0.0, 1.0, np.pi / 2])  # 1 m ahead along +y
+    assert np.linalg.norm(force[:2]) == pytest.approx(30.0)
+    assert force[:2] / 30.0 == pytest.approx([0, 1], abs=1e-9)
+    near, _, _ = _force(plant, partner, X_WT, [0.0, 0.1, np.pi / 2])  # inside the spring range
+    assert near[:2] == pytest.approx([0, 150.0 * 0.1])
+    sinking, _, _ = _force(plant, partner, X_WT, [0, 0, np.pi / 2],
+                           velocity=[0, 0, 0, 0, 0, -0.1])
+    assert sinking[2] == pytest.approx(0.5 * TABLE_MASS_KG * GRAVITY + 200.0 * 0.1)
+
+
+def test_the_grasp_puts_the_table_edge_in_the_hands():
+    for side in (1, 2):
+        hold = grasp(side)
+        for X_TH in hold.hands_in_table:  # hands at the near edge, left and right of centre
+            assert abs(abs(X_TH.translation()[0]) - TABLE_LENGTH_M / 2) < 1e-9
+            assert abs(X_TH.translation()[2]) < 1e-9
+        assert np.sign(hold.human_grip[0]) == -np.sign(hold.hands_in_table[0].translation()[0])
+        assert hold.height == pytest.approx(0.78, abs=0.01)
+
+
+@pytest.mark.parametrize("changes", [{"robot_side": 0}, {"n0": 10, "n_oc": 5},
+                                     {"partner": PartnerGains(load_share=1.5)},
+                                     {"partner": PartnerGains(max_force_n=-1.0)}])
+def test_bad_carry_scenarios_are_rejected(changes):
+    with pytest.raises(BadInput):
+        CarryScenario(**changes).validate()
+
+
+@pytest.mark.slow
+def test_talos_carries_the_table_with_its_partner_and_stays_up(shared_data):
+    scenario = CarryScenario(trajectory="d2_p7_jaune_1", settle_s=0.0)
+    sim, replayed, _ = build_carry_diagram(scenario, Dataset(shared_data))
+    result = runs.run(sim, sim.duration_s)
+    report = carry_report(scenario, sim, result, replayed)
+    assert not report["fell"] and report["qp_failures"] == 0
+    assert report["table_height_mean_m"] == pytest.approx(0.78, abs=0.03)  # carried, not dropped
+    weight = TABLE_MASS_KG * GRAVITY  # TALOS's hands carry about the other half
+    assert report["hand_vertical_force_mean_n"] == pytest.approx(weight / 2, rel=0.1)
+    assert report["distance_m"] > 1.0  # the pair moved the table along
