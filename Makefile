@@ -18,12 +18,14 @@ $(BENCH_STAMP): $(STAMP)
 	$(PY) -m pip install --quiet -e '.[dev,bench]'
 	touch $(BENCH_STAMP)
 
-# The most complete scenario so far: TALOS takes a subject's place in a replayed
-# human-human carriage and walks where the table predictor says the table is going
-# (predictor -> NMPC walking pattern generator -> whole-body controller -> plant),
-# with a Meshcat replay.
+# The most complete scenario so far: TALOS and a simulated human carry the 20.7 kg table;
+# the human leads along a replayed human-human carriage, TALOS walks where its table
+# predictor says the table is going (predictor -> NMPC walking pattern generator ->
+# whole-body controller -> plant), with a Meshcat replay. Then TALOS alone following
+# the same carriage at full human speed, with a top view.
 demo: $(STAMP)
 	mkdir -p $(OUT)
+	$(VENV)/bin/drake-carry carry --html $(OUT)/carry.html --log $(OUT)/carry.csv
 	$(VENV)/bin/drake-carry follow --html $(OUT)/follow.html --plots $(OUT)
 
 test: $(STAMP)

@@ -15,3 +15,6 @@ partner:
   height_stiffness_n_per_m: 2000.0
   height_damping_n_s_per_m: 200.0
   load_share: 0.5
+  yaw_stiffness_n_m_per_rad: 100.0
+  yaw_damping_n_m_s_per_rad: 30.0
+  max_torque_n_m: 30.0

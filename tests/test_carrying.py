@@ -86,3 +86,14 @@ def test_talos_carries_the_table_with_its_partner_and_stays_up(shared_data):
     weight = TABLE_MASS_KG * GRAVITY  # TALOS's hands carry about the other half
     assert report["hand_vertical_force_mean_n"] == pytest.approx(weight / 2, rel=0.1)
     assert report["distance_m"] > 1.0  # the pair moved the table along
+
+
+def test_the_partner_turns_the_table_toward_the_target_heading():
+    plant, partner = _partner(PartnerGains(max_torque_n_m=30.0))
+    X_WT = RigidTransform([0.0, 0.0, 0.78])
+    context = _force(plant, partner, X_WT, [0.0, 0.0, 0.1])[2]
+    assert partner.torque(context) == pytest.approx(100.0 * 0.1)
+    context = _force(plant, partner, X_WT, [0.0, 0.0, -2.0])[2]
+    assert partner.torque(context) == pytest.approx(-30.0)  # saturated
+    applied = partner.GetOutputPort("applied_force").Eval(context)[0]
+    assert applied.F_Bq_W.rotational() == pytest.approx([0, 0, -30.0])

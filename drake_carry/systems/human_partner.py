@@ -23,6 +23,9 @@ class PartnerGains:
     height_stiffness_n_per_m: float = 2000.0
     height_damping_n_s_per_m: float = 200.0
     load_share: float = 0.5            # of the table's weight
+    yaw_stiffness_n_m_per_rad: float = 100.0  # two hands also turn the table
+    yaw_damping_n_m_s_per_rad: float = 30.0
+    max_torque_n_m: float = 30.0
 
 
 class HumanPartner(LeafSystem):
@@ -31,7 +34,8 @@ class HumanPartner(LeafSystem):
     `applied_force` (for the plant's applied spatial force input) at the grip point
     `p_TG` on the table body: horizontally a saturated spring-damper pulling the grip
     toward its place on the target table pose, vertically `load_share` of the weight
-    plus a spring-damper holding the grip at `height`; `force` (3, world) and
+    plus a spring-damper holding the grip at `height`, and a saturated yaw torque toward
+    the target's heading; `force` (3, world) and
     `grip_position` (3, world)."""
 
     def __init__(self, plant: MultibodyPlant, table_body: str, p_TG, height: float,
@@ -77,11 +81,23 @@ class HumanPartner(LeafSystem):
                     - g.height_damping_n_s_per_m * velocity[2])
         return np.array([*horizontal, vertical])
 
+    def torque(self, context: Context) -> float:
+        """The yaw torque (N m, about the world z axis) turning the table to the target's
+        heading, saturated."""
+        X_WT = self._poses.Eval(context)[self._body]
+        omega = self._velocities.Eval(context)[self._body].rotational()[2]
+        R = X_WT.rotation().matrix()
+        error = self._target.Eval(context)[2] - np.arctan2(R[1, 0], R[0, 0])
+        error = (error + np.pi) % (2 * np.pi) - np.pi
+        g = self.gains
+        torque = g.yaw_stiffness_n_m_per_rad * error - g.yaw_damping_n_m_s_per_rad * omega
+        return float(np.clip(torque, -g.max_torque_n_m, g.max_torque_n_m))
+
     def _calc_applied(self, context: Context, output: AbstractValue) -> None:
         applied = ExternallyAppliedSpatialForce()
         applied.body_index = self._body
         applied.p_BoBq_B = self._p_TG
-        applied.F_Bq_W = SpatialForce(np.zeros(3), self.force(context))
+        applied.F_Bq_W = SpatialForce([0.0, 0.0, self.torque(context)], self.force(context))
         output.set_value([applied])
 
     def _calc_force(self, context: Context, output: BasicVector) -> None:
