@@ -24,6 +24,7 @@ from drake_carry.data import Dataset, MeanTrajectory
 from drake_carry.errors import BadInput
 from drake_carry.robots import (TABLE_LENGTH_M, TABLE_MASS_KG, add_table, build_control_plant,
                                 load_model_config)
+from drake_carry.plotting import plot_carry
 from drake_carry.runs import RunResult, walking_metrics
 from drake_carry.scenarios import (Simulation, build_simulation, initial_feet_and_com, log_port,
                                    robot_walking_config)
@@ -199,3 +200,11 @@ def carry_report(scenario: CarryScenario, sim: Simulation, result: RunResult,
                                       / result.duration_s),
         "predictor_failures": int(result.references["predictor_status"][1, -1]),
     }
+
+
+def save_carry_plot(path, scenario: CarryScenario, report: dict, result: RunResult):
+    """The run's table path and human force (`plotting.plot_carry`) as a PNG at `path`."""
+    r = result.references
+    return plot_carry(path, f"{scenario.trajectory}, TALOS at subject {scenario.robot_side}'s "
+                            f"end: table {report['table_goal_error_m']:.2f} m from its goal",
+                      result.t, r["table_pose"].T, r["table_target"].T, r["human_force"].T)

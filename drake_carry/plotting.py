@@ -87,3 +87,21 @@ def plot_follow(path: str | os.PathLike, title: str, table: np.ndarray, partner:
     if len(footsteps):
         ax.plot(footsteps[:, 0], footsteps[:, 1], "k.", ms=4, label="footsteps")
     return _save_plan_view(fig, ax, title, path)
+
+
+def plot_carry(path: str | os.PathLike, title: str, t: np.ndarray, table: np.ndarray,
+               target: np.ndarray, force: np.ndarray) -> Path:
+    """A carry run: top view of the simulated table (green) against the replayed path the
+    human leads along (grey), and the human's force over time."""
+    fig, (top, forces) = plt.subplots(1, 2, figsize=(11, 4.5))
+    top.plot(target[:, 0], target[:, 1], color="grey", lw=1, ls="--", label="replayed table")
+    heading_arrows(top, target, "grey", count=8)
+    top.plot(table[:, 0], table[:, 1], color="green", lw=2, label="simulated table")
+    heading_arrows(top, table, "green", count=8)
+    forces.plot(t, np.linalg.norm(force[:, :2], axis=1), color="purple", label="horizontal")
+    forces.plot(t, force[:, 2], color="black", label="vertical")
+    forces.set_xlabel("t (s)")
+    forces.set_ylabel("human force on the table (N)")
+    forces.grid(alpha=0.3)
+    forces.legend(fontsize=8)
+    return _save_plan_view(fig, top, title, path)

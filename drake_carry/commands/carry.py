@@ -2,11 +2,13 @@
 its table predictor says the table is going, the human leads along a replayed carriage."""
 
 import argparse
+from pathlib import Path
 
 import numpy as np
 
 from drake_carry import replay, runs
-from drake_carry.carrying import CarryScenario, build_carry_diagram, carry_report
+from drake_carry.carrying import (CarryScenario, build_carry_diagram, carry_report,
+                                  save_carry_plot)
 from drake_carry.commands.common import add_data_argument, add_weights_argument, dataset
 from drake_carry.files import atomic_write
 from drake_carry.scenarios import load_scenario
@@ -27,6 +29,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="the human's horizontal force limit, N (default 40)")
     parser.add_argument("--html", help="write a self-contained Meshcat replay here")
     parser.add_argument("--log", help=f"write {', '.join(LOG_COLUMNS)} at 1 kHz here")
+    parser.add_argument("--plots", help="write carry.png (table path, human force) here")
 
 
 def _scenario(args: argparse.Namespace) -> CarryScenario:
@@ -57,6 +60,8 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
         with atomic_write(args.log) as stream:
             stream.write(",".join(LOG_COLUMNS) + "\n")
             np.savetxt(stream, table, delimiter=",", fmt="%.6g")
+    if args.plots:
+        save_carry_plot(Path(args.plots) / "carry.png", scenario, report, result)
     if args.html:
         report["html_bytes"] = result.html_bytes
     text = (f"carry {scenario.trajectory}, TALOS at subject {scenario.robot_side}'s end, human "

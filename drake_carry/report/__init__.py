@@ -17,7 +17,7 @@ from tqdm import tqdm
 from drake_carry.data import Dataset
 from drake_carry.errors import BadInput
 from drake_carry.files import atomic_write
-from drake_carry.report.following import section_follow
+from drake_carry.report.following import section_carry, section_follow
 from drake_carry.report.model import section_model, section_weights
 from drake_carry.report.page import ReportContext, Section, markdown_table
 from drake_carry.report.prediction import section_prediction_figure, section_table_i
@@ -35,6 +35,7 @@ SECTIONS: list[tuple[str, Callable[[ReportContext], Section]]] = [
     ("Walking plan (Sec. III, Fig. 8)", section_walk_plan),
     ("Dynamic walk of the simulated TALOS", section_walk),
     ("TALOS following a replayed carriage", section_follow),
+    ("TALOS carrying the table with a simulated human", section_carry),
 ]
 
 

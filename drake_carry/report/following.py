@@ -1,13 +1,17 @@
-"""Report section: TALOS following a replayed carriage, led by the table predictor."""
+"""Report sections: TALOS following a replayed carriage, and carrying the table with a
+simulated human, both led by the table predictor."""
 
 from __future__ import annotations
 
 from drake_carry import runs
+from drake_carry.carrying import (CarryScenario, build_carry_diagram, carry_report,
+                                  save_carry_plot)
 from drake_carry.following import (FollowScenario, build_follow_diagram, follow_report,
                                    follow_traces, save_follow_plot)
 from drake_carry.report.page import ReportContext, Section, markdown_table
 
 FOLLOW = FollowScenario(trajectory="d2_p7_jaune_1", robot_side=1)
+CARRY = CarryScenario(trajectory="d2_p7_jaune_1", robot_side=1)
 
 
 def section_follow(context: ReportContext) -> Section:
@@ -39,3 +43,33 @@ def section_follow(context: ReportContext) -> Section:
             "most; these humans carried the table at up to 0.8 m/s.")
     return Section(f"{text}\n\n{markdown_table(['metric', 'value'], rows)}\n\n"
                    f"![follow]({figure.name})", metrics)
+
+
+def section_carry(context: ReportContext) -> Section:
+    """`drake-carry carry` on one trajectory (about 25 s of simulation); full only."""
+    if context.quick:
+        return Section("Skipped in --quick (about 25 s of simulation).", {"skipped": "quick"})
+    sim, replayed, _ = build_carry_diagram(CARRY, context.data)
+    result = runs.run(sim, sim.duration_s)
+    metrics = carry_report(CARRY, sim, result, replayed)
+    figure = save_carry_plot(context.out / f"carry_{CARRY.trajectory}.png", CARRY, metrics,
+                             result)
+    rows = [("fell", metrics["fell"]),
+            ("table speed, mean (m/s)", metrics["table_speed_mean_mps"]),
+            ("table behind the replay, RMSE (m)", metrics["table_lag_rmse_m"]),
+            ("table from its goal at the end (m / rad)",
+             f"{metrics['table_goal_error_m']:.2f} / {metrics['table_goal_error_rad']:.2f}"),
+            ("table height, mean (m)", metrics["table_height_mean_m"]),
+            ("TALOS's hands, vertical force mean (N)", metrics["hand_vertical_force_mean_n"]),
+            ("human's horizontal force mean (N)", metrics["human_horizontal_force_mean_n"]),
+            ("QP / predictor failures",
+             f"{metrics['qp_failures']} / {metrics['predictor_failures']}"),
+            ("real-time factor", metrics["realtime_factor"])]
+    text = (f"`drake-carry carry --trajectory {CARRY.trajectory} --robot-side "
+            f"{CARRY.robot_side}`: the 20.7 kg table in TALOS's hands (welded) and a "
+            f"spring-damper human's (half the weight, at most {CARRY.partner.max_force_n:g} N "
+            "of pull toward the replayed carriage); TALOS walks where its table predictor says "
+            "the table is going. The paper's Gazebo robot carried the same table at 0.2 m/s "
+            "at most.")
+    return Section(f"{text}\n\n{markdown_table(['metric', 'value'], rows)}\n\n"
+                   f"![carry]({figure.name})", metrics)
