@@ -22,6 +22,8 @@ from pydrake.systems.primitives import ConstantVectorSource
 from drake_carry import tracking
 from drake_carry.data import Dataset, MeanTrajectory
 from drake_carry.errors import BadInput
+from drake_carry.following import ReplayedRole, add_predictor_lead
+from drake_carry.metrics import wrap_angle
 from drake_carry.robots import (TABLE_LENGTH_M, TABLE_MASS_KG, add_table, build_control_plant,
                                 load_model_config)
 from drake_carry.plotting import plot_carry
@@ -29,38 +31,23 @@ from drake_carry.runs import RunResult, walking_metrics
 from drake_carry.scenarios import (Simulation, build_simulation, initial_feet_and_com, log_port,
                                    robot_walking_config)
 from drake_carry.systems.human_partner import GRAVITY, HumanPartner, PartnerGains
-from drake_carry.systems.predicted_path_reference import PredictedPathReference
 from drake_carry.systems.robot_path_adapter import RobotPathAdapter
 from drake_carry.systems.table_pose_sensor import TablePoseSensor
 from drake_carry.systems.table_predictor import TablePredictor
 from drake_carry.systems.trajectory_replay import TrajectoryReplay
 from drake_carry.systems.walking_pattern_generator import WalkingPatternGenerator
-from drake_carry.table_model.prediction import PredictionSettings
 from drake_carry.table_model.weights import load_weights
 from drake_carry.walking.reference_paths import planar_transform, relative_pose
 
 
 @dataclasses.dataclass
-class CarryScenario:
-    """Which carriage the human replays, which subject TALOS replaces, the predictor and
-    the human's gains."""
+class CarryScenario(ReplayedRole):
+    """`ReplayedRole` plus the human partner's gains."""
 
-    trajectory: str = "d2_p7_jaune_1"
-    robot_side: int = 1          # TALOS takes subject 1's end (1) or subject 2's (2)
-    n0: int = 50
-    n_oc: int = 150
-    weights: str = "paper"
-    walking_config: str = "carry"
-    settle_s: float = 2.0
     partner: PartnerGains = dataclasses.field(default_factory=PartnerGains)
 
     def validate(self) -> "CarryScenario":
-        if self.robot_side not in (1, 2):
-            raise BadInput(f"robot side must be 1 or 2, got {self.robot_side}")
-        if not 2 <= self.n0 < self.n_oc:
-            raise BadInput(f"need 2 <= N0 < N_OC, got N0={self.n0}, N_OC={self.n_oc}")
-        if not (math.isfinite(self.settle_s) and self.settle_s >= 0):
-            raise BadInput(f"settle time must be >= 0 s, got {self.settle_s}")
+        super().validate()
         if not 0 <= self.partner.load_share <= 1:
             raise BadInput(f"the partner's load share must be in [0, 1], got "
                            f"{self.partner.load_share}")
@@ -120,7 +107,7 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
     replay_trajectory = replay_from(data.trajectory(scenario.trajectory), hold.planar)
     feet_xy, _, _ = initial_feet_and_com()
     robot_in_table = relative_pose([*feet_xy.mean(axis=0), 0.0], hold.planar)
-    settings = PredictionSettings(n0=scenario.n0, n_oc=scenario.n_oc, step=replay_trajectory.dt)
+    settings = scenario.prediction_settings(replay_trajectory)
     weights = load_weights(scenario.weights)
     model = load_model_config()
     hand_load = (1 - scenario.partner.load_share) * TABLE_MASS_KG * GRAVITY / 2
@@ -146,16 +133,9 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
                         plant.get_applied_spatial_force_input_port())
         sensor = builder.AddSystem(TablePoseSensor(plant, "table"))
         builder.Connect(plant.get_body_poses_output_port(), sensor.get_input_port(0))
-        predictor = builder.AddSystem(TablePredictor(settings, weights, hold.planar))
-        to_reference = builder.AddSystem(PredictedPathReference(predictor.n_points))
-        adapter = builder.AddSystem(RobotPathAdapter(tuple(robot_in_table)))
-        builder.Connect(sensor.get_output_port(0), predictor.GetInputPort("table_pose"))
-        builder.Connect(predictor.GetOutputPort("predicted_path"),
-                        to_reference.GetInputPort("predicted_path"))
-        builder.Connect(to_reference.GetOutputPort("table_path"),
-                        adapter.GetInputPort("table_path"))
-        builder.Connect(adapter.GetOutputPort("reference_path"),
-                        generator.GetInputPort("reference_path"))
+        predictor = add_predictor_lead(builder, sensor.get_output_port(0), generator,
+                                       TablePredictor(settings, weights, hold.planar),
+                                       RobotPathAdapter(tuple(robot_in_table)))
         load = builder.AddSystem(ConstantVectorSource(  # [torque, force] on each hand, world
             np.array([0, 0, 0, 0, 0, -hand_load] * 2, dtype=float)))
         builder.Connect(load.get_output_port(), controller.GetInputPort("hand_wrench"))
@@ -173,10 +153,6 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
     return sim, replay_trajectory, hold
 
 
-def _wrap(angle: float) -> float:
-    return float((angle + math.pi) % (2 * math.pi) - math.pi)
-
-
 def carry_report(scenario: CarryScenario, sim: Simulation, result: RunResult,
                  replay_trajectory: MeanTrajectory) -> dict:
     """The DESIGN's `carry` keys, the table's lag behind the replay, the human's forces
@@ -191,7 +167,7 @@ def carry_report(scenario: CarryScenario, sim: Simulation, result: RunResult,
         "trajectory": scenario.trajectory, "robot_side": scenario.robot_side,
         **walking_metrics(sim, result, tracking.kinematics(result.state)),
         "table_goal_error_m": float(np.linalg.norm(table[:2, -1] - goal[:2])),
-        "table_goal_error_rad": abs(_wrap(table[2, -1] - goal[2])),
+        "table_goal_error_rad": abs(float(wrap_angle(table[2, -1] - goal[2]))),
         "table_height_mean_m": float(np.mean(result.references["human_grip"][2])),
         "hand_vertical_force_mean_n": float(np.mean(weight - force[2])),
         "human_horizontal_force_mean_n": float(np.mean(np.linalg.norm(force[:2], axis=0))),

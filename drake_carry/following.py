@@ -18,6 +18,7 @@ from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from drake_carry import tracking
 from drake_carry.data import Dataset, MeanTrajectory
 from drake_carry.errors import BadInput
+from drake_carry.metrics import wrap_angle
 from drake_carry.plotting import plot_follow
 from drake_carry.runs import RunResult, walking_metrics
 from drake_carry.scenarios import (Simulation, build_simulation, initial_feet_and_com, log_port,
@@ -33,8 +34,9 @@ from drake_carry.walking.reference_paths import planar_transform, relative_pose
 
 
 @dataclasses.dataclass
-class FollowScenario:
-    """Which carriage to replay, which subject the robot replaces, and the predictor."""
+class ReplayedRole:
+    """A replayed carriage, the subject whose place TALOS takes, its predictor and
+    walking timing (shared by `follow` and `carry`)."""
 
     trajectory: str = "d2_p7_jaune_1"
     robot_side: int = 1        # the subject (1 or 2) whose place the robot takes
@@ -43,9 +45,9 @@ class FollowScenario:
     weights: str = "paper"
     walking_config: str = "carry"
     settle_s: float = 2.0      # simulated after the replay has ended
-    turn_to_travel_rad: float = 1.0  # the robot turns toward its travel by up to this
 
-    def validate(self) -> "FollowScenario":
+    def validate(self):
+        """Raise `BadInput` on settings the scenario cannot run with; returns self."""
         if self.robot_side not in (1, 2):
             raise BadInput(f"robot side must be 1 or 2, got {self.robot_side}")
         if not 2 <= self.n0 < self.n_oc:
@@ -54,16 +56,23 @@ class FollowScenario:
             raise BadInput(f"settle time must be >= 0 s, got {self.settle_s}")
         return self
 
+    def prediction_settings(self, trajectory: MeanTrajectory) -> PredictionSettings:
+        """One predictor node per sample of the replayed trajectory."""
+        return PredictionSettings(n0=self.n0, n_oc=self.n_oc, step=trajectory.dt)
 
-def _wrap(angle: float) -> float:
-    return float((angle + math.pi) % (2 * math.pi) - math.pi)
+
+@dataclasses.dataclass
+class FollowScenario(ReplayedRole):
+    """TALOS walks its subject's side of the replayed carriage (no physical table)."""
+
+    turn_to_travel_rad: float = 1.0  # the robot turns toward its travel by up to this
 
 
 def grip_offset(trajectory: MeanTrajectory, side: int) -> tuple[float, float, float]:
     """The subject's pose (forward, left, yaw) in the table frame at the start."""
     forward, left, yaw = relative_pose(getattr(trajectory, f"subject{side}")[0],
                                        trajectory.table[0])
-    return float(forward), float(left), _wrap(yaw)
+    return float(forward), float(left), float(wrap_angle(yaw))
 
 
 def moved_to_robot(trajectory: MeanTrajectory, side: int, stance) -> MeanTrajectory:
@@ -79,6 +88,22 @@ def moved_to_robot(trajectory: MeanTrajectory, side: int, stance) -> MeanTraject
                                subject2=move(trajectory.subject2))
 
 
+def add_predictor_lead(builder: DiagramBuilder, table_pose_port, generator: LeafSystem,
+                       predictor: TablePredictor, adapter: RobotPathAdapter) -> TablePredictor:
+    """Wire table poses -> `predictor` -> PredictedPathReference -> `adapter` -> the
+    generator's `reference_path`; returns the predictor (added to `builder`)."""
+    builder.AddSystem(predictor)
+    to_reference = builder.AddSystem(PredictedPathReference(predictor.n_points))
+    builder.AddSystem(adapter)
+    builder.Connect(table_pose_port, predictor.GetInputPort("table_pose"))
+    builder.Connect(predictor.GetOutputPort("predicted_path"),
+                    to_reference.GetInputPort("predicted_path"))
+    builder.Connect(to_reference.GetOutputPort("table_path"), adapter.GetInputPort("table_path"))
+    builder.Connect(adapter.GetOutputPort("reference_path"),
+                    generator.GetInputPort("reference_path"))
+    return predictor
+
+
 def build_follow_diagram(scenario: FollowScenario, data: Dataset, html: bool = False
                          ) -> tuple[Simulation, MeanTrajectory]:
     """The follow Diagram and the (moved) trajectory it replays."""
@@ -86,23 +111,16 @@ def build_follow_diagram(scenario: FollowScenario, data: Dataset, html: bool = F
     measured = data.trajectory(scenario.trajectory)
     feet_xy, _, _ = initial_feet_and_com()
     moved = moved_to_robot(measured, scenario.robot_side, (*feet_xy.mean(axis=0), 0.0))
-    settings = PredictionSettings(n0=scenario.n0, n_oc=scenario.n_oc, step=moved.dt)
+    settings = scenario.prediction_settings(moved)
     offset = grip_offset(measured, scenario.robot_side)
     weights = load_weights(scenario.weights)
 
     def feed(builder: DiagramBuilder, generator: LeafSystem, *_) -> dict:
         replay = builder.AddSystem(TrajectoryReplay(moved))
-        predictor = builder.AddSystem(TablePredictor(settings, weights, moved.table[0]))
-        to_reference = builder.AddSystem(PredictedPathReference(predictor.n_points))
-        adapter = builder.AddSystem(RobotPathAdapter(
-            offset, turn_to_travel_rad=scenario.turn_to_travel_rad))
-        builder.Connect(replay.GetOutputPort("table_pose"), predictor.GetInputPort("table_pose"))
-        builder.Connect(predictor.GetOutputPort("predicted_path"),
-                        to_reference.GetInputPort("predicted_path"))
-        builder.Connect(to_reference.GetOutputPort("table_path"),
-                        adapter.GetInputPort("table_path"))
-        builder.Connect(adapter.GetOutputPort("reference_path"),
-                        generator.GetInputPort("reference_path"))
+        predictor = add_predictor_lead(builder, replay.GetOutputPort("table_pose"), generator,
+                                       TablePredictor(settings, weights, moved.table[0]),
+                                       RobotPathAdapter(offset, turn_to_travel_rad=
+                                                        scenario.turn_to_travel_rad))
         return {"table_pose": log_port(builder, replay.GetOutputPort("table_pose")),
                 "partner_pose": log_port(
                     builder, replay.GetOutputPort(f"subject{scenario.robot_side}_pose")),

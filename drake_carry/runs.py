@@ -61,6 +61,15 @@ def fixed_view(camera: Sequence[float], target: Sequence[float]) -> View:
     return lambda references: (camera, target)
 
 
+def path_view(key: str) -> View:
+    """A replay camera beside the path of the logged signal `key` (x, y first), from its
+    first to its last sample (`replay.side_view`)."""
+    def view(references: dict[str, np.ndarray]):
+        xy = references[key][:2]
+        return replay.side_view(xy[:, 0], xy[:, -1])
+    return view
+
+
 DEFAULT_VIEW = fixed_view([1.8, -1.8, 1.3], [0.0, 0.0, 0.75])  # TALOS at the origin, from the front left
 
 

@@ -6,52 +6,35 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_carry import replay, runs
+from drake_carry import runs
 from drake_carry.carrying import (CarryScenario, build_carry_diagram, carry_report,
                                   save_carry_plot)
-from drake_carry.commands.common import add_data_argument, add_weights_argument, dataset
+from drake_carry.commands.common import add_replayed_role_arguments, dataset, replayed_role
 from drake_carry.files import atomic_write
-from drake_carry.scenarios import load_scenario
 
 LOG_COLUMNS = ("t", "table_x", "table_y", "table_theta", "table_height", "target_x",
                "target_y", "target_theta", "human_fx", "human_fy", "human_fz", "pelvis_z")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    add_data_argument(parser)
-    add_weights_argument(parser)
-    parser.set_defaults(weights=None)
-    parser.add_argument("--trajectory", help="the carriage the human replays (default from "
-                                             "diagrams/carry.yaml)")
-    parser.add_argument("--robot-side", type=int, choices=(1, 2),
-                        help="the subject whose end of the table TALOS takes")
+    add_replayed_role_arguments(parser, "carry")
     parser.add_argument("--human-force", type=float,
                         help="the human's horizontal force limit, N (default 40)")
-    parser.add_argument("--html", help="write a self-contained Meshcat replay here")
     parser.add_argument("--log", help=f"write {', '.join(LOG_COLUMNS)} at 1 kHz here")
     parser.add_argument("--plots", help="write carry.png (table path, human force) here")
 
 
 def _scenario(args: argparse.Namespace) -> CarryScenario:
-    scenario: CarryScenario = load_scenario(CarryScenario, "carry")
-    for name, value in (("trajectory", args.trajectory), ("robot_side", args.robot_side),
-                        ("weights", args.weights)):
-        if value is not None:
-            setattr(scenario, name, value)
+    scenario = replayed_role(args, CarryScenario, "carry")
     if args.human_force is not None:
         scenario.partner.max_force_n = args.human_force
     return scenario.validate()
 
 
-def _view(references: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
-    table = references["table_pose"][:2]
-    return replay.side_view(table[:, 0], table[:, -1])
-
-
 def run(args: argparse.Namespace) -> tuple[dict, str]:
     scenario = _scenario(args)
     sim, replayed, _ = build_carry_diagram(scenario, dataset(args), html=args.html is not None)
-    result = runs.run(sim, sim.duration_s, args.html, view=_view)
+    result = runs.run(sim, sim.duration_s, args.html, view=runs.path_view("table_pose"))
     report = carry_report(scenario, sim, result, replayed)
     if args.log:
         r = result.references

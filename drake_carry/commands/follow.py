@@ -7,47 +7,20 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_carry import replay, runs
-from drake_carry.commands.common import add_data_argument, add_weights_argument, dataset
+from drake_carry import runs
+from drake_carry.commands.common import add_replayed_role_arguments, dataset, replayed_role
 from drake_carry.files import atomic_write
 from drake_carry.following import (FollowScenario, FollowTraces, build_follow_diagram,
                                    follow_report, follow_traces, save_follow_plot)
-from drake_carry.scenarios import load_scenario
 
 CSV_COLUMNS = ("t", "table_x", "table_y", "table_theta", "partner_x", "partner_y",
                "grip_x", "grip_y", "com_x", "com_y", "com_z", "lf_x", "lf_y", "rf_x", "rf_y")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    add_data_argument(parser)
-    add_weights_argument(parser)
-    parser.set_defaults(weights=None)
-    parser.add_argument("--trajectory", help="mean trajectory to replay (default from "
-                                             "diagrams/follow.yaml)")
-    parser.add_argument("--robot-side", type=int, choices=(1, 2),
-                        help="the subject whose place TALOS takes")
-    parser.add_argument("--n0", type=int, help="measured table poses the predictor fits")
-    parser.add_argument("--noc", type=int, help="predictor nodes in all (N_OC > N0)")
-    parser.add_argument("--config", help="NMPC walking config: carry (default), fast, paper or a YAML file")
-    parser.add_argument("--html", help="write a self-contained Meshcat replay here")
+    add_replayed_role_arguments(parser, "follow")
     parser.add_argument("--csv", help=f"write {', '.join(CSV_COLUMNS)} at 1 kHz here")
     parser.add_argument("--plots", help="write follow.png (top view of the run) in this folder")
-
-
-def _scenario(args: argparse.Namespace) -> FollowScenario:
-    scenario: FollowScenario = load_scenario(FollowScenario, "follow")
-    overrides = {"trajectory": args.trajectory, "robot_side": args.robot_side, "n0": args.n0,
-                 "n_oc": args.noc, "weights": args.weights, "walking_config": args.config}
-    for name, value in overrides.items():
-        if value is not None:
-            setattr(scenario, name, value)
-    return scenario.validate()
-
-
-def _view(references: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
-    """A side view of the replayed table's whole path."""
-    table = references["table_pose"][:2]
-    return replay.side_view(table[:, 0], table[:, -1])
 
 
 def _write_csv(target: str, t: np.ndarray, traces: FollowTraces) -> None:
@@ -60,9 +33,9 @@ def _write_csv(target: str, t: np.ndarray, traces: FollowTraces) -> None:
 
 
 def run(args: argparse.Namespace) -> tuple[dict, str]:
-    scenario = _scenario(args)
+    scenario = replayed_role(args, FollowScenario, "follow").validate()
     sim, moved = build_follow_diagram(scenario, dataset(args), html=args.html is not None)
-    result = runs.run(sim, sim.duration_s, args.html, view=_view)
+    result = runs.run(sim, sim.duration_s, args.html, view=runs.path_view("table_pose"))
     traces = follow_traces(scenario, moved, result)
     report = follow_report(scenario, sim, result, traces)
     if args.csv:

@@ -3,10 +3,9 @@ whole-body controller -> simulated plant, until the walk is over."""
 
 import argparse
 
-import numpy as np
 import pandas as pd
 
-from drake_carry import replay, runs, tracking
+from drake_carry import runs, tracking
 from drake_carry.errors import BadInput
 from drake_carry.files import atomic_write
 from drake_carry.scenarios import GENERATORS, WalkScenario, build_walk_diagram, load_scenario
@@ -42,16 +41,10 @@ def _scenario(args: argparse.Namespace) -> WalkScenario:
     return scenario
 
 
-def _camera(references: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
-    """A side view of the whole walk, from the planned CoM's start and end."""
-    com = references["com_reference"][:2]
-    return replay.side_view(com[:, 0], com[:, -1])
-
-
 def run(args: argparse.Namespace) -> tuple[dict, str]:
     scenario = _scenario(args)
     sim = build_walk_diagram(scenario, html=args.html is not None, foot_forces=args.csv is not None)
-    result = runs.run(sim, sim.duration_s, args.html, view=_camera)
+    result = runs.run(sim, sim.duration_s, args.html, view=runs.path_view("com_reference"))
     kin = tracking.kinematics(result.state)
     report = runs.walk_report(scenario, sim, result, kin)
     if args.csv:
