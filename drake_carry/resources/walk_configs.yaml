@@ -15,7 +15,8 @@ fast:
   initial_double_support_s: 0.8
 # `carry`: quicker 0.5 s steps of at most 0.3 m forward or backward and 0.25 m outward
 # (0.6 m/s at most), which TALOS's legs reach at speed while the path turns (0.4 m steps
-# at 0.5 m/s with a sideways component left the swing foot short and TALOS fell).
+# at 0.5 m/s with a sideways component left the swing foot short and TALOS fell), and at
+# most 0.25 rad of turn per step (0.35 rad steps while walking back at 0.5 m/s felled it).
 carry:
   period_s: 0.1
   horizon: 16
@@ -25,3 +26,4 @@ carry:
   reach_forward_m: 0.3
   reach_backward_m: 0.3
   reach_outward_m: 0.25
+  max_step_yaw_rad: 0.25
