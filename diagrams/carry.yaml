@@ -8,6 +8,8 @@ n_oc: 150
 weights: paper
 walking_config: carry
 settle_s: 2.0
+# A goal [x, y, theta] for the table (world frame) replaces the replay by the OC path there.
+goal: []
 partner:
   stiffness_n_per_m: 150.0
   damping_n_s_per_m: 60.0

@@ -36,18 +36,26 @@ from drake_carry.systems.table_pose_sensor import TablePoseSensor
 from drake_carry.systems.table_predictor import TablePredictor
 from drake_carry.systems.trajectory_replay import TrajectoryReplay
 from drake_carry.systems.walking_pattern_generator import WalkingPatternGenerator
-from drake_carry.table_model.weights import load_weights
+from drake_carry.table_model.generation import TrajectoryGenerator
+from drake_carry.table_model.weights import CostWeights, load_weights
+
+REPLAY_SAMPLES = 500  # as the dataset's time-normalised trajectories
 from drake_carry.walking.reference_paths import planar_transform, relative_pose
 
 
 @dataclasses.dataclass
 class CarryScenario(ReplayedRole):
-    """`ReplayedRole` plus the human partner's gains."""
+    """`ReplayedRole` plus the human partner's gains. With a `goal` (x, y, theta of the
+    table, world frame) the human leads along the OC model's path from the table's start
+    to that goal instead of the replayed `trajectory`."""
 
     partner: PartnerGains = dataclasses.field(default_factory=PartnerGains)
+    goal: list[float] = dataclasses.field(default_factory=list)
 
     def validate(self) -> "CarryScenario":
         super().validate()
+        if self.goal and (len(self.goal) != 3 or not all(math.isfinite(v) for v in self.goal)):
+            raise BadInput(f"the goal must be 3 finite numbers (x, y, theta), got {self.goal}")
         if not 0 <= self.partner.load_share <= 1:
             raise BadInput(f"the partner's load share must be in [0, 1], got "
                            f"{self.partner.load_share}")
@@ -99,16 +107,34 @@ def replay_from(trajectory: MeanTrajectory, table_start) -> MeanTrajectory:
                                subject2=move(trajectory.subject2))
 
 
+def generated_carriage(start, goal, weights: CostWeights,
+                       samples: int = REPLAY_SAMPLES) -> MeanTrajectory:
+    """The OC model's table path from `start` to `goal` (x, y, theta) as a trajectory the
+    human can lead along: `samples` poses evenly timed (its subjects stand at the table)."""
+    generated = TrajectoryGenerator(weights).generate(start, goal)
+    if not generated.success:
+        raise BadInput(f"the OC model found no path to the goal {list(goal)}: "
+                       f"{generated.message}")
+    t = np.linspace(0.0, generated.t[-1], samples)
+    poses = np.column_stack([np.interp(t, generated.t, generated.poses[:, k]) for k in range(3)])
+    return MeanTrajectory(name="generated", leader="all", orientation_group="generated",
+                          n_trials=0, table=poses, subject1=poses, subject2=poses,
+                          duration_s=float(generated.t[-1]))
+
+
 def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = False
                         ) -> tuple[Simulation, MeanTrajectory, Grasp]:
     """The carry Diagram, the replay the human follows and the grasp."""
     scenario.validate()
     hold = grasp(scenario.robot_side)
-    replay_trajectory = replay_from(data.trajectory(scenario.trajectory), hold.planar)
+    weights = load_weights(scenario.weights)
+    if scenario.goal:
+        replay_trajectory = generated_carriage(hold.planar, scenario.goal, weights)
+    else:
+        replay_trajectory = replay_from(data.trajectory(scenario.trajectory), hold.planar)
     feet_xy, _, _ = initial_feet_and_com()
     robot_in_table = relative_pose([*feet_xy.mean(axis=0), 0.0], hold.planar)
     settings = scenario.prediction_settings(replay_trajectory)
-    weights = load_weights(scenario.weights)
     model = load_model_config()
     hand_load = (1 - scenario.partner.load_share) * TABLE_MASS_KG * GRAVITY / 2
 
@@ -164,7 +190,7 @@ def carry_report(scenario: CarryScenario, sim: Simulation, result: RunResult,
     lag = np.linalg.norm(table[:2] - target[:2], axis=0)
     weight = TABLE_MASS_KG * GRAVITY
     return {
-        "trajectory": scenario.trajectory, "robot_side": scenario.robot_side,
+        "trajectory": replay_trajectory.name, "robot_side": scenario.robot_side,
         **walking_metrics(sim, result, tracking.kinematics(result.state)),
         "table_goal_error_m": float(np.linalg.norm(table[:2, -1] - goal[:2])),
         "table_goal_error_rad": abs(float(wrap_angle(table[2, -1] - goal[2]))),
@@ -181,6 +207,6 @@ def carry_report(scenario: CarryScenario, sim: Simulation, result: RunResult,
 def save_carry_plot(path, scenario: CarryScenario, report: dict, result: RunResult):
     """The run's table path and human force (`plotting.plot_carry`) as a PNG at `path`."""
     r = result.references
-    return plot_carry(path, f"{scenario.trajectory}, TALOS at subject {scenario.robot_side}'s "
+    return plot_carry(path, f"{report['trajectory']}, TALOS at subject {scenario.robot_side}'s "
                             f"end: table {report['table_goal_error_m']:.2f} m from its goal",
                       result.t, r["table_pose"].T, r["table_target"].T, r["human_force"].T)

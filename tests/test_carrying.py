@@ -97,3 +97,20 @@ def test_the_partner_turns_the_table_toward_the_target_heading():
     assert partner.torque(context) == pytest.approx(-30.0)  # saturated
     applied = partner.GetOutputPort("applied_force").Eval(context)[0]
     assert applied.F_Bq_W.rotational() == pytest.approx([0, 0, -30.0])
+
+
+def test_a_generated_carriage_ends_at_its_goal():
+    from drake_carry.carrying import generated_carriage
+    from drake_carry.table_model.weights import PAPER_WEIGHTS
+
+    carriage = generated_carriage([0.7, 0.0, np.pi], [-2.0, 1.0, np.pi / 2], PAPER_WEIGHTS)
+    assert len(carriage.table) == 500 and carriage.duration_s > 3.0
+    assert carriage.table[0] == pytest.approx([0.7, 0.0, np.pi], abs=1e-9)
+    assert carriage.table[-1] == pytest.approx([-2.0, 1.0, np.pi / 2], abs=0.05)
+    assert np.all(np.diff(carriage.t) > 0)
+
+
+@pytest.mark.parametrize("goal", [[1.0, 2.0], [1.0, float("nan"), 0.0]])
+def test_a_bad_goal_is_rejected(goal):
+    with pytest.raises(BadInput, match="goal"):
+        CarryScenario(goal=goal).validate()

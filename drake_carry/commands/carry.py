@@ -18,6 +18,10 @@ LOG_COLUMNS = ("t", "table_x", "table_y", "table_theta", "table_height", "target
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_replayed_role_arguments(parser, "carry")
+    parser.add_argument("--goal", type=float, nargs=3, metavar=("X", "Y", "THETA"),
+                        help="the human leads the table along the OC model's path to this "
+                             "pose (world frame; TALOS starts at the origin facing +x) "
+                             "instead of replaying --trajectory")
     parser.add_argument("--human-force", type=float,
                         help="the human's horizontal force limit, N (default 40)")
     parser.add_argument("--log", help=f"write {', '.join(LOG_COLUMNS)} at 1 kHz here")
@@ -28,6 +32,8 @@ def _scenario(args: argparse.Namespace) -> CarryScenario:
     scenario = replayed_role(args, CarryScenario, "carry")
     if args.human_force is not None:
         scenario.partner.max_force_n = args.human_force
+    if args.goal is not None:
+        scenario.goal = list(args.goal)
     return scenario.validate()
 
 
@@ -47,7 +53,7 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
         save_carry_plot(Path(args.plots) / "carry.png", scenario, report, result)
     if args.html:
         report["html_bytes"] = result.html_bytes
-    text = (f"carry {scenario.trajectory}, TALOS at subject {scenario.robot_side}'s end, human "
+    text = (f"carry {report['trajectory']}, TALOS at subject {scenario.robot_side}'s end, human "
             f"force <= {scenario.partner.max_force_n:g} N: "
             f"{'FELL' if report['fell'] else 'stayed up'}; table moved at "
             f"{report['table_speed_mean_mps']:.2f} m/s, {report['table_lag_rmse_m']:.2f} m RMSE "
