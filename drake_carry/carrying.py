@@ -22,7 +22,7 @@ from pydrake.systems.primitives import ConstantVectorSource
 from drake_carry import tracking
 from drake_carry.data import Dataset, MeanTrajectory
 from drake_carry.errors import BadInput
-from drake_carry.following import ReplayedRole, add_predictor_lead
+from drake_carry.following import ReplayedRole, add_predictor_lead, moved_rigidly
 from drake_carry.metrics import wrap_angle
 from drake_carry.robots import (TABLE_LENGTH_M, TABLE_MASS_KG, add_table, build_control_plant,
                                 load_model_config)
@@ -38,9 +38,9 @@ from drake_carry.systems.trajectory_replay import TrajectoryReplay
 from drake_carry.systems.walking_pattern_generator import WalkingPatternGenerator
 from drake_carry.table_model.generation import TrajectoryGenerator
 from drake_carry.table_model.weights import CostWeights, load_weights
+from drake_carry.walking.reference_paths import relative_pose
 
 REPLAY_SAMPLES = 500  # as the dataset's time-normalised trajectories
-from drake_carry.walking.reference_paths import planar_transform, relative_pose
 
 
 @dataclasses.dataclass
@@ -97,16 +97,6 @@ def grasp(robot_side: int) -> Grasp:
     return Grasp(X_WT, [X_WT.inverse() @ h for h in hands], human, float(edge[2]))
 
 
-def replay_from(trajectory: MeanTrajectory, table_start) -> MeanTrajectory:
-    """The trajectory moved rigidly so that its table starts at `table_start` (x, y, theta)."""
-    def move(poses: np.ndarray) -> np.ndarray:
-        return planar_transform(np.array([relative_pose(p, trajectory.table[0]) for p in poses]),
-                                table_start)
-    return dataclasses.replace(trajectory, table=move(trajectory.table),
-                               subject1=move(trajectory.subject1),
-                               subject2=move(trajectory.subject2))
-
-
 def generated_carriage(start, goal, weights: CostWeights,
                        samples: int = REPLAY_SAMPLES) -> MeanTrajectory:
     """The OC model's table path from `start` to `goal` (x, y, theta) as a trajectory the
@@ -131,7 +121,8 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
     if scenario.goal:
         replay_trajectory = generated_carriage(hold.planar, scenario.goal, weights)
     else:
-        replay_trajectory = replay_from(data.trajectory(scenario.trajectory), hold.planar)
+        measured = data.trajectory(scenario.trajectory)
+        replay_trajectory = moved_rigidly(measured, measured.table[0], hold.planar)
     feet_xy, _, _ = initial_feet_and_com()
     robot_in_table = relative_pose([*feet_xy.mean(axis=0), 0.0], hold.planar)
     settings = scenario.prediction_settings(replay_trajectory)

@@ -6,7 +6,7 @@ import contextlib
 import os
 import tempfile
 from pathlib import Path
-from typing import IO, Iterator
+from typing import IO, Iterator, Sequence
 
 
 def _umask() -> int:
@@ -30,6 +30,15 @@ def atomic_write(path: str | os.PathLike, mode: str = "w") -> Iterator[IO]:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
         raise
+
+
+def write_csv(path: str | os.PathLike, columns: Sequence[str], rows) -> None:
+    """A numeric table (one row per sample) as CSV with a header, atomically."""
+    import numpy as np
+
+    with atomic_write(path) as stream:
+        stream.write(",".join(columns) + "\n")
+        np.savetxt(stream, np.asarray(rows, dtype=float), delimiter=",", fmt="%.6g")
 
 
 def save_figure(fig, path: str | os.PathLike) -> Path:

@@ -30,7 +30,7 @@ from drake_carry.systems.trajectory_replay import TrajectoryReplay
 from drake_carry.systems.walking_pattern_generator import WalkingPatternGenerator
 from drake_carry.table_model.prediction import PredictionSettings
 from drake_carry.table_model.weights import load_weights
-from drake_carry.walking.reference_paths import planar_transform, relative_pose
+from drake_carry.walking.reference_paths import offset_poses, planar_transform, relative_pose
 
 
 @dataclasses.dataclass
@@ -75,17 +75,20 @@ def grip_offset(trajectory: MeanTrajectory, side: int) -> tuple[float, float, fl
     return float(forward), float(left), float(wrap_angle(yaw))
 
 
-def moved_to_robot(trajectory: MeanTrajectory, side: int, stance) -> MeanTrajectory:
-    """The trajectory moved rigidly so that subject `side` starts at `stance` (x, y, yaw)."""
-    start = getattr(trajectory, f"subject{side}")[0]
-
+def moved_rigidly(trajectory: MeanTrajectory, anchor, target) -> MeanTrajectory:
+    """The trajectory (table and subjects) moved rigidly in the plane so that the pose
+    `anchor` (x, y, theta) lands on `target`."""
     def move(poses: np.ndarray) -> np.ndarray:
-        relative = np.array([relative_pose(p, start) for p in poses])
-        return planar_transform(relative, stance)
+        return planar_transform(np.array([relative_pose(p, anchor) for p in poses]), target)
 
     return dataclasses.replace(trajectory, table=move(trajectory.table),
                                subject1=move(trajectory.subject1),
                                subject2=move(trajectory.subject2))
+
+
+def moved_to_robot(trajectory: MeanTrajectory, side: int, stance) -> MeanTrajectory:
+    """The trajectory moved rigidly so that subject `side` starts at `stance` (x, y, yaw)."""
+    return moved_rigidly(trajectory, getattr(trajectory, f"subject{side}")[0], stance)
 
 
 def add_predictor_lead(builder: DiagramBuilder, table_pose_port, generator: LeafSystem,
@@ -155,9 +158,7 @@ def follow_traces(scenario: FollowScenario, moved: MeanTrajectory, result: RunRe
                   ) -> FollowTraces:
     """The table, partner and grip-spot paths beside the simulated CoM and soles."""
     table = result.references["table_pose"].T
-    forward, left, _ = grip_offset(moved, scenario.robot_side)
-    c, s = np.cos(table[:, 2]), np.sin(table[:, 2])
-    grip = table[:, :2] + np.column_stack([c * forward - s * left, s * forward + c * left])
+    grip = offset_poses(table, grip_offset(moved, scenario.robot_side))[:, :2]
     return FollowTraces(table, result.references["partner_pose"][:2].T, grip,
                         tracking.kinematics(result.state))
 

@@ -56,11 +56,6 @@ def _stop_when_finished(sim: Simulation, context) -> EventStatus:
 View = Callable[[dict[str, np.ndarray]], tuple[Sequence[float], Sequence[float]]]
 
 
-def fixed_view(camera: Sequence[float], target: Sequence[float]) -> View:
-    """A replay camera that ignores the run's references."""
-    return lambda references: (camera, target)
-
-
 def path_view(key: str) -> View:
     """A replay camera beside the path of the logged signal `key` (x, y first), from its
     first to its last sample (`replay.side_view`)."""
@@ -70,7 +65,9 @@ def path_view(key: str) -> View:
     return view
 
 
-DEFAULT_VIEW = fixed_view([1.8, -1.8, 1.3], [0.0, 0.0, 0.75])  # TALOS at the origin, from the front left
+def _default_view(references: dict[str, np.ndarray]):
+    """TALOS at the origin, from the front left."""
+    return [1.8, -1.8, 1.3], [0.0, 0.0, 0.75]
 
 
 def run(sim: Simulation, duration: float, html: str | None = None, view: View | None = None) -> RunResult:
@@ -94,7 +91,7 @@ def run(sim: Simulation, duration: float, html: str | None = None, view: View | 
     references = {name: log.FindLog(context).data() for name, log in sim.reference_logs.items()}
     html_bytes = None
     if html is not None:
-        camera, target = (view or DEFAULT_VIEW)(references)
+        camera, target = (view or _default_view)(references)
         html_bytes = replay.write_replay(sim.meshcat, html, camera, target)
     return RunResult(
         t=state_log.sample_times(),

@@ -146,10 +146,10 @@ def constant_reference(reference: ReferencePath) -> Feed:
 
 
 def build_simulation(generator: LeafSystem, duration_s: float, double_support_s: float,
-           push: StandScenario | None, html: bool, foot_forces: bool,
-           feed: Feed | None = None,
-           finished: Callable[[Context], bool] | None = None,
-           add_models: AddModels | None = None) -> Simulation:
+                     push: StandScenario | None, html: bool, foot_forces: bool,
+                     feed: Feed | None = None,
+                     finished: Callable[[Context], bool] | None = None,
+                     add_models: AddModels | None = None) -> Simulation:
     """The plant (with `add_models`' additions), controller and `generator` (its inputs
     wired by `feed`), with loggers."""
     builder = DiagramBuilder()

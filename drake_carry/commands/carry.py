@@ -10,7 +10,7 @@ from drake_carry import runs
 from drake_carry.carrying import (CarryScenario, build_carry_diagram, carry_report,
                                   save_carry_plot)
 from drake_carry.commands.common import add_replayed_role_arguments, dataset, replayed_role
-from drake_carry.files import atomic_write
+from drake_carry.files import write_csv
 
 LOG_COLUMNS = ("t", "table_x", "table_y", "table_theta", "table_height", "target_x",
                "target_y", "target_theta", "human_fx", "human_fy", "human_fz", "pelvis_z")
@@ -44,11 +44,9 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
     report = carry_report(scenario, sim, result, replayed)
     if args.log:
         r = result.references
-        table = np.column_stack([result.t, r["table_pose"].T, r["human_grip"][2],
-                                 r["table_target"].T, r["human_force"].T, result.pelvis_z])
-        with atomic_write(args.log) as stream:
-            stream.write(",".join(LOG_COLUMNS) + "\n")
-            np.savetxt(stream, table, delimiter=",", fmt="%.6g")
+        write_csv(args.log, LOG_COLUMNS, np.column_stack([
+            result.t, r["table_pose"].T, r["human_grip"][2], r["table_target"].T,
+            r["human_force"].T, result.pelvis_z]))
     if args.plots:
         save_carry_plot(Path(args.plots) / "carry.png", scenario, report, result)
     if args.html:

@@ -9,7 +9,7 @@ import numpy as np
 
 from drake_carry import runs
 from drake_carry.commands.common import add_replayed_role_arguments, dataset, replayed_role
-from drake_carry.files import atomic_write
+from drake_carry.files import write_csv
 from drake_carry.following import (FollowScenario, FollowTraces, build_follow_diagram,
                                    follow_report, follow_traces, save_follow_plot)
 
@@ -27,9 +27,7 @@ def _write_csv(target: str, t: np.ndarray, traces: FollowTraces) -> None:
     soles = traces.kinematics.soles
     table = np.column_stack([t, traces.table, traces.partner, traces.grip, traces.kinematics.com,
                              soles[0, :, :2], soles[1, :, :2]])
-    with atomic_write(target) as stream:
-        stream.write(",".join(CSV_COLUMNS) + "\n")
-        np.savetxt(stream, table, delimiter=",", fmt="%.6g")
+    write_csv(target, CSV_COLUMNS, table)
 
 
 def run(args: argparse.Namespace) -> tuple[dict, str]:
@@ -49,6 +47,7 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
             f"{'FELL' if result.fell else 'stayed up'}, {report['distance_m']:.2f} m in "
             f"{report['steps']} steps; gap to its grip spot {report['grip_gap_rmse_m']:.2f} m RMSE, "
             f"{report['grip_gap_max_m']:.2f} m max, {report['grip_gap_final_m']:.2f} m at the end "
-            f"(to the subject {report['partner_gap_rmse_m']:.2f} m RMSE); {report['predictor_failures']} predictor and {report['qp_failures']} QP "
-            f"failures; real-time factor {report['realtime_factor']:.2f}")
+            f"(to the subject {report['partner_gap_rmse_m']:.2f} m RMSE); "
+            f"{report['predictor_failures']} predictor and {report['qp_failures']} QP failures; "
+            f"real-time factor {report['realtime_factor']:.2f}")
     return report, text

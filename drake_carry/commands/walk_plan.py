@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from drake_carry.errors import BadInput
-from drake_carry.files import atomic_write
+from drake_carry.files import write_csv
 from drake_carry.walking import load_walking_config, path_from_csv, plan_walk, standard_path
 from drake_carry.walking.evaluation import summary
 from drake_carry.walking.plan import WalkPlan
@@ -56,9 +56,7 @@ def _write_csv(plan: WalkPlan, target: str) -> None:
     table = np.column_stack([
         plan.t, plan.com[:, 0, :3], plan.com[:, 1, :2], plan.com[:, 2, :2], plan.zmp,
         lf, rf, plan.contact["left"], plan.contact["right"]])
-    with atomic_write(target) as stream:
-        stream.write(",".join(CSV_COLUMNS) + "\n")
-        np.savetxt(stream, table, delimiter=",", fmt="%.6g")
+    write_csv(target, CSV_COLUMNS, table)
 
 
 def run(args: argparse.Namespace) -> tuple[dict, str]:

@@ -102,11 +102,15 @@ def offset_path(path: ReferencePath, offset, t_from: float | None = None,
     `offset` = (forward, left, yaw) expressed in the path's own frame."""
     t0 = path.start_time if t_from is None else min(max(t_from, path.start_time), path.end_time)
     times = np.append(np.arange(t0, path.end_time, step_s), path.end_time)
-    poses = np.array([path.pose(t) for t in times])
+    return times, offset_poses(np.array([path.pose(t) for t in times]), offset)
+
+
+def offset_poses(poses: np.ndarray, offset) -> np.ndarray:
+    """Poses (n, 3) each moved by `offset` = (forward, left, yaw) in its own frame."""
+    poses = np.asarray(poses, dtype=float)
     dx, dy, dyaw = offset
     c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
-    moved = poses + np.stack([c * dx - s * dy, s * dx + c * dy, np.full(len(c), dyaw)], 1)
-    return times, moved
+    return poses + np.stack([c * dx - s * dy, s * dx + c * dy, np.full(len(c), dyaw)], 1)
 
 
 def turned_toward_travel(times: np.ndarray, poses: np.ndarray, limit_rad: float,
