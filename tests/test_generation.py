@@ -3,7 +3,8 @@ import pytest
 
 from drake_carry.errors import BadInput
 from drake_carry.metrics import wrap_angle
-from drake_carry.table_model.generation import TrajectoryGenerator, initial_guess
+from drake_carry.table_model.generation import (GenerationProblem, GeneratorSettings,
+                                                TrajectoryGenerator, initial_guess)
 from drake_carry.table_model.dynamics import defects
 from drake_carry.table_model.weights import PAPER_WEIGHTS, CostWeights, load_weights
 
@@ -69,6 +70,64 @@ def test_a_larger_time_weight_makes_it_faster():
     assert fast.duration_s < 0.8 * slow.duration_s
 
 
+EXTENDED = CostWeights((*PAPER_WEIGHTS.alpha[:4], 0.0), PAPER_WEIGHTS.beta,
+                       (0.3, 0.2, 0.5, 0.1))  # a4 = 0: every running term's curvature exact
+
+
+def _interval_curvature_matrix(problem: GenerationProblem, z: np.ndarray) -> np.ndarray:
+    """The problem's per-interval residual curvature blocks, placed in z's columns."""
+    layout = problem.layout
+    cols = np.concatenate([layout.state_cols[:-1], layout.control_cols,
+                           np.full((layout.n_intervals, 1), layout.step_col)], axis=1)
+    matrix = np.zeros((layout.size, layout.size))
+    for k, block in enumerate(problem.residual_curvature(z)):
+        matrix[np.ix_(cols[k], cols[k])] += block
+    return matrix
+
+
+def test_residual_derivatives_match_finite_differences_with_the_extension_on():
+    problem = GenerationProblem(GeneratorSettings(n_intervals=6), EXTENDED)
+    problem.goal = np.array([2.0, 1.0, 0.5])
+    z = np.random.default_rng(0).standard_normal(problem.layout.size)
+    z[-1] = 0.15
+    eps = 1e-6
+    unit = np.eye(len(z))
+
+    def gradient(point):
+        r, jacobian = problem.residuals(point)
+        return 2.0 * (jacobian.T @ r)
+
+    r, jacobian = problem.residuals(z)
+    numeric_jacobian = np.column_stack([(problem.residuals(z + eps * e)[0]
+                                         - problem.residuals(z - eps * e)[0]) / (2 * eps)
+                                        for e in unit])
+    np.testing.assert_allclose(jacobian.toarray(), numeric_jacobian, atol=1e-7)
+    numeric_hessian = np.column_stack([(gradient(z + eps * e) - gradient(z - eps * e))
+                                       / (2 * eps) for e in unit])
+    gauss_newton = 2.0 * (jacobian.T @ jacobian).toarray()
+    np.testing.assert_allclose(gauss_newton + _interval_curvature_matrix(problem, z),
+                               numeric_hessian, atol=1e-5)
+
+
+def _covered_at_half_time(trajectory) -> float:
+    steps = np.linalg.norm(np.diff(trajectory.poses[:, :2], axis=0), axis=1)
+    covered = np.concatenate([[0.0], np.cumsum(steps)])
+    return float(np.interp(0.5 * trajectory.duration_s, trajectory.t, covered) / covered[-1])
+
+
+def test_the_distance_to_goal_term_makes_the_table_start_faster(generator):
+    """The paper's rest-to-rest profile is nearly symmetric in time; charging the distance
+    to the goal along the way moves the table earlier, as the humans do."""
+    eager = TrajectoryGenerator(CostWeights(PAPER_WEIGHTS.alpha, PAPER_WEIGHTS.beta,
+                                            (0.02, 0.0, 0.0, 0.0)))
+    plain = generator.generate((0, 0, 0), (3, 0, 0))
+    early = eager.generate((0, 0, 0), (3, 0, 0))
+    assert plain.success and early.success
+    assert _covered_at_half_time(plain) == pytest.approx(0.5, abs=0.05)
+    assert _covered_at_half_time(early) > 0.6
+    assert np.linalg.norm(early.final_pose - (3, 0, 0)) < 0.05
+
+
 @pytest.mark.parametrize("pose", [(0.0, float("nan"), 0.0), (1.0, 2.0), "abc"])
 def test_bad_poses_are_rejected(generator, pose):
     with pytest.raises(BadInput):
@@ -81,6 +140,15 @@ def test_weights_files(tmp_path):
     assert load_weights(str(path)) == PAPER_WEIGHTS
     path.write_text('{"alpha": [1, 2, 3], "beta": [1, 2, 3, 4]}')
     with pytest.raises(BadInput, match="5 alpha"):
+        load_weights(str(path))
+    EXTENDED.save(path)
+    assert load_weights(str(path)) == EXTENDED
+    assert "gamma" not in PAPER_WEIGHTS.as_dict() and not PAPER_WEIGHTS.extended
+    path.write_text('{"alpha": [1, 2, 3, 4, 5], "beta": [1, 2, 3, 4], "gamma": [1, -2, 3, 4]}')
+    with pytest.raises(BadInput, match="non-negative"):
+        load_weights(str(path))
+    path.write_text('{"alpha": [1, 2, 3, 4, 5], "beta": [1, 2, 3, 4], "gamma": 3}')
+    with pytest.raises(BadInput, match="'gamma' is not a list"):
         load_weights(str(path))
     path.write_text('{"alpha": [1, 2')
     with pytest.raises(BadInput, match="malformed JSON"):

@@ -16,10 +16,11 @@ from drake_carry.errors import BadInput
 from drake_carry.metrics import resample_by_time
 from drake_carry.table_model.generation import GeneratorSettings, TrajectoryGenerator
 from drake_carry.table_model.comparison import compare_one
-from drake_carry.table_model.ioc import (FAILURE_PENALTY, IocSettings, cross_validate, fit,
-                                         run_config, weight_vector)
+from drake_carry.table_model.ioc import (EXTENSION_START, FAILURE_PENALTY, IocSettings,
+                                         cross_validate, fit, run_config, searched_indices,
+                                         start_vector, weight_vector)
 from drake_carry.table_model.ioc_evaluation import InnerSolver
-from drake_carry.table_model.ioc_log import EvaluationLog, read_log
+from drake_carry.table_model.ioc_log import COLUMNS, EvaluationLog, read_log
 from drake_carry.table_model.sqp import SolverSettings
 from drake_carry.table_model.weights import PAPER_WEIGHTS, CostWeights, load_weights
 
@@ -89,7 +90,7 @@ def test_scaling_all_weights_changes_no_trajectory():
 
 def test_ioc_recovers_weights_that_reproduce_synthetic_trajectories(solver, trajectories):
     began, solves = time.perf_counter(), solver.solves
-    settings = IocSettings(generator=COARSE, initial_step=1.0)
+    settings = IocSettings(generator=COARSE, model="paper", initial_step=1.0)
     before = solver.solve(PAPER_WEIGHTS, trajectories)
     result, _ = _fit(solver, trajectories, settings, 90)
     after = solver.solve(result.weights, trajectories)
@@ -145,8 +146,8 @@ def test_edited_weights_in_a_log_are_refused(solver, trajectories, logged, tmp_p
     (lambda text: text[:-7], "truncated"),
     (lambda text: text.replace("fold,evaluation", "fold,evals"), "header"),
     (lambda text: text.replace(",0,", ",zero,", 1), "not a number"),
-    (lambda text: text + "all,3,nan" + ",1" * 16 + "\n", "not finite"),
-    (lambda text: text + "all,7" + ",1" * 17 + "\n", "out of sequence"),
+    (lambda text: text + "all,3,nan" + ",1" * (len(COLUMNS) - 3) + "\n", "not finite"),
+    (lambda text: text + "all,7" + ",1" * (len(COLUMNS) - 2) + "\n", "out of sequence"),
     (lambda text: text + "all,3,1\n", "fields"),
     (lambda text: "garbage\n" + text, "not a drake-carry ioc log"),
 ])
@@ -197,7 +198,19 @@ def test_cross_validation_leaves_each_goal_out(solver, trajectories):
     assert {r.fold for r in log.rows} == set(goals)
     for row in log.rows:  # each fold starts afresh from the initial weights
         if row.evaluation == 0:
-            np.testing.assert_allclose(row.weights, weight_vector(PAPER_WEIGHTS), rtol=1e-12)
+            np.testing.assert_allclose(row.weights, start_vector(settings), rtol=1e-12)
+
+
+def test_the_extended_model_also_searches_the_terms_beyond_the_paper():
+    paper = IocSettings(model="paper")
+    extended = IocSettings(model="extended")
+    assert list(searched_indices(paper)) == [0, 2, 3, 4, 5, 6, 7, 8]
+    assert list(searched_indices(extended)) == [0, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12]
+    assert list(start_vector(paper)[9:]) == [0.0] * 4
+    assert list(start_vector(extended)[9:]) == [EXTENSION_START] * 4
+    assert list(start_vector(extended)[:9]) == list(weight_vector(PAPER_WEIGHTS)[:9])
+    with pytest.raises(BadInput, match="extended model"):
+        IocSettings(model="paper", initial_weights=load_weights("fitted"))
 
 
 @pytest.mark.parametrize("spec", ["fitted", "fitted-timed"])

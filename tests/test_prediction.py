@@ -10,7 +10,7 @@ from drake_carry.table_model.dynamics import rollout
 from drake_carry.table_model.prediction import (PathPredictor, PredictionSettings,
                                                 shift_solution)
 from drake_carry.table_model.sqp import NewtonShooting
-from drake_carry.table_model.weights import PAPER_WEIGHTS
+from drake_carry.table_model.weights import PAPER_WEIGHTS, CostWeights
 
 STEP = 0.015
 N0, N_OC = 50, 100
@@ -123,3 +123,21 @@ def test_bad_sizes_are_rejected(n0, n_oc):
 def test_the_collocation_form_rejects_a_free_step_problem():
     with pytest.raises(ValueError, match="fixed step"):
         CollocationGaussNewton(GenerationProblem(GeneratorSettings(), PAPER_WEIGHTS))
+
+
+def test_the_extension_velocity_terms_slow_the_predicted_future():
+    """With speed costs on (gamma g1..g3) the least-effort future decelerates; the fit of
+    the measurements stays as close, and the shooting form agrees on the optimum."""
+    states = model_path()
+    slowing = PathPredictor(PredictionSettings(n0=N0, n_oc=N_OC, step=STEP),
+                            CostWeights(PAPER_WEIGHTS.alpha, PAPER_WEIGHTS.beta,
+                                        (0.0, 0.3, 0.3, 0.3)))
+    plain = PathPredictor(PredictionSettings(n0=N0, n_oc=N_OC, step=STEP))
+    slow = slowing.update(states[:N0, :3], (N0 - 1) * STEP)
+    fast = plain.update(states[:N0, :3], (N0 - 1) * STEP)
+    assert slow.success and fast.success
+    assert slow.path.d_pred < 0.95 * fast.path.d_pred
+    fitted = slowing.layout.split(slow.z)[0][:N0, :2]
+    assert np.abs(fitted - states[:N0, :2]).max() < 0.01
+    shooting = NewtonShooting(slowing.problem).solve(slow.z, max_iterations=5)
+    assert shooting.cost == pytest.approx(slowing.solver.cost(slow.z), rel=1e-4)

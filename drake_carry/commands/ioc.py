@@ -1,7 +1,8 @@
 """`drake-carry ioc`: fit the table OC model's cost weights to the measured mean paths.
 
     drake-carry ioc [--data D] [--out LOG.csv [--resume]] [--workers N] [--seed S]
-                    [--criterion paper|timed] [--method nelder-mead|powell]
+                    [--criterion paper|timed] [--model extended|paper]
+                    [--method nelder-mead|powell]
                     [--max-evals N] [--init paper|fitted|FILE] [--cv]
                     [--weights-out W.json] [--report DIR] [--json]
 
@@ -31,14 +32,12 @@ from drake_carry.files import atomic_write
 from drake_carry.plotting import plot_paths
 from drake_carry.table_model.comparison import Comparison, summarise
 from drake_carry.table_model.generation import GeneratorSettings
-from drake_carry.table_model.ioc import (CRITERIA, METHODS, FoldResult, IocSettings,
+from drake_carry.table_model.ioc import (CRITERIA, METHODS, MODELS, FoldResult, IocSettings,
                                          cross_validate, fit, run_config)
 from drake_carry.table_model.ioc_evaluation import InnerSolver, default_workers
 from drake_carry.table_model.ioc_log import EvaluationLog
-from drake_carry.table_model.weights import PAPER_WEIGHTS, CostWeights, load_weights
-
-WEIGHT_NAMES = ("a0 time", "a1 u_vf^2", "a2 u_vo^2", "a3 u_omega^2", "a4 psi^2",
-                "b0 position", "b1 heading", "b2 speed", "b3 turn rate")
+from drake_carry.table_model.weights import (PAPER_WEIGHTS, WEIGHT_NAMES, CostWeights,
+                                             load_weights)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -50,6 +49,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=int, default=0, help="rotates the initial simplex")
     parser.add_argument("--criterion", choices=CRITERIA, default="paper",
                         help="paper: d_xy + d_theta; timed: + d_xy_time + duration error")
+    parser.add_argument("--model", choices=MODELS, default=IocSettings.model,
+                        help="extended (default): also fit the running terms beyond the "
+                             "paper (gamma); paper: the paper's nine weights only")
     parser.add_argument("--method", choices=METHODS, default="nelder-mead")
     parser.add_argument("--max-evals", type=int, default=400,
                         help="outer evaluations per fit (default 400)")
@@ -57,6 +59,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="start weights: 'paper', 'fitted', 'fitted-timed' or a JSON file")
     parser.add_argument("--step", type=float, default=IocSettings.initial_step,
                         help="initial simplex size in natural-log units")
+    parser.add_argument("--restart-every", type=int, default=IocSettings.restart_every,
+                        help="Nelder-Mead: restart from the best point on a fresh simplex "
+                             "every N evaluations (0: never)")
     parser.add_argument("--warm-start", action="store_true",
                         help="start inner solves from the previous evaluation's solutions")
     parser.add_argument("--n-intervals", type=int, default=GeneratorSettings.n_intervals,
@@ -73,8 +78,10 @@ def _settings(args: argparse.Namespace) -> IocSettings:
         raise BadInput("--workers must be at least 1")
     if args.n_intervals < 2:
         raise BadInput("--n-intervals must be at least 2")
-    return IocSettings(criterion=args.criterion, method=args.method, seed=args.seed,
+    return IocSettings(criterion=args.criterion, model=args.model, method=args.method,
+                       seed=args.seed,
                        initial_weights=load_weights(args.init), initial_step=args.step,
+                       restart_every=args.restart_every,
                        warm_start=args.warm_start,
                        generator=GeneratorSettings(n_intervals=args.n_intervals))
 
@@ -111,8 +118,7 @@ def _fold_row(result: FoldResult) -> dict:
 
 def format_report(report: dict, fitted: CostWeights) -> str:
     lines = [f"{'weight':<16}{'paper (Eq. 5)':>15}{'fitted':>13}"]
-    paper_values = (*PAPER_WEIGHTS.alpha, *PAPER_WEIGHTS.beta)
-    for name, before, after in zip(WEIGHT_NAMES, paper_values, (*fitted.alpha, *fitted.beta)):
+    for name, before, after in zip(WEIGHT_NAMES, PAPER_WEIGHTS.values, fitted.values):
         lines.append(f"{name:<16}{before:>15.4g}{after:>13.4g}")
     lines.append("")
     lines.append(f"{'trajectory':<16}{'d_xy paper (m)':>16}{'fitted (m)':>12}"

@@ -10,10 +10,9 @@ from drake_carry.plotting import plot_paths
 from drake_carry.report.page import ReportContext, Section, markdown_table, plus_minus
 from drake_carry.table_model.comparison import Comparison, compare_one, summarise
 from drake_carry.table_model.generation import TrajectoryGenerator
-from drake_carry.table_model.weights import FITTED_RESOURCES, CostWeights, load_weights
+from drake_carry.table_model.weights import (FITTED_RESOURCES, WEIGHT_NAMES, CostWeights,
+                                             load_weights)
 
-WEIGHT_COLUMNS = ("a0 time", "a1 u_vf²", "a2 u_vo²", "a3 u_ω²", "a4 ψ²",
-                  "b0 position", "b1 heading", "b2 speed", "b3 ω")
 # Sec. II-B.3: the OC model with the fitted weights against the individual trials.
 PAPER_MODEL_DISTANCES = {"d_xy": (0.12, 0.12), "d_theta": (0.36, 0.61)}
 
@@ -32,19 +31,20 @@ def weight_sets(context: ReportContext) -> dict[str, CostWeights | str]:
 
 
 def section_weights(context: ReportContext) -> Section:
-    """The nine cost weights of every set beside the paper's Eq. 5."""
+    """The cost weights of every set beside the paper's Eq. 5."""
     rows, numbers = [], {}
     for label, weights in weight_sets(context).items():
         name = "paper (Eq. 5)" if label == "paper" else label
         if isinstance(weights, CostWeights):
-            rows.append((name, *(f"{v:.4g}" for v in (*weights.alpha, *weights.beta))))
+            rows.append((name, *(f"{v:.4g}" for v in weights.values)))
             numbers[label] = weights.as_dict()
         else:
-            rows.append((name, f"unavailable: {weights}", *["—"] * (len(WEIGHT_COLUMNS) - 1)))
+            rows.append((name, f"unavailable: {weights}", *["—"] * (len(WEIGHT_NAMES) - 1)))
             numbers[label] = {"unavailable": weights}
-    text = ("Running weights `a` (alpha) and terminal weights `b` (beta) of the OC cost; "
-            "a1 is fixed by the fit's scale.")
-    return Section(text + "\n\n" + markdown_table(["weights", *WEIGHT_COLUMNS], rows), numbers)
+    text = ("Running weights `a` (alpha) and terminal weights `b` (beta) of the paper's OC "
+            "cost, and the running terms `g` (gamma) this project adds beyond the paper "
+            "(zero in the paper's model); a1 is fixed by the fit's scale.")
+    return Section(text + "\n\n" + markdown_table(["weights", *WEIGHT_NAMES], rows), numbers)
 
 
 def _summary_row(label: str, summary: dict) -> tuple:

@@ -80,6 +80,31 @@ def control_scale(weights: CostWeights, dt_ref: float) -> np.ndarray:
     return dt_ref * np.sqrt(np.asarray(weights.alpha[1:4], dtype=float))
 
 
+INTERVAL_SIZE = STATE_SIZE + CONTROL_SIZE  # (X[k], U[k]) columns of a running residual
+# The extension terms (CostWeights.gamma), each the state columns it weighs.
+EXTENSION_COLUMNS = ((0, 1), (3,), (4,), (5,))  # goal distance (x, y), v_f, v_o, omega
+
+
+def running_linear_map(weights: CostWeights, dt_ref: float) -> tuple[np.ndarray, np.ndarray]:
+    """(A, goal_rows): the running residuals that are linear in (X[k], U[k]).
+
+    An interval's linear running cost is (h / dt_ref) |A (X[k], U[k]) - A_goal|^2, with
+    A (m, 9): the scaled controls first (`control_scale`), then one row per state
+    column of each extension term that is on. `goal_rows` marks the rows measured from
+    the goal (distance to the goal), whose offset is A times the goal's (x, y).
+    """
+    controls = np.eye(CONTROL_SIZE, INTERVAL_SIZE, STATE_SIZE)
+    rows = [controls * control_scale(weights, dt_ref)[:, None]]
+    goal_rows = [False] * CONTROL_SIZE
+    for index, (weight, columns) in enumerate(zip(weights.gamma, EXTENSION_COLUMNS)):
+        if weight > 0:
+            block = np.zeros((len(columns), INTERVAL_SIZE))
+            block[np.arange(len(columns)), columns] = np.sqrt(weight)
+            rows.append(block)
+            goal_rows += [index == 0] * len(columns)
+    return np.vstack(rows), np.array(goal_rows)
+
+
 def bearing(states: np.ndarray, goal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """psi = atan2(y_f - y, x_f - x) - theta wrapped to [-pi, pi), and d psi/d(x, y, theta)."""
     dx = goal[0] - states[:, 0]
@@ -91,7 +116,11 @@ def bearing(states: np.ndarray, goal: np.ndarray) -> tuple[np.ndarray, np.ndarra
 
 
 class GenerationProblem:
-    """The least-squares form of the generation OC problem for one start and goal."""
+    """The least-squares form of the generation OC problem for one start and goal.
+
+    Per interval the running residuals are sqrt(h / dt_ref) times: the linear ones
+    (`running_linear_map`), then sqrt(a4) psi.
+    """
 
     def __init__(self, settings: GeneratorSettings, weights: CostWeights) -> None:
         self.settings = settings
@@ -101,30 +130,40 @@ class GenerationProblem:
         n = settings.n_intervals
         a, b = np.asarray(weights.alpha), np.asarray(weights.beta)
         self._weights = weights
-        self._control_scale = control_scale(weights, settings.dt_ref)
+        self._linear_map, self._goal_rows = running_linear_map(weights, settings.dt_ref)
         self._psi_scale = np.sqrt(a[4])
         self._terminal_scale = np.sqrt(np.array([b[0], b[0], b[1], b[2], b[2], b[3]]))
         layout = self.layout
-        running_rows = np.arange(4 * n).reshape(n, 4)
+        per_interval = len(self._linear_map) + 1
+        running_rows = np.arange(per_interval * n).reshape(n, per_interval)
         running_cols = np.concatenate([layout.state_cols[:-1], layout.control_cols,
                                        np.full((n, 1), layout.step_col)], axis=1)
-        n_residuals = 4 * n + STATE_SIZE
+        n_residuals = per_interval * n + STATE_SIZE
         self._running = BlockPattern(running_rows, running_cols, (n_residuals, layout.size))
-        self._terminal = BlockPattern(4 * n + np.arange(STATE_SIZE)[None, :],
+        self._terminal = BlockPattern(per_interval * n + np.arange(STATE_SIZE)[None, :],
                                       layout.state_cols[-1:], (n_residuals, layout.size))
         self._linear = np.zeros(layout.size)
         self._linear[layout.step_col] = a[0] * n / settings.dt_ref
+
+    def _linear_residuals(self, states: np.ndarray, controls: np.ndarray) -> np.ndarray:
+        """A (X[k], U[k]) - A_goal per interval, (N, m), before the sqrt(h / dt_ref) scale."""
+        values = np.concatenate([states[:-1], controls], axis=1) @ self._linear_map.T
+        goal = np.zeros(INTERVAL_SIZE)
+        goal[:2] = self.goal[:2]
+        return values - np.where(self._goal_rows, self._linear_map @ goal, 0.0)
 
     def residuals(self, z: np.ndarray) -> tuple[np.ndarray, sp.csc_matrix]:
         states, controls, h = self.layout.split(z)
         dt_ref, n = self.settings.dt_ref, self.layout.n_intervals
         scale = np.sqrt(h / dt_ref)
         psi, psi_gradient = bearing(states[:-1], self.goal)
-        inner = np.column_stack([controls * self._control_scale, self._psi_scale * psi])
+        inner = np.column_stack([self._linear_residuals(states, controls),
+                                 self._psi_scale * psi])
         running = scale * inner
-        blocks = np.zeros((n, 4, STATE_SIZE + CONTROL_SIZE + 1))
-        blocks[:, 3, :3] = scale * self._psi_scale * psi_gradient
-        blocks[:, :3, STATE_SIZE:STATE_SIZE + CONTROL_SIZE] = scale * np.diag(self._control_scale)
+        m = len(self._linear_map)
+        blocks = np.zeros((n, m + 1, INTERVAL_SIZE + 1))
+        blocks[:, :m, :INTERVAL_SIZE] = scale * self._linear_map
+        blocks[:, m, :3] = scale * self._psi_scale * psi_gradient
         blocks[:, :, -1] = inner / (2.0 * np.sqrt(h * dt_ref))
         end = states[-1]
         offset = np.array([end[0] - self.goal[0], end[1] - self.goal[1], end[2] - self.goal[2],
@@ -135,16 +174,15 @@ class GenerationProblem:
         return np.concatenate([running.ravel(), terminal]), jacobian
 
     def residual_curvature(self, z: np.ndarray) -> np.ndarray:
-        """The control residuals sqrt(h / dt_ref) c u curve in (u, h); psi's curvature is
-        left to Gauss-Newton (its weight is tiny)."""
-        _, controls, h = self.layout.split(z)
+        """The linear residuals sqrt(h / dt_ref) w(X, U) curve in (X, U, h) jointly; psi's
+        curvature is left to Gauss-Newton (its weight is tiny)."""
+        states, controls, h = self.layout.split(z)
         dt_ref = self.settings.dt_ref
-        weights = self._control_scale ** 2  # dt_ref^2 a_i
-        blocks = np.zeros((self.layout.n_intervals, STATE_SIZE + CONTROL_SIZE + 1,
-                           STATE_SIZE + CONTROL_SIZE + 1))
-        cross = weights * controls / dt_ref
-        blocks[:, STATE_SIZE:-1, -1] = blocks[:, -1, STATE_SIZE:-1] = cross
-        blocks[:, -1, -1] = -np.sum(weights * controls ** 2, axis=1) / (2.0 * h * dt_ref)
+        inner = self._linear_residuals(states, controls)
+        blocks = np.zeros((self.layout.n_intervals, INTERVAL_SIZE + 1, INTERVAL_SIZE + 1))
+        cross = inner @ self._linear_map / dt_ref
+        blocks[:, :-1, -1] = blocks[:, -1, :-1] = cross
+        blocks[:, -1, -1] = -np.sum(inner ** 2, axis=1) / (2.0 * h * dt_ref)
         return blocks
 
     def linear_gradient(self) -> np.ndarray:

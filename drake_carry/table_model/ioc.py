@@ -9,12 +9,17 @@ Criterion, summed over trajectories (`comparison.py` and `metrics.py` score them
 - `timed`: also d_xy_time + |T / T_human - 1|, fitting the speed profile and duration.
 A failed inner solve scores `FAILURE_PENALTY` instead, and is counted.
 
-Parametrisation. The discrete cost (see `generation.py`) is linear in the nine weights
+Models. `paper` searches the paper's nine weights (alpha, beta); `extended` (the
+default) also the four running terms beyond the paper (gamma: distance to the goal,
+v_f^2, v_o^2, omega^2; see `weights.CostWeights`), each started at `EXTENSION_START`
+when the start weights have it off.
+
+Parametrisation. The discrete cost (see `generation.py`) is linear in the weights
 jointly: a0 multiplies the duration, the others scale squared residuals, and neither
-the step bounds nor the solver's relative tolerances depend on them. Scaling all nine
+the step bounds nor the solver's relative tolerances depend on them. Scaling all of them
 by c > 0 scales the cost by c and leaves every optimal trajectory unchanged (checked by
 a test), so one weight is redundant: a1 stays at its start value and the search runs
-over the natural logarithms of the other eight (positive, scale-free, bounded to
+over the natural logarithms of the others (positive, scale-free, bounded to
 [1e-9, 1e4]). Weights that the criterion cannot see (e.g. a4 ~ 1e-7) simply stay put.
 
 Inner solves start cold by default, exactly as `drake-carry compare` solves. Warm
@@ -51,6 +56,8 @@ from drake_carry.table_model.weights import PAPER_WEIGHTS, CostWeights
 
 CRITERIA = ("paper", "timed")
 METHODS = ("nelder-mead", "powell")
+MODELS = ("paper", "extended")      # extended: also searches the gamma terms
+EXTENSION_START = 1e-3               # a gamma weight's start when the start point has it off
 SCALE_INDEX = 1                      # a1, fixed: it sets the scale of the cost
 LOG_BOUNDS = (math.log(1e-9), math.log(1e4))
 FAILURE_PENALTY = 10.0               # per failed inner solve (typical scores: 0.1-0.5)
@@ -62,10 +69,12 @@ class IocSettings:
     """What defines an IOC run (all of it is recorded in the evaluation log)."""
 
     criterion: str = "paper"
+    model: str = "extended"
     method: str = "nelder-mead"
     seed: int = 0
     initial_weights: CostWeights = PAPER_WEIGHTS
     initial_step: float = 0.5        # natural-log size of the initial simplex / directions
+    restart_every: int = 150         # Nelder-Mead: evaluations per run before a restart
     warm_start: bool = False
     generator: GeneratorSettings = field(default_factory=GeneratorSettings)
 
@@ -74,18 +83,43 @@ class IocSettings:
             raise BadInput(f"criterion must be one of {', '.join(CRITERIA)}")
         if self.method not in METHODS:
             raise BadInput(f"method must be one of {', '.join(METHODS)}")
+        if self.model not in MODELS:
+            raise BadInput(f"model must be one of {', '.join(MODELS)}")
+        if self.model == "paper" and self.initial_weights.extended:
+            raise BadInput("the start weights use terms beyond the paper's model (gamma); "
+                           "fit them with the extended model")
         if not self.initial_step > 0:
             raise BadInput("the initial step must be positive")
+        if self.restart_every < 0:
+            raise BadInput("the restart interval must be non-negative (0: no restarts)")
 
 
 def weight_vector(weights: CostWeights) -> np.ndarray:
-    """(a0..a4, b0..b3)."""
-    return np.array([*weights.alpha, *weights.beta], dtype=float)
+    """(a0..a4, b0..b3, g0..g3)."""
+    return np.array(weights.values, dtype=float)
 
 
 def vector_weights(vector: np.ndarray) -> CostWeights:
     values = [float(v) for v in vector]
-    return CostWeights(tuple(values[:5]), tuple(values[5:]))
+    return CostWeights(tuple(values[:5]), tuple(values[5:9]), tuple(values[9:]))
+
+
+def start_vector(settings: IocSettings) -> np.ndarray:
+    """The search's start point: the initial weights, with every gamma term the
+    extended model searches turned on at `EXTENSION_START` if it was off."""
+    vector = weight_vector(settings.initial_weights)
+    if settings.model == "extended":
+        gamma = vector[9:]
+        gamma[gamma == 0.0] = EXTENSION_START
+    return vector
+
+
+def searched_indices(settings: IocSettings) -> np.ndarray:
+    """Indices of the weight vector the search moves: all but a1 (the scale), and the
+    gamma terms only in the extended model."""
+    size = len(weight_vector(settings.initial_weights))
+    count = size if settings.model == "extended" else size - len(settings.initial_weights.gamma)
+    return np.delete(np.arange(count), SCALE_INDEX)
 
 
 def score(comparison: Comparison, criterion: str) -> float:
@@ -141,15 +175,18 @@ class _Objective:
         self.fold, self.trajectories, self.settings = fold, trajectories, settings
         self.solver, self.log, self.budget = solver, log, budget
         self.replay = log.previous(fold)
-        self.scale = weight_vector(settings.initial_weights)[SCALE_INDEX]
+        self.start = start_vector(settings)
+        self.searched = searched_indices(settings)
         self.count = self.failures = self.iterations = 0
         self.best: tuple[float, CostWeights] | None = None
+        self.best_point: np.ndarray | None = None  # the best evaluation's log-weights
         self.warm: list[TableTrajectory | None] = [None] * len(trajectories)
         self.bar = tqdm(total=budget, desc=f"ioc {fold}", unit="eval", disable=not progress,
                         initial=0, dynamic_ncols=True)
 
     def weights(self, x: np.ndarray) -> CostWeights:
-        vector = np.insert(np.exp(np.clip(x, *LOG_BOUNDS)), SCALE_INDEX, self.scale)
+        vector = self.start.copy()
+        vector[self.searched] = np.exp(np.clip(x, *LOG_BOUNDS))
         return vector_weights(vector)
 
     def __call__(self, x: np.ndarray) -> float:
@@ -162,6 +199,7 @@ class _Objective:
             value = self._evaluated(weights)
         if self.best is None or value < self.best[0]:
             self.best = (value, weights)
+            self.best_point = np.clip(x, *LOG_BOUNDS)
         self.count += 1
         self.bar.update(1)
         self.bar.set_postfix(best=f"{self.best[0]:.4f}")
@@ -199,8 +237,21 @@ class _Objective:
         return value
 
 
+def _nelder_mead(objective: _Objective, x0: np.ndarray, step: float,
+                 rng: np.random.Generator, budget: int) -> None:
+    """One Nelder-Mead run from x0 on a randomly rotated simplex, of at most `budget`
+    evaluations."""
+    n = len(x0)
+    rotation, _ = np.linalg.qr(rng.standard_normal((n, n)))
+    simplex = np.clip(np.vstack([x0, x0 + step * rotation.T]), *LOG_BOUNDS)
+    scipy.optimize.minimize(objective, x0, method="Nelder-Mead", bounds=[LOG_BOUNDS] * n,
+                            options={"initial_simplex": simplex, "adaptive": True,
+                                     "maxfev": budget, "maxiter": 10**9,
+                                     "xatol": 1e-4, "fatol": 1e-7})
+
+
 def _search(objective: _Objective, settings: IocSettings) -> None:
-    x0 = np.log(np.delete(weight_vector(settings.initial_weights), SCALE_INDEX))
+    x0 = np.log(start_vector(settings)[searched_indices(settings)])
     if not np.all(np.isfinite(x0)):
         raise BadInput("initial weights must be positive to be searched in log space")
     x0 = np.clip(x0, *LOG_BOUNDS)
@@ -208,14 +259,14 @@ def _search(objective: _Objective, settings: IocSettings) -> None:
     rng = np.random.default_rng(settings.seed)
     try:
         if settings.method == "nelder-mead":
-            rotation, _ = np.linalg.qr(rng.standard_normal((n, n)))
-            simplex = np.clip(np.vstack([x0, x0 + settings.initial_step * rotation.T]),
-                              *LOG_BOUNDS)
-            scipy.optimize.minimize(objective, x0, method="Nelder-Mead",
-                                    bounds=[LOG_BOUNDS] * n,
-                                    options={"initial_simplex": simplex, "adaptive": True,
-                                             "maxfev": 10**9, "maxiter": 10**9,
-                                             "xatol": 1e-4, "fatol": 1e-7})
+            # Restarts from the best point on a fresh simplex: a long run's simplex
+            # flattens along the directions it has stopped exploring.
+            while objective.count < objective.budget:
+                run_budget = objective.budget - objective.count
+                if settings.restart_every > 0:
+                    run_budget = min(run_budget, settings.restart_every)
+                _nelder_mead(objective, x0, settings.initial_step, rng, run_budget)
+                x0 = objective.best_point
         else:  # one weight at a time, in a seeded order; the objective clips to the bounds
             directions = settings.initial_step * np.eye(n)[rng.permutation(n)]
             scipy.optimize.minimize(objective, x0, method="Powell",

@@ -2,15 +2,16 @@
 
 The prediction problem has N_OC nodes one sample T_OC apart (h = T_OC fixed):
 
-    min  sum_{k < N0} |W (pose_k - measured_k)|^2  +  sum_k (h / dt_ref) |c * U_k|^2
+    min  sum_{k < N0} |W (pose_k - measured_k)|^2  +  sum_k (h / dt_ref) |A (X_k, U_k)|^2
 
-under the generator's Euler dynamics, with X_0 (pose and velocities) free. The control
-term is the generator's running cost (same weights, same dt_ref scaling, see
-`generation.control_scale`); the generator's time term a0 h is a constant at fixed h,
-and without a goal there is no bearing term and no terminal cost. Nodes N0-1 ..
-N_OC-1 are the predicted path: since only control effort is charged there, the future
-controls are zero and the prediction extrapolates the fitted state at the last
-measurement with least effort.
+under the generator's Euler dynamics, with X_0 (pose and velocities) free. The second
+term is the generator's running cost without a goal (same weights, same dt_ref scaling,
+see `generation.running_linear_map`): the control effort, and the velocity terms of the
+extension when they are on. The generator's time term a0 h is a constant at fixed h,
+and without a goal there is no bearing term, no distance to the goal and no terminal
+cost. Nodes N0-1 .. N_OC-1 are the predicted path: since only effort (and speed, with
+the extension) is charged there, the prediction extrapolates the fitted state at the
+last measurement with least effort (slowing down as the velocity terms ask).
 
 `PathPredictor` solves it online: warm-started from the previous solution shifted by
 one sample, one Gauss-Newton step per update (`CollocationGaussNewton`), a second one
@@ -27,7 +28,7 @@ import scipy.sparse as sp
 
 from drake_carry.table_model.collocation import CollocationGaussNewton, CollocationSettings
 from drake_carry.table_model.dynamics import CONTROL_SIZE, STATE_SIZE, rollout
-from drake_carry.table_model.generation import DT_REF, control_scale
+from drake_carry.table_model.generation import DT_REF, running_linear_map
 from drake_carry.table_model.sqp import Layout, SolveResult
 from drake_carry.table_model.weights import PAPER_WEIGHTS, CostWeights
 
@@ -67,16 +68,24 @@ class PredictionProblem:
         self.settings = settings
         self.layout = Layout(settings.n_oc - 1)
         self.measured = np.zeros((settings.n0, 3))
-        layout, n0 = self.layout, settings.n0
+        layout, n0, n = self.layout, settings.n0, self.layout.n_intervals
         self._tracking_scale = np.sqrt([settings.position_weight, settings.position_weight,
                                         settings.heading_weight])
-        self._control_scale = np.sqrt(settings.step / settings.dt_ref) * control_scale(
-            weights, settings.dt_ref)
-        cols = np.concatenate([layout.state_cols[:n0, :3].ravel(), layout.control_cols.ravel()])
+        linear_map, goal_rows = running_linear_map(weights, settings.dt_ref)
+        self._running_map = np.sqrt(settings.step / settings.dt_ref) * linear_map[~goal_rows]
+        # Each running residual weighs one column of (X[k], U[k]): the Hessian is diagonal.
+        map_rows, map_cols = np.nonzero(self._running_map)
+        interval_cols = np.concatenate([layout.state_cols[:-1], layout.control_cols], axis=1)
+        tracking_rows = 3 * n0
+        rows = np.concatenate([np.arange(tracking_rows), (
+            tracking_rows + len(self._running_map) * np.arange(n)[:, None] + map_rows).ravel()])
+        cols = np.concatenate([layout.state_cols[:n0, :3].ravel(),
+                               interval_cols[:, map_cols].ravel()])
         values = np.concatenate([np.tile(self._tracking_scale, n0),
-                                 np.tile(self._control_scale, layout.n_intervals)])
-        self._jacobian = sp.csc_matrix((values, (np.arange(len(cols)), cols)),
-                                       shape=(len(cols), layout.size))
+                                 np.tile(self._running_map[map_rows, map_cols], n)])
+        self._jacobian = sp.csc_matrix(
+            (values, (rows, cols)), shape=(tracking_rows + len(self._running_map) * n,
+                                           layout.size))
 
     def set_measurements(self, poses: np.ndarray) -> None:
         """The N0 measured poses (x, y, theta), oldest first, theta on one branch."""
@@ -86,8 +95,8 @@ class PredictionProblem:
         states, controls, _ = self.layout.split(z)
         n0 = self.settings.n0
         tracking = self._tracking_scale * (states[:n0, :3] - self.measured)
-        effort = self._control_scale * controls
-        return np.concatenate([tracking.ravel(), effort.ravel()]), self._jacobian
+        running = np.concatenate([states[:-1], controls], axis=1) @ self._running_map.T
+        return np.concatenate([tracking.ravel(), running.ravel()]), self._jacobian
 
     def residual_curvature(self, z: np.ndarray) -> np.ndarray:
         """Zero: the residuals are affine in z (h is fixed, so the effort scale is too)."""
