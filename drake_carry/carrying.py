@@ -1,12 +1,16 @@
 """The carry scenario: TALOS and a simulated human carry the study's table.
 
-The table (20.7 kg) is a free body; TALOS's hands are welded to its near corners where
-they are in half-sitting (their height, 0.78 m, is the table's). The `HumanPartner`
-holds the far edge: it carries `load_share` of the weight and pulls, with a limited
-force, toward where a replayed human-human carriage had the table (moved rigidly to
-start at the simulated table). TALOS only sees the table: TablePoseSensor ->
-TablePredictor -> PredictedPathReference -> RobotPathAdapter -> WalkingPatternGenerator
--> WholeBodyController, the controller told the hands' share of the weight.
+The table (20.7 kg) is a free body; TALOS's hands hold its near corners, where they are
+in half-sitting (their height, 0.78 m, is the table's), through compliant grasps (one
+stiff bushing per hand, `robots.add_compliant_grasps`). The `HumanPartner` holds the far
+edge: it carries `load_share` of the weight and pulls, with a limited force, toward
+where a replayed human-human carriage had the table (moved rigidly to start at the
+simulated table). TALOS sees the table and feels its hands:
+TablePoseSensor -> TablePredictor -> PredictedPathReference -> RobotPathAdapter ->
+WalkingPatternGenerator -> WholeBodyController (told the hands' share of the weight),
+and WristForceSensor -> ForceAdmittance -> the adapter's lead velocity: TALOS yields to
+the pull at once instead of waiting until the table's motion shows in the prediction
+(`yield_to_force=False` gives the paper's prediction-only robot).
 """
 
 import dataclasses
@@ -24,18 +28,21 @@ from drake_carry.data import Dataset, MeanTrajectory
 from drake_carry.errors import BadInput
 from drake_carry.following import ReplayedRole, add_predictor_lead, moved_rigidly
 from drake_carry.metrics import wrap_angle
-from drake_carry.robots import (TABLE_LENGTH_M, TABLE_MASS_KG, add_table, build_control_plant,
+from drake_carry.robots import (TABLE_LENGTH_M, TABLE_MASS_KG, GraspCompliance, HandAttachment,
+                                add_compliant_grasps, add_table, build_control_plant,
                                 load_model_config)
 from drake_carry.plotting import plot_carry
 from drake_carry.runs import RunResult, walking_metrics
 from drake_carry.scenarios import (Simulation, build_simulation, initial_feet_and_com, log_port,
                                    robot_walking_config)
+from drake_carry.systems.force_admittance import AdmittanceGains, ForceAdmittance
 from drake_carry.systems.human_partner import GRAVITY, HumanPartner, PartnerGains
 from drake_carry.systems.robot_path_adapter import RobotPathAdapter
 from drake_carry.systems.table_pose_sensor import TablePoseSensor
 from drake_carry.systems.table_predictor import TablePredictor
 from drake_carry.systems.trajectory_replay import TrajectoryReplay
 from drake_carry.systems.walking_pattern_generator import WalkingPatternGenerator
+from drake_carry.systems.wrist_force_sensor import WristForceSensor
 from drake_carry.table_model.generation import TrajectoryGenerator
 from drake_carry.table_model.weights import CostWeights, load_weights
 from drake_carry.walking.reference_paths import relative_pose
@@ -51,6 +58,9 @@ class CarryScenario(ReplayedRole):
 
     partner: PartnerGains = dataclasses.field(default_factory=PartnerGains)
     goal: list[float] = dataclasses.field(default_factory=list)
+    grasp: GraspCompliance = dataclasses.field(default_factory=GraspCompliance)
+    admittance: AdmittanceGains = dataclasses.field(default_factory=AdmittanceGains)
+    yield_to_force: bool = True   # False: TALOS follows the table's motion only (paper)
 
     def validate(self) -> "CarryScenario":
         super().validate()
@@ -62,6 +72,10 @@ class CarryScenario(ReplayedRole):
         if not self.partner.max_force_n >= 0:
             raise BadInput(f"the partner's force limit must be >= 0 N, got "
                            f"{self.partner.max_force_n}")
+        try:
+            self.admittance.validate()
+        except ValueError as error:
+            raise BadInput(str(error)) from None
         return self
 
 
@@ -128,13 +142,16 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
     settings = scenario.prediction_settings(replay_trajectory)
     model = load_model_config()
     hand_load = (1 - scenario.partner.load_share) * TABLE_MASS_KG * GRAVITY / 2
+    attachments: list[HandAttachment] = []
 
     def add_models(plant: MultibodyPlant, talos: ModelInstanceIndex) -> None:
         table = add_table(plant)
         for name, X_TH in zip((model.left_hand_frame, model.right_hand_frame),
                               hold.hands_in_table):
             hand = plant.GetFrameByName(name, talos)
-            plant.AddWeldConstraint(hand.body(), hand.GetFixedPoseInBodyFrame(), table, X_TH)
+            attachments.append(HandAttachment(hand.body().index(), hand.GetFixedPoseInBodyFrame(),
+                                              X_TH))
+        add_compliant_grasps(plant, table, attachments, scenario.grasp)
         plant.SetDefaultFloatingBaseBodyPose(table, hold.X_WT)
 
     def feed(builder: DiagramBuilder, generator: LeafSystem, plant: MultibodyPlant,
@@ -150,13 +167,28 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
                         plant.get_applied_spatial_force_input_port())
         sensor = builder.AddSystem(TablePoseSensor(plant, "table"))
         builder.Connect(plant.get_body_poses_output_port(), sensor.get_input_port(0))
+        adapter = RobotPathAdapter(tuple(robot_in_table))
         predictor = add_predictor_lead(builder, sensor.get_output_port(0), generator,
-                                       TablePredictor(settings, weights, hold.planar),
-                                       RobotPathAdapter(tuple(robot_in_table)))
+                                       TablePredictor(settings, weights, hold.planar), adapter)
+        wrist = builder.AddSystem(WristForceSensor(plant.GetBodyByName("table").index(),
+                                                   attachments, scenario.grasp))
+        builder.Connect(plant.get_body_poses_output_port(), wrist.GetInputPort("body_poses"))
+        builder.Connect(plant.get_body_spatial_velocities_output_port(),
+                        wrist.GetInputPort("body_spatial_velocities"))
+        # The controller is told the hands' share of the weight, not the measured force:
+        # fed back at 1 kHz, the grasps' stepping-shaken force made the walk unstable.
         load = builder.AddSystem(ConstantVectorSource(  # [torque, force] on each hand, world
             np.array([0, 0, 0, 0, 0, -hand_load] * 2, dtype=float)))
         builder.Connect(load.get_output_port(), controller.GetInputPort("hand_wrench"))
-        return {"table_pose": log_port(builder, sensor.get_output_port(0)),
+        logs = {}
+        if scenario.yield_to_force:
+            admittance = builder.AddSystem(ForceAdmittance(len(attachments), scenario.admittance))
+            builder.Connect(wrist.GetOutputPort("hand_wrench"),
+                            admittance.GetInputPort("hand_wrench"))
+            builder.Connect(admittance.GetOutputPort("lead_velocity"),
+                            adapter.GetInputPort("lead_velocity"))
+            logs["lead_velocity"] = log_port(builder, admittance.GetOutputPort("lead_velocity"))
+        return {**logs, "hand_wrench": log_port(builder, wrist.GetOutputPort("hand_wrench")),"table_pose": log_port(builder, sensor.get_output_port(0)),
                 "table_target": log_port(builder, replay.GetOutputPort("table_pose")),
                 "human_force": log_port(builder, human.GetOutputPort("force")),
                 "human_grip": log_port(builder, human.GetOutputPort("grip_position")),
@@ -179,14 +211,16 @@ def carry_report(scenario: CarryScenario, sim: Simulation, result: RunResult,
     force = result.references["human_force"]
     goal = replay_trajectory.table[-1]
     lag = np.linalg.norm(table[:2] - target[:2], axis=0)
-    weight = TABLE_MASS_KG * GRAVITY
+    hand_forces = result.references["hand_wrench"].reshape(2, 6, -1)[:, 3:]  # (hand, xyz, t)
     return {
         "trajectory": replay_trajectory.name, "robot_side": scenario.robot_side,
         **walking_metrics(sim, result, tracking.kinematics(result.state)),
         "table_goal_error_m": float(np.linalg.norm(table[:2, -1] - goal[:2])),
         "table_goal_error_rad": abs(float(wrap_angle(table[2, -1] - goal[2]))),
         "table_height_mean_m": float(np.mean(result.references["human_grip"][2])),
-        "hand_vertical_force_mean_n": float(np.mean(weight - force[2])),
+        "hand_vertical_force_mean_n": float(np.mean(-hand_forces[:, 2].sum(axis=0))),
+        "hand_horizontal_force_mean_n": float(np.mean(np.linalg.norm(
+            hand_forces[:, :2].sum(axis=0), axis=0))),
         "human_horizontal_force_mean_n": float(np.mean(np.linalg.norm(force[:2], axis=0))),
         "table_lag_rmse_m": float(np.sqrt(np.mean(lag**2))),
         "table_speed_mean_mps": float(np.linalg.norm(table[:2, -1] - table[:2, 0])

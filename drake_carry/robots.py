@@ -26,7 +26,8 @@ from pydrake.multibody.plant import (
     MultibodyPlant,
     MultibodyPlantConfig,
 )
-from pydrake.multibody.tree import ModelInstanceIndex, RevoluteJoint, RigidBody, SpatialInertia
+from pydrake.multibody.tree import (BodyIndex, FixedOffsetFrame, LinearBushingRollPitchYaw,
+                                    ModelInstanceIndex, RevoluteJoint, RigidBody, SpatialInertia)
 from pydrake.systems.framework import DiagramBuilder
 
 from drake_carry.meshes import cached_obj
@@ -206,6 +207,44 @@ def add_table(plant: MultibodyPlant) -> RigidBody:
                                    -(TABLE_HEIGHT_M + TABLE_TOP_THICKNESS_M) / 2])
             plant.RegisterVisualGeometry(table, X_TL, leg, f"leg_{sx}_{sy}", wood)
     return table
+
+
+@dataclasses.dataclass
+class GraspCompliance:
+    """The grasp bushing's gains (isotropic)."""
+
+    force_stiffness_n_per_m: float = 2.0e4
+    force_damping_n_s_per_m: float = 300.0
+    torque_stiffness_n_m_per_rad: float = 50.0
+    torque_damping_n_m_s_per_rad: float = 0.3
+
+
+@dataclasses.dataclass(frozen=True)
+class HandAttachment:
+    """A hand frame (on body `hand`, at `X_BH`) held at `X_TH` on the table body."""
+
+    hand: BodyIndex
+    X_BH: RigidTransform
+    X_TH: RigidTransform
+
+
+def add_compliant_grasps(plant: MultibodyPlant, table: RigidBody,
+                         hands: list[HandAttachment], compliance: GraspCompliance
+                         ) -> list[LinearBushingRollPitchYaw]:
+    """One linear bushing per hand (frame A) and its hold on the table (frame C)."""
+    gains = compliance
+    bushings = []
+    for index, hand in enumerate(hands):
+        body = plant.get_body(hand.hand)
+        frame_a = plant.AddFrame(FixedOffsetFrame(f"grasp_{index}_hand", body.body_frame(),
+                                                  hand.X_BH))
+        frame_c = plant.AddFrame(FixedOffsetFrame(f"grasp_{index}_table", table.body_frame(),
+                                                  hand.X_TH))
+        bushings.append(plant.AddForceElement(LinearBushingRollPitchYaw(
+            frame_a, frame_c, np.full(3, gains.torque_stiffness_n_m_per_rad),
+            np.full(3, gains.torque_damping_n_m_s_per_rad),
+            np.full(3, gains.force_stiffness_n_per_m), np.full(3, gains.force_damping_n_s_per_m))))
+    return bushings
 
 
 def plant_config(time_step: float = TIME_STEP) -> MultibodyPlantConfig:

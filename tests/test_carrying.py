@@ -75,17 +75,30 @@ def test_bad_carry_scenarios_are_rejected(changes):
         CarryScenario(**changes).validate()
 
 
-@pytest.mark.slow
-def test_talos_carries_the_table_with_its_partner_and_stays_up(shared_data):
-    scenario = CarryScenario(trajectory="d2_p7_jaune_1", settle_s=0.0)
+def _carry(shared_data, **changes) -> dict:
+    scenario = CarryScenario(trajectory="d2_p7_jaune_1", **changes)
     sim, replayed, _ = build_carry_diagram(scenario, Dataset(shared_data))
     result = runs.run(sim, sim.duration_s)
-    report = carry_report(scenario, sim, result, replayed)
+    return carry_report(scenario, sim, result, replayed)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("robot_side", [1, 2])  # TALOS walking backward, then forward
+def test_talos_carries_the_table_with_its_partner_at_human_speed(shared_data, robot_side):
+    report = _carry(shared_data, robot_side=robot_side)
     assert not report["fell"] and report["qp_failures"] == 0
     assert report["table_height_mean_m"] == pytest.approx(0.78, abs=0.03)  # carried, not dropped
     weight = TABLE_MASS_KG * GRAVITY  # TALOS's hands carry about the other half
     assert report["hand_vertical_force_mean_n"] == pytest.approx(weight / 2, rel=0.1)
-    assert report["distance_m"] > 1.0  # the pair moved the table along
+    assert report["table_speed_mean_mps"] > 0.35  # the humans: 4.5 m in 8.9 s, 0.5 m/s
+    assert report["table_goal_error_m"] < 0.5
+
+
+@pytest.mark.slow
+def test_without_yielding_to_the_force_the_pair_lags_far_behind(shared_data):
+    report = _carry(shared_data, yield_to_force=False, settle_s=0.0)
+    assert not report["fell"]
+    assert report["table_speed_mean_mps"] < 0.25 and report["table_goal_error_m"] > 1.5
 
 
 def test_the_partner_turns_the_table_toward_the_target_heading():

@@ -109,3 +109,17 @@ def test_turned_toward_travel_limits_and_scales_the_turn():
     slow = np.column_stack([0 * t, 0.05 * t, 0 * t])  # 0.05 m/s: a quarter of the full turn
     assert turned_toward_travel(t, slow, 1.0)[:, 2] == pytest.approx(0.25)
     assert turned_toward_travel(t, sideways, 0.0) == pytest.approx(sideways)
+
+
+def test_a_lead_velocity_moves_the_path_ahead_by_the_time_from_now():
+    table = ReferencePath.from_samples([0, 4], [[0, 0, 0], [2, 0, 0]])
+    adapter = RobotPathAdapter(offset=(-0.9, 0.0, 0.0))
+    context = adapter.CreateDefaultContext()
+    context.SetTime(1.0)
+    adapter.GetInputPort("table_path").FixValue(context, table)
+    plain = adapter.GetOutputPort("reference_path").Eval(context)
+    assert plain.pose(3.0) == pytest.approx([0.6, 0, 0], abs=1e-9)
+    adapter.GetInputPort("lead_velocity").FixValue(context, [0.1, -0.2])
+    led = adapter.GetOutputPort("reference_path").Eval(context)
+    assert led.pose(1.0) == pytest.approx(plain.pose(1.0), abs=1e-9)  # now: unchanged
+    assert led.pose(3.0) == pytest.approx([0.6 + 0.2, -0.4, 0], abs=1e-9)  # 2 s ahead

@@ -13,7 +13,8 @@ from drake_carry.commands.common import add_replayed_role_arguments, dataset, re
 from drake_carry.files import write_csv
 
 LOG_COLUMNS = ("t", "table_x", "table_y", "table_theta", "table_height", "target_x",
-               "target_y", "target_theta", "human_fx", "human_fy", "human_fz", "pelvis_z")
+               "target_y", "target_theta", "human_fx", "human_fy", "human_fz", "pelvis_z",
+               "hands_fx", "hands_fy", "hands_fz", "lead_vx", "lead_vy")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -24,6 +25,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "instead of replaying --trajectory")
     parser.add_argument("--human-force", type=float,
                         help="the human's horizontal force limit, N (default 40)")
+    parser.add_argument("--no-yield", action="store_true",
+                        help="TALOS ignores the force it feels and follows the table's "
+                             "motion only, as the paper's robot (default: it yields to it)")
     parser.add_argument("--log", help=f"write {', '.join(LOG_COLUMNS)} at 1 kHz here")
     parser.add_argument("--plots", help="write carry.png (table path, human force) here")
 
@@ -34,6 +38,8 @@ def _scenario(args: argparse.Namespace) -> CarryScenario:
         scenario.partner.max_force_n = args.human_force
     if args.goal is not None:
         scenario.goal = list(args.goal)
+    if args.no_yield:
+        scenario.yield_to_force = False
     return scenario.validate()
 
 
@@ -44,9 +50,11 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
     report = carry_report(scenario, sim, result, replayed)
     if args.log:
         r = result.references
+        hands = r["hand_wrench"].reshape(2, 6, -1)[:, 3:].sum(axis=0)
+        lead = r.get("lead_velocity", np.zeros((2, len(result.t))))
         write_csv(args.log, LOG_COLUMNS, np.column_stack([
             result.t, r["table_pose"].T, r["human_grip"][2], r["table_target"].T,
-            r["human_force"].T, result.pelvis_z]))
+            r["human_force"].T, result.pelvis_z, hands.T, lead.T]))
     if args.plots:
         save_carry_plot(Path(args.plots) / "carry.png", scenario, report, result)
     if args.html:
@@ -58,7 +66,10 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
             f"behind the replay, {report['table_goal_error_m']:.2f} m / "
             f"{report['table_goal_error_rad']:.2f} rad from its goal; height "
             f"{report['table_height_mean_m']:.2f} m; TALOS's hands carried "
-            f"{report['hand_vertical_force_mean_n']:.0f} N; {report['qp_failures']} QP and "
+            f"{report['hand_vertical_force_mean_n']:.0f} N and felt "
+            f"{report['hand_horizontal_force_mean_n']:.0f} N horizontally"
+            f"{'' if scenario.yield_to_force else ' (not yielding)'}; "
+            f"{report['qp_failures']} QP and "
             f"{report['predictor_failures']} predictor failures; real-time factor "
             f"{report['realtime_factor']:.2f}")
     return report, text

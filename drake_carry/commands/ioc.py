@@ -53,8 +53,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="extended (default): also fit the running terms beyond the "
                              "paper (gamma); paper: the paper's nine weights only")
     parser.add_argument("--method", choices=METHODS, default="nelder-mead")
-    parser.add_argument("--max-evals", type=int, default=400,
-                        help="outer evaluations per fit (default 400)")
+    parser.add_argument("--max-evals", type=int, default=800,
+                        help="outer evaluations per fit (default 800)")
     parser.add_argument("--init", default="paper",
                         help="start weights: 'paper', 'fitted', 'fitted-timed' or a JSON file")
     parser.add_argument("--step", type=float, default=IocSettings.initial_step,

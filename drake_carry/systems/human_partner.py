@@ -10,6 +10,8 @@ from pydrake.multibody.math import SpatialForce, SpatialVelocity
 from pydrake.multibody.plant import ExternallyAppliedSpatialForce, MultibodyPlant
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
+from drake_carry.systems.body_points import point_motion
+
 GRAVITY = 9.81
 
 
@@ -57,11 +59,8 @@ class HumanPartner(LeafSystem):
 
     def _grip(self, context: Context) -> tuple[np.ndarray, np.ndarray]:
         """Position and velocity (world) of the grip point."""
-        X_WT = self._poses.Eval(context)[self._body]
-        V_WT = self._velocities.Eval(context)[self._body]
-        p_TG_W = X_WT.rotation().matrix() @ self._p_TG
-        return (X_WT.translation() + p_TG_W,
-                V_WT.translational() + np.cross(V_WT.rotational(), p_TG_W))
+        return point_motion(self._poses.Eval(context)[self._body],
+                            self._velocities.Eval(context)[self._body], self._p_TG)
 
     def force(self, context: Context) -> np.ndarray:
         """The force (world) the human applies at the grip point."""

@@ -73,7 +73,7 @@ class IocSettings:
     method: str = "nelder-mead"
     seed: int = 0
     initial_weights: CostWeights = PAPER_WEIGHTS
-    initial_step: float = 0.5        # natural-log size of the initial simplex / directions
+    initial_step: float = 1.0        # natural-log size of the initial simplex / directions
     restart_every: int = 150         # Nelder-Mead: evaluations per run before a restart
     warm_start: bool = False
     generator: GeneratorSettings = field(default_factory=GeneratorSettings)
