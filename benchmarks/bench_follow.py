@@ -12,19 +12,13 @@ from __future__ import annotations
 
 import argparse
 
+from cli_runs import command_report
 from drake_carry.commands import follow
 from drake_carry.data import Dataset
 
 DEFAULT_TRAJECTORIES = ("d2_p7_jaune_1", "d1_p4_gris_1", "d1_p6_jaune_2", "d3_p7_gris_2")
 COLUMNS = ("trajectory", "side", "fell", "grip_rmse_m", "grip_max_m", "grip_end_m",
            "partner_rmse_m", "speed_2s", "qp_fail", "pred_fail", "pred_ms", "rtf")
-
-
-def _follow(name: str, side: int) -> dict:
-    parser = argparse.ArgumentParser()
-    follow.add_arguments(parser)
-    report, _ = follow.run(parser.parse_args(["--trajectory", name, "--robot-side", str(side)]))
-    return report
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -35,7 +29,7 @@ def main(argv: list[str] | None = None) -> None:
     print(" ".join(f"{c:>14}" for c in COLUMNS), flush=True)
     for name in names:
         for side in (1, 2):
-            r = _follow(name, side)
+            r = command_report(follow, ["--trajectory", name, "--robot-side", str(side)])
             values = (name, side, r["fell"], f"{r['grip_gap_rmse_m']:.2f}",
                       f"{r['grip_gap_max_m']:.2f}", f"{r['grip_gap_final_m']:.2f}",
                       f"{r['partner_gap_rmse_m']:.2f}", f"{r['sustained_speed_mps']:.2f}",

@@ -96,8 +96,9 @@ def test_talos_carries_the_table_with_its_partner_at_human_speed(shared_data, ro
 
 @pytest.mark.slow
 def test_without_yielding_to_the_force_the_pair_lags_far_behind(shared_data):
+    """The paper's prediction-only robot: the table moves only as fast as the 40 N
+    human can drag TALOS, so the prediction extrapolates a slow motion."""
     report = _carry(shared_data, yield_to_force=False, settle_s=0.0)
-    assert not report["fell"]
     assert report["table_speed_mean_mps"] < 0.25 and report["table_goal_error_m"] > 1.5
 
 

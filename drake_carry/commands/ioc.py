@@ -13,9 +13,10 @@ weights are printed beside the paper's Eq. 5, with per-trajectory distances unde
 both, and saved with `--weights-out` in the format every `--weights FILE` accepts.
 
 Weights shipped with the package: `--weights paper` (Eq. 5) stays the default of
-every command; `--weights fitted` selects this command's fit on the full shared data
-with the paper's criterion (d_xy + d_theta), and `--weights fitted-timed` its fit with
-`--criterion timed`, which also matches the speed profile and duration.
+every command; `--weights fitted` selects this command's fit (extended model, the
+defaults) on the full shared data with the paper's criterion (d_xy + d_theta), and
+`--weights fitted-timed` its fit with `--criterion timed --init fitted`, which also
+matches the speed profile and duration.
 """
 
 from __future__ import annotations

@@ -61,15 +61,17 @@ def section_carry(context: ReportContext) -> Section:
              f"{metrics['table_goal_error_m']:.2f} / {metrics['table_goal_error_rad']:.2f}"),
             ("table height, mean (m)", metrics["table_height_mean_m"]),
             ("TALOS's hands, vertical force mean (N)", metrics["hand_vertical_force_mean_n"]),
+            ("TALOS's hands, horizontal force mean (N)",
+             metrics["hand_horizontal_force_mean_n"]),
             ("human's horizontal force mean (N)", metrics["human_horizontal_force_mean_n"]),
             ("QP / predictor failures",
              f"{metrics['qp_failures']} / {metrics['predictor_failures']}"),
             ("real-time factor", metrics["realtime_factor"])]
     text = (f"`drake-carry carry --trajectory {CARRY.trajectory} --robot-side "
-            f"{CARRY.robot_side}`: the 20.7 kg table in TALOS's hands (welded) and a "
-            f"spring-damper human's (half the weight, at most {CARRY.partner.max_force_n:g} N "
-            "of pull toward the replayed carriage); TALOS walks where its table predictor says "
-            "the table is going. The paper's Gazebo robot carried the same table at 0.2 m/s "
-            "at most.")
+            f"{CARRY.robot_side}`: the 20.7 kg table in TALOS's hands (stiff compliant grasps "
+            "with wrist force sensing) and a spring-damper human's (half the weight, at most "
+            f"{CARRY.partner.max_force_n:g} N of pull toward the replayed carriage); TALOS walks "
+            "where its table predictor says the table is going, led on by the pull it feels "
+            "(admittance). The paper's Gazebo robot carried the same table at 0.2 m/s at most.")
     return Section(f"{text}\n\n{markdown_table(['metric', 'value'], rows)}\n\n"
                    f"![carry]({figure.name})", metrics)
