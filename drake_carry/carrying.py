@@ -61,7 +61,6 @@ class CarryScenario(ReplayedRole):
     grasp: GraspCompliance = dataclasses.field(default_factory=GraspCompliance)
     admittance: AdmittanceGains = dataclasses.field(default_factory=AdmittanceGains)
     yield_to_force: bool = True   # False: TALOS follows the table's motion only (paper)
-    max_speed_mps: float = 0.7    # TALOS's reference path is never faster
 
     def validate(self) -> "CarryScenario":
         super().validate()
@@ -73,9 +72,6 @@ class CarryScenario(ReplayedRole):
         if not self.partner.max_force_n >= 0:
             raise BadInput(f"the partner's force limit must be >= 0 N, got "
                            f"{self.partner.max_force_n}")
-        if not self.max_speed_mps > 0:
-            raise BadInput(f"the robot's maximum speed must be positive, got "
-                           f"{self.max_speed_mps}")
         try:
             self.admittance.validate()
         except ValueError as error:
@@ -171,7 +167,7 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
                         plant.get_applied_spatial_force_input_port())
         sensor = builder.AddSystem(TablePoseSensor(plant, "table"))
         builder.Connect(plant.get_body_poses_output_port(), sensor.get_input_port(0))
-        adapter = RobotPathAdapter(tuple(robot_in_table), max_speed_mps=scenario.max_speed_mps)
+        adapter = RobotPathAdapter(tuple(robot_in_table))
         predictor = add_predictor_lead(builder, sensor.get_output_port(0), generator,
                                        TablePredictor(settings, weights, hold.planar), adapter)
         wrist = builder.AddSystem(WristForceSensor(plant.GetBodyByName("table").index(),

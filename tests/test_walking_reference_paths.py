@@ -123,15 +123,3 @@ def test_a_lead_velocity_moves_the_path_ahead_by_the_time_from_now():
     led = adapter.GetOutputPort("reference_path").Eval(context)
     assert led.pose(1.0) == pytest.approx(plain.pose(1.0), abs=1e-9)  # now: unchanged
     assert led.pose(3.0) == pytest.approx([0.6 + 0.2, -0.4, 0], abs=1e-9)  # 2 s ahead
-
-
-def test_the_adapter_never_asks_for_more_than_the_robot_s_speed_limit():
-    table = ReferencePath.from_samples([0, 2], [[0, 0, 0], [2, 0, 0]])  # 1 m/s
-    capped = RobotPathAdapter(offset=(-0.9, 0.0, 0.0), max_speed_mps=0.5)
-    path = capped.robot_path(table, 0.0, None)
-    assert path.end_time == pytest.approx(4.0)  # the same 2 m at 0.5 m/s
-    assert path.pose(4.0) == pytest.approx([1.1, 0, 0], abs=1e-9)
-    slow = ReferencePath.from_samples([0, 8], [[0, 0, 0], [2, 0, 0]])  # 0.25 m/s: kept
-    assert capped.robot_path(slow, 0.0, None).end_time == pytest.approx(8.0)
-    with pytest.raises(ValueError, match="max_speed_mps"):
-        RobotPathAdapter(offset=(0.0, 0.0, 0.0), max_speed_mps=0.0)

@@ -12,8 +12,8 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
-from drake_carry.walking.reference_paths import (ReferencePath, offset_path, progress,
-                                                 retime_at_speed, turned_toward_travel)
+from drake_carry.walking.reference_paths import (ReferencePath, offset_path, retime_at_speed,
+                                                 turned_toward_travel)
 
 _STILL_MPS = 1e-3
 
@@ -32,14 +32,10 @@ class RobotPathAdapter(LeafSystem):
     """
 
     def __init__(self, offset: tuple[float, float, float], turn_radius_m: float = 0.5,
-                 turn_to_travel_rad: float = 0.0, max_speed_mps: float = math.inf):
+                 turn_to_travel_rad: float = 0.0):
         """`turn_to_travel_rad` > 0 turns the robot's heading toward its direction of
-        travel by up to that much (see `turned_toward_travel`); a path faster than
-        `max_speed_mps` (the robot's walking limit) is travelled at that speed."""
+        travel by up to that much (see `turned_toward_travel`)."""
         super().__init__()
-        if not max_speed_mps > 0:
-            raise ValueError(f"max_speed_mps must be positive, got {max_speed_mps}")
-        self._max_speed = float(max_speed_mps)
         self._turn_to_travel = float(turn_to_travel_rad)
         if len(offset) != 3 or not all(math.isfinite(v) for v in offset):
             raise ValueError(f"offset must be 3 finite numbers, got {offset}")
@@ -60,10 +56,6 @@ class RobotPathAdapter(LeafSystem):
         if lead is not None:
             poses = poses.copy()
             poses[:, :2] += np.outer(times - t, lead)
-        if speed is None and len(times) >= 2 and times[-1] > times[0]:
-            path_speed = progress(poses, self._turn_radius)[-1] / (times[-1] - times[0])
-            if path_speed > self._max_speed:
-                speed = self._max_speed
         if speed is None:
             if len(times) < 2:
                 times, poses = np.array([t, t + 1.0]), np.vstack([poses[:1], poses[:1]])

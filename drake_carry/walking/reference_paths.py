@@ -131,13 +131,6 @@ def turned_toward_travel(times: np.ndarray, poses: np.ndarray, limit_rad: float,
     return poses
 
 
-def progress(poses: np.ndarray, turn_radius_m: float = 0.5) -> np.ndarray:
-    """Cumulative arc length (m) along poses (n, 3) of (x, y, turn_radius_m * theta): the
-    progress `retime_at_speed` travels at constant speed."""
-    increments = np.diff(np.asarray(poses, dtype=float) * [1.0, 1.0, turn_radius_m], axis=0)
-    return np.concatenate([[0.0], np.cumsum(np.linalg.norm(increments, axis=1))])
-
-
 def retime_at_speed(path: ReferencePath | tuple[np.ndarray, np.ndarray], speed: float,
                     start_time: float, turn_radius_m: float = 0.5,
                     step_s: float = 0.05) -> ReferencePath:
@@ -150,12 +143,13 @@ def retime_at_speed(path: ReferencePath | tuple[np.ndarray, np.ndarray], speed: 
         poses = np.array([path.pose(t) for t in times])
     else:
         poses = np.asarray(path[1], dtype=float)
-    travelled = progress(poses, turn_radius_m)
-    moving = np.concatenate([[True], np.diff(travelled) > 1e-9])
+    increments = np.diff(poses * [1.0, 1.0, turn_radius_m], axis=0)
+    progress = np.concatenate([[0.0], np.cumsum(np.linalg.norm(increments, axis=1))])
+    moving = np.concatenate([[True], np.diff(progress) > 1e-9])
     if moving.sum() < 2:
         poses = np.vstack([poses[:1], poses[:1]])
         return ReferencePath.from_samples([start_time, start_time + step_s], poses)
-    return ReferencePath.from_samples(start_time + travelled[moving] / speed, poses[moving])
+    return ReferencePath.from_samples(start_time + progress[moving] / speed, poses[moving])
 
 
 DEFAULT_LENGTHS_M = {"straight": 3.0, "turn": math.pi / 2, "sideways": 1.5, "backward": 1.5}
