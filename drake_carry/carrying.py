@@ -188,7 +188,8 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
             builder.Connect(admittance.GetOutputPort("lead_velocity"),
                             adapter.GetInputPort("lead_velocity"))
             logs["lead_velocity"] = log_port(builder, admittance.GetOutputPort("lead_velocity"))
-        return {**logs, "hand_wrench": log_port(builder, wrist.GetOutputPort("hand_wrench")),"table_pose": log_port(builder, sensor.get_output_port(0)),
+        return {**logs, "hand_wrench": log_port(builder, wrist.GetOutputPort("hand_wrench")),
+                "table_pose": log_port(builder, sensor.get_output_port(0)),
                 "table_target": log_port(builder, replay.GetOutputPort("table_pose")),
                 "human_force": log_port(builder, human.GetOutputPort("force")),
                 "human_grip": log_port(builder, human.GetOutputPort("grip_position")),
@@ -202,6 +203,11 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
     return sim, replay_trajectory, hold
 
 
+def hand_forces(result: RunResult) -> np.ndarray:
+    """The logged force (world) on each of TALOS's hands from the table: (hand, xyz, t)."""
+    return result.references["hand_wrench"].reshape(2, 6, -1)[:, 3:]
+
+
 def carry_report(scenario: CarryScenario, sim: Simulation, result: RunResult,
                  replay_trajectory: MeanTrajectory) -> dict:
     """The DESIGN's `carry` keys, the table's lag behind the replay, the human's forces
@@ -211,16 +217,15 @@ def carry_report(scenario: CarryScenario, sim: Simulation, result: RunResult,
     force = result.references["human_force"]
     goal = replay_trajectory.table[-1]
     lag = np.linalg.norm(table[:2] - target[:2], axis=0)
-    hand_forces = result.references["hand_wrench"].reshape(2, 6, -1)[:, 3:]  # (hand, xyz, t)
+    on_hands = hand_forces(result).sum(axis=0)  # (xyz, t), both hands
     return {
         "trajectory": replay_trajectory.name, "robot_side": scenario.robot_side,
         **walking_metrics(sim, result, tracking.kinematics(result.state)),
         "table_goal_error_m": float(np.linalg.norm(table[:2, -1] - goal[:2])),
         "table_goal_error_rad": abs(float(wrap_angle(table[2, -1] - goal[2]))),
         "table_height_mean_m": float(np.mean(result.references["human_grip"][2])),
-        "hand_vertical_force_mean_n": float(np.mean(-hand_forces[:, 2].sum(axis=0))),
-        "hand_horizontal_force_mean_n": float(np.mean(np.linalg.norm(
-            hand_forces[:, :2].sum(axis=0), axis=0))),
+        "hand_vertical_force_mean_n": float(np.mean(-on_hands[2])),
+        "hand_horizontal_force_mean_n": float(np.mean(np.linalg.norm(on_hands[:2], axis=0))),
         "human_horizontal_force_mean_n": float(np.mean(np.linalg.norm(force[:2], axis=0))),
         "table_lag_rmse_m": float(np.sqrt(np.mean(lag**2))),
         "table_speed_mean_mps": float(np.linalg.norm(table[:2, -1] - table[:2, 0])

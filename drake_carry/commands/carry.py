@@ -8,7 +8,7 @@ import numpy as np
 
 from drake_carry import runs
 from drake_carry.carrying import (CarryScenario, build_carry_diagram, carry_report,
-                                  save_carry_plot)
+                                  hand_forces, save_carry_plot)
 from drake_carry.commands.common import add_replayed_role_arguments, dataset, replayed_role
 from drake_carry.files import write_csv
 
@@ -50,7 +50,7 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
     report = carry_report(scenario, sim, result, replayed)
     if args.log:
         r = result.references
-        hands = r["hand_wrench"].reshape(2, 6, -1)[:, 3:].sum(axis=0)
+        hands = hand_forces(result).sum(axis=0)
         lead = r.get("lead_velocity", np.zeros((2, len(result.t))))
         write_csv(args.log, LOG_COLUMNS, np.column_stack([
             result.t, r["table_pose"].T, r["human_grip"][2], r["table_target"].T,

@@ -52,6 +52,7 @@ class ForceAdmittance(LeafSystem):
         super().__init__()
         self.gains = gains.validate()
         self._n_hands = n_hands
+        self._blend = min(1.0, gains.period_s / gains.time_constant_s)  # per update
         self._wrench = self.DeclareVectorInputPort("hand_wrench", 6 * n_hands)
         self._state = self.DeclareDiscreteState(2)
         self.DeclarePeriodicDiscreteUpdateEvent(gains.period_s, 0.0, self._update)
@@ -61,5 +62,4 @@ class ForceAdmittance(LeafSystem):
         wrench = np.reshape(self._wrench.Eval(context), (self._n_hands, 6))
         target = lead_velocity_target(wrench[:, 3:5].sum(axis=0), self.gains)
         lead = context.get_discrete_state(self._state).get_value()
-        blend = min(1.0, self.gains.period_s / self.gains.time_constant_s)
-        state.get_mutable_vector(self._state).SetFromVector(lead + blend * (target - lead))
+        state.get_mutable_vector(self._state).SetFromVector(lead + self._blend * (target - lead))

@@ -8,7 +8,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.multibody.math import SpatialForce, SpatialVelocity
 from pydrake.multibody.plant import ExternallyAppliedSpatialForce, MultibodyPlant
-from pydrake.systems.framework import BasicVector, Context, LeafSystem
+from pydrake.systems.framework import BasicVector, Context, LeafSystem, ValueProducer
 
 from drake_carry.systems.body_points import point_motion
 
@@ -51,6 +51,11 @@ class HumanPartner(LeafSystem):
         self._velocities = self.DeclareAbstractInputPort(
             "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()]))
         self._target = self.DeclareVectorInputPort("table_target", 3)
+        # The force and torque, computed once per input change for both outputs.
+        self._wrench = self.DeclareCacheEntry(
+            "force and yaw torque", ValueProducer(
+                allocate=lambda: AbstractValue.Make(np.zeros(4)), calc=self._calc_wrench),
+            {self.all_input_ports_ticket()})
         self.DeclareAbstractOutputPort(
             "applied_force", lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
             self._calc_applied)
@@ -92,15 +97,19 @@ class HumanPartner(LeafSystem):
         torque = g.yaw_stiffness_n_m_per_rad * error - g.yaw_damping_n_m_s_per_rad * omega
         return float(np.clip(torque, -g.max_torque_n_m, g.max_torque_n_m))
 
+    def _calc_wrench(self, context: Context, value: AbstractValue) -> None:
+        value.set_value(np.append(self.force(context), self.torque(context)))
+
     def _calc_applied(self, context: Context, output: AbstractValue) -> None:
+        wrench = self._wrench.Eval(context)
         applied = ExternallyAppliedSpatialForce()
         applied.body_index = self._body
         applied.p_BoBq_B = self._p_TG
-        applied.F_Bq_W = SpatialForce([0.0, 0.0, self.torque(context)], self.force(context))
+        applied.F_Bq_W = SpatialForce([0.0, 0.0, wrench[3]], wrench[:3])
         output.set_value([applied])
 
     def _calc_force(self, context: Context, output: BasicVector) -> None:
-        output.SetFromVector(self.force(context))
+        output.SetFromVector(self._wrench.Eval(context)[:3])
 
     def _calc_grip(self, context: Context, output: BasicVector) -> None:
         output.SetFromVector(self._grip(context)[0])
