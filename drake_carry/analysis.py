@@ -111,7 +111,7 @@ def durations_table(data: Dataset) -> pd.DataFrame:
     """Durations (s) and mean speeds (m/s) per trajectory and leader: mean, std, min, max."""
     table = data.durations
     if table.empty:
-        raise BadInput(f"{data.folder}: no time_and_vel_*.json files")
+        raise BadInput(f"{data.label} data: no time_and_vel_*.json files")
     table = table[table.trajectory.isin(data.names())]
     grouped = table.groupby(["trajectory", "leader"])[["duration_s", "speed_mps"]]
     summary = grouped.agg(["count", "mean", "std", "min", "max"])

@@ -1,17 +1,27 @@
 """Loading the human-human table-carriage dataset (mean trajectories).
 
-The folder layout is the public dataset's `src/Data/Human` (see the dataset README):
+The layout is the public dataset's `src/Data/Human` (see the dataset README):
 `<goal>_<1|2>_mean.json` files of time-normalised mean paths, plus
 `time_and_vel_*.json` trial durations. Any subset of the trajectory files is valid.
+
+Where the data comes from: `--data DIR` (a folder in that layout), else
+`$DRAKE_CARRY_DATA`, else the compact copy embedded in the package
+(`resources/carriage/carriage.zip`, the same layout in one archive; rebuilt by
+`scripts/pack_dataset.py`). Messages name the data by its `label`: `embedded`, or the
+folder as it was given.
 """
 
 from __future__ import annotations
 
+import io
 import json
 import os
 import re
+import zipfile
 from dataclasses import dataclass
 from functools import cached_property
+from importlib import resources
+from importlib.resources.abc import Traversable
 from pathlib import Path
 
 import numpy as np
@@ -35,11 +45,50 @@ FRAME_COLUMNS = [
 ]
 
 
-def default_data_dir() -> Path:
-    """`$DRAKE_CARRY_DATA`, else `../shared/data/carriage` beside the repository."""
-    if os.environ.get(DATA_ENV_VAR):
-        return Path(os.environ[DATA_ENV_VAR])
-    return Path(__file__).resolve().parents[2] / "shared" / "data" / "carriage"
+EMBEDDED = "embedded"
+EMBEDDED_ARCHIVE = ("carriage", "carriage.zip")  # under drake_carry/resources
+
+
+@dataclass(frozen=True)
+class DataSource:
+    """Where the dataset's files are read: a folder, or the embedded archive's root."""
+
+    root: Traversable
+    label: str  # `embedded`, or the folder as the user gave it
+
+    @classmethod
+    def embedded(cls) -> "DataSource":
+        archive = resources.files("drake_carry.resources").joinpath(*EMBEDDED_ARCHIVE)
+        return cls(zipfile.Path(zipfile.ZipFile(archive.open("rb"))), EMBEDDED)
+
+    @classmethod
+    def folder(cls, folder: str | os.PathLike) -> "DataSource":
+        if not Path(folder).is_dir():
+            raise BadInput(f"data folder {folder} does not exist")
+        return cls(Path(folder), str(folder))
+
+    @classmethod
+    def resolve(cls, folder: str | os.PathLike | None = None) -> "DataSource":
+        """`folder`, else `$DRAKE_CARRY_DATA`, else the embedded copy."""
+        if folder is None:
+            folder = os.environ.get(DATA_ENV_VAR) or None
+        return cls.embedded() if folder is None else cls.folder(folder)
+
+    def names(self) -> list[str]:
+        return sorted(entry.name for entry in self.root.iterdir())
+
+    def exists(self, name: str) -> bool:
+        return self.root.joinpath(name).is_file()
+
+    def where(self, name: str) -> str:
+        """How messages name one file of the data."""
+        return f"{self.label}/{name}"
+
+    def read_text(self, name: str) -> str:
+        try:
+            return self.root.joinpath(name).read_text()
+        except (OSError, KeyError) as error:
+            raise BadInput(f"{self.where(name)}: cannot read ({error})") from None
 
 
 @dataclass(frozen=True)
@@ -76,26 +125,24 @@ class MeanTrajectory:
         return self.duration_s / (len(self.table) - 1)
 
 
-def _read_json(path: Path) -> dict:
+def _read_json(source: DataSource, name: str) -> dict:
+    path = source.where(name)
     try:
-        with open(path) as stream:
-            content = json.load(stream)
+        content = json.loads(source.read_text(name))
     except json.JSONDecodeError as error:
         raise BadInput(f"{path}: malformed JSON ({error.msg} at line {error.lineno})") from None
-    except OSError as error:
-        raise BadInput(f"{path}: cannot read ({error.strerror})") from None
     if not isinstance(content, dict):
         raise BadInput(f"{path}: expected a JSON object at the top level")
     return content
 
 
-def _field(mapping: dict, key: str, path: Path, where: str):
+def _field(mapping: dict, key: str, path: str, where: str):
     if not isinstance(mapping, dict) or key not in mapping:
         raise BadInput(f"{path}: missing field '{key}' in {where or 'the top level'}")
     return mapping[key]
 
 
-def _samples(group: dict, key: str, path: Path, where: str) -> np.ndarray:
+def _samples(group: dict, key: str, path: str, where: str) -> np.ndarray:
     values = _field(group, key, path, where)
     try:
         array = np.asarray(values, dtype=float)
@@ -106,7 +153,7 @@ def _samples(group: dict, key: str, path: Path, where: str) -> np.ndarray:
     return array
 
 
-def _poses(group: dict, path: Path, where: str) -> np.ndarray:
+def _poses(group: dict, path: str, where: str) -> np.ndarray:
     x = _samples(group, "x", path, where)
     y = _samples(group, "y", path, where)
     theta = _samples(group, "Orientation_Globale", path, where)
@@ -115,14 +162,14 @@ def _poses(group: dict, path: Path, where: str) -> np.ndarray:
     return np.column_stack([x, y, np.unwrap(theta)])
 
 
-def read_durations(folder: Path) -> pd.DataFrame:
+def read_durations(source: DataSource) -> pd.DataFrame:
     """Per-trial durations and speeds: columns trajectory, leader, pair, duration_s, speed_mps."""
     rows = []
     for filename, leader in DURATION_FILES.items():
-        path = folder / filename
-        if not path.exists():
+        if not source.exists(filename):
             continue
-        for pair, trials in _read_json(path).items():
+        path = source.where(filename)
+        for pair, trials in _read_json(source, filename).items():
             if not isinstance(trials, dict):
                 raise BadInput(f"{path}: entry '{pair}' is not an object")
             for trajectory, record in trials.items():
@@ -136,7 +183,7 @@ def read_durations(folder: Path) -> pd.DataFrame:
 
 
 class Dataset:
-    """The mean trajectories found in one data folder.
+    """The mean trajectories of one data source (see the module docstring).
 
     `frame` is the tidy table of every entity, leader group and orientation group;
     `trajectories()` the representative mean of each trajectory (the group averaging
@@ -144,18 +191,21 @@ class Dataset:
     """
 
     def __init__(self, folder: str | os.PathLike | None = None) -> None:
-        self.folder = Path(folder) if folder is not None else default_data_dir()
-        if not self.folder.is_dir():
-            raise BadInput(f"data folder {self.folder} does not exist")
-        self.files = sorted(p for p in self.folder.iterdir() if MEAN_FILE_PATTERN.match(p.name))
+        """`folder` in the public layout, else `$DRAKE_CARRY_DATA`, else the embedded copy."""
+        self.source = DataSource.resolve(folder)
+        self.files = [n for n in self.source.names() if MEAN_FILE_PATTERN.match(n)]
         if not self.files:
-            raise BadInput(
-                f"data folder {self.folder} holds no trajectory files (<goal>_<1|2>_mean.json)"
-            )
+            raise BadInput(f"data folder {self.label} holds no trajectory files "
+                           "(<goal>_<1|2>_mean.json)")
+
+    @property
+    def label(self) -> str:
+        """`embedded`, or the folder as it was given."""
+        return self.source.label
 
     @cached_property
     def durations(self) -> pd.DataFrame:
-        return read_durations(self.folder)
+        return read_durations(self.source)
 
     def mean_duration(self, trajectory: str, leader: str = "all") -> float:
         """The humans' mean duration of a trajectory (s), for one leader group or all."""
@@ -165,7 +215,7 @@ class Dataset:
             rows = rows[rows.leader == leader]
         if rows.empty:
             raise BadInput(
-                f"{self.folder}: no duration for '{trajectory}' (leader {leader}) "
+                f"{self.label}: no duration for '{trajectory}' (leader {leader}) "
                 "in time_and_vel_*.json"
             )
         return float(rows.duration_s.mean())
@@ -173,9 +223,10 @@ class Dataset:
     @cached_property
     def _groups(self) -> list[dict]:
         groups = []
-        for path in self.files:
-            name = path.name.removesuffix("_mean.json")
-            root = _field(_read_json(path), "Trajectoires_Moyennes", path, "")
+        for filename in self.files:
+            name = filename.removesuffix("_mean.json")
+            path = self.source.where(filename)
+            root = _field(_read_json(self.source, filename), "Trajectoires_Moyennes", path, "")
             for entity_key, entity in ENTITIES.items():
                 leaders = _field(root, entity_key, path, "'Trajectoires_Moyennes'")
                 for leader_key, orientations in leaders.items():
@@ -230,7 +281,7 @@ class Dataset:
         if not candidates:
             raise BadInput(
                 f"no trajectory '{name}' (leader {leader}, orientation {orientation_group}) "
-                f"in {self.folder}; available: {', '.join(self.names())}"
+                f"in {self.label} data; available: {', '.join(self.names())}"
             )
         table = max(candidates, key=lambda g: g["n_trials"])
 
@@ -248,25 +299,26 @@ class Dataset:
         )
 
     def trajectories(self) -> list[MeanTrajectory]:
-        """The representative mean trajectory of every trajectory in the folder."""
+        """The representative mean trajectory of every trajectory in the data."""
         return [self.trajectory(name) for name in self.names()]
 
+    def subject_offsets(self) -> dict[str, np.ndarray]:
+        """Each subject's pose in the table frame over normalised time.
 
-def load_subject_offsets(folder: str | os.PathLike | None = None) -> dict[str, np.ndarray]:
-    """Each subject's pose in the table frame over normalised time.
+        Returns {"subject1_forward": (500, 3), "subject1_return": ..., "subject2_...": ...}.
+        """
+        offsets = {}
+        for subject in ("subject1", "subject2"):
+            name = f"{subject}_wrt_table.dat"
+            try:
+                rows = np.loadtxt(io.StringIO(self.source.read_text(name)))
+            except ValueError as error:
+                raise BadInput(f"{self.source.where(name)}: cannot read ({error})") from None
+            if rows.ndim != 2 or rows.shape[0] != 6 or not np.all(np.isfinite(rows)):
+                raise BadInput(f"{self.source.where(name)}: expected 6 rows of finite numbers, "
+                               f"got shape {rows.shape}")
+            offsets[f"{subject}_forward"] = rows[[0, 2, 4]].T
+            offsets[f"{subject}_return"] = rows[[1, 3, 5]].T
+        return offsets
 
-    Returns {"subject1_forward": (500, 3), "subject1_return": ..., "subject2_...": ...}.
-    """
-    folder = Path(folder) if folder is not None else default_data_dir()
-    offsets = {}
-    for subject in ("subject1", "subject2"):
-        path = folder / f"{subject}_wrt_table.dat"
-        try:
-            rows = np.loadtxt(path)
-        except (OSError, ValueError) as error:
-            raise BadInput(f"{path}: cannot read ({error})") from None
-        if rows.ndim != 2 or rows.shape[0] != 6 or not np.all(np.isfinite(rows)):
-            raise BadInput(f"{path}: expected 6 rows of finite numbers, got shape {rows.shape}")
-        offsets[f"{subject}_forward"] = rows[[0, 2, 4]].T
-        offsets[f"{subject}_return"] = rows[[1, 3, 5]].T
-    return offsets
+

@@ -8,7 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from drake_carry.data import default_data_dir
+from drake_carry.data import DATA_ENV_VAR, Dataset
+
+SHARED_FOLDER = Path(__file__).resolve().parents[2] / "shared" / "data" / "carriage"
 
 
 def write_mean_file(folder: Path, name: str, table: np.ndarray, n_trials: int = 10,
@@ -55,8 +57,15 @@ def synthetic_folder(tmp_path: Path) -> Path:
 
 
 @pytest.fixture
-def shared_data() -> Path:
-    folder = default_data_dir()
-    if not folder.is_dir():
-        pytest.skip(f"shared dataset not found at {folder}")
-    return folder
+def study_data(monkeypatch) -> Dataset:
+    """The study's data as a user gets it with nothing set: the embedded copy."""
+    monkeypatch.delenv(DATA_ENV_VAR, raising=False)
+    return Dataset()
+
+
+@pytest.fixture
+def shared_folder() -> Path:
+    """This workplace's copy of the dataset beside the repository (absent elsewhere)."""
+    if not SHARED_FOLDER.is_dir():
+        pytest.skip(f"no shared dataset at {SHARED_FOLDER}")
+    return SHARED_FOLDER

@@ -41,8 +41,8 @@ def test_leader_groups_absent_give_an_empty_table(goal_folder):
     assert analysis.leader_differences(Dataset(goal_folder)).empty
 
 
-def test_shared_data_leader_groups(shared_data):
-    table = analysis.leader_differences(Dataset(shared_data))
-    forward = {name for name in Dataset(shared_data).names() if name.endswith("_1")}
+def test_study_data_leader_groups(study_data):
+    table = analysis.leader_differences(study_data)
+    forward = {name for name in study_data.names() if name.endswith("_1")}
     assert set(table.trajectory) == forward  # return files have no leader split
     assert (table.d_xy > 0).all()

@@ -75,17 +75,17 @@ def test_bad_carry_scenarios_are_rejected(changes):
         CarryScenario(**changes).validate()
 
 
-def _carry(shared_data, **changes) -> dict:
+def _carry(study_data, **changes) -> dict:
     scenario = CarryScenario(trajectory="d2_p7_jaune_1", **changes)
-    sim, replayed, _ = build_carry_diagram(scenario, Dataset(shared_data))
+    sim, replayed, _ = build_carry_diagram(scenario, study_data)
     result = runs.run(sim, sim.duration_s)
     return carry_report(scenario, sim, result, replayed)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("robot_side", [1, 2])  # TALOS walking backward, then forward
-def test_talos_carries_the_table_with_its_partner_at_human_speed(shared_data, robot_side):
-    report = _carry(shared_data, robot_side=robot_side)
+def test_talos_carries_the_table_with_its_partner_at_human_speed(study_data, robot_side):
+    report = _carry(study_data, robot_side=robot_side)
     assert not report["fell"] and report["qp_failures"] == 0
     assert report["table_height_mean_m"] == pytest.approx(0.78, abs=0.03)  # carried, not dropped
     weight = TABLE_MASS_KG * GRAVITY  # TALOS's hands carry about the other half
@@ -95,10 +95,10 @@ def test_talos_carries_the_table_with_its_partner_at_human_speed(shared_data, ro
 
 
 @pytest.mark.slow
-def test_without_yielding_to_the_force_the_pair_lags_far_behind(shared_data):
+def test_without_yielding_to_the_force_the_pair_lags_far_behind(study_data):
     """The paper's prediction-only robot: the table moves only as fast as the 40 N
     human can drag TALOS, so the prediction extrapolates a slow motion."""
-    report = _carry(shared_data, yield_to_force=False, settle_s=0.0)
+    report = _carry(study_data, yield_to_force=False, settle_s=0.0)
     assert report["table_speed_mean_mps"] < 0.25 and report["table_goal_error_m"] > 1.5
 
 

@@ -27,8 +27,8 @@ def test_relative_pose_inverts_planar_transform():
         [0, 1, math.pi / 2])
 
 
-def test_the_moved_trajectory_starts_the_subject_at_the_stance(shared_data):
-    measured = Dataset(shared_data).trajectory("d1_p4_gris_1")
+def test_the_moved_trajectory_starts_the_subject_at_the_stance(study_data):
+    measured = study_data.trajectory("d1_p4_gris_1")
     stance = (0.1, -0.2, 0.0)
     for side in (1, 2):
         moved = moved_to_robot(measured, side, stance)
@@ -71,15 +71,15 @@ def test_bad_follow_scenarios_are_rejected(changes):
         scenario.validate()
 
 
-def test_an_unknown_trajectory_is_bad_input(shared_data):
+def test_an_unknown_trajectory_is_bad_input(study_data):
     with pytest.raises(BadInput, match="no trajectory"):
-        build_follow_diagram(FollowScenario(trajectory="d9_nowhere_1"), Dataset(shared_data))
+        build_follow_diagram(FollowScenario(trajectory="d9_nowhere_1"), study_data)
 
 
 @pytest.mark.slow
-def test_talos_follows_the_predicted_table_and_stays_up(shared_data):
+def test_talos_follows_the_predicted_table_and_stays_up(study_data):
     scenario = FollowScenario(trajectory="d2_p7_jaune_1", robot_side=2, settle_s=2.0)
-    sim, moved = build_follow_diagram(scenario, Dataset(shared_data))
+    sim, moved = build_follow_diagram(scenario, study_data)
     result = runs.run(sim, sim.duration_s)
     traces = follow_traces(scenario, moved, result)
     report = follow_report(scenario, sim, result, traces)
@@ -98,7 +98,7 @@ def test_follow_cli_rejects_n0_not_below_noc(capsys):
 
 
 @pytest.mark.slow
-def test_follow_cli_writes_its_csv_and_plot(shared_data, tmp_path):
+def test_follow_cli_writes_its_csv_and_plot(study_data, tmp_path):
     from drake_carry.cli import main
     from drake_carry.commands.follow import CSV_COLUMNS
 

@@ -242,9 +242,9 @@ def test_ctrl_c_leaves_a_resumable_log(synthetic, tmp_path):
 
 
 @pytest.mark.parametrize("spec", ["fitted", "fitted-timed"])
-def test_the_shipped_fits_beat_the_paper_weights_on_the_shared_data(shared_data, spec):
+def test_the_shipped_fits_beat_the_paper_weights_on_the_study_data(study_data, spec):
     """The IOC criterion (sum of d_xy + d_theta) of each shipped fit is below Eq. 5's."""
-    trajectories = Dataset(shared_data).trajectories()
+    trajectories = study_data.trajectories()
 
     def criterion(weights):
         generator = TrajectoryGenerator(weights)

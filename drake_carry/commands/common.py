@@ -10,8 +10,8 @@ from drake_carry.table_model.weights import CostWeights, load_weights
 
 def add_data_argument(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--data", default=None,
-                        help="dataset folder (default: $DRAKE_CARRY_DATA, then "
-                             "../shared/data/carriage beside the repository)")
+                        help="a dataset folder in the public layout (default: "
+                             "$DRAKE_CARRY_DATA, then the copy embedded in the package)")
 
 
 def add_weights_argument(parser: argparse.ArgumentParser) -> None:
