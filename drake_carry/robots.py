@@ -15,7 +15,6 @@ from functools import cache
 from pathlib import Path
 
 import numpy as np
-from pydrake.common.yaml import yaml_load_typed
 from pydrake.common.eigen_geometry import Quaternion
 from pydrake.geometry import Box, Sphere
 from pydrake.math import RigidTransform, RotationMatrix
@@ -31,9 +30,10 @@ from pydrake.multibody.tree import (BodyIndex, FixedOffsetFrame, LinearBushingRo
 from pydrake.systems.framework import DiagramBuilder
 
 from drake_carry.meshes import cached_obj
+from drake_carry.yaml_files import load_typed, resource_text, user_text
 
-MODELS_DIR = Path(__file__).resolve().parent.parent / "models"
-TALOS_YAML = MODELS_DIR / "talos.yaml"
+MODELS_PACKAGE = "drake_carry.models"  # the repository's models/, installed with the package
+TALOS_YAML = "talos.yaml"
 TIME_STEP = 1e-3
 # The study's table (data README): 1.22 x 0.8 x 0.77 m, 20.7 kg.
 TABLE_LENGTH_M, TABLE_WIDTH_M, TABLE_HEIGHT_M, TABLE_MASS_KG = 1.22, 0.8, 0.77, 20.7
@@ -67,9 +67,16 @@ class TalosModelConfig:
         return np.array([[hx, hy, 0.0], [hx, -hy, 0.0], [-hx, -hy, 0.0], [-hx, hy, 0.0]])
 
 
-def load_model_config(path: str | Path = TALOS_YAML) -> TalosModelConfig:
-    """The `model:` section of a TALOS YAML file."""
-    return yaml_load_typed(schema=TalosModelConfig, filename=str(path), child_name="model")
+def talos_yaml(path: str | Path | None = None) -> tuple[str, str]:
+    """The text of a TALOS YAML file (default: the shipped models/talos.yaml) and its name."""
+    if path is None:
+        return resource_text(MODELS_PACKAGE, TALOS_YAML), f"models/{TALOS_YAML}"
+    return user_text(path, "robot model file"), str(path)
+
+
+def load_model_config(path: str | Path | None = None) -> TalosModelConfig:
+    """The `model:` section of a TALOS YAML file (default: the shipped models/talos.yaml)."""
+    return load_typed(TalosModelConfig, *talos_yaml(path), child_name="model")
 
 
 def robots_dir() -> Path:

@@ -1,18 +1,21 @@
 """Running a built simulation: wall-clock timing, fall detection, logs and the replay."""
 
 import dataclasses
+import sys
 import time
 from typing import Callable, Sequence
 
 import numpy as np
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import EventStatus
+from tqdm import tqdm
 
 from drake_carry import replay, tracking
 from drake_carry.scenarios import LOG_PERIOD, Simulation, WalkScenario
 from drake_carry.systems.walking_pattern_generator import WalkingPatternGenerator
 
 FALL_DROP_M = 0.3  # a pelvis this much below its start height has fallen
+PROGRESS_STEP_S = 0.1  # simulated time between progress bar updates
 BASE_Z = 6  # index of the pelvis height in TALOS's q = [qw qx qy qz x y z, joints]
 
 
@@ -47,10 +50,27 @@ class RunResult:
         return int(self.status[1, -1])
 
 
-def _stop_when_finished(sim: Simulation, context) -> EventStatus:
-    if sim.finished(context):
-        return EventStatus.ReachedTermination(sim.diagram, "the walk is over")
-    return EventStatus.DidNothing()
+def _monitor(sim: Simulation, bar: tqdm | None) -> Callable | None:
+    """The simulator's per-step monitor: stops when `sim.finished`, moves the progress bar
+    (every 0.1 simulated s). None if there is nothing to do."""
+    if sim.finished is None and bar is None:
+        return None
+
+    def monitor(context) -> EventStatus:
+        if bar is not None and context.get_time() - bar.n >= PROGRESS_STEP_S:
+            bar.update(round(context.get_time() - bar.n, 1))
+        if sim.finished is not None and sim.finished(context):
+            return EventStatus.ReachedTermination(sim.diagram, "the walk is over")
+        return EventStatus.DidNothing()
+    return monitor
+
+
+def _progress_bar(duration: float, progress: bool) -> tqdm | None:
+    """A bar over simulated time, on stderr, only if asked and stderr is a terminal."""
+    if not (progress and sys.stderr.isatty()):
+        return None
+    return tqdm(total=round(duration, 1), unit="sim s", file=sys.stderr, leave=False,
+                bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} sim s [{elapsed}<{remaining}]")
 
 
 View = Callable[[dict[str, np.ndarray]], tuple[Sequence[float], Sequence[float]]]
@@ -70,18 +90,25 @@ def _default_view(references: dict[str, np.ndarray]):
     return [1.8, -1.8, 1.3], [0.0, 0.0, 0.75]
 
 
-def run(sim: Simulation, duration: float, html: str | None = None, view: View | None = None) -> RunResult:
+def run(sim: Simulation, duration: float, html: str | None = None, view: View | None = None,
+        progress: bool = False) -> RunResult:
     """Simulate `duration` seconds (or until `sim.finished`) from the half-sitting default;
     write the replay if asked, its camera (position, target) from `view` of the logged
-    references."""
+    references. `progress`: a progress bar on a terminal."""
     simulator = Simulator(sim.diagram)
-    if sim.finished is not None:
-        simulator.set_monitor(lambda context: _stop_when_finished(sim, context))
+    bar = _progress_bar(duration, progress)
+    monitor = _monitor(sim, bar)
+    if monitor is not None:
+        simulator.set_monitor(monitor)
     if sim.meshcat is not None:
         replay.start(sim.meshcat)
     simulator.Initialize()
     start = time.perf_counter()
-    simulator.AdvanceTo(duration)
+    try:
+        simulator.AdvanceTo(duration)
+    finally:
+        if bar is not None:
+            bar.close()
     wall = time.perf_counter() - start
     context = simulator.get_context()
     duration = context.get_time()

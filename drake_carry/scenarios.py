@@ -1,11 +1,10 @@
 """Typed scenario configs (loaded from diagrams/*.yaml) and the stand / walk diagrams."""
 
 import dataclasses
-from pathlib import Path
-from typing import Callable
+import os
+from typing import Callable, TypeVar
 
 import numpy as np
-from pydrake.common.yaml import yaml_load_typed
 from pydrake.geometry import Meshcat
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import ModelInstanceIndex
@@ -17,6 +16,7 @@ from drake_carry import replay
 from drake_carry.errors import BadInput
 from drake_carry.robots import add_talos_world, build_control_plant, load_model_config
 from drake_carry.systems.fixed_footstep_walker import (
+    PATHS,
     FixedFootstepWalker,
     GaitConfig,
     WalkPlan,
@@ -29,11 +29,14 @@ from drake_carry.systems.walking_pattern_generator import WalkingPatternGenerato
 from drake_carry.systems.whole_body_controller import WholeBodyController
 from drake_carry.walking import ReferencePath, WalkingConfig, load_walking_config, standard_path
 from drake_carry.walking.planner import MAX_EXTRA_STEPS
+from drake_carry.yaml_files import load_typed, resource_text, user_text
 
-DIAGRAMS_DIR = Path(__file__).resolve().parent.parent / "diagrams"
+DIAGRAMS_PACKAGE = "drake_carry.diagrams"  # the repository's diagrams/, installed with the package
 LOG_PERIOD = 1e-3
 REFERENCE_PORTS = ("com_reference", "left_foot_reference", "right_foot_reference", "contact_phase")
 GENERATORS = ("nmpc", "fixed")
+WALK_PATHS = tuple(p for p in PATHS if p != "stand")
+S = TypeVar("S")
 
 
 @dataclasses.dataclass
@@ -45,6 +48,19 @@ class StandScenario:
     push_start_s: float = 2.0
     push_duration_s: float = 0.2
     push_direction: list[float] = dataclasses.field(default_factory=lambda: [1.0, 0.0, 0.0])
+
+    def validate(self) -> "StandScenario":
+        """Raise `BadInput` on settings the scenario cannot run with; returns self."""
+        standing = GaitConfig().double_support_s  # the stand-in walker's shortest plan
+        if not self.duration_s > standing:
+            raise BadInput(f"duration_s must exceed {standing:g} s, got {self.duration_s}")
+        if self.push_force_n and self.push_start_s >= self.duration_s:
+            raise BadInput(f"duration_s ({self.duration_s}) must exceed push_start_s "
+                           f"({self.push_start_s}) to push")
+        if len(self.push_direction) != 3 or not np.linalg.norm(self.push_direction) > 0:
+            raise BadInput(f"push_direction must be a nonzero 3-vector, got "
+                           f"{self.push_direction}")
+        return self
 
 
 @dataclasses.dataclass
@@ -63,10 +79,29 @@ class WalkScenario:
     walking_config: str = "fast"
     gait: GaitConfig = dataclasses.field(default_factory=GaitConfig)
 
+    def validate(self) -> "WalkScenario":
+        """Raise `BadInput` on settings the scenario cannot run with; returns self."""
+        if self.path not in WALK_PATHS:
+            raise BadInput(f"unknown path {self.path!r}; choose from {', '.join(WALK_PATHS)}")
+        if not 0 < self.speed_mps <= 1.5:
+            raise BadInput(f"speed_mps must be in (0, 1.5], got {self.speed_mps}")
+        if not 0 < self.distance_m <= 20:
+            raise BadInput(f"distance_m must be in (0, 20], got {self.distance_m}")
+        if self.generator not in GENERATORS:
+            raise BadInput(f"unknown generator {self.generator!r}; choose from "
+                           f"{', '.join(GENERATORS)}")
+        return self
 
-def load_scenario(schema, name: str):
-    """A scenario dataclass from diagrams/<name>.yaml."""
-    return yaml_load_typed(schema=schema, filename=str(DIAGRAMS_DIR / f"{name}.yaml"))
+
+def load_scenario(schema: type[S], name: str, user_file: str | os.PathLike | None = None) -> S:
+    """The scenario dataclass `schema` from diagrams/<name>.yaml (the defaults), with the
+    settings of a user's YAML file over them if given."""
+    scenario = load_typed(schema, resource_text(DIAGRAMS_PACKAGE, f"{name}.yaml"),
+                          f"diagrams/{name}.yaml")
+    if user_file is None:
+        return scenario
+    return load_typed(schema, user_text(user_file, "scenario file"), str(user_file),
+                      defaults=scenario)
 
 
 @dataclasses.dataclass
@@ -205,8 +240,7 @@ def build_stand_diagram(scenario: StandScenario, html: bool = False, foot_forces
 def build_walk_diagram(scenario: WalkScenario, html: bool = False, foot_forces: bool = False) -> Simulation:
     """TALOS walking the scenario's path under the whole-body controller, its references
     from the NMPC walking pattern generator (or the stand-in fixed-footstep walker)."""
-    if scenario.generator not in GENERATORS:
-        raise BadInput(f"unknown generator {scenario.generator!r}; choose from {', '.join(GENERATORS)}")
+    scenario.validate()
     if scenario.generator == "fixed":
         plan = make_plan(scenario.path, scenario.distance_m, scenario.speed_mps, scenario.gait)
         ds = gait_for_speed(scenario.gait, scenario.path, scenario.speed_mps).double_support_s

@@ -33,14 +33,11 @@ def test_recovers_from_a_30_newton_push_on_the_pelvis():
     assert np.linalg.norm(base_xy[:, -1] - base_xy[:, 0]) < 0.05  # back over its feet
 
 
-def test_stand_rejects_a_non_positive_duration():
-    import argparse
+def test_stand_rejects_a_non_positive_duration(capsys):
+    from drake_carry.cli import main
 
-    from drake_carry.commands import stand
-    from drake_carry.errors import BadInput
-
-    with pytest.raises(BadInput, match="--duration"):
-        stand.run(argparse.Namespace(duration=0.0, push=0.0, html=None, json=True))
+    assert main(["stand", "--duration", "0", "--json"]) == 2
+    assert "duration_s must exceed" in capsys.readouterr().err
 
 
 def test_side_view_frames_a_path_from_its_right():

@@ -2,6 +2,7 @@ import numpy as np
 import pytest
 
 from drake_carry import runs, tracking
+from drake_carry.cli import main
 from drake_carry.scenarios import WalkScenario, build_walk_diagram
 
 
@@ -23,14 +24,8 @@ def test_walks_half_a_metre_tracking_the_plan(generator):
     assert np.all(result.foot_fz.sum(axis=0)[-100:] > 0.9 * 90.27 * 9.81)  # standing again at the end
 
 
-@pytest.mark.parametrize("speed, distance, flag", [(0.0, 1.0, "--speed"), (0.2, -1.0, "--distance")])
-def test_walk_rejects_bad_speed_or_distance(speed, distance, flag):
-    import argparse
-
-    from drake_carry.commands import walk
-    from drake_carry.errors import BadInput
-
-    args = argparse.Namespace(path="straight", speed=speed, distance=distance, generator=None,
-                              config=None, html=None, csv=None, json=True)
-    with pytest.raises(BadInput, match=flag):
-        walk.run(args)
+@pytest.mark.parametrize("flags, key", [(["--speed", "0"], "speed_mps"),
+                                        (["--distance", "-1"], "distance_m")])
+def test_walk_rejects_bad_speed_or_distance(flags, key, capsys):
+    assert main(["walk", *flags, "--json"]) == 2
+    assert key in capsys.readouterr().err

@@ -33,20 +33,18 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _scenario(args: argparse.Namespace) -> CarryScenario:
-    scenario = replayed_role(args, CarryScenario, "carry")
-    if args.human_force is not None:
-        scenario.partner.max_force_n = args.human_force
-    if args.goal is not None:
-        scenario.goal = list(args.goal)
-    if args.no_yield:
-        scenario.yield_to_force = False
-    return scenario.validate()
+    return replayed_role(args, CarryScenario, "carry", {
+        "partner.max_force_n": args.human_force,
+        "goal": None if args.goal is None else list(args.goal),
+        "yield_to_force": False if args.no_yield else None,
+    }).validate()
 
 
 def run(args: argparse.Namespace) -> tuple[dict, str]:
     scenario = _scenario(args)
     sim, replayed, _ = build_carry_diagram(scenario, dataset(args), html=args.html is not None)
-    result = runs.run(sim, sim.duration_s, args.html, view=runs.path_view("table_pose"))
+    result = runs.run(sim, sim.duration_s, args.html, view=runs.path_view("table_pose"),
+                      progress=not args.quiet)
     report = carry_report(scenario, sim, result, replayed)
     if args.log:
         r = result.references

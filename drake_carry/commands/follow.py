@@ -33,7 +33,8 @@ def _write_csv(target: str, t: np.ndarray, traces: FollowTraces) -> None:
 def run(args: argparse.Namespace) -> tuple[dict, str]:
     scenario = replayed_role(args, FollowScenario, "follow").validate()
     sim, moved = build_follow_diagram(scenario, dataset(args), html=args.html is not None)
-    result = runs.run(sim, sim.duration_s, args.html, view=runs.path_view("table_pose"))
+    result = runs.run(sim, sim.duration_s, args.html, view=runs.path_view("table_pose"),
+                      progress=not args.quiet)
     traces = follow_traces(scenario, moved, result)
     report = follow_report(scenario, sim, result, traces)
     if args.csv:

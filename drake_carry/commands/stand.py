@@ -5,27 +5,22 @@ import argparse
 import numpy as np
 
 from drake_carry import runs
-from drake_carry.errors import BadInput
-from drake_carry.scenarios import StandScenario, build_stand_diagram, load_scenario
+from drake_carry.commands.common import add_scenario_arguments, scenario_from
+from drake_carry.scenarios import StandScenario, build_stand_diagram
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--duration", type=float, help="simulated seconds (default from diagrams/stand.yaml)")
-    parser.add_argument("--push", type=float, default=0.0, help="pelvis push force, N, for 0.2 s from t = 2 s")
-    parser.add_argument("--html", help="write a self-contained Meshcat replay here")
+    add_scenario_arguments(parser, "stand")
+    parser.add_argument("--duration", type=float, help="simulated seconds")
+    parser.add_argument("--push", type=float,
+                        help="pelvis push force, N (0: none), for push_duration_s from push_start_s")
 
 
 def run(args: argparse.Namespace) -> tuple[dict, str]:
-    scenario: StandScenario = load_scenario(StandScenario, "stand")
-    if args.duration is not None:
-        scenario.duration_s = args.duration
-    scenario.push_force_n = args.push
-    if not scenario.duration_s > 0:
-        raise BadInput(f"--duration must be positive, got {scenario.duration_s}")
-    if scenario.push_force_n and scenario.push_start_s >= scenario.duration_s:
-        raise BadInput(f"--duration must exceed the push start ({scenario.push_start_s} s) to push")
+    scenario = scenario_from(args, StandScenario, "stand", {
+        "duration_s": args.duration, "push_force_n": args.push}).validate()
     sim = build_stand_diagram(scenario, html=args.html is not None)
-    result = runs.run(sim, scenario.duration_s, args.html)
+    result = runs.run(sim, scenario.duration_s, args.html, progress=not args.quiet)
     drift = float(np.max(np.abs(result.pelvis_z - result.pelvis_z[0])))
     report = {
         "fell": result.fell,

@@ -6,45 +6,35 @@ import argparse
 import pandas as pd
 
 from drake_carry import runs, tracking
-from drake_carry.errors import BadInput
+from drake_carry.commands.common import add_scenario_arguments, scenario_from
 from drake_carry.files import atomic_write
-from drake_carry.scenarios import GENERATORS, WalkScenario, build_walk_diagram, load_scenario
-from drake_carry.systems.fixed_footstep_walker import PATHS
+from drake_carry.scenarios import GENERATORS, WALK_PATHS, WalkScenario, build_walk_diagram
 
 CSV_COLUMNS = ["t", "com_x", "com_y", "com_z", "com_ref_x", "com_ref_y", "com_ref_z",
                "lf_x", "lf_y", "rf_x", "rf_y", "lf_fz", "rf_fz", "pelvis_z"]
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--path", choices=[p for p in PATHS if p != "stand"], default="straight")
-    parser.add_argument("--speed", type=float, default=0.2, help="walking speed, m/s")
-    parser.add_argument("--distance", type=float, default=2.0, help="distance along the path, m")
+    add_scenario_arguments(parser, "walk")
+    parser.add_argument("--path", choices=WALK_PATHS, help="the path (default: diagrams/walk.yaml)")
+    parser.add_argument("--speed", type=float, help="walking speed, m/s")
+    parser.add_argument("--distance", type=float, help="distance along the path, m")
     parser.add_argument("--generator", choices=GENERATORS, default=None,
                         help="nmpc: the NMPC walking pattern generator (default); fixed: the "
                              "stand-in ZmpPlanner walker over fixed footsteps")
     parser.add_argument("--config", default=None,
                         help="NMPC walking config: fast (T=0.1 s, default), paper (T=0.3 s) "
                              "or a YAML file")
-    parser.add_argument("--html", help="write a self-contained Meshcat replay here")
     parser.add_argument("--csv", help=f"write {', '.join(CSV_COLUMNS)} at 1 kHz here")
 
 
-def _scenario(args: argparse.Namespace) -> WalkScenario:
-    scenario: WalkScenario = load_scenario(WalkScenario, "walk")
-    scenario.path, scenario.speed_mps, scenario.distance_m = args.path, args.speed, args.distance
-    scenario.generator = args.generator or scenario.generator
-    scenario.walking_config = args.config or scenario.walking_config
-    if not 0 < scenario.speed_mps <= 1.5:
-        raise BadInput(f"--speed must be in (0, 1.5] m/s, got {scenario.speed_mps}")
-    if not 0 < scenario.distance_m <= 20:
-        raise BadInput(f"--distance must be in (0, 20] m, got {scenario.distance_m}")
-    return scenario
-
-
 def run(args: argparse.Namespace) -> tuple[dict, str]:
-    scenario = _scenario(args)
+    scenario = scenario_from(args, WalkScenario, "walk", {
+        "path": args.path, "speed_mps": args.speed, "distance_m": args.distance,
+        "generator": args.generator, "walking_config": args.config}).validate()
     sim = build_walk_diagram(scenario, html=args.html is not None, foot_forces=args.csv is not None)
-    result = runs.run(sim, sim.duration_s, args.html, view=runs.path_view("com_reference"))
+    result = runs.run(sim, sim.duration_s, args.html, view=runs.path_view("com_reference"),
+                      progress=not args.quiet)
     kin = tracking.kinematics(result.state)
     report = runs.walk_report(scenario, sim, result, kin)
     if args.csv:

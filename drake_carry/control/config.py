@@ -3,7 +3,7 @@
 import dataclasses
 from pathlib import Path
 
-from pydrake.common.yaml import yaml_load_typed
+from drake_carry.yaml_files import load_typed
 
 
 @dataclasses.dataclass
@@ -35,9 +35,7 @@ class ControllerConfig:
 
 
 def load_controller_config(path: str | Path | None = None) -> ControllerConfig:
-    """The `controller:` section of a TALOS YAML file (default models/talos.yaml)."""
-    from drake_carry.robots import TALOS_YAML
+    """The `controller:` section of a TALOS YAML file (default: the shipped models/talos.yaml)."""
+    from drake_carry.robots import talos_yaml
 
-    return yaml_load_typed(
-        schema=ControllerConfig, filename=str(path or TALOS_YAML), child_name="controller"
-    )
+    return load_typed(ControllerConfig, *talos_yaml(path), child_name="controller")

@@ -9,20 +9,19 @@ from drake_carry.carrying import (CarryScenario, build_carry_diagram, carry_repo
 from drake_carry.following import (FollowScenario, build_follow_diagram, follow_report,
                                    follow_traces, save_follow_plot)
 from drake_carry.report.page import ReportContext, Section, markdown_table
-
-FOLLOW = FollowScenario(trajectory="d2_p7_jaune_1", robot_side=1)
-CARRY = CarryScenario(trajectory="d2_p7_jaune_1", robot_side=1)
+from drake_carry.scenarios import load_scenario
 
 
 def section_follow(context: ReportContext) -> Section:
     """`drake-carry follow` on one trajectory (about 20 s of simulation); full only."""
     if context.quick:
         return Section("Skipped in --quick (about 20 s of simulation).", {"skipped": "quick"})
-    sim, moved = build_follow_diagram(FOLLOW, context.data)
+    follow = load_scenario(FollowScenario, "follow").validate()  # as `drake-carry follow` runs
+    sim, moved = build_follow_diagram(follow, context.data)
     result = runs.run(sim, sim.duration_s)
-    traces = follow_traces(FOLLOW, moved, result)
-    metrics = follow_report(FOLLOW, sim, result, traces)
-    figure = save_follow_plot(context.out / f"follow_{FOLLOW.trajectory}.png", FOLLOW, metrics,
+    traces = follow_traces(follow, moved, result)
+    metrics = follow_report(follow, sim, result, traces)
+    figure = save_follow_plot(context.out / f"follow_{follow.trajectory}.png", follow, metrics,
                               traces, result)
     rows = [("fell", metrics["fell"]),
             ("grip gap RMSE / max / at the end (m)",
@@ -35,10 +34,10 @@ def section_follow(context: ReportContext) -> Section:
                                           f"{metrics['predictor_failures']}"),
             ("prediction update median (ms)", metrics["prediction_ms_median"]),
             ("real-time factor", metrics["realtime_factor"])]
-    text = (f"`drake-carry follow --trajectory {FOLLOW.trajectory} --robot-side "
-            f"{FOLLOW.robot_side}`: TALOS takes subject {FOLLOW.robot_side}'s place; the table "
-            f"predictor (N0 = {FOLLOW.n0}, N_OC = {FOLLOW.n_oc}) fits the replayed table and the "
-            f"NMPC generator ({FOLLOW.walking_config} timing) walks the prediction moved to the "
+    text = (f"`drake-carry follow --trajectory {follow.trajectory} --robot-side "
+            f"{follow.robot_side}`: TALOS takes subject {follow.robot_side}'s place; the table "
+            f"predictor (N0 = {follow.n0}, N_OC = {follow.n_oc}) fits the replayed table and the "
+            f"NMPC generator ({follow.walking_config} timing) walks the prediction moved to the "
             "subject's grip (no physical table yet). The paper's robot followed at 0.2 m/s at "
             "most; these humans carried the table at up to 0.8 m/s.")
     return Section(f"{text}\n\n{markdown_table(['metric', 'value'], rows)}\n\n"
@@ -49,10 +48,11 @@ def section_carry(context: ReportContext) -> Section:
     """`drake-carry carry` on one trajectory (about 25 s of simulation); full only."""
     if context.quick:
         return Section("Skipped in --quick (about 25 s of simulation).", {"skipped": "quick"})
-    sim, replayed, _ = build_carry_diagram(CARRY, context.data)
+    carry = load_scenario(CarryScenario, "carry").validate()  # as `drake-carry carry` runs
+    sim, replayed, _ = build_carry_diagram(carry, context.data)
     result = runs.run(sim, sim.duration_s)
-    metrics = carry_report(CARRY, sim, result, replayed)
-    figure = save_carry_plot(context.out / f"carry_{CARRY.trajectory}.png", CARRY, metrics,
+    metrics = carry_report(carry, sim, result, replayed)
+    figure = save_carry_plot(context.out / f"carry_{carry.trajectory}.png", carry, metrics,
                              result)
     rows = [("fell", metrics["fell"]),
             ("table speed, mean (m/s)", metrics["table_speed_mean_mps"]),
@@ -67,10 +67,10 @@ def section_carry(context: ReportContext) -> Section:
             ("QP / predictor failures",
              f"{metrics['qp_failures']} / {metrics['predictor_failures']}"),
             ("real-time factor", metrics["realtime_factor"])]
-    text = (f"`drake-carry carry --trajectory {CARRY.trajectory} --robot-side "
-            f"{CARRY.robot_side}`: the 20.7 kg table in TALOS's hands (stiff compliant grasps "
+    text = (f"`drake-carry carry --trajectory {carry.trajectory} --robot-side "
+            f"{carry.robot_side}`: the 20.7 kg table in TALOS's hands (stiff compliant grasps "
             "with wrist force sensing) and a spring-damper human's (half the weight, at most "
-            f"{CARRY.partner.max_force_n:g} N of pull toward the replayed carriage); TALOS walks "
+            f"{carry.partner.max_force_n:g} N of pull toward the replayed carriage); TALOS walks "
             "where its table predictor says the table is going, led on by the pull it feels "
             "(admittance). The paper's Gazebo robot carried the same table at 0.2 m/s at most.")
     return Section(f"{text}\n\n{markdown_table(['metric', 'value'], rows)}\n\n"

@@ -5,13 +5,14 @@ from __future__ import annotations
 
 from drake_carry import runs
 from drake_carry.report.page import ReportContext, Section, markdown_table
-from drake_carry.scenarios import WalkScenario, build_walk_diagram, robot_walking_config
+from drake_carry.scenarios import (WalkScenario, build_walk_diagram, load_scenario,
+                                   robot_walking_config)
 from drake_carry.walking import plan_walk, standard_path
 from drake_carry.walking.evaluation import summary
 from drake_carry.walking.plots import plot_walk
 
 PLANS = (("paper", 0.2), ("fast", 0.4))  # walking config, speed along the straight path (m/s)
-WALK = WalkScenario(path="straight", speed_mps=0.4, distance_m=2.0)
+WALK_SPEED_MPS = 0.4  # the report's walk; its other settings are diagrams/walk.yaml's
 
 
 def plan_summary(config_name: str, speed: float, context: ReportContext) -> tuple[dict, str]:
@@ -47,12 +48,15 @@ def section_walk_plan(context: ReportContext) -> Section:
 
 
 def section_walk(context: ReportContext) -> Section:
-    """TALOS simulated walking 2 m at 0.4 m/s (NMPC -> whole-body QP -> plant); full only."""
+    """TALOS simulated walking at 0.4 m/s (NMPC -> whole-body QP -> plant), the rest of
+    its settings from diagrams/walk.yaml; full only."""
     if context.quick:
         return Section("Skipped in --quick (about half a minute of simulation).",
                        {"skipped": "quick"})
-    sim = build_walk_diagram(WALK)
-    metrics = runs.walk_report(WALK, sim, runs.run(sim, sim.duration_s))
+    walk = load_scenario(WalkScenario, "walk")
+    walk.speed_mps = WALK_SPEED_MPS
+    sim = build_walk_diagram(walk)
+    metrics = runs.walk_report(walk, sim, runs.run(sim, sim.duration_s))
     rows = [("fell", metrics["fell"]), ("distance (m)", metrics["distance_m"]),
             ("mean speed over the stepping time (m/s)", metrics["mean_speed_mps"]),
             ("best 2 s CoM speed (m/s)", metrics["sustained_speed_mps"]),
@@ -63,9 +67,9 @@ def section_walk(context: ReportContext) -> Section:
             ("NMPC median (ms)", metrics["nmpc_ms_median"]),
             ("simulated time (s)", metrics["duration_s"]),
             ("real-time factor", metrics["realtime_factor"])]
-    text = (f"`drake-carry walk --path {WALK.path} --speed {WALK.speed_mps:g} "
-            f"--distance {WALK.distance_m:g}`: the NMPC walking pattern generator "
-            f"({WALK.walking_config} config) drives the whole-body controller of the simulated "
+    text = (f"`drake-carry walk --path {walk.path} --speed {walk.speed_mps:g} "
+            f"--distance {walk.distance_m:g}`: the NMPC walking pattern generator "
+            f"({walk.walking_config} config) drives the whole-body controller of the simulated "
             "TALOS (no partner, no table). The paper gives no numbers for walking alone (its "
             "Gazebo simulation carries the table).")
     return Section(text + "\n\n" + markdown_table(["metric", "value"], rows), metrics)
