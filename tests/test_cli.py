@@ -1,6 +1,7 @@
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -70,3 +71,13 @@ def test_compare_on_a_synthetic_folder(synthetic_folder, tmp_path):
     assert [row["trajectory"] for row in report["rows"]] == ["d1_p4_gris_1"]
     assert report["d_xy_mean"] < 0.05  # a straight 3 m carry: the model goes straight
     assert (tmp_path / "plots" / "d1_p4_gris_1.png").stat().st_size > 10_000
+
+
+def test_the_json_stays_the_last_line_when_stdout_is_a_pipe(tmp_path):
+    """C solvers' notices buffered by the pipe must not land after the JSON object."""
+    command = Path(sys.executable).parent / "drake-carry"  # as a user runs it
+    done = subprocess.run([str(command), "walk-plan", "--path",
+                           "straight", "--speed", "0.2", "--json"],
+                          env={"PATH": "/usr/bin:/bin", "HOME": str(tmp_path)},
+                          capture_output=True, text=True, check=True)
+    assert json.loads(done.stdout.strip().splitlines()[-1])["max_step_m"] > 0

@@ -24,6 +24,7 @@ a linear inner approximation of the convex hull of the two soles.
 from __future__ import annotations
 
 import contextlib
+import ctypes
 import dataclasses
 import math
 import os
@@ -44,6 +45,7 @@ _INF = math.inf
 _REACH_FLAG_TOL = 1e-3
 _REACH_INSET_M = 2e-4  # OSQP's tolerance is 1e-4: keep the box's faces strict
 _DEVNULL_FD = os.open(os.devnull, os.O_WRONLY)
+_LIBC = ctypes.CDLL(None)
 
 
 @dataclasses.dataclass
@@ -62,13 +64,15 @@ class NmpcResult:
 @contextlib.contextmanager
 def _silenced_stdout():
     """OSQP prints a polishing notice even when not verbose: drop C-level stdout (of
-    the whole process, for the duration of one solve)."""
+    the whole process, for the duration of one solve). C's stdio buffer is flushed
+    before fd 1 is restored, or a notice buffered by a pipe would reach it later."""
     sys.stdout.flush()
     saved = os.dup(1)
     os.dup2(_DEVNULL_FD, 1)
     try:
         yield
     finally:
+        _LIBC.fflush(None)
         os.dup2(saved, 1)
         os.close(saved)
 

@@ -1,0 +1,84 @@
+"""Arguments and lookups shared by several subcommands."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any, TypeVar
+
+from drake_carry.data import Dataset
+from drake_carry.table_model.weights import CostWeights, load_weights
+
+S = TypeVar("S")
+
+
+def add_data_argument(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--data", default=None,
+                        help="a dataset folder in the public layout (default: "
+                             "$DRAKE_CARRY_DATA, then the copy embedded in the package)")
+
+
+def add_weights_argument(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--weights", default="paper",
+                        help="'paper' (Eq. 5, the default), 'fitted' or 'fitted-timed' "
+                             "(the shipped IOC fits) or a JSON file "
+                             "{\"alpha\": [5], \"beta\": [4]}")
+
+
+def dataset(args: argparse.Namespace) -> Dataset:
+    return Dataset(args.data)
+
+
+def weights(args: argparse.Namespace) -> CostWeights:
+    return load_weights(args.weights)
+
+
+def add_scenario_arguments(parser: argparse.ArgumentParser, scenario_file: str) -> None:
+    """`--scenario`, `--html` and `--quiet`, shared by every scenario command. A flag of a
+    scenario command defaults to None: unset, it keeps the scenario file's value."""
+    parser.add_argument("--scenario", metavar="FILE.yaml",
+                        help=f"settings over diagrams/{scenario_file}.yaml (any of its keys)")
+    parser.add_argument("--html", help="write a self-contained Meshcat replay here")
+    parser.add_argument("--quiet", action="store_true",
+                        help="no progress bar (it shows on a terminal only, on stderr)")
+
+
+def scenario_from(args: argparse.Namespace, schema: type[S], scenario_file: str,
+                  overrides: dict[str, Any]) -> S:
+    """diagrams/<scenario_file>.yaml, then `--scenario`'s file, then the flags that were
+    given: `overrides` maps a dotted field name (`partner.max_force_n`) to a flag's value,
+    None when unset."""
+    from drake_carry.scenarios import load_scenario
+
+    scenario = load_scenario(schema, scenario_file, args.scenario)
+    for name, value in overrides.items():
+        if value is not None:
+            *parents, field = name.split(".")
+            target = scenario
+            for parent in parents:
+                target = getattr(target, parent)
+            setattr(target, field, value)
+    return scenario
+
+
+def add_replayed_role_arguments(parser: argparse.ArgumentParser, scenario_file: str) -> None:
+    """Data, weights, the scenario file and the `ReplayedRole` flags of `follow` and `carry`."""
+    add_scenario_arguments(parser, scenario_file)
+    add_data_argument(parser)
+    add_weights_argument(parser)
+    parser.set_defaults(weights=None)
+    parser.add_argument("--trajectory", help=f"the mean carriage to replay (default from "
+                                             f"diagrams/{scenario_file}.yaml)")
+    parser.add_argument("--robot-side", type=int, choices=(1, 2),
+                        help="the subject whose place TALOS takes")
+    parser.add_argument("--n0", type=int, help="measured table poses the predictor fits")
+    parser.add_argument("--noc", type=int, help="predictor nodes in all (N_OC > N0)")
+    parser.add_argument("--config", help="NMPC walking config: carry (default), fast, paper "
+                                         "or a YAML file")
+
+
+def replayed_role(args: argparse.Namespace, schema: type[S], scenario_file: str,
+                  overrides: dict[str, Any] | None = None) -> S:
+    """The scenario with the role flags (and the command's own `overrides`) applied."""
+    role = {"trajectory": args.trajectory, "robot_side": args.robot_side, "n0": args.n0,
+            "n_oc": args.noc, "weights": args.weights, "walking_config": args.config}
+    return scenario_from(args, schema, scenario_file, {**role, **(overrides or {})})

@@ -1,0 +1,211 @@
+"""`drake-carry ioc`: fit the table OC model's cost weights to the measured mean paths.
+
+    drake-carry ioc [--data D] [--out LOG.csv [--resume]] [--workers N] [--seed S]
+                    [--criterion paper|timed] [--model extended|paper]
+                    [--method nelder-mead|powell]
+                    [--max-evals N] [--init paper|fitted|FILE] [--cv]
+                    [--weights-out W.json] [--report DIR] [--json]
+
+Every outer evaluation is appended to the `--out` CSV as it completes; after an
+interruption (Ctrl-C included) the same command with `--resume` replays the logged
+evaluations, checking them against the run's config and seed, and continues. The fitted
+weights are printed beside the paper's Eq. 5, with per-trajectory distances under
+both, and saved with `--weights-out` in the format every `--weights FILE` accepts.
+
+Weights shipped with the package: `--weights paper` (Eq. 5) stays the default of
+every command; `--weights fitted` selects this command's fit (extended model, the
+defaults) on the full shared data with the paper's criterion (d_xy + d_theta), and
+`--weights fitted-timed` its fit with `--criterion timed --init fitted`, which also
+matches the speed profile and duration.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import numpy as np
+
+from drake_carry.commands.common import add_data_argument, dataset
+from drake_carry.errors import BadInput, CommandFailed
+from drake_carry.files import atomic_write
+from drake_carry.plotting import plot_paths
+from drake_carry.table_model.comparison import Comparison, summarise
+from drake_carry.table_model.generation import GeneratorSettings
+from drake_carry.table_model.ioc import (CRITERIA, METHODS, MODELS, FoldResult, IocSettings,
+                                         cross_validate, fit, run_config)
+from drake_carry.table_model.ioc_evaluation import InnerSolver, default_workers
+from drake_carry.table_model.ioc_log import EvaluationLog
+from drake_carry.table_model.weights import (PAPER_WEIGHTS, WEIGHT_NAMES, CostWeights,
+                                             load_weights)
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    add_data_argument(parser)
+    parser.add_argument("--out", help="CSV log of every evaluation (appended, resumable)")
+    parser.add_argument("--resume", action="store_true", help="continue the --out log")
+    parser.add_argument("--workers", type=int, default=default_workers(),
+                        help="processes for the inner solves (default: all cores)")
+    parser.add_argument("--seed", type=int, default=0, help="rotates the initial simplex")
+    parser.add_argument("--criterion", choices=CRITERIA, default="paper",
+                        help="paper: d_xy + d_theta; timed: + d_xy_time + duration error")
+    parser.add_argument("--model", choices=MODELS, default=IocSettings.model,
+                        help="extended (default): also fit the running terms beyond the "
+                             "paper (gamma); paper: the paper's nine weights only")
+    parser.add_argument("--method", choices=METHODS, default="nelder-mead")
+    parser.add_argument("--max-evals", type=int, default=800,
+                        help="outer evaluations per fit (default 800)")
+    parser.add_argument("--init", default="paper",
+                        help="start weights: 'paper', 'fitted', 'fitted-timed' or a JSON file")
+    parser.add_argument("--step", type=float, default=IocSettings.initial_step,
+                        help="initial simplex size in natural-log units")
+    parser.add_argument("--restart-every", type=int, default=IocSettings.restart_every,
+                        help="Nelder-Mead: restart from the best point on a fresh simplex "
+                             "every N evaluations (0: never)")
+    parser.add_argument("--warm-start", action="store_true",
+                        help="start inner solves from the previous evaluation's solutions")
+    parser.add_argument("--n-intervals", type=int, default=GeneratorSettings.n_intervals,
+                        help="OC discretisation (keep the default for weights to ship)")
+    parser.add_argument("--cv", action="store_true",
+                        help="also leave-one-goal-out cross-validation")
+    parser.add_argument("--weights-out", help="write the fitted weights JSON here")
+    parser.add_argument("--report", help="folder for report.txt and one PNG per trajectory")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def _settings(args: argparse.Namespace) -> IocSettings:
+    if args.workers < 1:
+        raise BadInput("--workers must be at least 1")
+    if args.n_intervals < 2:
+        raise BadInput("--n-intervals must be at least 2")
+    return IocSettings(criterion=args.criterion, model=args.model, method=args.method,
+                       seed=args.seed,
+                       initial_weights=load_weights(args.init), initial_step=args.step,
+                       restart_every=args.restart_every,
+                       warm_start=args.warm_start,
+                       generator=GeneratorSettings(n_intervals=args.n_intervals))
+
+
+def _means(comparisons: list[Comparison]) -> dict:
+    summary = summarise(comparisons)
+    keys = ("d_xy_mean", "d_theta_mean", "d_xy_time_mean", "duration_error_mean",
+            "duration_abs_error_max")
+    means = {key: summary[key] for key in keys}
+    means["duration_abs_error_mean"] = float(np.mean([abs(c.duration_error)
+                                                      for c in comparisons]))
+    means["failures"] = sum(not c.generated.success for c in comparisons)
+    return means
+
+
+def _rows(paper: list[Comparison], fitted: list[Comparison]) -> list[dict]:
+    rows = []
+    for before, after in zip(paper, fitted):
+        row = {"trajectory": after.measured.name, "human_duration_s": after.measured.duration_s}
+        for label, c in (("paper", before), ("fitted", after)):
+            row.update({f"d_xy_{label}": c.d_xy, f"d_theta_{label}": c.d_theta,
+                        f"d_xy_time_{label}": c.d_xy_time,
+                        f"duration_s_{label}": c.generated.duration_s,
+                        f"duration_error_{label}": c.duration_error,
+                        f"success_{label}": c.generated.success})
+        rows.append(row)
+    return rows
+
+
+def _fold_row(result: FoldResult) -> dict:
+    return {"goal": result.goal, **result.fit.weights.as_dict(), **_means(result.left_out),
+            "evaluations": result.fit.evaluations}
+
+
+def format_report(report: dict, fitted: CostWeights) -> str:
+    lines = [f"{'weight':<16}{'paper (Eq. 5)':>15}{'fitted':>13}"]
+    for name, before, after in zip(WEIGHT_NAMES, PAPER_WEIGHTS.values, fitted.values):
+        lines.append(f"{name:<16}{before:>15.4g}{after:>13.4g}")
+    lines.append("")
+    lines.append(f"{'trajectory':<16}{'d_xy paper (m)':>16}{'fitted (m)':>12}"
+                 f"{'d_theta paper (rad)':>21}{'fitted (rad)':>14}{'d_xy_time paper (m)':>21}"
+                 f"{'fitted (m)':>12}{'T paper (s)':>13}{'T fitted (s)':>14}{'T human (s)':>13}")
+    for r in report["rows"]:
+        lines.append(f"{r['trajectory']:<16}{r['d_xy_paper']:>16.3f}{r['d_xy_fitted']:>12.3f}"
+                     f"{r['d_theta_paper']:>21.3f}{r['d_theta_fitted']:>14.3f}"
+                     f"{r['d_xy_time_paper']:>21.3f}{r['d_xy_time_fitted']:>12.3f}"
+                     f"{r['duration_s_paper']:>13.2f}{r['duration_s_fitted']:>14.2f}"
+                     f"{r['human_duration_s']:>13.2f}")
+    p = report["paper"]
+    lines.append(f"{'mean':<16}{p['d_xy_mean']:>16.3f}{report['d_xy_mean']:>12.3f}"
+                 f"{p['d_theta_mean']:>21.3f}{report['d_theta_mean']:>14.3f}"
+                 f"{p['d_xy_time_mean']:>21.3f}{report['d_xy_time_mean']:>12.3f}")
+    lines.append(f"mean |duration error|: paper {100 * p['duration_abs_error_mean']:.1f} %, "
+                 f"fitted {100 * report['duration_abs_error_mean']:.1f} % "
+                 f"(max {100 * report['duration_abs_error_max']:.1f} %)")
+    lines.append(f"{report['evaluations']} evaluations ({report['new_evaluations']} new), "
+                 f"{report['inner_solves']} inner solves, {report['failures']} failed, "
+                 f"{report['wall_s']:.0f} s on {report['workers']} workers")
+    if "cv" in report:
+        lines.append("")
+        lines.append(f"{'left-out goal':<16}{'d_xy (m)':>10}{'d_theta (rad)':>15}"
+                     f"{'d_xy_time (m)':>15}{'|T error| (%)':>15}")
+        for fold in report["cv"]["folds"]:
+            lines.append(f"{fold['goal']:<16}{fold['d_xy_mean']:>10.3f}"
+                         f"{fold['d_theta_mean']:>15.3f}{fold['d_xy_time_mean']:>15.3f}"
+                         f"{100 * fold['duration_abs_error_mean']:>15.1f}")
+        cv = report["cv"]
+        lines.append(f"{'mean':<16}{cv['d_xy_mean']:>10.3f}{cv['d_theta_mean']:>15.3f}"
+                     f"{cv['d_xy_time_mean']:>15.3f}"
+                     f"{100 * cv['duration_abs_error_mean']:>15.1f}")
+    return "\n".join(lines)
+
+
+def _write_report(folder: Path, text: str, paper: list[Comparison],
+                  fitted: list[Comparison]) -> None:
+    for before, after in zip(paper, fitted):
+        name = after.measured.name
+        plot_paths(folder / f"{name}.png",
+                   f"{name}: d_xy {before.d_xy:.3f} -> {after.d_xy:.3f} m, "
+                   f"d_theta {before.d_theta:.3f} -> {after.d_theta:.3f} rad",
+                   after.measured.table,
+                   {"OC, paper weights": before.generated.poses,
+                    "OC, fitted weights": after.generated.poses})
+    with atomic_write(folder / "report.txt") as stream:
+        stream.write(text + "\n")
+
+
+def run(args: argparse.Namespace) -> tuple[dict, str]:
+    began = time.perf_counter()
+    settings = _settings(args)
+    trajectories = dataset(args).trajectories()
+    config = run_config(settings, trajectories)
+    progress = not args.quiet
+    with EvaluationLog(args.out, config, args.resume) as log, \
+            InnerSolver(settings.generator, args.workers) as solver:
+        result = fit(trajectories, settings, solver, log, args.max_evals, progress=progress)
+        fitted = solver.solve(result.weights, trajectories)
+        paper = solver.solve(PAPER_WEIGHTS, trajectories)
+        folds = (cross_validate(trajectories, settings, solver, log, args.max_evals, progress)
+                 if args.cv else [])
+    report: dict = {**result.weights.as_dict(), **_means(fitted),
+                    "criterion": settings.criterion, "criterion_value": result.criterion,
+                    "evaluations": result.evaluations,
+                    "new_evaluations": result.new_evaluations,
+                    "inner_solves": solver.solves,
+                    "inner_iterations": result.inner_iterations,
+                    "failures": result.failures + sum(f.fit.failures for f in folds),
+                    "workers": args.workers, "paper": _means(paper),
+                    "rows": _rows(paper, fitted)}
+    if folds:
+        rows = [_fold_row(f) for f in folds]
+        report["cv"] = {"folds": rows, **{key: float(np.mean([r[key] for r in rows])) for key in
+                                          ("d_xy_mean", "d_theta_mean", "d_xy_time_mean",
+                                           "duration_abs_error_mean")}}
+    report["wall_s"] = time.perf_counter() - began
+    text = format_report(report, result.weights)
+    if args.weights_out:
+        result.weights.save(args.weights_out)
+        report["weights_out"] = args.weights_out
+    if args.report:
+        _write_report(Path(args.report), text, paper, fitted)
+        report["report"] = args.report
+    failed = [c.measured.name for c in fitted if not c.generated.success]
+    if failed:
+        raise CommandFailed(f"the fitted weights fail on {', '.join(failed)}", report)
+    return report, text

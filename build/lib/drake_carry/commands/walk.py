@@ -1,0 +1,54 @@
+"""`drake-carry walk`: TALOS walking a named path: NMPC walking pattern generator ->
+whole-body controller -> simulated plant, until the walk is over."""
+
+import argparse
+
+import pandas as pd
+
+from drake_carry import runs, tracking
+from drake_carry.commands.common import add_scenario_arguments, scenario_from
+from drake_carry.files import atomic_write
+from drake_carry.scenarios import GENERATORS, WALK_PATHS, WalkScenario, build_walk_diagram
+
+CSV_COLUMNS = ["t", "com_x", "com_y", "com_z", "com_ref_x", "com_ref_y", "com_ref_z",
+               "lf_x", "lf_y", "rf_x", "rf_y", "lf_fz", "rf_fz", "pelvis_z"]
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    add_scenario_arguments(parser, "walk")
+    parser.add_argument("--path", choices=WALK_PATHS, help="the path (default: diagrams/walk.yaml)")
+    parser.add_argument("--speed", type=float, help="walking speed, m/s")
+    parser.add_argument("--distance", type=float, help="distance along the path, m")
+    parser.add_argument("--generator", choices=GENERATORS, default=None,
+                        help="nmpc: the NMPC walking pattern generator (default); fixed: the "
+                             "stand-in ZmpPlanner walker over fixed footsteps")
+    parser.add_argument("--config", default=None,
+                        help="NMPC walking config: fast (T=0.1 s, default), paper (T=0.3 s) "
+                             "or a YAML file")
+    parser.add_argument("--csv", help=f"write {', '.join(CSV_COLUMNS)} at 1 kHz here")
+
+
+def run(args: argparse.Namespace) -> tuple[dict, str]:
+    scenario = scenario_from(args, WalkScenario, "walk", {
+        "path": args.path, "speed_mps": args.speed, "distance_m": args.distance,
+        "generator": args.generator, "walking_config": args.config}).validate()
+    sim = build_walk_diagram(scenario, html=args.html is not None, foot_forces=args.csv is not None)
+    result = runs.run(sim, sim.duration_s, args.html, view=runs.path_view("com_reference"),
+                      progress=not args.quiet)
+    kin = tracking.kinematics(result.state)
+    report = runs.walk_report(scenario, sim, result, kin)
+    if args.csv:
+        reference = result.references["com_reference"][:3]
+        columns = [result.t, *kin.com.T, *reference, *kin.soles[0, :, :2].T, *kin.soles[1, :, :2].T,
+                   *result.foot_fz, result.pelvis_z]
+        with atomic_write(args.csv) as stream:
+            pd.DataFrame(dict(zip(CSV_COLUMNS, columns))).to_csv(stream, index=False)
+    if args.html:
+        report["html_bytes"] = result.html_bytes
+    text = (
+        f"walk {scenario.path} at {scenario.speed_mps:g} m/s: {'FELL' if result.fell else 'stayed up'}, "
+        f"{report['distance_m']:.2f} m in {report['steps']} steps ({report['mean_speed_mps']:.2f} m/s mean, {report['sustained_speed_mps']:.2f} over 2 s), CoM RMSE {report['com_tracking_rmse_m'] * 100:.2f} cm, "
+        f"worst landing {report['foot_landing_error_max_m'] * 100:.2f} cm, {result.qp_failures} QP failures, "
+        f"controller tick {result.wbc_ms_median:.3f} ms median, real-time factor {result.realtime_factor:.2f}"
+    )
+    return report, text

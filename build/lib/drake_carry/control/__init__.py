@@ -1,0 +1,10 @@
+"""Whole-body inverse-dynamics QP core (no Drake systems code).
+
+- `model.RobotModel`: M, h (Coriolis, gravity, joint damping), Jacobians at one state.
+- `tasks`: `ComTask` (on the contact forces), `FrameTask` (pose or orientation),
+  `PostureTask`; each gives its QP objective `(H, c)`.
+- `contacts.FootContact`: four corner forces per sole, friction pyramids, rigid contact.
+- `limits`: `TorqueLimit`, `JointAccelerationLimit` (with joint position limits).
+- `qp.WholeBodyQP.solve`: assembles and solves one tick with daqp.
+- `controller.WholeBodyController`: the TALOS task list fed by `References`.
+"""

@@ -1,0 +1,117 @@
+"""The whole-body controller core: tasks, contacts and the QP for TALOS, fed by references."""
+
+import dataclasses
+
+import numpy as np
+from pydrake.common.eigen_geometry import Quaternion
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.plant import MultibodyPlant
+
+from drake_carry.control.config import ControllerConfig
+from drake_carry.control.contacts import FootContact
+from drake_carry.control.limits import JointAccelerationLimit, TorqueLimit
+from drake_carry.control.model import RobotModel
+from drake_carry.control.qp import QpSolution, WholeBodyQP
+from drake_carry.control.tasks import ComTask, FrameTask, PostureTask
+from drake_carry.robots import TalosModelConfig
+
+
+def foot_reference_to_pose(reference: np.ndarray) -> tuple[RigidTransform, np.ndarray, np.ndarray]:
+    """[x y z yaw, vx vy vz yaw_rate, ax ay az yaw_acc] -> X_WS, V [w; v], A [w; v]."""
+    r = np.asarray(reference, float)
+    pose = RigidTransform(RotationMatrix.MakeZRotation(r[3]), r[:3])
+    velocity = np.array([0.0, 0.0, r[7], *r[4:7]])
+    acceleration = np.array([0.0, 0.0, r[11], *r[8:11]])
+    return pose, velocity, acceleration
+
+
+@dataclasses.dataclass
+class References:
+    """What the controller tracks at one tick (world frame, sole centres)."""
+
+    com: np.ndarray  # (9,) p, v, a
+    left_foot: np.ndarray  # (12,)
+    right_foot: np.ndarray  # (12,)
+    contact: tuple[bool, bool]  # left, right
+    posture: np.ndarray | None = None  # (nq,) full configuration whose joints are tracked
+    hand_wrench: np.ndarray | None = None  # (12,) [torque, force] on left then right hand, world
+    hand_poses: np.ndarray | None = None  # (14,) [x y z qw qx qy qz] of the left then right hand frame
+
+
+class WholeBodyController:
+    """Builds the task list and QP once; `step(q, v, references)` solves one tick."""
+
+    def __init__(self, plant: MultibodyPlant, model: TalosModelConfig, config: ControllerConfig):
+        self.model = RobotModel(plant)
+        frame = plant.GetFrameByName
+        self.soles = [frame(model.left_sole_frame), frame(model.right_sole_frame)]
+        self.hands = [frame(model.left_hand_frame), frame(model.right_hand_frame)]
+        self.contacts = [
+            FootContact(f, model.sole_corners(), config.friction, config.contact_damping)
+            for f in self.soles
+        ]
+        self.qp = WholeBodyQP(
+            self.model,
+            self.contacts,
+            TorqueLimit(self.model.effort_limits),
+            JointAccelerationLimit(self.model, config.max_joint_acceleration),
+            config.min_normal_force,
+            config.regularization,
+            config.force_regularization,
+        )
+        mass = plant.CalcTotalMass(self.model.context)
+        self.com = ComTask(config.com, mass, FootContact.num_forces * len(self.contacts))
+        self.swing = [FrameTask(f, config.swing_foot) for f in self.soles]
+        self.waist = FrameTask(frame(model.base_body), config.waist, orientation_only=True)
+        self.torso = FrameTask(frame(model.torso_body), config.torso, orientation_only=True)
+        self.default_posture = plant.GetPositions(plant.CreateDefaultContext())
+        self.posture = PostureTask(self.model, self.default_posture, config.posture)
+        self.hand_tasks = [FrameTask(f, config.hand) for f in self.hands]  # active with hand_poses
+
+    def standing_references(self, contact: tuple[bool, bool] = (True, True),
+                            swing_lift_m: float = 0.0) -> References:
+        """Holding the default posture: feet where they are (a foot out of contact raised
+        by `swing_lift_m`), the CoM at rest, above the left sole in left single support."""
+        m = self.model
+        m.update(self.default_posture, np.zeros(m.nv))
+        feet = []
+        for sole, in_contact in zip(self.soles, contact):
+            reference = np.zeros(12)
+            reference[:3] = m.frame_pose(sole).translation()
+            reference[2] += 0.0 if in_contact else swing_lift_m
+            feet.append(reference)
+        com, _ = m.com()
+        if contact == (True, False):
+            com = np.array([*feet[0][:2], com[2]])
+        return References(np.concatenate([com, np.zeros(6)]), feet[0], feet[1], contact)
+
+    def step(self, q: np.ndarray, v: np.ndarray, ref: References) -> QpSolution:
+        """Update the dynamics and the references, then solve the QP (a failure if the state is not finite)."""
+        m = self.model
+        if not np.isfinite(q.sum() + v.sum()):  # any NaN or infinity
+            return QpSolution.failure(m.nv, len(self.contacts))
+        m.update(q, v)
+        self.com.set_reference(ref.com)
+        tasks = [self.com, self.waist, self.torso, self.posture]
+        if ref.hand_poses is not None:
+            for task, pose in zip(self.hand_tasks, np.reshape(ref.hand_poses, (2, 7))):
+                task.set_reference(RigidTransform(Quaternion(pose[3:] / np.linalg.norm(pose[3:])), pose[:3]))
+                tasks.append(task)
+        yaws = []
+        for foot_ref, task, in_contact in zip((ref.left_foot, ref.right_foot), self.swing, ref.contact):
+            yaws.append(foot_ref[3])
+            if not in_contact:
+                task.set_reference(*foot_reference_to_pose(foot_ref))
+                tasks.append(task)
+        yaw = np.arctan2(np.sin(yaws).sum(), np.cos(yaws).sum())
+        trunk = RigidTransform(RotationMatrix.MakeZRotation(yaw), np.zeros(3))
+        self.waist.set_reference(trunk)
+        self.torso.set_reference(trunk)
+        if ref.posture is not None:
+            self.posture.set_reference(ref.posture)
+        external, self.com.external_force = None, np.zeros(3)
+        if ref.hand_wrench is not None:
+            wrenches = np.reshape(ref.hand_wrench, (2, 6))
+            external = sum(m.frame_jacobian(f)[0].T @ w for f, w in zip(self.hands, wrenches))
+            self.com.external_force = wrenches[:, 3:].sum(axis=0)
+        return self.qp.solve(tasks, list(ref.contact), external)

@@ -1,0 +1,172 @@
+"""Tasks of the whole-body QP.
+
+Each task asks `J vdot + Jdot v` to equal a desired acceleration
+`a* = a_ref + kd (v_ref - v) + kp e`; its QP objective is the weighted least-squares
+`w |J vdot - (a* - Jdot v)|^2`, as `(H, c)` over the generalized accelerations, or
+over the contact forces for the CoM task (see `ComTask`).
+"""
+
+import dataclasses
+
+import numpy as np
+from pydrake.math import RigidTransform
+from pydrake.multibody.tree import Frame
+
+from drake_carry.control.config import TaskGains
+from drake_carry.control.model import RobotModel
+
+GRAVITY = np.array([0.0, 0.0, -9.81])
+
+
+@dataclasses.dataclass(frozen=True)
+class Objective:
+    """Quadratic objective `0.5 x' H x + c' x` over the generalized accelerations."""
+
+    H: np.ndarray
+    c: np.ndarray
+    over_forces: bool = False  # True: x is the stacked contact forces, not vdot
+
+
+class Task:
+    """A task: error, Jacobian with bias, desired acceleration, objective."""
+
+    def __init__(self, gains: TaskGains):
+        self.gains = gains
+
+    def compute_error(self, model: RobotModel) -> np.ndarray:
+        """Reference minus current (position-level)."""
+        raise NotImplementedError
+
+    def compute_velocity_error(self, model: RobotModel) -> np.ndarray:
+        """Reference minus current (velocity-level)."""
+        raise NotImplementedError
+
+    def compute_jacobian(self, model: RobotModel) -> tuple[np.ndarray, np.ndarray]:
+        """Task Jacobian J (m, nv) and bias acceleration Jdot v (m,)."""
+        raise NotImplementedError
+
+    def reference_acceleration(self) -> np.ndarray:
+        """Feed-forward task acceleration."""
+        raise NotImplementedError
+
+    def desired_acceleration(self, model: RobotModel) -> np.ndarray:
+        """a* = a_ref + kd (v_ref - v) + kp (x_ref - x)."""
+        g = self.gains
+        return (
+            self.reference_acceleration()
+            + g.kd * self.compute_velocity_error(model)
+            + g.kp * self.compute_error(model)
+        )
+
+    def objective(self, model: RobotModel) -> Objective:
+        """Weighted least-squares objective of the task (factor 2 folded into H, c)."""
+        J, bias = self.compute_jacobian(model)
+        target = self.desired_acceleration(model) - bias
+        w = self.gains.weight
+        return Objective(H=w * J.T @ J, c=-w * J.T @ target)
+
+
+class ComTask(Task):
+    """Centre-of-mass position, velocity and acceleration in world.
+
+    Newton's law for the whole robot gives the CoM acceleration exactly and linearly in
+    the contact forces, `a_com = (S f + f_ext) / m + g` with S summing the corner forces,
+    so the task is posed on the forces (Drake's CoM bias acceleration costs about 0.3 ms).
+    """
+
+    def __init__(self, gains: TaskGains, mass: float, num_forces: int):
+        super().__init__(gains)
+        self.mass = mass
+        self.S = np.tile(np.eye(3), num_forces // 3) / mass
+        self.reference = np.zeros(9)
+        self.external_force = np.zeros(3)
+        self._p = self._v = None
+
+    def set_reference(self, pva: np.ndarray) -> None:
+        """[p (3), v (3), a (3)] of the CoM in world."""
+        self.reference = np.asarray(pva, dtype=float)
+
+    def compute_jacobian(self, model):
+        """Map from contact forces to CoM acceleration, and the force-free CoM acceleration."""
+        self._p, self._v = model.com()
+        return self.S, GRAVITY + self.external_force / self.mass
+
+    def compute_error(self, model):
+        return self.reference[:3] - self._p
+
+    def compute_velocity_error(self, model):
+        return self.reference[3:6] - self._v
+
+    def reference_acceleration(self):
+        return self.reference[6:]
+
+    def objective(self, model: RobotModel) -> Objective:
+        base = super().objective(model)
+        return Objective(base.H, base.c, over_forces=True)
+
+
+class FrameTask(Task):
+    """Pose (6D) or orientation (3D) of a frame in world; rows ordered [rotation; translation]."""
+
+    def __init__(self, frame: Frame, gains: TaskGains, orientation_only: bool = False):
+        super().__init__(gains)
+        self.frame = frame
+        self.rows = slice(0, 3) if orientation_only else slice(0, 6)
+        self.pose = RigidTransform()
+        self.velocity = np.zeros(6)
+        self.acceleration = np.zeros(6)
+        self._X = self._J = self._bias = None
+
+    def set_reference(self, pose: RigidTransform, velocity=None, acceleration=None) -> None:
+        """X_WF reference and its spatial velocity/acceleration [w; v] in world."""
+        self.pose = pose
+        self.velocity = np.zeros(6) if velocity is None else np.asarray(velocity, float)
+        self.acceleration = np.zeros(6) if acceleration is None else np.asarray(acceleration, float)
+
+    def compute_jacobian(self, model):
+        self._X = model.frame_pose(self.frame)
+        J, bias = model.frame_jacobian(self.frame)
+        self._J = J[self.rows]
+        return self._J, bias[self.rows]
+
+    def compute_error(self, model):
+        R_err = self.pose.rotation() @ self._X.rotation().inverse()
+        angle_axis = R_err.ToAngleAxis()
+        error = np.concatenate(
+            [angle_axis.angle() * angle_axis.axis(), self.pose.translation() - self._X.translation()]
+        )
+        return error[self.rows]
+
+    def compute_velocity_error(self, model):
+        return self.velocity[self.rows] - self._J @ model.v
+
+    def reference_acceleration(self):
+        return self.acceleration[self.rows]
+
+
+class PostureTask(Task):
+    """Joint positions (all one-dof joints) towards a reference posture."""
+
+    def __init__(self, model: RobotModel, q_reference: np.ndarray, gains: TaskGains):
+        super().__init__(gains)
+        self.joint_q = model.joint_q
+        self.set_reference(q_reference)
+        self._J = np.zeros((len(model.joint_v), model.nv))
+        self._J[np.arange(len(model.joint_v)), model.joint_v] = 1.0
+        self._bias = np.zeros(len(model.joint_v))
+
+    def set_reference(self, q_reference: np.ndarray) -> None:
+        """A full configuration (nq,) whose one-dof joint positions are tracked."""
+        self.q_reference = np.asarray(q_reference, float)[self.joint_q]
+
+    def compute_jacobian(self, model):
+        return self._J, self._bias
+
+    def compute_error(self, model):
+        return self.q_reference - model.q[model.joint_q]
+
+    def compute_velocity_error(self, model):
+        return -model.v[model.joint_v]
+
+    def reference_acceleration(self):
+        return self._bias

@@ -1,0 +1,1 @@
+"""Scenario YAML (the defaults of every scenario command), installed as drake_carry.diagrams."""

@@ -1,0 +1,1 @@
+"""Robot YAML (TALOS adaptation and controller settings), installed as drake_carry.models."""

@@ -1,0 +1,77 @@
+"""Report sections: TALOS following a replayed carriage, and carrying the table with a
+simulated human, both led by the table predictor."""
+
+from __future__ import annotations
+
+from drake_carry import runs
+from drake_carry.carrying import (CarryScenario, build_carry_diagram, carry_report,
+                                  save_carry_plot)
+from drake_carry.following import (FollowScenario, build_follow_diagram, follow_report,
+                                   follow_traces, save_follow_plot)
+from drake_carry.report.page import ReportContext, Section, markdown_table
+from drake_carry.scenarios import load_scenario
+
+
+def section_follow(context: ReportContext) -> Section:
+    """`drake-carry follow` on one trajectory (about 20 s of simulation); full only."""
+    if context.quick:
+        return Section("Skipped in --quick (about 20 s of simulation).", {"skipped": "quick"})
+    follow = load_scenario(FollowScenario, "follow").validate()  # as `drake-carry follow` runs
+    sim, moved = build_follow_diagram(follow, context.data)
+    result = runs.run(sim, sim.duration_s)
+    traces = follow_traces(follow, moved, result)
+    metrics = follow_report(follow, sim, result, traces)
+    figure = save_follow_plot(context.out / f"follow_{follow.trajectory}.png", follow, metrics,
+                              traces, result)
+    rows = [("fell", metrics["fell"]),
+            ("grip gap RMSE / max / at the end (m)",
+             f"{metrics['grip_gap_rmse_m']:.2f} / {metrics['grip_gap_max_m']:.2f} / "
+             f"{metrics['grip_gap_final_m']:.2f}"),
+            ("gap to the replaced subject, RMSE (m)", metrics["partner_gap_rmse_m"]),
+            ("best 2 s CoM speed (m/s)", metrics["sustained_speed_mps"]),
+            ("steps", metrics["steps"]), ("QP / predictor failures",
+                                          f"{metrics['qp_failures']} / "
+                                          f"{metrics['predictor_failures']}"),
+            ("prediction update median (ms)", metrics["prediction_ms_median"]),
+            ("real-time factor", metrics["realtime_factor"])]
+    text = (f"`drake-carry follow --trajectory {follow.trajectory} --robot-side "
+            f"{follow.robot_side}`: TALOS takes subject {follow.robot_side}'s place; the table "
+            f"predictor (N0 = {follow.n0}, N_OC = {follow.n_oc}) fits the replayed table and the "
+            f"NMPC generator ({follow.walking_config} timing) walks the prediction moved to the "
+            "subject's grip (no physical table yet). The paper's robot followed at 0.2 m/s at "
+            "most; these humans carried the table at up to 0.8 m/s.")
+    return Section(f"{text}\n\n{markdown_table(['metric', 'value'], rows)}\n\n"
+                   f"![follow]({figure.name})", metrics)
+
+
+def section_carry(context: ReportContext) -> Section:
+    """`drake-carry carry` on one trajectory (about 25 s of simulation); full only."""
+    if context.quick:
+        return Section("Skipped in --quick (about 25 s of simulation).", {"skipped": "quick"})
+    carry = load_scenario(CarryScenario, "carry").validate()  # as `drake-carry carry` runs
+    sim, replayed, _ = build_carry_diagram(carry, context.data)
+    result = runs.run(sim, sim.duration_s)
+    metrics = carry_report(carry, sim, result, replayed)
+    figure = save_carry_plot(context.out / f"carry_{carry.trajectory}.png", carry, metrics,
+                             result)
+    rows = [("fell", metrics["fell"]),
+            ("table speed, mean (m/s)", metrics["table_speed_mean_mps"]),
+            ("table behind the replay, RMSE (m)", metrics["table_lag_rmse_m"]),
+            ("table from its goal at the end (m / rad)",
+             f"{metrics['table_goal_error_m']:.2f} / {metrics['table_goal_error_rad']:.2f}"),
+            ("table height, mean (m)", metrics["table_height_mean_m"]),
+            ("TALOS's hands, vertical force mean (N)", metrics["hand_vertical_force_mean_n"]),
+            ("TALOS's hands, horizontal force mean (N)",
+             metrics["hand_horizontal_force_mean_n"]),
+            ("human's horizontal force mean (N)", metrics["human_horizontal_force_mean_n"]),
+            ("QP / predictor failures",
+             f"{metrics['qp_failures']} / {metrics['predictor_failures']}"),
+            ("real-time factor", metrics["realtime_factor"])]
+    text = (f"`drake-carry carry --trajectory {carry.trajectory} --robot-side "
+            f"{carry.robot_side}`: the 20.7 kg table in TALOS's hands (stiff compliant grasps "
+            "with wrist force sensing) and a spring-damper human's (half the weight, at most "
+            f"{carry.partner.max_force_n:g} N of pull toward the replayed carriage); TALOS walks "
+            "where its table predictor says the table is going, led on by the pull it feels "
+            "(admittance). The paper's Gazebo robot carried the same table at 0.2 m/s at most.")
+    return Section(f"{text}\n\n{markdown_table(['metric', 'value'], rows)}\n\n"
+                   f"![carry]({figure.name})", metrics)

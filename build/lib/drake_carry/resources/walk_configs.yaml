@@ -1,0 +1,29 @@
+# Walking pattern generator configurations (drake_carry.walking.WalkingConfig).
+# `paper`: the carrying settings of the table paper (T = 0.3 s, 2.4 s steps).
+# `fast`: the original NMPC's timing (T = 0.1 s, 0.8 s steps), for human speeds.
+paper:
+  period_s: 0.3
+  horizon: 16
+  step_duration_s: 2.4
+  double_support_s: 0.3
+  initial_double_support_s: 1.2
+fast:
+  period_s: 0.1
+  horizon: 16
+  step_duration_s: 0.8
+  double_support_s: 0.2
+  initial_double_support_s: 0.8
+# `carry`: quicker 0.5 s steps of at most 0.3 m forward or backward and 0.25 m outward
+# (0.6 m/s at most), which TALOS's legs reach at speed while the path turns (0.4 m steps
+# at 0.5 m/s with a sideways component left the swing foot short and TALOS fell), and at
+# most 0.25 rad of turn per step (0.35 rad steps while walking back at 0.5 m/s felled it).
+carry:
+  period_s: 0.1
+  horizon: 16
+  step_duration_s: 0.5
+  double_support_s: 0.1
+  initial_double_support_s: 0.8
+  reach_forward_m: 0.3
+  reach_backward_m: 0.3
+  reach_outward_m: 0.25
+  max_step_yaw_rad: 0.25

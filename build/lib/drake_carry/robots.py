@@ -1,0 +1,292 @@
+"""Building the plant: TALOS from example-robot-data, adapted for Drake, and a floor.
+
+TALOS is read at run time from the installed `example-robot-data` package and adapted
+in code: STL visuals become cached OBJ files (Meshcat draws those), collision meshes
+and `<mimic>` tags are dropped, each sole gets four corner spheres, every moving joint
+gets an actuator with the URDF effort limit and the SRDF rotor's reflected inertia,
+and the SRDF half-sitting posture is the default configuration.
+"""
+
+
+import dataclasses
+import importlib.metadata
+import xml.etree.ElementTree as ET
+from functools import cache
+from pathlib import Path
+
+import numpy as np
+from pydrake.common.eigen_geometry import Quaternion
+from pydrake.geometry import Box, Sphere
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.parsing import Parser
+from pydrake.multibody.plant import (
+    AddMultibodyPlant,
+    CoulombFriction,
+    MultibodyPlant,
+    MultibodyPlantConfig,
+)
+from pydrake.multibody.tree import (BodyIndex, FixedOffsetFrame, LinearBushingRollPitchYaw,
+                                    ModelInstanceIndex, RevoluteJoint, RigidBody, SpatialInertia)
+from pydrake.systems.framework import DiagramBuilder
+
+from drake_carry.meshes import cached_obj
+from drake_carry.yaml_files import load_typed, resource_text, user_text
+
+MODELS_PACKAGE = "drake_carry.models"  # the repository's models/, installed with the package
+TALOS_YAML = "talos.yaml"
+TIME_STEP = 1e-3
+# The study's table (data README): 1.22 x 0.8 x 0.77 m, 20.7 kg.
+TABLE_LENGTH_M, TABLE_WIDTH_M, TABLE_HEIGHT_M, TABLE_MASS_KG = 1.22, 0.8, 0.77, 20.7
+TABLE_TOP_THICKNESS_M, TABLE_LEG_SIDE_M = 0.05, 0.05
+FLOOR_SIZE_M = 40.0  # square floor, centred on the origin
+FLOOR_THICKNESS_M = 1.0
+
+
+@dataclasses.dataclass
+class TalosModelConfig:
+    """How TALOS is adapted for Drake (the `model:` section of models/talos.yaml)."""
+
+    urdf: str = "talos_data/robots/talos_reduced.urdf"
+    srdf: str = "talos_data/srdf/talos.srdf"
+    posture: str = "half_sitting"
+    base_body: str = "base_link"
+    torso_body: str = "torso_2_link"
+    left_sole_frame: str = "left_sole_link"
+    right_sole_frame: str = "right_sole_link"
+    left_hand_frame: str = "gripper_left_base_link"
+    right_hand_frame: str = "gripper_right_base_link"
+    sole_length: float = 0.20
+    sole_width: float = 0.13
+    contact_sphere_radius: float = 0.005
+    friction: float = 1.0
+    actuated_joint_prefixes: list[str] = dataclasses.field(default_factory=list)
+
+    def sole_corners(self) -> np.ndarray:
+        """The four contact corners (4, 3) in a sole frame, on its z = 0 plane."""
+        hx, hy = self.sole_length / 2, self.sole_width / 2
+        return np.array([[hx, hy, 0.0], [hx, -hy, 0.0], [-hx, -hy, 0.0], [-hx, hy, 0.0]])
+
+
+def talos_yaml(path: str | Path | None = None) -> tuple[str, str]:
+    """The text of a TALOS YAML file (default: the shipped models/talos.yaml) and its name."""
+    if path is None:
+        return resource_text(MODELS_PACKAGE, TALOS_YAML), f"models/{TALOS_YAML}"
+    return user_text(path, "robot model file"), str(path)
+
+
+def load_model_config(path: str | Path | None = None) -> TalosModelConfig:
+    """The `model:` section of a TALOS YAML file (default: the shipped models/talos.yaml)."""
+    return load_typed(TalosModelConfig, *talos_yaml(path), child_name="model")
+
+
+def robots_dir() -> Path:
+    """example-robot-data's `robots/` folder in the installed package."""
+    dist = importlib.metadata.distribution("example-robot-data")
+    folder = Path(dist.locate_file("cmeel.prefix/share/example-robot-data/robots"))
+    if not folder.is_dir():
+        raise FileNotFoundError(f"example-robot-data has no robots/ folder at {folder}")
+    return folder
+
+
+def _srdf_posture(srdf: Path, name: str) -> tuple[np.ndarray, dict[str, float]]:
+    """The root pose [x y z qx qy qz qw] and joint angles of an SRDF group state."""
+    for state in ET.parse(srdf).getroot().iter("group_state"):
+        if state.get("name") == name:
+            values = {j.get("name"): [float(v) for v in j.get("value").split()] for j in state}
+            root = np.array(values.pop("root_joint"))
+            return root, {k: v[0] for k, v in values.items()}
+    raise KeyError(f"{srdf}: no group_state named {name!r}")
+
+
+def _srdf_rotors(srdf: Path) -> dict[str, tuple[float, float]]:
+    """Joint name -> (rotor inertia, gear ratio) from the SRDF's rotor_params."""
+    return {
+        j.get("name"): (float(j.get("mass")), float(j.get("gear_ratio")))
+        for params in ET.parse(srdf).getroot().iter("rotor_params")
+        for j in params.iter("joint")
+    }
+
+
+@cache
+def _adapted_urdf(urdf: Path) -> tuple[str, tuple[tuple[str, float], ...]]:
+    """URDF text for Drake (OBJ visuals, no collisions, no mimic) and joint efforts."""
+    tree = ET.parse(urdf)
+    root = tree.getroot()
+    data_dir = urdf.parent.parent
+    for link in root.iter("link"):
+        for collision in link.findall("collision"):
+            link.remove(collision)
+        for mesh in link.iter("mesh"):
+            relative = mesh.get("filename").split("talos_data/", 1)[1]
+            mesh.set("filename", cached_obj(data_dir / relative).as_uri())
+    efforts = []
+    for joint in root.iter("joint"):
+        for mimic in joint.findall("mimic"):
+            joint.remove(mimic)
+        for dynamics in joint.iter("dynamics"):
+            dynamics.attrib.pop("friction", None)  # Drake has no joint friction
+        limit = joint.find("limit")
+        if joint.get("type") == "revolute" and limit is not None:
+            efforts.append((joint.get("name"), float(limit.get("effort"))))
+    for transmission in root.findall("transmission"):
+        root.remove(transmission)
+    for gazebo in root.findall("gazebo"):
+        root.remove(gazebo)
+    return ET.tostring(root, encoding="unicode"), tuple(efforts)
+
+
+def add_talos(plant: MultibodyPlant, config: TalosModelConfig | None = None) -> ModelInstanceIndex:
+    """Add the adapted TALOS to an unfinalized plant; returns its model instance."""
+    config = config or load_model_config()
+    data = robots_dir()
+    text, efforts = _adapted_urdf(data / config.urdf)
+    (talos,) = Parser(plant, "talos").AddModelsFromString(text, "urdf")
+    srdf = data / config.srdf
+    rotors = _srdf_rotors(srdf)
+    for name, effort in efforts:
+        if not name.startswith(tuple(config.actuated_joint_prefixes)):
+            continue
+        joint = plant.GetJointByName(name, talos)
+        actuator = plant.AddJointActuator(name.removesuffix("_joint"), joint, effort)
+        rotor_inertia, gear_ratio = rotors.get(name, (0.0, 1.0))
+        actuator.set_default_rotor_inertia(rotor_inertia)
+        actuator.set_default_gear_ratio(gear_ratio)
+    if plant.geometry_source_is_registered():
+        _add_sole_spheres(plant, talos, config)
+    _set_default_posture(plant, talos, srdf, config)
+    return talos
+
+
+def _add_sole_spheres(plant: MultibodyPlant, talos: ModelInstanceIndex, config: TalosModelConfig) -> None:
+    friction = CoulombFriction(config.friction, config.friction)
+    r = config.contact_sphere_radius
+    for frame_name in (config.left_sole_frame, config.right_sole_frame):
+        frame = plant.GetFrameByName(frame_name, talos)
+        X_BS = frame.GetFixedPoseInBodyFrame()
+        for i, corner in enumerate(config.sole_corners()):
+            X_BG = X_BS @ RigidTransform(corner + [0.0, 0.0, r])
+            plant.RegisterCollisionGeometry(
+                frame.body(), X_BG, Sphere(r), f"{frame_name}_corner_{i}", friction
+            )
+
+
+def _set_default_posture(
+    plant: MultibodyPlant, talos: ModelInstanceIndex, srdf: Path, config: TalosModelConfig
+) -> None:
+    root, angles = _srdf_posture(srdf, config.posture)
+    for name, angle in angles.items():
+        joint = plant.GetJointByName(name, talos)
+        if isinstance(joint, RevoluteJoint):
+            joint.set_default_angle(angle)
+    x, y, z, qx, qy, qz, qw = root
+    pose = RigidTransform(RotationMatrix(Quaternion(qw, qx, qy, qz)), [x, y, z])
+    plant.SetDefaultFloatingBaseBodyPose(plant.GetBodyByName(config.base_body, talos), pose)
+
+
+def add_floor(plant: MultibodyPlant, friction: float = 1.0) -> None:
+    """A flat floor: the z = 0 half-space, visual and collision."""
+    world = plant.world_body()
+    # A thick box rather than a HalfSpace: same contact, and no warning from Drake that
+    # half-spaces cannot touch deformable bodies.
+    plant.RegisterCollisionGeometry(world, RigidTransform([0, 0, -FLOOR_THICKNESS_M / 2]),
+                                    Box(FLOOR_SIZE_M, FLOOR_SIZE_M, FLOOR_THICKNESS_M), "floor",
+                                    CoulombFriction(friction, friction))
+    plant.RegisterVisualGeometry(world, RigidTransform([0, 0, -0.005]), Box(FLOOR_SIZE_M, FLOOR_SIZE_M, 0.01), "floor", [0.8, 0.8, 0.75, 1])
+
+
+def add_table(plant: MultibodyPlant) -> RigidBody:
+    """The study's table as a free body (frame at the centre of its top surface, x along
+    its length), its mass spread as a solid top; visual only (it never touches the floor
+    while carried)."""
+    instance = plant.AddModelInstance("table")
+    p_TCm = np.array([0.0, 0.0, -TABLE_TOP_THICKNESS_M / 2])
+    M_TCm = SpatialInertia.SolidBoxWithMass(TABLE_MASS_KG, TABLE_LENGTH_M, TABLE_WIDTH_M,
+                                            TABLE_TOP_THICKNESS_M)
+    table = plant.AddRigidBody("table", instance, M_TCm.Shift(-p_TCm))
+    wood = [0.6, 0.4, 0.2, 1.0]
+    plant.RegisterVisualGeometry(table, RigidTransform(p_TCm), Box(
+        TABLE_LENGTH_M, TABLE_WIDTH_M, TABLE_TOP_THICKNESS_M), "top", wood)
+    leg = Box(TABLE_LEG_SIDE_M, TABLE_LEG_SIDE_M, TABLE_HEIGHT_M - TABLE_TOP_THICKNESS_M)
+    inset = TABLE_LEG_SIDE_M
+    for sx in (-1, 1):
+        for sy in (-1, 1):
+            X_TL = RigidTransform([sx * (TABLE_LENGTH_M / 2 - inset), sy * (TABLE_WIDTH_M / 2 - inset),
+                                   -(TABLE_HEIGHT_M + TABLE_TOP_THICKNESS_M) / 2])
+            plant.RegisterVisualGeometry(table, X_TL, leg, f"leg_{sx}_{sy}", wood)
+    return table
+
+
+@dataclasses.dataclass
+class GraspCompliance:
+    """The grasp bushing's gains (isotropic)."""
+
+    force_stiffness_n_per_m: float = 2.0e4
+    force_damping_n_s_per_m: float = 300.0
+    torque_stiffness_n_m_per_rad: float = 50.0
+    torque_damping_n_m_s_per_rad: float = 0.3
+
+
+@dataclasses.dataclass(frozen=True)
+class HandAttachment:
+    """A hand frame (on body `hand`, at `X_BH`) held at `X_TH` on the table body."""
+
+    hand: BodyIndex
+    X_BH: RigidTransform
+    X_TH: RigidTransform
+
+
+def add_compliant_grasps(plant: MultibodyPlant, table: RigidBody,
+                         hands: list[HandAttachment], compliance: GraspCompliance
+                         ) -> list[LinearBushingRollPitchYaw]:
+    """One linear bushing per hand (frame A) and its hold on the table (frame C)."""
+    gains = compliance
+    bushings = []
+    for index, hand in enumerate(hands):
+        body = plant.get_body(hand.hand)
+        frame_a = plant.AddFrame(FixedOffsetFrame(f"grasp_{index}_hand", body.body_frame(),
+                                                  hand.X_BH))
+        frame_c = plant.AddFrame(FixedOffsetFrame(f"grasp_{index}_table", table.body_frame(),
+                                                  hand.X_TH))
+        bushings.append(plant.AddForceElement(LinearBushingRollPitchYaw(
+            frame_a, frame_c, np.full(3, gains.torque_stiffness_n_m_per_rad),
+            np.full(3, gains.torque_damping_n_m_s_per_rad),
+            np.full(3, gains.force_stiffness_n_per_m), np.full(3, gains.force_damping_n_s_per_m))))
+    return bushings
+
+
+def plant_config(time_step: float = TIME_STEP) -> MultibodyPlantConfig:
+    """Discrete plant settings shared by every scenario: SAP at 1 ms."""
+    return MultibodyPlantConfig(time_step=time_step, discrete_contact_approximation="sap")
+
+
+def add_talos_world(builder: DiagramBuilder, config: TalosModelConfig | None = None):
+    """Plant + scene graph with TALOS and the floor, NOT finalized (add bodies, then Finalize)."""
+    plant, scene_graph = AddMultibodyPlant(plant_config(), builder)
+    talos = add_talos(plant, config)
+    add_floor(plant, (config or load_model_config()).friction)
+    return plant, scene_graph, talos
+
+
+def build_control_plant(config: TalosModelConfig | None = None) -> MultibodyPlant:
+    """A finalized TALOS-only plant for the controller's model (no geometry needed)."""
+    plant = MultibodyPlant(TIME_STEP)
+    add_talos(plant, config)
+    plant.Finalize()
+    return plant
+
+
+@cache
+def _half_sitting_summary() -> tuple[float, float]:
+    plant = build_control_plant()
+    context = plant.CreateDefaultContext()
+    return plant.CalcTotalMass(context), float(plant.CalcCenterOfMassPositionInWorld(context)[2])
+
+
+def talos_mass() -> float:
+    """TALOS's total mass, kg."""
+    return _half_sitting_summary()[0]
+
+
+def half_sitting_com_height() -> float:
+    """Height of TALOS's centre of mass above the floor in half-sitting, m."""
+    return _half_sitting_summary()[1]

@@ -1,0 +1,172 @@
+"""Running a built simulation: wall-clock timing, fall detection, logs and the replay."""
+
+import dataclasses
+import sys
+import time
+from typing import Callable, Sequence
+
+import numpy as np
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import EventStatus
+from tqdm import tqdm
+
+from drake_carry import replay, tracking
+from drake_carry.scenarios import LOG_PERIOD, Simulation, WalkScenario
+from drake_carry.systems.walking_pattern_generator import WalkingPatternGenerator
+
+FALL_DROP_M = 0.3  # a pelvis this much below its start height has fallen
+PROGRESS_STEP_S = 0.1  # simulated time between progress bar updates
+BASE_Z = 6  # index of the pelvis height in TALOS's q = [qw qx qy qz x y z, joints]
+
+
+@dataclasses.dataclass
+class RunResult:
+    """Logged signals at 1 kHz and summary timings of one simulation."""
+
+    t: np.ndarray
+    state: np.ndarray  # (nq + nv, n)
+    status: np.ndarray  # (3, n): ok, failures, controller tick time s
+    foot_fz: np.ndarray | None  # (2, n) vertical contact force on each foot, if logged
+    references: dict[str, np.ndarray]  # walking references by port name, (size, n) each
+    duration_s: float
+    wall_s: float
+    fell: bool
+    html_bytes: int | None
+
+    @property
+    def realtime_factor(self) -> float:
+        return self.duration_s / self.wall_s
+
+    @property
+    def pelvis_z(self) -> np.ndarray:
+        return self.state[BASE_Z]
+
+    @property
+    def wbc_ms_median(self) -> float:
+        return float(np.median(self.status[2, 1:]) * 1e3)
+
+    @property
+    def qp_failures(self) -> int:
+        return int(self.status[1, -1])
+
+
+def _monitor(sim: Simulation, bar: tqdm | None) -> Callable | None:
+    """The simulator's per-step monitor: stops when `sim.finished`, moves the progress bar
+    (every 0.1 simulated s). None if there is nothing to do."""
+    if sim.finished is None and bar is None:
+        return None
+
+    def monitor(context) -> EventStatus:
+        if bar is not None and context.get_time() - bar.n >= PROGRESS_STEP_S:
+            bar.update(round(context.get_time() - bar.n, 1))
+        if sim.finished is not None and sim.finished(context):
+            return EventStatus.ReachedTermination(sim.diagram, "the walk is over")
+        return EventStatus.DidNothing()
+    return monitor
+
+
+def _progress_bar(duration: float, progress: bool) -> tqdm | None:
+    """A bar over simulated time, on stderr, only if asked and stderr is a terminal."""
+    if not (progress and sys.stderr.isatty()):
+        return None
+    return tqdm(total=round(duration, 1), unit="sim s", file=sys.stderr, leave=False,
+                bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} sim s [{elapsed}<{remaining}]")
+
+
+View = Callable[[dict[str, np.ndarray]], tuple[Sequence[float], Sequence[float]]]
+
+
+def path_view(key: str) -> View:
+    """A replay camera beside the path of the logged signal `key` (x, y first), from its
+    first to its last sample (`replay.side_view`)."""
+    def view(references: dict[str, np.ndarray]):
+        xy = references[key][:2]
+        return replay.side_view(xy[:, 0], xy[:, -1])
+    return view
+
+
+def _default_view(references: dict[str, np.ndarray]):
+    """TALOS at the origin, from the front left."""
+    return [1.8, -1.8, 1.3], [0.0, 0.0, 0.75]
+
+
+def run(sim: Simulation, duration: float, html: str | None = None, view: View | None = None,
+        progress: bool = False) -> RunResult:
+    """Simulate `duration` seconds (or until `sim.finished`) from the half-sitting default;
+    write the replay if asked, its camera (position, target) from `view` of the logged
+    references. `progress`: a progress bar on a terminal."""
+    simulator = Simulator(sim.diagram)
+    bar = _progress_bar(duration, progress)
+    monitor = _monitor(sim, bar)
+    if monitor is not None:
+        simulator.set_monitor(monitor)
+    if sim.meshcat is not None:
+        replay.start(sim.meshcat)
+    simulator.Initialize()
+    start = time.perf_counter()
+    try:
+        simulator.AdvanceTo(duration)
+    finally:
+        if bar is not None:
+            bar.close()
+    wall = time.perf_counter() - start
+    context = simulator.get_context()
+    duration = context.get_time()
+    state_log = sim.state_log.FindLog(context)
+    state = state_log.data()
+    fell = bool(state[BASE_Z].min() < state[BASE_Z, 0] - FALL_DROP_M)
+    references = {name: log.FindLog(context).data() for name, log in sim.reference_logs.items()}
+    html_bytes = None
+    if html is not None:
+        camera, target = (view or _default_view)(references)
+        html_bytes = replay.write_replay(sim.meshcat, html, camera, target)
+    return RunResult(
+        t=state_log.sample_times(),
+        state=state,
+        status=sim.status_log.FindLog(context).data(),
+        foot_fz=None if sim.foot_force_log is None else sim.foot_force_log.FindLog(context).data(),
+        references=references,
+        duration_s=duration,
+        wall_s=wall,
+        fell=fell,
+        html_bytes=html_bytes,
+    )
+
+
+def _nmpc_ms_median(generator) -> float | None:
+    """Median CPU time of the NMPC iterations (None for the stand-in walker)."""
+    if not isinstance(generator, WalkingPatternGenerator):
+        return None
+    return float(np.median(generator.planner.cpu_times) * 1e3)
+
+
+def walking_metrics(sim: Simulation, result: RunResult, kin: tracking.Kinematics) -> dict:
+    """Fall, distance, speeds, CoM tracking, landing error and timings of a simulated walk."""
+    steps = tracking.landings(result.references)
+    settle = int(sim.double_support_s / 2 / LOG_PERIOD)
+    landing = tracking.landing_errors(kin.soles, steps, settle)
+    distance = tracking.travelled_distance(kin.soles, steps, settle)
+    stepping = tracking.stepping_time(result.references, LOG_PERIOD)
+    return {
+        "fell": result.fell,
+        "distance_m": distance,
+        "mean_speed_mps": distance / stepping if stepping > 0 else 0.0,
+        "sustained_speed_mps": tracking.sustained_speed(kin.com, LOG_PERIOD),
+        "com_tracking_rmse_m": tracking.com_rmse(kin.com, result.references),
+        "foot_landing_error_max_m": float(landing.max()) if len(landing) else 0.0,
+        "qp_failures": result.qp_failures,
+        "realtime_factor": result.realtime_factor,
+        "nmpc_ms_median": _nmpc_ms_median(sim.generator),
+        "wbc_ms_median": result.wbc_ms_median,
+        "steps": len(steps),
+        "duration_s": result.duration_s,
+    }
+
+
+def walk_report(scenario: WalkScenario, sim: Simulation, result: RunResult,
+                kin: tracking.Kinematics | None = None) -> dict:
+    """The `walk` command's metrics of a finished walk (see `walking_metrics`).
+    `kin`: the logged states' kinematics, if already computed."""
+    kin = tracking.kinematics(result.state) if kin is None else kin
+    return {"path": scenario.path, "speed_mps": scenario.speed_mps,
+            "generator": scenario.generator, **walking_metrics(sim, result, kin)}

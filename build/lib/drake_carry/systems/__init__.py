@@ -1,0 +1,1 @@
+"""Drake LeafSystems: thin adapters around the numerical cores, with declared ports."""

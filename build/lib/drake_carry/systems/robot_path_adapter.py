@@ -1,0 +1,71 @@
+"""`RobotPathAdapter`: the robot's reference path from the (predicted) table path.
+
+The paper's coupling: the table path is moved by the robot's offset in the table
+frame (to the free side of the table) and travelled at the measured table speed.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import LeafSystem
+
+from drake_carry.walking.reference_paths import (ReferencePath, offset_path, retime_at_speed,
+                                                 turned_toward_travel)
+
+_STILL_MPS = 1e-3
+
+
+class RobotPathAdapter(LeafSystem):
+    """Input `table_path` (a ReferencePath of table poses over time), optional
+    `table_speed` (1: m/s) and optional `lead_velocity` (2: m/s, world); output
+    `reference_path` (the robot's ReferencePath).
+
+    `offset` = (forward, left, yaw) of the robot's reference frame in the table frame,
+    e.g. (-0.9, 0, 0) behind a table whose frame faces the walking direction. With
+    `table_speed` connected, the moved path from now on is re-timed to that speed
+    (below 1 mm/s the robot holds its current pose); unconnected, it keeps the table
+    path's timing. With `lead_velocity` connected, the path's positions from now on
+    move ahead by that velocity times the time from now (e.g. `ForceAdmittance`).
+    """
+
+    def __init__(self, offset: tuple[float, float, float], turn_radius_m: float = 0.5,
+                 turn_to_travel_rad: float = 0.0):
+        """`turn_to_travel_rad` > 0 turns the robot's heading toward its direction of
+        travel by up to that much (see `turned_toward_travel`)."""
+        super().__init__()
+        self._turn_to_travel = float(turn_to_travel_rad)
+        if len(offset) != 3 or not all(math.isfinite(v) for v in offset):
+            raise ValueError(f"offset must be 3 finite numbers, got {offset}")
+        self._offset = tuple(float(v) for v in offset)
+        self._turn_radius = turn_radius_m
+        model = ReferencePath.from_samples([0.0, 1.0], np.zeros((2, 3)))
+        self._table_path = self.DeclareAbstractInputPort("table_path", AbstractValue.Make(model))
+        self._speed = self.DeclareVectorInputPort("table_speed", 1)
+        self._lead = self.DeclareVectorInputPort("lead_velocity", 2)
+        self.DeclareAbstractOutputPort("reference_path", lambda: AbstractValue.Make(model),
+                                       self._calc_reference)
+
+    def robot_path(self, table_path: ReferencePath, t: float, speed: float | None,
+                   lead: np.ndarray | None = None) -> ReferencePath:
+        """The robot's reference from time t (see the class docstring)."""
+        times, poses = offset_path(table_path, self._offset, t_from=t)
+        poses = turned_toward_travel(times, poses, self._turn_to_travel)
+        if lead is not None:
+            poses = poses.copy()
+            poses[:, :2] += np.outer(times - t, lead)
+        if speed is None:
+            if len(times) < 2:
+                times, poses = np.array([t, t + 1.0]), np.vstack([poses[:1], poses[:1]])
+            return ReferencePath.from_samples(times, poses)
+        if speed < _STILL_MPS:
+            return ReferencePath.from_samples([t, t + 1.0], np.vstack([poses[:1], poses[:1]]))
+        return retime_at_speed((times, poses), speed, t, self._turn_radius)
+
+    def _calc_reference(self, context, output: AbstractValue) -> None:
+        speed = float(self._speed.Eval(context)[0]) if self._speed.HasValue(context) else None
+        lead = self._lead.Eval(context) if self._lead.HasValue(context) else None
+        path = self.robot_path(self._table_path.Eval(context), context.get_time(), speed, lead)
+        output.set_value(path)

@@ -1,0 +1,27 @@
+"""`TablePoseSensor`: the planar pose (x, y, theta) of one body of a MultibodyPlant."""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.systems.framework import BasicVector, Context, LeafSystem
+
+
+class TablePoseSensor(LeafSystem):
+    """Input `body_poses` (the plant's body poses port); output `table_pose`:
+    x, y of the body origin in the world and theta, the yaw of the body's x axis."""
+
+    def __init__(self, plant: MultibodyPlant, body_name: str) -> None:
+        super().__init__()
+        self._body_index = int(plant.GetBodyByName(body_name).index())
+        self.DeclareAbstractInputPort("body_poses", AbstractValue.Make([RigidTransform()]))
+        self.DeclareVectorOutputPort("table_pose", 3, self._calc_pose)
+
+    def _calc_pose(self, context: Context, output: BasicVector) -> None:
+        X_WB = self.get_input_port(0).Eval(context)[self._body_index]
+        rotation = X_WB.rotation().matrix()
+        position = X_WB.translation()
+        output.SetFromVector([position[0], position[1],
+                              np.arctan2(rotation[1, 0], rotation[0, 0])])

@@ -1,0 +1,84 @@
+"""WholeBodyController: the whole-body QP as a 1 kHz discrete Drake system."""
+
+import time
+
+import numpy as np
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from drake_carry.control.config import ControllerConfig, load_controller_config
+from drake_carry.control.controller import References, WholeBodyController as Core
+from drake_carry.robots import TalosModelConfig, load_model_config
+
+STATUS_SIZE = 3  # [solve ok (1/0), failure count, tick time s (dynamics, tasks and QP)]
+
+
+class WholeBodyController(LeafSystem):
+    """Joint torques from the whole-body QP, updated every `period` seconds.
+
+    Inputs: `plant_state` (q, v of the robot-only `plant`), `com_reference` (9),
+    `left_foot_reference`, `right_foot_reference` (12 each, sole centres), `contact_phase`
+    (2: left, right in contact); optional `posture_reference` (nq), `hand_wrench` (12:
+    [torque, force] on the left then right hand frame, world) and `hand_poses` (14: [x y z
+    qw qx qy qz] of each hand frame in world; the hand pose tasks run only when connected).
+    Outputs: `actuation` (nu) and `status` [ok, failures, tick_time_s]. A failed solve
+    keeps the previous torques and counts the failure.
+    """
+
+    def __init__(
+        self,
+        plant: MultibodyPlant,
+        model: TalosModelConfig | None = None,
+        config: ControllerConfig | None = None,
+        period: float = 1e-3,
+    ):
+        super().__init__()
+        self.core = Core(plant, model or load_model_config(), config or load_controller_config())
+        self.nq, self.nv, self.nu = plant.num_positions(), plant.num_velocities(), plant.num_actuators()
+        self.plant_state = self.DeclareVectorInputPort("plant_state", self.nq + self.nv)
+        self.com_reference = self.DeclareVectorInputPort("com_reference", 9)
+        self.left_foot_reference = self.DeclareVectorInputPort("left_foot_reference", 12)
+        self.right_foot_reference = self.DeclareVectorInputPort("right_foot_reference", 12)
+        self.contact_phase = self.DeclareVectorInputPort("contact_phase", 2)
+        self.posture_reference = self.DeclareVectorInputPort("posture_reference", self.nq)
+        self.hand_wrench = self.DeclareVectorInputPort("hand_wrench", 12)
+        self.hand_poses = self.DeclareVectorInputPort("hand_poses", 14)
+        self._state = self.DeclareDiscreteState(self.nu + STATUS_SIZE)
+        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
+        self.DeclareInitializationDiscreteUpdateEvent(self._update)
+        self.DeclareVectorOutputPort("actuation", self.nu, self._actuation, {self.xd_ticket()})
+        self.DeclareVectorOutputPort("status", STATUS_SIZE, self._status, {self.xd_ticket()})
+
+    def _references(self, context) -> References:
+        optional = [
+            p.Eval(context) if p.HasValue(context) else None
+            for p in (self.posture_reference, self.hand_wrench, self.hand_poses)
+        ]
+        contact = self.contact_phase.Eval(context) > 0.5
+        return References(
+            com=self.com_reference.Eval(context),
+            left_foot=self.left_foot_reference.Eval(context),
+            right_foot=self.right_foot_reference.Eval(context),
+            contact=(bool(contact[0]), bool(contact[1])),
+            posture=optional[0],
+            hand_wrench=optional[1],
+            hand_poses=optional[2],
+        )
+
+    def _update(self, context, discrete_state) -> None:
+        x = self.plant_state.Eval(context)
+        previous = context.get_discrete_state(self._state).get_value()
+        start = time.perf_counter()
+        solution = self.core.step(x[: self.nq], x[self.nq :], self._references(context))
+        tick = time.perf_counter() - start
+        failures = previous[self.nu + 1] + (0 if solution.ok else 1)
+        torques = solution.torques if solution.ok else previous[: self.nu]
+        discrete_state.get_mutable_vector(self._state).SetFromVector(
+            np.concatenate([torques, [float(solution.ok), failures, tick]])
+        )
+
+    def _actuation(self, context, output: BasicVector) -> None:
+        output.SetFromVector(context.get_discrete_state(self._state).get_value()[: self.nu])
+
+    def _status(self, context, output: BasicVector) -> None:
+        output.SetFromVector(context.get_discrete_state(self._state).get_value()[self.nu :])

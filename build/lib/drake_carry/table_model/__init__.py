@@ -1,0 +1,1 @@
+"""The table's optimal-control model: dynamics, cost weights, generation and prediction."""

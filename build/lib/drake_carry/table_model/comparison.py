@@ -1,0 +1,60 @@
+"""The OC model against measured mean trajectories: generate from each first pose to
+each last pose and score the distance (paper Sec. II-B.3)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from drake_carry.data import MeanTrajectory
+from drake_carry.metrics import path_distances
+from drake_carry.table_model.generation import TableTrajectory, TrajectoryGenerator
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """One measured mean trajectory beside the OC trajectory between its end poses."""
+
+    measured: MeanTrajectory
+    generated: TableTrajectory
+    d_xy: float
+    d_theta: float
+    d_xy_time: float
+
+    @property
+    def duration_error(self) -> float:
+        """Generated over measured duration, minus one."""
+        return self.generated.duration_s / self.measured.duration_s - 1.0
+
+    def row(self) -> dict:
+        return {
+            "trajectory": self.measured.name, "d_xy": self.d_xy, "d_theta": self.d_theta,
+            "d_xy_time": self.d_xy_time, "duration_s": self.generated.duration_s,
+            "human_duration_s": self.measured.duration_s,
+            "duration_error": self.duration_error, "success": self.generated.success,
+            "iterations": self.generated.iterations,
+            "solve_time_s": self.generated.solve_time_s,
+        }
+
+
+def compare_one(generator: TrajectoryGenerator, measured: MeanTrajectory,
+                warm_start: TableTrajectory | None = None) -> Comparison:
+    """Generate between the measured end poses (optionally from `warm_start`) and score."""
+    generated = generator.generate(measured.table[0], measured.table[-1], warm_start)
+    distances = path_distances(measured.table, generated.poses)
+    return Comparison(measured, generated, distances.d_xy, distances.d_theta,
+                      distances.d_xy_time)
+
+
+def summarise(comparisons: list[Comparison]) -> dict:
+    """Per-trajectory rows and their means and standard deviations."""
+    rows = [c.row() for c in comparisons]
+    summary: dict = {"rows": rows}
+    for key in ("d_xy", "d_theta", "d_xy_time", "duration_error"):
+        values = np.array([row[key] for row in rows])
+        summary[f"{key}_mean"] = float(values.mean())
+        summary[f"{key}_std"] = float(values.std())
+    summary["duration_abs_error_max"] = float(max(abs(row["duration_error"]) for row in rows))
+    summary["all_succeeded"] = all(row["success"] for row in rows)
+    return summary

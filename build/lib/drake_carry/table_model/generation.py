@@ -1,0 +1,264 @@
+"""Generating a table trajectory between a start and a goal (paper Eq. 3-4).
+
+Discretisation (a documented modelling choice): N explicit-Euler intervals of a
+common step h, which is a decision variable, so the duration T = N h is free. The
+cost is
+
+    sum_k (h / dt_ref) [a0 + a4 psi_k^2 + dt_ref^2 (a1 u_vf,k^2 + a2 u_vo,k^2 + a3 u_om,k^2)]
+    + phi_t(X_N),
+
+that is, at h = dt_ref = 0.1 s, the per-node sum of the authors' Crocoddyl models with
+the control terms expressed as velocity increments per node (u dt_ref)^2. Read as a
+plain integral the Eq. 5 weights give ~30 s trajectories; this reading gives human-like
+durations (see `drake-carry compare`, which reports them beside the humans').
+The goal heading is taken literally: goals theta and theta + 2 pi differ by a turn.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from drake_carry.errors import BadInput
+from drake_carry.table_model.dynamics import CONTROL_SIZE, STATE_SIZE, rollout
+from drake_carry.table_model.sqp import (BlockPattern, Layout, NewtonShooting, SolverSettings,
+                                         SolveResult)
+from drake_carry.table_model.weights import PAPER_WEIGHTS, CostWeights
+
+DT_REF = 0.1
+PSI_EPSILON = 1e-4  # m^2: floor of the squared goal distance in the bearing gradient
+GUESS_SPEED = 0.5   # m/s, for the initial guess's duration
+GUESS_TURN_RATE = 0.6  # rad/s
+
+
+@dataclass(frozen=True)
+class GeneratorSettings:
+    """Discretisation of the generation problem."""
+
+    n_intervals: int = 50
+    dt_ref: float = DT_REF
+    min_step: float = 0.02   # s: T >= 1 s at 50 intervals
+    max_step: float = 1.0    # s: T <= 50 s
+    solver: SolverSettings = SolverSettings()
+
+
+@dataclass(frozen=True)
+class TableTrajectory:
+    """A generated trajectory: states (N+1, 6) at times t, controls (N, 3)."""
+
+    t: np.ndarray
+    states: np.ndarray
+    controls: np.ndarray
+    success: bool
+    cost: float
+    iterations: int
+    solve_time_s: float
+    message: str
+
+    @property
+    def poses(self) -> np.ndarray:
+        return self.states[:, :3]
+
+    @property
+    def duration_s(self) -> float:
+        return float(self.t[-1])
+
+    @property
+    def final_pose(self) -> np.ndarray:
+        return self.states[-1, :3]
+
+
+def control_scale(weights: CostWeights, dt_ref: float) -> np.ndarray:
+    """c such that an interval's running control cost is (h / dt_ref) |c * U|^2.
+
+    c_i = dt_ref sqrt(a_i): the controls enter as velocity increments per dt_ref.
+    Generation and prediction share this scaling.
+    """
+    return dt_ref * np.sqrt(np.asarray(weights.alpha[1:4], dtype=float))
+
+
+INTERVAL_SIZE = STATE_SIZE + CONTROL_SIZE  # (X[k], U[k]) columns of a running residual
+# The extension terms (CostWeights.gamma), each the state columns it weighs.
+EXTENSION_COLUMNS = ((0, 1), (3,), (4,), (5,))  # goal distance (x, y), v_f, v_o, omega
+
+
+def running_linear_map(weights: CostWeights, dt_ref: float) -> tuple[np.ndarray, np.ndarray]:
+    """(A, goal_rows): the running residuals that are linear in (X[k], U[k]).
+
+    An interval's linear running cost is (h / dt_ref) |A (X[k], U[k]) - A_goal|^2, with
+    A (m, 9): the scaled controls first (`control_scale`), then one row per state
+    column of each extension term that is on. `goal_rows` marks the rows measured from
+    the goal (distance to the goal), whose offset is A times the goal's (x, y).
+    """
+    controls = np.eye(CONTROL_SIZE, INTERVAL_SIZE, STATE_SIZE)
+    rows = [controls * control_scale(weights, dt_ref)[:, None]]
+    goal_rows = [False] * CONTROL_SIZE
+    for index, (weight, columns) in enumerate(zip(weights.gamma, EXTENSION_COLUMNS)):
+        if weight > 0:
+            block = np.zeros((len(columns), INTERVAL_SIZE))
+            block[np.arange(len(columns)), columns] = np.sqrt(weight)
+            rows.append(block)
+            goal_rows += [index == 0] * len(columns)
+    return np.vstack(rows), np.array(goal_rows)
+
+
+def bearing(states: np.ndarray, goal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """psi = atan2(y_f - y, x_f - x) - theta wrapped to [-pi, pi), and d psi/d(x, y, theta)."""
+    dx = goal[0] - states[:, 0]
+    dy = goal[1] - states[:, 1]
+    psi = (np.arctan2(dy, dx) - states[:, 2] + np.pi) % (2 * np.pi) - np.pi
+    rho2 = np.maximum(dx * dx + dy * dy, PSI_EPSILON)
+    gradient = np.column_stack([dy / rho2, -dx / rho2, -np.ones(len(states))])
+    return psi, gradient
+
+
+class GenerationProblem:
+    """The least-squares form of the generation OC problem for one start and goal.
+
+    Per interval the running residuals are sqrt(h / dt_ref) times: the linear ones
+    (`running_linear_map`), then sqrt(a4) psi.
+    """
+
+    def __init__(self, settings: GeneratorSettings, weights: CostWeights) -> None:
+        self.settings = settings
+        self.layout = Layout(settings.n_intervals)
+        self.start = np.zeros(STATE_SIZE)
+        self.goal = np.zeros(3)
+        n = settings.n_intervals
+        a, b = np.asarray(weights.alpha), np.asarray(weights.beta)
+        self._weights = weights
+        self._linear_map, self._goal_rows = running_linear_map(weights, settings.dt_ref)
+        self._psi_scale = np.sqrt(a[4])
+        self._terminal_scale = np.sqrt(np.array([b[0], b[0], b[1], b[2], b[2], b[3]]))
+        layout = self.layout
+        per_interval = len(self._linear_map) + 1
+        running_rows = np.arange(per_interval * n).reshape(n, per_interval)
+        running_cols = np.concatenate([layout.state_cols[:-1], layout.control_cols,
+                                       np.full((n, 1), layout.step_col)], axis=1)
+        n_residuals = per_interval * n + STATE_SIZE
+        self._running = BlockPattern(running_rows, running_cols, (n_residuals, layout.size))
+        self._terminal = BlockPattern(per_interval * n + np.arange(STATE_SIZE)[None, :],
+                                      layout.state_cols[-1:], (n_residuals, layout.size))
+        self._linear = np.zeros(layout.size)
+        self._linear[layout.step_col] = a[0] * n / settings.dt_ref
+
+    def _linear_residuals(self, states: np.ndarray, controls: np.ndarray) -> np.ndarray:
+        """A (X[k], U[k]) - A_goal per interval, (N, m), before the sqrt(h / dt_ref) scale."""
+        values = np.concatenate([states[:-1], controls], axis=1) @ self._linear_map.T
+        goal = np.zeros(INTERVAL_SIZE)
+        goal[:2] = self.goal[:2]
+        return values - np.where(self._goal_rows, self._linear_map @ goal, 0.0)
+
+    def residuals(self, z: np.ndarray) -> tuple[np.ndarray, sp.csc_matrix]:
+        states, controls, h = self.layout.split(z)
+        dt_ref, n = self.settings.dt_ref, self.layout.n_intervals
+        scale = np.sqrt(h / dt_ref)
+        psi, psi_gradient = bearing(states[:-1], self.goal)
+        inner = np.column_stack([self._linear_residuals(states, controls),
+                                 self._psi_scale * psi])
+        running = scale * inner
+        m = len(self._linear_map)
+        blocks = np.zeros((n, m + 1, INTERVAL_SIZE + 1))
+        blocks[:, :m, :INTERVAL_SIZE] = scale * self._linear_map
+        blocks[:, m, :3] = scale * self._psi_scale * psi_gradient
+        blocks[:, :, -1] = inner / (2.0 * np.sqrt(h * dt_ref))
+        end = states[-1]
+        offset = np.array([end[0] - self.goal[0], end[1] - self.goal[1], end[2] - self.goal[2],
+                           end[3], end[4], end[5]])
+        terminal = self._terminal_scale * offset
+        jacobian = self._running.matrix(blocks) + self._terminal.matrix(
+            np.diag(self._terminal_scale)[None])
+        return np.concatenate([running.ravel(), terminal]), jacobian
+
+    def residual_curvature(self, z: np.ndarray) -> np.ndarray:
+        """The linear residuals sqrt(h / dt_ref) w(X, U) curve in (X, U, h) jointly; psi's
+        curvature is left to Gauss-Newton (its weight is tiny)."""
+        states, controls, h = self.layout.split(z)
+        dt_ref = self.settings.dt_ref
+        inner = self._linear_residuals(states, controls)
+        blocks = np.zeros((self.layout.n_intervals, INTERVAL_SIZE + 1, INTERVAL_SIZE + 1))
+        cross = inner @ self._linear_map / dt_ref
+        blocks[:, :-1, -1] = blocks[:, -1, :-1] = cross
+        blocks[:, -1, -1] = -np.sum(inner ** 2, axis=1) / (2.0 * h * dt_ref)
+        return blocks
+
+    def linear_gradient(self) -> np.ndarray:
+        return self._linear
+
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        n_params = STATE_SIZE + CONTROL_SIZE * self.layout.n_intervals + 1
+        lower = np.full(n_params, -np.inf)
+        upper = np.full(n_params, np.inf)
+        lower[:STATE_SIZE] = upper[:STATE_SIZE] = self.start
+        lower[-1], upper[-1] = self.settings.min_step, self.settings.max_step
+        return lower, upper
+
+
+def initial_guess(start: np.ndarray, goal: np.ndarray, n_intervals: int) -> tuple[np.ndarray,
+                                                                                  np.ndarray, float]:
+    """A dynamically consistent guess: straight line, smooth speed, heading interpolated."""
+    distance = float(np.hypot(*(goal[:2] - start[:2])))
+    turn = abs(float(goal[2] - start[2]))
+    duration = max(2.0, distance / GUESS_SPEED, turn / GUESS_TURN_RATE)
+    h = duration / n_intervals
+    s = np.linspace(0.0, 1.0, n_intervals + 1)
+    profile = s * s * s * (10.0 + s * (-15.0 + 6.0 * s))  # quintic: rest to rest
+    poses = start[:3] + profile[:, None] * (goal - start[:3])
+    states = np.zeros((n_intervals + 1, STATE_SIZE))
+    states[:, :3] = poses
+    delta = np.diff(poses, axis=0) / h
+    c, s_ = np.cos(poses[:-1, 2]), np.sin(poses[:-1, 2])
+    states[:-1, 3] = c * delta[:, 0] + s_ * delta[:, 1]
+    states[:-1, 4] = -s_ * delta[:, 0] + c * delta[:, 1]
+    states[:-1, 5] = delta[:, 2]
+    controls = np.diff(states[:, 3:], axis=0) / h
+    states = rollout(states[0], controls, h)
+    return states, controls, h
+
+
+def validate_pose(pose, name: str) -> np.ndarray:
+    """A finite (x, y, theta) as a float array, or BadInput naming `name`."""
+    try:
+        array = np.asarray(pose, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        raise BadInput(f"{name} must be three numbers x y theta, got {pose!r}") from None
+    if array.shape != (3,) or not np.all(np.isfinite(array)):
+        raise BadInput(f"{name} must be three finite numbers x y theta, got {list(np.ravel(pose))}")
+    return array
+
+
+class TrajectoryGenerator:
+    """Generates OC trajectories for one weight set; reuses its QP program across calls."""
+
+    def __init__(self, weights: CostWeights = PAPER_WEIGHTS,
+                 settings: GeneratorSettings = GeneratorSettings()) -> None:
+        self.settings = settings
+        self.problem = GenerationProblem(settings, weights)
+        self.solver = NewtonShooting(self.problem, settings.solver)
+
+    def generate(self, start, goal, warm_start: TableTrajectory | None = None) -> TableTrajectory:
+        """The optimal trajectory from `start` (x, y, theta; at rest) towards `goal`."""
+        start = validate_pose(start, "start")
+        goal = validate_pose(goal, "goal")
+        began = time.perf_counter()
+        n = self.settings.n_intervals
+        self.problem.start = np.concatenate([start, np.zeros(3)])
+        self.problem.goal = goal
+        if warm_start is not None and len(warm_start.controls) == n:
+            h = warm_start.t[1] - warm_start.t[0]
+            z0 = self.problem.layout.join(warm_start.states, warm_start.controls, h)
+        else:
+            z0 = self.problem.layout.join(*initial_guess(self.problem.start, goal, n))
+        result = self.solver.solve(z0)
+        return self._trajectory(result, time.perf_counter() - began)
+
+    def _trajectory(self, result: SolveResult, elapsed: float) -> TableTrajectory:
+        states, controls, h = self.problem.layout.split(result.z)
+        return TableTrajectory(
+            t=h * np.arange(len(states)), states=states.copy(), controls=controls.copy(),
+            success=result.success, cost=result.cost, iterations=result.iterations,
+            solve_time_s=elapsed, message=result.message,
+        )

@@ -1,0 +1,330 @@
+"""Inverse optimal control (IOC): the cost weights that best reproduce measured paths.
+
+Bilevel, as in the paper (Sec. II-B.2): an outer derivative-free search over the
+weights (scipy's Nelder-Mead, or Powell) whose every evaluation runs the inner OC solve
+from each measured mean trajectory's first pose to its last and scores the result.
+
+Criterion, summed over trajectories (`comparison.py` and `metrics.py` score them):
+- `paper`: d_xy + d_theta (the paper's, Eq. 1);
+- `timed`: also d_xy_time + |T / T_human - 1|, fitting the speed profile and duration.
+A failed inner solve scores `FAILURE_PENALTY` instead, and is counted.
+
+Models. `paper` searches the paper's nine weights (alpha, beta); `extended` (the
+default) also the four running terms beyond the paper (gamma: distance to the goal,
+v_f^2, v_o^2, omega^2; see `weights.CostWeights`), each started at `EXTENSION_START`
+when the start weights have it off.
+
+Parametrisation. The discrete cost (see `generation.py`) is linear in the weights
+jointly: a0 multiplies the duration, the others scale squared residuals, and neither
+the step bounds nor the solver's relative tolerances depend on them. Scaling all of them
+by c > 0 scales the cost by c and leaves every optimal trajectory unchanged (checked by
+a test), so one weight is redundant: a1 stays at its start value and the search runs
+over the natural logarithms of the others (positive, scale-free, bounded to
+[1e-9, 1e4]). Weights that the criterion cannot see (e.g. a4 ~ 1e-7) simply stay put.
+
+Inner solves start cold by default, exactly as `drake-carry compare` solves. Warm
+starts (`warm_start=True`: per trajectory, from the previous evaluation's solution)
+save about a third of the Newton iterations, but the OC problem has nearly equal local
+minima for some trajectories (e.g. the table's heading bulging either way on
+d1_p4_jaune_1: costs 0.40471 and 0.40480, d_theta 0.02 and 0.16 rad), so a warm start
+can keep a basin that a cold start would not reach: the search then optimises what
+`compare` does not see. The search is deterministic given the seed, which rotates the
+initial simplex (Nelder-Mead) or orders the weights' line searches (Powell); resuming
+a warm-started run reproduces it only to the solver's tolerance (its first new
+evaluation starts cold).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import time
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+import scipy.optimize
+from tqdm import tqdm
+
+from drake_carry.data import MeanTrajectory
+from drake_carry.errors import BadInput
+from drake_carry.table_model.comparison import Comparison
+from drake_carry.table_model.generation import GeneratorSettings, TableTrajectory
+from drake_carry.table_model.ioc_evaluation import InnerSolver
+from drake_carry.table_model.ioc_log import EvaluationLog, LoggedEvaluation
+from drake_carry.table_model.weights import PAPER_WEIGHTS, CostWeights
+
+CRITERIA = ("paper", "timed")
+METHODS = ("nelder-mead", "powell")
+MODELS = ("paper", "extended")      # extended: also searches the gamma terms
+EXTENSION_START = 1e-3               # a gamma weight's start when the start point has it off
+SCALE_INDEX = 1                      # a1, fixed: it sets the scale of the cost
+LOG_BOUNDS = (math.log(1e-9), math.log(1e4))
+FAILURE_PENALTY = 10.0               # per failed inner solve (typical scores: 0.1-0.5)
+FULL_FOLD = "all"
+
+
+@dataclass(frozen=True)
+class IocSettings:
+    """What defines an IOC run (all of it is recorded in the evaluation log)."""
+
+    criterion: str = "paper"
+    model: str = "extended"
+    method: str = "nelder-mead"
+    seed: int = 0
+    initial_weights: CostWeights = PAPER_WEIGHTS
+    initial_step: float = 1.0        # natural-log size of the initial simplex / directions
+    restart_every: int = 150         # Nelder-Mead: evaluations per run before a restart
+    warm_start: bool = False
+    generator: GeneratorSettings = field(default_factory=GeneratorSettings)
+
+    def __post_init__(self) -> None:
+        if self.criterion not in CRITERIA:
+            raise BadInput(f"criterion must be one of {', '.join(CRITERIA)}")
+        if self.method not in METHODS:
+            raise BadInput(f"method must be one of {', '.join(METHODS)}")
+        if self.model not in MODELS:
+            raise BadInput(f"model must be one of {', '.join(MODELS)}")
+        if self.model == "paper" and self.initial_weights.extended:
+            raise BadInput("the start weights use terms beyond the paper's model (gamma); "
+                           "fit them with the extended model")
+        if not self.initial_step > 0:
+            raise BadInput("the initial step must be positive")
+        if self.restart_every < 0:
+            raise BadInput("the restart interval must be non-negative (0: no restarts)")
+
+
+def weight_vector(weights: CostWeights) -> np.ndarray:
+    """(a0..a4, b0..b3, g0..g3)."""
+    return np.array(weights.values, dtype=float)
+
+
+def vector_weights(vector: np.ndarray) -> CostWeights:
+    values = [float(v) for v in vector]
+    return CostWeights(tuple(values[:5]), tuple(values[5:9]), tuple(values[9:]))
+
+
+def start_vector(settings: IocSettings) -> np.ndarray:
+    """The search's start point: the initial weights, with every gamma term the
+    extended model searches turned on at `EXTENSION_START` if it was off."""
+    vector = weight_vector(settings.initial_weights)
+    if settings.model == "extended":
+        gamma = vector[9:]
+        gamma[gamma == 0.0] = EXTENSION_START
+    return vector
+
+
+def searched_indices(settings: IocSettings) -> np.ndarray:
+    """Indices of the weight vector the search moves: all but a1 (the scale), and the
+    gamma terms only in the extended model."""
+    size = len(weight_vector(settings.initial_weights))
+    count = size if settings.model == "extended" else size - len(settings.initial_weights.gamma)
+    return np.delete(np.arange(count), SCALE_INDEX)
+
+
+def score(comparison: Comparison, criterion: str) -> float:
+    """One trajectory's share of the criterion."""
+    if not comparison.generated.success:
+        return FAILURE_PENALTY
+    value = comparison.d_xy + comparison.d_theta
+    if criterion == "timed":
+        value += comparison.d_xy_time + abs(comparison.duration_error)
+    return value if math.isfinite(value) else FAILURE_PENALTY
+
+
+def data_fingerprint(trajectories: list[MeanTrajectory]) -> str:
+    """A digest of the measured data a run fits (names, poses, durations)."""
+    digest = hashlib.sha256()
+    for measured in trajectories:
+        digest.update(measured.name.encode())
+        digest.update(np.ascontiguousarray(measured.table, dtype=float).tobytes())
+        digest.update(np.float64(measured.duration_s).tobytes())
+    return digest.hexdigest()[:16]
+
+
+def run_config(settings: IocSettings, trajectories: list[MeanTrajectory]) -> dict:
+    """The identity of a run, as JSON-ready values (compared on resume)."""
+    config = {"settings": asdict(settings), "data": data_fingerprint(trajectories),
+              "trajectories": [m.name for m in trajectories]}
+    return json.loads(json.dumps(config))
+
+
+@dataclass(frozen=True)
+class Fit:
+    """The best weights found for one fold and what it took."""
+
+    fold: str
+    weights: CostWeights
+    criterion: float
+    evaluations: int          # all evaluations of the fold, resumed ones included
+    new_evaluations: int      # those computed by this run
+    failures: int             # failed inner solves in this run's evaluations
+    inner_iterations: int     # Newton iterations of this run's inner solves
+    wall_s: float
+
+
+class _BudgetSpent(Exception):
+    """Stops the outer search when the evaluation budget is used up."""
+
+
+class _Objective:
+    """The criterion as a function of the free log-weights; logs and replays evaluations."""
+
+    def __init__(self, fold: str, trajectories: list[MeanTrajectory], settings: IocSettings,
+                 solver: InnerSolver, log: EvaluationLog, budget: int, progress: bool) -> None:
+        self.fold, self.trajectories, self.settings = fold, trajectories, settings
+        self.solver, self.log, self.budget = solver, log, budget
+        self.replay = log.previous(fold)
+        self.start = start_vector(settings)
+        self.searched = searched_indices(settings)
+        self.count = self.failures = self.iterations = 0
+        self.best: tuple[float, CostWeights] | None = None
+        self.best_point: np.ndarray | None = None  # the best evaluation's log-weights
+        self.warm: list[TableTrajectory | None] = [None] * len(trajectories)
+        self.bar = tqdm(total=budget, desc=f"ioc {fold}", unit="eval", disable=not progress,
+                        initial=0, dynamic_ncols=True)
+
+    def weights(self, x: np.ndarray) -> CostWeights:
+        vector = self.start.copy()
+        vector[self.searched] = np.exp(np.clip(x, *LOG_BOUNDS))
+        return vector_weights(vector)
+
+    def __call__(self, x: np.ndarray) -> float:
+        if self.count >= self.budget:
+            raise _BudgetSpent
+        weights = self.weights(x)
+        if self.count < len(self.replay):
+            value = self._replayed(self.replay[self.count], weights)
+        else:
+            value = self._evaluated(weights)
+        if self.best is None or value < self.best[0]:
+            self.best = (value, weights)
+            self.best_point = np.clip(x, *LOG_BOUNDS)
+        self.count += 1
+        self.bar.update(1)
+        self.bar.set_postfix(best=f"{self.best[0]:.4f}")
+        return value
+
+    def _replayed(self, row: LoggedEvaluation, weights: CostWeights) -> float:
+        if row.weights != tuple(weight_vector(weights)):
+            raise BadInput(f"--resume: evaluation {row.evaluation} of fold {self.fold} in the "
+                           "log has other weights than this run asks for (log not from this "
+                           "run's seed and config, or edited)")
+        return row.criterion
+
+    def _evaluated(self, weights: CostWeights) -> float:
+        began = time.perf_counter()
+        starts = self.warm if self.settings.warm_start else None
+        comparisons = self.solver.solve(weights, self.trajectories, starts)
+        failures = sum(not c.generated.success for c in comparisons)
+        iterations = sum(c.generated.iterations for c in comparisons)
+        for i, c in enumerate(comparisons):
+            if c.generated.success:
+                self.warm[i] = c.generated
+        value = float(sum(score(c, self.settings.criterion) for c in comparisons))
+        self.failures += failures
+        self.iterations += iterations
+        self.log.append(LoggedEvaluation(
+            fold=self.fold, evaluation=self.count, criterion=value,
+            weights=tuple(weight_vector(weights)),
+            d_xy_mean=float(np.mean([c.d_xy for c in comparisons])),
+            d_theta_mean=float(np.mean([c.d_theta for c in comparisons])),
+            d_xy_time_mean=float(np.mean([c.d_xy_time for c in comparisons])),
+            duration_abs_error_mean=float(np.mean([abs(c.duration_error)
+                                                   for c in comparisons])),
+            failures=failures, inner_iterations=iterations,
+            wall_s=time.perf_counter() - began))
+        return value
+
+
+def _nelder_mead(objective: _Objective, x0: np.ndarray, step: float,
+                 rng: np.random.Generator, budget: int) -> None:
+    """One Nelder-Mead run from x0 on a randomly rotated simplex, of at most `budget`
+    evaluations."""
+    n = len(x0)
+    rotation, _ = np.linalg.qr(rng.standard_normal((n, n)))
+    simplex = np.clip(np.vstack([x0, x0 + step * rotation.T]), *LOG_BOUNDS)
+    scipy.optimize.minimize(objective, x0, method="Nelder-Mead", bounds=[LOG_BOUNDS] * n,
+                            options={"initial_simplex": simplex, "adaptive": True,
+                                     "maxfev": budget, "maxiter": 10**9,
+                                     "xatol": 1e-4, "fatol": 1e-7})
+
+
+def _search(objective: _Objective, settings: IocSettings) -> None:
+    x0 = np.log(start_vector(settings)[searched_indices(settings)])
+    if not np.all(np.isfinite(x0)):
+        raise BadInput("initial weights must be positive to be searched in log space")
+    x0 = np.clip(x0, *LOG_BOUNDS)
+    n = len(x0)
+    rng = np.random.default_rng(settings.seed)
+    try:
+        if settings.method == "nelder-mead":
+            # Restarts from the best point on a fresh simplex: a long run's simplex
+            # flattens along the directions it has stopped exploring.
+            while objective.count < objective.budget:
+                run_budget = objective.budget - objective.count
+                if settings.restart_every > 0:
+                    run_budget = min(run_budget, settings.restart_every)
+                _nelder_mead(objective, x0, settings.initial_step, rng, run_budget)
+                x0 = objective.best_point
+        else:  # one weight at a time, in a seeded order; the objective clips to the bounds
+            directions = settings.initial_step * np.eye(n)[rng.permutation(n)]
+            scipy.optimize.minimize(objective, x0, method="Powell",
+                                    options={"direc": directions, "maxfev": 10**9,
+                                             "xtol": 1e-3, "ftol": 1e-6})
+    except _BudgetSpent:
+        pass
+
+
+def fit(trajectories: list[MeanTrajectory], settings: IocSettings, solver: InnerSolver,
+        log: EvaluationLog, max_evaluations: int, fold: str = FULL_FOLD,
+        progress: bool = False) -> Fit:
+    """Search the weights minimising the criterion on `trajectories`.
+
+    Evaluations already in `log` for `fold` are replayed (checked, not recomputed); the
+    search stops after `max_evaluations` in all, or when it converges.
+    """
+    if not trajectories:
+        raise BadInput(f"fold {fold}: no trajectories to fit")
+    if max_evaluations < 1:
+        raise BadInput("--max-evals must be at least 1")
+    began = time.perf_counter()
+    objective = _Objective(fold, trajectories, settings, solver, log, max_evaluations,
+                           progress)
+    try:
+        _search(objective, settings)
+    finally:
+        objective.bar.close()
+    if objective.best is None:
+        raise BadInput(f"fold {fold}: no evaluation was made")
+    value, weights = objective.best
+    return Fit(fold=fold, weights=weights, criterion=value, evaluations=objective.count,
+               new_evaluations=max(0, objective.count - len(objective.replay)),
+               failures=objective.failures, inner_iterations=objective.iterations,
+               wall_s=time.perf_counter() - began)
+
+
+@dataclass(frozen=True)
+class FoldResult:
+    """Leave-one-goal-out: the fit without `goal` and its comparisons on `goal`."""
+
+    goal: str
+    fit: Fit
+    left_out: list[Comparison]
+
+
+def cross_validate(trajectories: list[MeanTrajectory], settings: IocSettings,
+                   solver: InnerSolver, log: EvaluationLog, max_evaluations: int,
+                   progress: bool = False) -> list[FoldResult]:
+    """For each goal (both directions together): fit on the others, score the goal."""
+    goals = sorted({m.goal for m in trajectories})
+    if len(goals) < 2:
+        raise BadInput("--cv needs trajectories to at least two goals")
+    results = []
+    for goal in goals:
+        kept = [m for m in trajectories if m.goal != goal]
+        left_out = [m for m in trajectories if m.goal == goal]
+        result = fit(kept, settings, solver, log, max_evaluations, fold=goal,
+                     progress=progress)
+        results.append(FoldResult(goal, result, solver.solve(result.weights, left_out)))
+    return results

@@ -1,0 +1,112 @@
+"""Cost weights of the table OC model: `alpha` (running) and `beta` (terminal)."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+
+from drake_carry.errors import BadInput
+from drake_carry.files import atomic_write
+
+PAPER_ALPHA = (3.01e-3, 6.03, 5.99, 8.63e-2, 1.00e-7)
+PAPER_BETA = (9.98, 7.99, 14.99, 0.42)
+# Fits shipped with the package (drake-carry ioc on the full shared data), by name.
+FITTED_RESOURCES = {"fitted": "fitted_weights.json", "fitted-timed": "fitted_timed_weights.json"}
+
+
+NO_EXTENSION = (0.0, 0.0, 0.0, 0.0)
+# Every weight in the order alpha, beta, gamma, as reports name them.
+WEIGHT_NAMES = ("a0 time", "a1 u_vf^2", "a2 u_vo^2", "a3 u_omega^2", "a4 psi^2",
+                "b0 position", "b1 heading", "b2 speed", "b3 turn rate",
+                "g0 goal dist^2", "g1 v_f^2", "g2 v_o^2", "g3 omega^2")
+
+
+@dataclass(frozen=True)
+class CostWeights:
+    """alpha = (a0 time, a1 u_vf^2, a2 u_vo^2, a3 u_omega^2, a4 psi^2);
+    beta = (b0 position, b1 heading, b2 linear speed, b3 angular speed) at the end;
+    gamma = running terms beyond the paper, zero in its model:
+    (g0 squared distance to the goal, g1 v_f^2, g2 v_o^2, g3 omega^2)."""
+
+    alpha: tuple[float, float, float, float, float]
+    beta: tuple[float, float, float, float]
+    gamma: tuple[float, float, float, float] = NO_EXTENSION
+
+    def __post_init__(self) -> None:
+        if len(self.alpha) != 5 or len(self.beta) != 4 or len(self.gamma) != 4:
+            raise BadInput(f"weights need 5 alpha, 4 beta and 4 gamma values, got "
+                           f"{len(self.alpha)}, {len(self.beta)} and {len(self.gamma)}")
+        values = self.values
+        if not all(isinstance(v, (int, float)) and math.isfinite(v) and v >= 0 for v in values):
+            raise BadInput(f"weights must be finite non-negative numbers, got {values}")
+
+    @property
+    def values(self) -> tuple[float, ...]:
+        """All the weights in `WEIGHT_NAMES` order."""
+        return (*self.alpha, *self.beta, *self.gamma)
+
+    @property
+    def extended(self) -> bool:
+        """Whether any term beyond the paper's model is on."""
+        return any(self.gamma)
+
+    def as_dict(self) -> dict[str, list[float]]:
+        """`alpha` and `beta`, and `gamma` only when the extension is on."""
+        content = {"alpha": list(self.alpha), "beta": list(self.beta)}
+        if self.extended:
+            content["gamma"] = list(self.gamma)
+        return content
+
+    def save(self, path: str | os.PathLike) -> None:
+        """Write `{"alpha": [...], "beta": [...](, "gamma": [...])}` atomically."""
+        with atomic_write(path) as stream:
+            json.dump(self.as_dict(), stream, indent=2)
+            stream.write("\n")
+
+
+PAPER_WEIGHTS = CostWeights(PAPER_ALPHA, PAPER_BETA)
+
+
+def weights_from_json(text: str, source: str) -> CostWeights:
+    """Parse `{"alpha": [5 floats], "beta": [4 floats]}`, optionally with `"gamma": [4
+    floats]` (the terms beyond the paper); `source` names the text in errors."""
+    try:
+        content = json.loads(text)
+    except json.JSONDecodeError as error:
+        raise BadInput(f"{source}: malformed JSON ({error.msg} at line {error.lineno})") from None
+    if not isinstance(content, dict):
+        raise BadInput(f"{source}: expected an object with 'alpha' and 'beta'")
+    for key in ("alpha", "beta"):
+        if not isinstance(content.get(key), list):
+            raise BadInput(f"{source}: field '{key}' missing or not a list")
+    if not isinstance(content.get("gamma", []), list):
+        raise BadInput(f"{source}: field 'gamma' is not a list")
+    try:
+        alpha = tuple(float(v) for v in content["alpha"])
+        beta = tuple(float(v) for v in content["beta"])
+        gamma = tuple(float(v) for v in content.get("gamma", NO_EXTENSION))
+    except (TypeError, ValueError):
+        raise BadInput(f"{source}: 'alpha', 'beta' and 'gamma' must hold numbers") from None
+    return CostWeights(alpha, beta, gamma)
+
+
+def load_weights(spec: str) -> CostWeights:
+    """`paper` (Eq. 5), `fitted` (the IOC fit of d_xy + d_theta shipped with the package),
+    `fitted-timed` (the shipped fit that also matches speed and duration) or a JSON file."""
+    if spec == "paper":
+        return PAPER_WEIGHTS
+    if spec in FITTED_RESOURCES:
+        name = FITTED_RESOURCES[spec]
+        resource = resources.files("drake_carry.resources").joinpath(name)
+        if not resource.is_file():
+            raise BadInput(f"no '{spec}' weights ship with this version; use 'paper' or a file")
+        return weights_from_json(resource.read_text(), f"package resource {name}")
+    path = Path(spec)
+    if not path.is_file():
+        raise BadInput(f"--weights: '{spec}' is neither 'paper', 'fitted', 'fitted-timed' "
+                       "nor a JSON file")
+    return weights_from_json(path.read_text(), str(path))
