@@ -1,13 +1,15 @@
 """Running a built simulation: wall-clock timing, fall detection, logs and the replay."""
 
 import dataclasses
+import math
+import os
 import sys
 import time
 from typing import Callable, Sequence
 
 import numpy as np
 from pydrake.systems.analysis import Simulator
-from pydrake.systems.framework import EventStatus
+from pydrake.systems.framework import Context, EventStatus
 from tqdm import tqdm
 
 from drake_carry import replay, tracking
@@ -100,8 +102,7 @@ def run(sim: Simulation, duration: float, html: str | None = None, view: View | 
     monitor = _monitor(sim, bar)
     if monitor is not None:
         simulator.set_monitor(monitor)
-    if sim.meshcat is not None:
-        replay.start(sim.meshcat)
+    start_recording(sim)
     simulator.Initialize()
     start = time.perf_counter()
     try:
@@ -109,28 +110,44 @@ def run(sim: Simulation, duration: float, html: str | None = None, view: View | 
     finally:
         if bar is not None:
             bar.close()
-    wall = time.perf_counter() - start
-    context = simulator.get_context()
-    duration = context.get_time()
+    result = result_of(sim, simulator.get_context(), time.perf_counter() - start)
+    if html is not None:
+        result.html_bytes = write_replay(sim, result, html, view)
+    return result
+
+
+def start_recording(sim: Simulation) -> None:
+    """Record the replay's frames from now on (if the Diagram was built with a recorder)."""
+    if sim.meshcat is not None:
+        replay.start(sim.meshcat)
+
+
+def result_of(sim: Simulation, context: Context, wall_s: float = math.nan) -> RunResult:
+    """The logs of a simulation of `sim` that has reached `context` (the root context),
+    and whether TALOS fell; `wall_s`: the wall time it took, if measured."""
     state_log = sim.state_log.FindLog(context)
     state = state_log.data()
-    fell = bool(state[BASE_Z].min() < state[BASE_Z, 0] - FALL_DROP_M)
-    references = {name: log.FindLog(context).data() for name, log in sim.reference_logs.items()}
-    html_bytes = None
-    if html is not None:
-        camera, target = (view or _default_view)(references)
-        html_bytes = replay.write_replay(sim.meshcat, html, camera, target)
     return RunResult(
         t=state_log.sample_times(),
         state=state,
         status=sim.status_log.FindLog(context).data(),
         foot_fz=None if sim.foot_force_log is None else sim.foot_force_log.FindLog(context).data(),
-        references=references,
-        duration_s=duration,
-        wall_s=wall,
-        fell=fell,
-        html_bytes=html_bytes,
+        references={name: log.FindLog(context).data() for name, log in sim.reference_logs.items()},
+        duration_s=context.get_time(),
+        wall_s=wall_s,
+        fell=bool(state[BASE_Z].min() < state[BASE_Z, 0] - FALL_DROP_M),
+        html_bytes=None,
     )
+
+
+def write_replay(sim: Simulation, result: RunResult, path: str | os.PathLike,
+                 view: View | None = None) -> int:
+    """Write the recorded replay as one HTML file, its camera from `view` of the logged
+    references (default: TALOS's start from the front left); returns its size in bytes."""
+    if sim.meshcat is None:
+        raise ValueError("the Diagram was built without a replay recorder (html=False)")
+    camera, target = (view or _default_view)(result.references)
+    return replay.write_replay(sim.meshcat, path, camera, target)
 
 
 def _nmpc_ms_median(generator) -> float | None:

@@ -1,0 +1,52 @@
+"""The public Python API: what a script imports to build, run and replay each scenario,
+and the LeafSystems to wire into a Diagram of one's own. Everything here stays importable
+from `drake_carry.api` whatever the modules behind it become (see docs/api.md).
+
+    scenario = load_scenario(CarryScenario, "carry")    # diagrams/carry.yaml
+    sim, human_path, _ = build_carry_diagram(scenario, Dataset(), html=True)
+    result = run(sim, sim.duration_s, "carry.html")     # or a Drake Simulator + result_of
+    print(carry_report(scenario, sim, result, human_path))
+"""
+
+from drake_carry.carrying import CarryScenario, build_carry_diagram, carry_report
+from drake_carry.data import Dataset, MeanTrajectory
+from drake_carry.following import (FollowScenario, build_follow_diagram, follow_report,
+                                   follow_traces)
+from drake_carry.robots import add_talos_world, build_control_plant, load_model_config
+from drake_carry.runs import (RunResult, path_view, result_of, run, start_recording,
+                              walk_report, write_replay)
+from drake_carry.scenarios import (REFERENCE_PORTS, Simulation, StandScenario, WalkScenario,
+                                   build_stand_diagram, build_walk_diagram, load_scenario,
+                                   robot_walking_config)
+from drake_carry.systems.force_admittance import ForceAdmittance
+from drake_carry.systems.human_partner import HumanPartner
+from drake_carry.systems.robot_path_adapter import RobotPathAdapter
+from drake_carry.systems.table_pose_sensor import TablePoseSensor
+from drake_carry.systems.table_predictor import PredictorStatus, TablePredictor
+from drake_carry.systems.trajectory_replay import TrajectoryReplay
+from drake_carry.systems.walking_pattern_generator import WalkingPatternGenerator
+from drake_carry.systems.whole_body_controller import WholeBodyController
+from drake_carry.systems.wrist_force_sensor import WristForceSensor
+from drake_carry.table_model.generation import TrajectoryGenerator
+from drake_carry.table_model.prediction import PredictedPath, PredictionSettings
+from drake_carry.table_model.weights import CostWeights, load_weights
+from drake_carry.walking import ReferencePath, standard_path
+
+__all__ = [
+    # data and the table model
+    "Dataset", "MeanTrajectory", "CostWeights", "load_weights", "TrajectoryGenerator",
+    "PredictionSettings", "PredictedPath",
+    # scenarios: settings, Diagrams, metrics
+    "load_scenario", "StandScenario", "WalkScenario", "FollowScenario", "CarryScenario",
+    "Simulation", "build_stand_diagram", "build_walk_diagram", "build_follow_diagram",
+    "build_carry_diagram", "walk_report", "follow_report", "follow_traces", "carry_report",
+    # running and replays
+    "run", "start_recording", "result_of", "write_replay", "path_view", "RunResult",
+    # TALOS and walking references
+    "add_talos_world", "build_control_plant", "load_model_config", "robot_walking_config",
+    "REFERENCE_PORTS", "ReferencePath", "standard_path",
+    # LeafSystems
+    "TablePredictor", "PredictorStatus", "WalkingPatternGenerator", "WholeBodyController", "HumanPartner",
+    "ForceAdmittance", "RobotPathAdapter", "TablePoseSensor", "TrajectoryReplay",
+    "WristForceSensor",
+]
