@@ -9,11 +9,11 @@ from __future__ import annotations
 import argparse
 import importlib
 import json
-import math
 import sys
-from typing import Any, Sequence
+from typing import Sequence
 
 from drake_carry.errors import BadInput, CommandFailed
+from drake_carry.files import json_safe
 
 # Subcommand name -> module in drake_carry.commands defining `add_arguments(parser)`
 # and `run(args) -> (report: dict, human_readable_text: str)`.
@@ -49,19 +49,6 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _json_safe(value: Any) -> Any:
-    """NaN and infinity are not JSON: report them as null."""
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if isinstance(value, dict):
-        return {k: _json_safe(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_json_safe(v) for v in value]
-    if hasattr(value, "tolist"):
-        return _json_safe(value.tolist())
-    return value
-
-
 def main(argv: Sequence[str] | None = None) -> int:
     """Run one subcommand; returns the process exit status."""
     args = build_parser().parse_args(argv)
@@ -73,7 +60,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except CommandFailed as failure:
         print(f"drake-carry {args.command}: failed: {failure}", file=sys.stderr)
         if args.json:
-            print(json.dumps(_json_safe(failure.report)))
+            print(json.dumps(json_safe(failure.report)))
         return 1
     except KeyboardInterrupt:
         print(f"drake-carry {args.command}: interrupted", file=sys.stderr)
@@ -81,7 +68,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if text:
         print(text)
     if args.json:
-        print(json.dumps(_json_safe(report)))
+        print(json.dumps(json_safe(report)))
     return 0
 
 

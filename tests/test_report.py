@@ -2,8 +2,10 @@ import json
 import math
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
+import pytest
 
 from drake_carry.data import Dataset
 from drake_carry.report import ReportContext
@@ -97,3 +99,21 @@ def test_the_fig_7_trajectory_is_the_least_straight(tmp_path):
     assert chord_deviation(trajectories[0]) < 1e-9
     assert abs(chord_deviation(trajectories[1]) - 0.4) < 1e-3
     assert most_curved(trajectories).name == "d1_p5_gris_1"
+
+
+def test_the_readme_results_table_comes_from_the_shipped_report_run():
+    from drake_carry.report.results_table import BEGIN, END, results_block
+
+    repo = Path(__file__).resolve().parents[1]
+    summary = json.loads((repo / "docs" / "results" / "report.json").read_text())
+    assert not summary["quick"] and summary["data"] == "embedded"
+    readme = (repo / "README.md").read_text()
+    shown = BEGIN + readme.split(BEGIN, 1)[1].split(END, 1)[0] + END
+    assert shown == results_block(summary["sections"])
+
+
+def test_a_readme_without_the_markers_is_refused():
+    from drake_carry.report.results_table import replace_block
+
+    with pytest.raises(ValueError, match="markers"):
+        replace_block("# no table here\n", {})

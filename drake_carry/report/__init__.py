@@ -8,6 +8,7 @@ section is a function of the `ReportContext` returning a `Section`, listed in `S
 
 from __future__ import annotations
 
+import json
 import time
 from pathlib import Path
 from typing import Callable, Sequence
@@ -16,7 +17,7 @@ from tqdm import tqdm
 
 from drake_carry.data import Dataset
 from drake_carry.errors import BadInput
-from drake_carry.files import atomic_write
+from drake_carry.files import atomic_write, json_safe
 from drake_carry.report.following import section_carry, section_follow
 from drake_carry.report.model import section_model, section_weights
 from drake_carry.report.page import ReportContext, Section, markdown_table
@@ -60,8 +61,11 @@ def write_report(data: Dataset, out: Path, quick: bool = False,
             f"{time.perf_counter() - began:.0f} s on the machine that wrote it."]
     page += [f"## {title}\n\n{section.markdown}\n\n_Computed in {seconds[title]:.1f} s._"
              for title, section in sections.items()]
+    summary = {"report": str(out / "report.md"), "wall_s": time.perf_counter() - began,
+               "section_s": seconds, "quick": quick, "data": data.label,
+               "sections": {title: section.numbers for title, section in sections.items()}}
+    with atomic_write(out / "report.json") as stream:  # the numbers (README Results table)
+        json.dump(json_safe(summary), stream, indent=1)
     with atomic_write(out / "report.md") as stream:
         stream.write("\n\n".join(page) + "\n")
-    return {"report": str(out / "report.md"), "wall_s": time.perf_counter() - began,
-            "section_s": seconds,
-            "sections": {title: section.numbers for title, section in sections.items()}}
+    return summary

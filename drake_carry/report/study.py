@@ -46,6 +46,9 @@ def section_analysis(context: ReportContext) -> Section:
         durations[["trajectory", "leader", "duration_s_count", "duration_s_mean",
                    "duration_s_std", "duration_s_min", "duration_s_max",
                    "speed_mps_mean"]].itertuples(index=False)))
-    numbers = {"symmetry_d_xy_mean": float(np.mean([s.d_xy for s in symmetry])) if symmetry
-               else None, "most_sideways": str(most.trajectory)}
+    numbers = {f"symmetry_{key}_{stat}": float(reduce([getattr(s, key) for s in symmetry]))
+               if symmetry else None
+               for key in ("d_xy", "d_theta") for stat, reduce in (("mean", np.mean),
+                                                                   ("std", np.std))}
+    numbers["most_sideways"] = str(most.trajectory)
     return Section("\n\n".join(parts), numbers)
