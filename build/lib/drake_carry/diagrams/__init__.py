@@ -1,1 +1,0 @@
-"""Scenario YAML (the defaults of every scenario command), installed as drake_carry.diagrams."""

@@ -1,1 +1,0 @@
-"""Drake LeafSystems: thin adapters around the numerical cores, with declared ports."""

@@ -1,1 +1,0 @@
-"""The table's optimal-control model: dynamics, cost weights, generation and prediction."""
