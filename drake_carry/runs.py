@@ -59,8 +59,8 @@ def _monitor(sim: Simulation, bar: tqdm | None) -> Callable | None:
         return None
 
     def monitor(context) -> EventStatus:
-        if bar is not None and context.get_time() - bar.n >= PROGRESS_STEP_S:
-            bar.update(round(context.get_time() - bar.n, 1))
+        if bar is not None and context.get_time() - bar.n >= PROGRESS_STEP_S - 1e-9:
+            bar.update(context.get_time() - bar.n)
         if sim.finished is not None and sim.finished(context):
             return EventStatus.ReachedTermination(sim.diagram, "the walk is over")
         return EventStatus.DidNothing()
@@ -109,6 +109,7 @@ def run(sim: Simulation, duration: float, html: str | None = None, view: View | 
         simulator.AdvanceTo(duration)
     finally:
         if bar is not None:
+            bar.update(simulator.get_context().get_time() - bar.n)
             bar.close()
     result = result_of(sim, simulator.get_context(), time.perf_counter() - start)
     if html is not None:

@@ -1,0 +1,33 @@
+"""The simulation runner: the progress bar shows on a terminal only and changes nothing."""
+
+import io
+
+import numpy as np
+
+from drake_carry import runs
+from drake_carry.scenarios import StandScenario, build_stand_diagram
+
+
+class Terminal(io.StringIO):
+    def isatty(self) -> bool:
+        return True
+
+
+def test_the_bar_shows_on_a_terminal_only(monkeypatch):
+    monkeypatch.setattr(runs.sys, "stderr", io.StringIO())
+    assert runs._progress_bar(1.0, progress=True) is None
+    monkeypatch.setattr(runs.sys, "stderr", Terminal())
+    assert runs._progress_bar(1.0, progress=False) is None
+    bar = runs._progress_bar(1.0, progress=True)
+    assert bar is not None
+    bar.close()
+
+
+def test_a_run_with_the_bar_logs_what_a_run_without_it_logs(monkeypatch):
+    scenario = StandScenario(duration_s=0.5)
+    quiet = runs.run(build_stand_diagram(scenario), scenario.duration_s)
+    terminal = Terminal()
+    monkeypatch.setattr(runs.sys, "stderr", terminal)
+    shown = runs.run(build_stand_diagram(scenario), scenario.duration_s, progress=True)
+    assert "0.5/0.5 sim s" in terminal.getvalue()
+    np.testing.assert_array_equal(quiet.state, shown.state)
