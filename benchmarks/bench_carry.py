@@ -16,7 +16,7 @@ import argparse
 
 from cli_runs import command_report
 from drake_carry.commands import carry
-from drake_carry.data import Dataset
+from drake_carry.study.data import Dataset
 
 DEFAULT_TRAJECTORIES = ("d2_p7_jaune_1", "d1_p4_gris_1", "d1_p6_jaune_2", "d3_p7_gris_2")
 COLUMNS = ("trajectory", "side", "yields", "fell", "speed_mps", "goal_err_m",

@@ -10,10 +10,11 @@ import daqp
 import numpy as np
 from pydrake.solvers import MathematicalProgram, OsqpSolver
 
-from drake_carry import robots, runs
+from drake_carry.robot import talos
+from drake_carry.scenarios import runner
 from drake_carry.control.config import load_controller_config
 from drake_carry.control.controller import References, WholeBodyController
-from drake_carry.scenarios import WalkScenario, build_walk_diagram
+from drake_carry.scenarios.walk import WalkScenario, build_walk_diagram
 
 TICKS = 400
 
@@ -68,8 +69,8 @@ def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--walk-seconds", type=float, default=4.0, help="simulated seconds of walk to time")
     args = parser.parse_args(argv)
-    model = robots.load_model_config()
-    core = WholeBodyController(robots.build_control_plant(model), model, load_controller_config())
+    model = talos.load_model_config()
+    core = WholeBodyController(talos.build_control_plant(model), model, load_controller_config())
     rows = []
     for label, contact in (("double support", (True, True)), ("single support", (True, False))):
         ref = core.standing_references(contact, swing_lift_m=0.03)
@@ -85,7 +86,7 @@ def main(argv: list[str] | None = None) -> None:
 
     scenario = WalkScenario(path="straight", speed_mps=0.2, distance_m=10.0)
     sim = build_walk_diagram(scenario)
-    result = runs.run(sim, args.walk_seconds)
+    result = runner.run(sim, args.walk_seconds)
     print()
     print(f"{'closed loop':<16} {'sim_s':>6} {'wall_s':>7} {'realtime_factor':>16} {'wbc_ms_median':>14} {'wbc_ms_p95':>11}")
     p95 = float(np.percentile(result.status[2, 1:], 95) * 1e3)

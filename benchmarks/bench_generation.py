@@ -10,8 +10,8 @@ import time
 
 import numpy as np
 
-from drake_carry.data import Dataset
-from drake_carry.metrics import path_distances
+from drake_carry.study.data import Dataset
+from drake_carry.study.distances import path_distances
 from drake_carry.table_model.generation import (GeneratorSettings, TrajectoryGenerator,
                                                 initial_guess)
 from drake_carry.table_model.weights import PAPER_WEIGHTS

@@ -18,8 +18,8 @@ import crocoddyl
 import numpy as np
 from pydrake.systems.analysis import Simulator
 
-from drake_carry.assessment import replay_diagram, settings_for
-from drake_carry.data import Dataset
+from drake_carry.scenarios.prediction_assessment import replay_diagram, settings_for
+from drake_carry.study.data import Dataset
 from drake_carry.systems.table_predictor import PredictorStatus
 from drake_carry.table_model.dynamics import state_derivative, state_jacobian
 from drake_carry.table_model.generation import control_scale

@@ -1,4 +1,4 @@
-# TALOS adaptation data for Drake (read by drake_carry.robots and drake_carry.control).
+# TALOS adaptation data for Drake (read by drake_carry.robot and drake_carry.control).
 model:
   urdf: talos_data/robots/talos_reduced.urdf
   srdf: talos_data/srdf/talos.srdf

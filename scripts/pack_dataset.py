@@ -11,7 +11,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from drake_carry.data_packing import pack
+from drake_carry.study.packing import pack
 from drake_carry.errors import BadInput
 
 ARCHIVE = Path(__file__).resolve().parents[1] / "drake_carry" / "resources" / "carriage" / "carriage.zip"

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from drake_carry.data import DATA_ENV_VAR, Dataset
+from drake_carry.study.data import DATA_ENV_VAR, Dataset
 
 SHARED_FOLDER = Path(__file__).resolve().parents[2] / "shared" / "data" / "carriage"
 

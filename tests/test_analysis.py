@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
 
-from drake_carry import analysis
-from drake_carry.data import Dataset
+from drake_carry.study import analysis
+from drake_carry.study.data import Dataset
 from tests.conftest import straight_poses, write_durations, write_mean_file
 
 

@@ -5,8 +5,8 @@ import re
 from pathlib import Path
 
 from drake_carry import api
-from drake_carry.carrying import CarryScenario, build_carry_diagram
-from drake_carry.scenarios import StandScenario, build_stand_diagram
+from drake_carry.scenarios.carry import CarryScenario, build_carry_diagram
+from drake_carry.scenarios.stand import StandScenario, build_stand_diagram
 from drake_carry.systems.prediction_recorder import PredictionRecorder
 
 DOC = (Path(__file__).resolve().parents[1] / "docs" / "api.md").read_text()

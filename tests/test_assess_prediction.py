@@ -5,9 +5,9 @@ import json
 import numpy as np
 import pytest
 
-from drake_carry.assessment import PAPER_TABLE_I, score, table_i_markdown
+from drake_carry.scenarios.prediction_assessment import PAPER_TABLE_I, score, table_i_markdown
 from drake_carry.cli import main
-from drake_carry.data import Dataset
+from drake_carry.study.data import Dataset
 from drake_carry.systems.prediction_recorder import PredictionRecord
 from drake_carry.table_model.prediction import PredictedPath
 

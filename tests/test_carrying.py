@@ -5,12 +5,12 @@ from pydrake.multibody.math import SpatialVelocity
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 from pydrake.systems.framework import DiagramBuilder
 
-from drake_carry import runs
-from drake_carry.carrying import CarryScenario, build_carry_diagram, carry_report, grasp
-from drake_carry.data import Dataset
+from drake_carry.scenarios import runner
+from drake_carry.scenarios.carry import CarryScenario, build_carry_diagram, carry_report, grasp
 from drake_carry.errors import BadInput
-from drake_carry.robots import TABLE_LENGTH_M, TABLE_MASS_KG, add_table
-from drake_carry.systems.human_partner import GRAVITY, HumanPartner, PartnerGains
+from drake_carry.robot.table import TABLE_LENGTH_M, TABLE_MASS_KG, add_table
+from drake_carry.geometry import GRAVITY
+from drake_carry.systems.human_partner import HumanPartner, PartnerGains
 
 
 def _partner(gains=PartnerGains()):
@@ -78,7 +78,7 @@ def test_bad_carry_scenarios_are_rejected(changes):
 def _carry(study_data, **changes) -> dict:
     scenario = CarryScenario(trajectory="d2_p7_jaune_1", **changes)
     sim, replayed, _ = build_carry_diagram(scenario, study_data)
-    result = runs.run(sim, sim.duration_s)
+    result = runner.run(sim, sim.duration_s)
     return carry_report(scenario, sim, result, replayed)
 
 
@@ -114,7 +114,7 @@ def test_the_partner_turns_the_table_toward_the_target_heading():
 
 
 def test_a_generated_carriage_ends_at_its_goal():
-    from drake_carry.carrying import generated_carriage
+    from drake_carry.scenarios.carry import generated_carriage
     from drake_carry.table_model.weights import PAPER_WEIGHTS
 
     carriage = generated_carriage([0.7, 0.0, np.pi], [-2.0, 1.0, np.pi / 2], PAPER_WEIGHTS)

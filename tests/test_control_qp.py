@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from drake_carry import robots
+from drake_carry.robot import talos
 from drake_carry.control.config import load_controller_config
 from drake_carry.control.controller import WholeBodyController
 
@@ -10,8 +10,8 @@ G = 9.81
 
 @pytest.fixture(scope="module")
 def core():
-    model = robots.load_model_config()
-    return WholeBodyController(robots.build_control_plant(model), model, load_controller_config())
+    model = talos.load_model_config()
+    return WholeBodyController(talos.build_control_plant(model), model, load_controller_config())
 
 
 def standing_references(core, contact=(True, True)):
@@ -19,7 +19,7 @@ def standing_references(core, contact=(True, True)):
 
 
 def inside_sole(core, k, cop):
-    m, config = core.model, robots.load_model_config()
+    m, config = core.model, talos.load_model_config()
     X = m.frame_pose(core.soles[k])
     local = X.inverse().multiply(np.array([*cop, 0.0]))
     return abs(local[0]) <= config.sole_length / 2 + 1e-9 and abs(local[1]) <= config.sole_width / 2 + 1e-9

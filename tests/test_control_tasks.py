@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 from pydrake.math import RigidTransform, RollPitchYaw
 
-from drake_carry import robots
+from drake_carry.robot import talos
 from drake_carry.control.config import TaskGains
 from drake_carry.control.contacts import FootContact
 from drake_carry.control.model import RobotModel
@@ -13,7 +13,7 @@ EPS = 1e-6
 
 @pytest.fixture(scope="module")
 def model():
-    return RobotModel(robots.build_control_plant())
+    return RobotModel(talos.build_control_plant())
 
 
 def perturbed_state(model, seed=1):
@@ -46,7 +46,7 @@ def test_frame_jacobian_matches_finite_differences(model):
 
 def test_corner_jacobian_matches_finite_differences(model):
     q, v = perturbed_state(model, seed=2)
-    config = robots.load_model_config()
+    config = talos.load_model_config()
     frame = model.plant.GetFrameByName(config.right_sole_frame)
     contact = FootContact(frame, config.sole_corners(), friction=0.7, damping=0.0)
     model.update(q, v)

@@ -5,8 +5,8 @@ from importlib import resources
 import numpy as np
 import pytest
 
-from drake_carry import data_packing
-from drake_carry.data import DATA_ENV_VAR, EMBEDDED, EMBEDDED_ARCHIVE, Dataset
+from drake_carry.study import packing
+from drake_carry.study.data import DATA_ENV_VAR, EMBEDDED, EMBEDDED_ARCHIVE, Dataset
 from drake_carry.errors import BadInput
 
 
@@ -59,7 +59,7 @@ def test_the_embedded_copy_equals_the_shared_folder(study_data, shared_folder):
 
 def test_packing_the_shared_folder_rebuilds_the_shipped_archive(shared_folder, tmp_path):
     shipped = resources.files("drake_carry.resources").joinpath(*EMBEDDED_ARCHIVE).read_bytes()
-    size = data_packing.pack(shared_folder, tmp_path / "carriage.zip")
+    size = packing.pack(shared_folder, tmp_path / "carriage.zip")
     assert (tmp_path / "carriage.zip").read_bytes() == shipped
     assert size == len(shipped) <= 3_000_000
 
@@ -68,7 +68,7 @@ def test_packing_numbers_the_pairs_and_keeps_the_layout(synthetic_folder, tmp_pa
     content = {"Alice": {"d1_p4_gris_1": {"Duration (s)": 8.0, "Mean_velocity (m.s^-1)": 0.5}},
                "Bob": {"d1_p4_gris_1": {"Duration (s)": 6.0, "Mean_velocity (m.s^-1)": 0.6}}}
     (synthetic_folder / "time_and_vel_sub1_2_leader.json").write_text(json.dumps(content))
-    data_packing.pack(synthetic_folder, tmp_path / "packed.zip")
+    packing.pack(synthetic_folder, tmp_path / "packed.zip")
     with zipfile.ZipFile(tmp_path / "packed.zip") as packed:
         durations = json.loads(packed.read("time_and_vel_sub1_2_leader.json"))
         assert list(durations) == ["pair_01", "pair_02"]

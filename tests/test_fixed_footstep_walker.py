@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from drake_carry.errors import BadInput
-from drake_carry.scenarios import make_plan
+from drake_carry.scenarios.walk import make_plan
 from drake_carry.systems.fixed_footstep_walker import FixedFootstepWalker, GaitConfig, plan_footsteps
 
 

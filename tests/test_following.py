@@ -6,11 +6,10 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantValueSource
 
-from drake_carry import runs
-from drake_carry.data import Dataset
+from drake_carry.scenarios import runner
 from drake_carry.errors import BadInput
-from drake_carry.following import (FollowScenario, build_follow_diagram, follow_report,
-                                   follow_traces, grip_offset, moved_to_robot)
+from drake_carry.scenarios.follow import (FollowScenario, build_follow_diagram, follow_report, follow_traces)
+from drake_carry.scenarios.replayed_role import grip_offset, moved_to_robot
 from drake_carry.systems.predicted_path_reference import PredictedPathReference
 from drake_carry.systems.table_predictor import TablePredictor
 from drake_carry.table_model.prediction import PredictedPath, PredictionSettings
@@ -80,7 +79,7 @@ def test_an_unknown_trajectory_is_bad_input(study_data):
 def test_talos_follows_the_predicted_table_and_stays_up(study_data):
     scenario = FollowScenario(trajectory="d2_p7_jaune_1", robot_side=2, settle_s=2.0)
     sim, moved = build_follow_diagram(scenario, study_data)
-    result = runs.run(sim, sim.duration_s)
+    result = runner.run(sim, sim.duration_s)
     traces = follow_traces(scenario, moved, result)
     report = follow_report(scenario, sim, result, traces)
     assert traces.grip[0] == pytest.approx(traces.partner[0], abs=1e-9)  # starts at its grip

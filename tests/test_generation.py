@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from drake_carry.errors import BadInput
-from drake_carry.metrics import wrap_angle
+from drake_carry.geometry import wrap_angle
 from drake_carry.table_model.generation import (GenerationProblem, GeneratorSettings,
                                                 TrajectoryGenerator, initial_guess)
 from drake_carry.table_model.dynamics import defects

@@ -11,9 +11,9 @@ import numpy as np
 import pytest
 
 from tests.conftest import write_durations, write_mean_file
-from drake_carry.data import Dataset
+from drake_carry.study.data import Dataset
 from drake_carry.errors import BadInput
-from drake_carry.metrics import resample_by_time
+from drake_carry.study.distances import resample_by_time
 from drake_carry.table_model.generation import GeneratorSettings, TrajectoryGenerator
 from drake_carry.table_model.comparison import compare_one
 from drake_carry.table_model.ioc import (EXTENSION_START, FAILURE_PENALTY, IocSettings,

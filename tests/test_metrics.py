@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from drake_carry.metrics import (d_pred, d_theta, d_xy, d_xy_time, path_distances,
+from drake_carry.study.distances import (d_pred, d_theta, d_xy, d_xy_time, path_distances,
                                  resample_by_length, travel_overlap)
 
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from drake_carry.metrics import wrap_angle
+from drake_carry.geometry import wrap_angle
 from drake_carry.table_model.collocation import CollocationGaussNewton
 from drake_carry.table_model.generation import GenerationProblem, GeneratorSettings
 from drake_carry.table_model.dynamics import rollout

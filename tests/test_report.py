@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from drake_carry.data import Dataset
+from drake_carry.study.data import Dataset
 from drake_carry.report import ReportContext
 from drake_carry.report.model import section_weights
 from drake_carry.report.prediction import chord_deviation, most_curved

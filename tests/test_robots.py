@@ -4,14 +4,14 @@ from pydrake.geometry import Role
 from pydrake.multibody.plant import DiscreteContactApproximation
 from pydrake.systems.framework import DiagramBuilder
 
-from drake_carry import robots
-from drake_carry.meshes import read_binary_stl, write_obj
+from drake_carry.robot import talos as robot
+from drake_carry.robot.meshes import read_binary_stl, write_obj
 
 
 @pytest.fixture(scope="module")
 def world():
     builder = DiagramBuilder()
-    plant, scene_graph, talos = robots.add_talos_world(builder)
+    plant, scene_graph, talos = robot.add_talos_world(builder)
     plant.Finalize()
     return plant, scene_graph, talos
 
@@ -36,14 +36,14 @@ def test_every_moving_joint_is_actuated_with_urdf_effort_and_rotor_inertia(world
 
 def test_plant_is_discrete_sap_at_one_millisecond(world):
     plant, _, _ = world
-    assert plant.time_step() == robots.TIME_STEP == 1e-3
+    assert plant.time_step() == robot.TIME_STEP == 1e-3
     assert plant.get_discrete_contact_approximation() == DiscreteContactApproximation.kSap
 
 
 def test_half_sitting_puts_soles_on_the_floor_with_corner_spheres_only(world):
     plant, scene_graph, talos = world
     context = plant.CreateDefaultContext()
-    config = robots.load_model_config()
+    config = robot.load_model_config()
     for name in (config.left_sole_frame, config.right_sole_frame):
         assert abs(plant.GetFrameByName(name).CalcPoseInWorld(context).translation()[2]) < 1e-3
     inspector = scene_graph.model_inspector()
@@ -53,8 +53,8 @@ def test_half_sitting_puts_soles_on_the_floor_with_corner_spheres_only(world):
 
 
 def test_mass_and_half_sitting_com_height():
-    assert robots.talos_mass() == pytest.approx(90.27, abs=0.01)
-    assert 0.85 < robots.half_sitting_com_height() < 0.90
+    assert robot.talos_mass() == pytest.approx(90.27, abs=0.01)
+    assert 0.85 < robot.half_sitting_com_height() < 0.90
 
 
 def test_stl_to_obj_round_trip(tmp_path):

@@ -4,7 +4,8 @@ import json
 
 import pytest
 
-from drake_carry import scenarios
+from drake_carry.scenarios import settings
+from drake_carry.scenarios.settings import load_scenario
 from drake_carry.cli import main
 from drake_carry.report.page import ReportContext
 from drake_carry.report.walking import section_walk
@@ -12,7 +13,7 @@ from drake_carry.report.walking import section_walk
 
 def edit_shipped_yaml(monkeypatch, name: str, old: str, new: str) -> None:
     """Make diagrams/<name>.yaml read with `old` replaced by `new`."""
-    shipped = scenarios.resource_text
+    shipped = settings.resource_text
 
     def edited(package: str, filename: str) -> str:
         text = shipped(package, filename)
@@ -20,7 +21,7 @@ def edit_shipped_yaml(monkeypatch, name: str, old: str, new: str) -> None:
             assert old in text
             text = text.replace(old, new)
         return text
-    monkeypatch.setattr(scenarios, "resource_text", edited)
+    monkeypatch.setattr(settings, "resource_text", edited)
 
 
 def run_json(argv, capsys) -> dict:
@@ -45,9 +46,9 @@ def test_a_users_file_overrides_the_defaults_and_a_flag_overrides_the_file(tmp_p
 def test_a_nested_key_of_a_users_file_keeps_its_siblings(tmp_path):
     user = tmp_path / "carry.yaml"
     user.write_text("partner:\n  max_force_n: 25.0\n")
-    from drake_carry.carrying import CarryScenario
-    shipped = scenarios.load_scenario(CarryScenario, "carry")
-    mine = scenarios.load_scenario(CarryScenario, "carry", user)
+    from drake_carry.scenarios.carry import CarryScenario
+    shipped = load_scenario(CarryScenario, "carry")
+    mine = load_scenario(CarryScenario, "carry", user)
     assert mine.partner.max_force_n == 25.0 != shipped.partner.max_force_n
     assert mine.partner.stiffness_n_per_m == shipped.partner.stiffness_n_per_m
     assert mine.trajectory == shipped.trajectory

@@ -1,12 +1,12 @@
 import numpy as np
 import pytest
 
-from drake_carry import runs
-from drake_carry.scenarios import StandScenario, build_stand_diagram
+from drake_carry.scenarios import runner
+from drake_carry.scenarios.stand import StandScenario, build_stand_diagram
 
 
 def test_stands_for_two_seconds():
-    result = runs.run(build_stand_diagram(StandScenario(duration_s=2.0), foot_forces=True), 2.0)
+    result = runner.run(build_stand_diagram(StandScenario(duration_s=2.0), foot_forces=True), 2.0)
     assert not result.fell
     assert np.max(np.abs(result.pelvis_z - result.pelvis_z[0])) < 0.01
     assert result.qp_failures == 0
@@ -16,7 +16,7 @@ def test_stands_for_two_seconds():
 def test_html_replay_is_written_self_contained_and_non_trivial(tmp_path):
     path = tmp_path / "stand.html"
     sim = build_stand_diagram(StandScenario(duration_s=0.3), html=True)
-    result = runs.run(sim, 0.3, str(path))
+    result = runner.run(sim, 0.3, str(path))
     text = path.read_text()
     assert result.html_bytes == len(text.encode()) > 1_000_000  # the robot's meshes are inside
     assert "<html" in text.lower() and "animation" in text
@@ -26,7 +26,7 @@ def test_html_replay_is_written_self_contained_and_non_trivial(tmp_path):
 @pytest.mark.slow
 def test_recovers_from_a_30_newton_push_on_the_pelvis():
     scenario = StandScenario(duration_s=4.0, push_force_n=30.0, push_start_s=1.0)
-    result = runs.run(build_stand_diagram(scenario), scenario.duration_s)
+    result = runner.run(build_stand_diagram(scenario), scenario.duration_s)
     assert not result.fell
     assert np.max(np.abs(result.pelvis_z - result.pelvis_z[0])) < 0.05
     base_xy = result.state[4:6]
@@ -41,7 +41,7 @@ def test_stand_rejects_a_non_positive_duration(capsys):
 
 
 def test_side_view_frames_a_path_from_its_right():
-    from drake_carry.replay import side_view
+    from drake_carry.viz.replay import side_view
 
     camera, target = side_view([0.0, 0.0], [4.0, 0.0])
     assert target[:2] == pytest.approx([2.0, 0.0])

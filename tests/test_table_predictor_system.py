@@ -10,8 +10,8 @@ from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import SpatialInertia
 from pydrake.systems.framework import PortDataType
 
-from drake_carry.assessment import record_predictions
-from drake_carry.data import MeanTrajectory
+from drake_carry.scenarios.prediction_assessment import record_predictions
+from drake_carry.study.data import MeanTrajectory
 from drake_carry.systems.table_pose_sensor import TablePoseSensor
 from drake_carry.systems.table_predictor import PredictorStatus, TablePredictor
 from drake_carry.systems.trajectory_replay import TrajectoryReplay

@@ -1,9 +1,10 @@
 import numpy as np
 import pytest
 
-from drake_carry import runs, tracking
+from drake_carry.scenarios import runner
+from drake_carry.scenarios import walk_metrics
 from drake_carry.cli import main
-from drake_carry.scenarios import WalkScenario, build_walk_diagram
+from drake_carry.scenarios.walk import WalkScenario, build_walk_diagram
 
 
 @pytest.mark.slow
@@ -11,16 +12,16 @@ from drake_carry.scenarios import WalkScenario, build_walk_diagram
 def test_walks_half_a_metre_tracking_the_plan(generator):
     scenario = WalkScenario(path="straight", speed_mps=0.3, distance_m=0.5, generator=generator)
     sim = build_walk_diagram(scenario, foot_forces=True)
-    result = runs.run(sim, sim.duration_s)
+    result = runner.run(sim, sim.duration_s)
     assert not result.fell and result.qp_failures == 0
     assert result.duration_s < sim.duration_s or generator == "fixed"  # the NMPC walk ends itself
-    kin = tracking.kinematics(result.state)
-    steps = tracking.landings(result.references)
+    kin = walk_metrics.kinematics(result.state)
+    steps = walk_metrics.landings(result.references)
     feet = [s.foot for s in steps]
     assert len(steps) >= 3 and all(a != b for a, b in zip(feet, feet[1:-1]))  # alternating
-    assert tracking.com_rmse(kin.com, result.references) < 0.01
-    assert tracking.landing_errors(kin.soles, steps, 100).max() < 0.01
-    assert tracking.travelled_distance(kin.soles, steps, 100) == pytest.approx(0.5, abs=0.02)
+    assert walk_metrics.com_rmse(kin.com, result.references) < 0.01
+    assert walk_metrics.landing_errors(kin.soles, steps, 100).max() < 0.01
+    assert walk_metrics.travelled_distance(kin.soles, steps, 100) == pytest.approx(0.5, abs=0.02)
     assert np.all(result.foot_fz.sum(axis=0)[-100:] > 0.9 * 90.27 * 9.81)  # standing again at the end
 
 

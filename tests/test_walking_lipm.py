@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from drake_carry.walking.config import GRAVITY
+from drake_carry.geometry import GRAVITY
 from drake_carry.walking.lipm import Preview, step
 
 

@@ -1,13 +1,13 @@
 import numpy as np
 import pytest
 
-from drake_carry import robots
+from drake_carry.robot import talos
 from drake_carry.systems.whole_body_controller import STATUS_SIZE, WholeBodyController
 
 
 @pytest.fixture(scope="module")
 def controller():
-    return WholeBodyController(robots.build_control_plant())
+    return WholeBodyController(talos.build_control_plant())
 
 
 def fix_standing_inputs(controller, context, state):

@@ -8,7 +8,7 @@ from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 from pydrake.multibody.tree import SpatialInertia
 from pydrake.systems.framework import DiagramBuilder
 
-from drake_carry.robots import GraspCompliance, HandAttachment, add_compliant_grasps, add_table
+from drake_carry.robot.table import GraspCompliance, HandAttachment, add_compliant_grasps, add_table
 from drake_carry.systems.wrist_force_sensor import WristForceSensor
 
 X_TH = RigidTransform([0.6, 0.25, 0.0])   # the hold on the table

@@ -5,11 +5,11 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from drake_carry.assessment import PAPER_TABLE_I, assess, prediction_window, table_i_markdown
+from drake_carry.scenarios.prediction_assessment import (PAPER_TABLE_I, assess, prediction_window, table_i_markdown)
 from drake_carry.commands.common import (add_data_argument, add_weights_argument, dataset,
                                          weights)
 from drake_carry.errors import BadInput
-from drake_carry.plotting import plot_prediction
+from drake_carry.viz.plots import plot_prediction
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

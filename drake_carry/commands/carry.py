@@ -6,9 +6,8 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_carry import runs
-from drake_carry.carrying import (CarryScenario, build_carry_diagram, carry_report,
-                                  hand_forces, save_carry_plot)
+from drake_carry.scenarios import runner
+from drake_carry.scenarios.carry import (CarryScenario, build_carry_diagram, carry_report, hand_forces, save_carry_plot)
 from drake_carry.commands.common import add_replayed_role_arguments, dataset, replayed_role
 from drake_carry.files import write_csv
 
@@ -43,7 +42,7 @@ def _scenario(args: argparse.Namespace) -> CarryScenario:
 def run(args: argparse.Namespace) -> tuple[dict, str]:
     scenario = _scenario(args)
     sim, replayed, _ = build_carry_diagram(scenario, dataset(args), html=args.html is not None)
-    result = runs.run(sim, sim.duration_s, args.html, view=runs.path_view("table_pose"),
+    result = runner.run(sim, sim.duration_s, args.html, view=runner.path_view("table_pose"),
                       progress=not args.quiet)
     report = carry_report(scenario, sim, result, replayed)
     if args.log:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any, TypeVar
 
-from drake_carry.data import Dataset
+from drake_carry.study.data import Dataset
 from drake_carry.table_model.weights import CostWeights, load_weights
 
 S = TypeVar("S")
@@ -47,7 +47,7 @@ def scenario_from(args: argparse.Namespace, schema: type[S], scenario_file: str,
     """diagrams/<scenario_file>.yaml, then `--scenario`'s file, then the flags that were
     given: `overrides` maps a dotted field name (`partner.max_force_n`) to a flag's value,
     None when unset."""
-    from drake_carry.scenarios import load_scenario
+    from drake_carry.scenarios.settings import load_scenario
 
     scenario = load_scenario(schema, scenario_file, args.scenario)
     for name, value in overrides.items():

@@ -8,7 +8,7 @@ from pathlib import Path
 from drake_carry.commands.common import (add_data_argument, add_weights_argument, dataset,
                                          weights)
 from drake_carry.errors import CommandFailed
-from drake_carry.plotting import plot_paths
+from drake_carry.viz.plots import plot_paths
 from drake_carry.table_model.comparison import compare_one, summarise
 from drake_carry.table_model.generation import TrajectoryGenerator
 

@@ -7,11 +7,10 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_carry import runs
+from drake_carry.scenarios import runner
 from drake_carry.commands.common import add_replayed_role_arguments, dataset, replayed_role
 from drake_carry.files import write_csv
-from drake_carry.following import (FollowScenario, FollowTraces, build_follow_diagram,
-                                   follow_report, follow_traces, save_follow_plot)
+from drake_carry.scenarios.follow import (FollowScenario, FollowTraces, build_follow_diagram, follow_report, follow_traces, save_follow_plot)
 
 CSV_COLUMNS = ("t", "table_x", "table_y", "table_theta", "partner_x", "partner_y",
                "grip_x", "grip_y", "com_x", "com_y", "com_z", "lf_x", "lf_y", "rf_x", "rf_y")
@@ -33,7 +32,7 @@ def _write_csv(target: str, t: np.ndarray, traces: FollowTraces) -> None:
 def run(args: argparse.Namespace) -> tuple[dict, str]:
     scenario = replayed_role(args, FollowScenario, "follow").validate()
     sim, moved = build_follow_diagram(scenario, dataset(args), html=args.html is not None)
-    result = runs.run(sim, sim.duration_s, args.html, view=runs.path_view("table_pose"),
+    result = runner.run(sim, sim.duration_s, args.html, view=runner.path_view("table_pose"),
                       progress=not args.quiet)
     traces = follow_traces(scenario, moved, result)
     report = follow_report(scenario, sim, result, traces)

@@ -9,7 +9,7 @@ import numpy as np
 from drake_carry.commands.common import add_weights_argument, weights
 from drake_carry.errors import CommandFailed
 from drake_carry.files import atomic_write
-from drake_carry.metrics import wrap_angle
+from drake_carry.geometry import wrap_angle
 from drake_carry.table_model.generation import TrajectoryGenerator, validate_pose
 
 CSV_COLUMNS = ("t", "x", "y", "theta", "v_f", "v_o", "omega")

@@ -30,7 +30,7 @@ import numpy as np
 from drake_carry.commands.common import add_data_argument, dataset
 from drake_carry.errors import BadInput, CommandFailed
 from drake_carry.files import atomic_write
-from drake_carry.plotting import plot_paths
+from drake_carry.viz.plots import plot_paths
 from drake_carry.table_model.comparison import Comparison, summarise
 from drake_carry.table_model.generation import GeneratorSettings
 from drake_carry.table_model.ioc import (CRITERIA, METHODS, MODELS, FoldResult, IocSettings,

@@ -4,9 +4,9 @@ import argparse
 
 import numpy as np
 
-from drake_carry import runs
+from drake_carry.scenarios import runner
 from drake_carry.commands.common import add_scenario_arguments, scenario_from
-from drake_carry.scenarios import StandScenario, build_stand_diagram
+from drake_carry.scenarios.stand import StandScenario, build_stand_diagram
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -20,7 +20,7 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
     scenario = scenario_from(args, StandScenario, "stand", {
         "duration_s": args.duration, "push_force_n": args.push}).validate()
     sim = build_stand_diagram(scenario, html=args.html is not None)
-    result = runs.run(sim, scenario.duration_s, args.html, progress=not args.quiet)
+    result = runner.run(sim, scenario.duration_s, args.html, progress=not args.quiet)
     drift = float(np.max(np.abs(result.pelvis_z - result.pelvis_z[0])))
     report = {
         "fell": result.fell,

@@ -5,10 +5,12 @@ import argparse
 
 import pandas as pd
 
-from drake_carry import runs, tracking
+from drake_carry.scenarios import runner
+from drake_carry.scenarios import walk_metrics
 from drake_carry.commands.common import add_scenario_arguments, scenario_from
 from drake_carry.files import atomic_write
-from drake_carry.scenarios import GENERATORS, WALK_PATHS, WalkScenario, build_walk_diagram
+from drake_carry.scenarios.walk import (GENERATORS, WALK_PATHS, WalkScenario, build_walk_diagram,
+                                        walk_report)
 
 CSV_COLUMNS = ["t", "com_x", "com_y", "com_z", "com_ref_x", "com_ref_y", "com_ref_z",
                "lf_x", "lf_y", "rf_x", "rf_y", "lf_fz", "rf_fz", "pelvis_z"]
@@ -33,10 +35,10 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
         "path": args.path, "speed_mps": args.speed, "distance_m": args.distance,
         "generator": args.generator, "walking_config": args.config}).validate()
     sim = build_walk_diagram(scenario, html=args.html is not None, foot_forces=args.csv is not None)
-    result = runs.run(sim, sim.duration_s, args.html, view=runs.path_view("com_reference"),
+    result = runner.run(sim, sim.duration_s, args.html, view=runner.path_view("com_reference"),
                       progress=not args.quiet)
-    kin = tracking.kinematics(result.state)
-    report = runs.walk_report(scenario, sim, result, kin)
+    kin = walk_metrics.kinematics(result.state)
+    report = walk_report(scenario, sim, result, kin)
     if args.csv:
         reference = result.references["com_reference"][:3]
         columns = [result.t, *kin.com.T, *reference, *kin.soles[0, :, :2].T, *kin.soles[1, :, :2].T,

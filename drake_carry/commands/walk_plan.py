@@ -75,7 +75,7 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
     if args.csv:
         _write_csv(plan, args.csv)
     if args.plots:
-        from drake_carry.walking.plots import plot_walk
+        from drake_carry.viz.walking_plots import plot_walk
 
         plot_walk(plan, Path(args.plots) / "walk_plan.png")
     text = (f"walk-plan {args.path} at {full['reference_speed_mps']:.3f} m/s ({args.config}): "

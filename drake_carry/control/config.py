@@ -36,6 +36,6 @@ class ControllerConfig:
 
 def load_controller_config(path: str | Path | None = None) -> ControllerConfig:
     """The `controller:` section of a TALOS YAML file (default: the shipped models/talos.yaml)."""
-    from drake_carry.robots import talos_yaml
+    from drake_carry.robot.talos import talos_yaml
 
     return load_typed(ControllerConfig, *talos_yaml(path), child_name="controller")

@@ -13,7 +13,7 @@ from drake_carry.control.limits import JointAccelerationLimit, TorqueLimit
 from drake_carry.control.model import RobotModel
 from drake_carry.control.qp import QpSolution, WholeBodyQP
 from drake_carry.control.tasks import ComTask, FrameTask, PostureTask
-from drake_carry.robots import TalosModelConfig
+from drake_carry.robot.talos import TalosModelConfig
 
 
 def foot_reference_to_pose(reference: np.ndarray) -> tuple[RigidTransform, np.ndarray, np.ndarray]:

@@ -14,8 +14,9 @@ from pydrake.multibody.tree import Frame
 
 from drake_carry.control.config import TaskGains
 from drake_carry.control.model import RobotModel
+from drake_carry.geometry import GRAVITY
 
-GRAVITY = np.array([0.0, 0.0, -9.81])
+GRAVITY_W = np.array([0.0, 0.0, -GRAVITY])  # m/s^2, world frame
 
 
 @dataclasses.dataclass(frozen=True)
@@ -89,7 +90,7 @@ class ComTask(Task):
     def compute_jacobian(self, model):
         """Map from contact forces to CoM acceleration, and the force-free CoM acceleration."""
         self._p, self._v = model.com()
-        return self.S, GRAVITY + self.external_force / self.mass
+        return self.S, GRAVITY_W + self.external_force / self.mass
 
     def compute_error(self, model):
         return self.reference[:3] - self._p

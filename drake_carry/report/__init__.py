@@ -15,7 +15,7 @@ from typing import Callable, Sequence
 
 from tqdm import tqdm
 
-from drake_carry.data import Dataset
+from drake_carry.study.data import Dataset
 from drake_carry.errors import BadInput
 from drake_carry.files import atomic_write, json_safe
 from drake_carry.report.following import section_carry, section_follow

@@ -3,13 +3,11 @@ simulated human, both led by the table predictor."""
 
 from __future__ import annotations
 
-from drake_carry import runs
-from drake_carry.carrying import (CarryScenario, build_carry_diagram, carry_report,
-                                  save_carry_plot)
-from drake_carry.following import (FollowScenario, build_follow_diagram, follow_report,
-                                   follow_traces, save_follow_plot)
+from drake_carry.scenarios import runner
+from drake_carry.scenarios.carry import (CarryScenario, build_carry_diagram, carry_report, save_carry_plot)
+from drake_carry.scenarios.follow import (FollowScenario, build_follow_diagram, follow_report, follow_traces, save_follow_plot)
 from drake_carry.report.page import ReportContext, Section, markdown_table
-from drake_carry.scenarios import load_scenario
+from drake_carry.scenarios.settings import load_scenario
 
 
 def section_follow(context: ReportContext) -> Section:
@@ -18,7 +16,7 @@ def section_follow(context: ReportContext) -> Section:
         return Section("Skipped in --quick (about 20 s of simulation).", {"skipped": "quick"})
     follow = load_scenario(FollowScenario, "follow").validate()  # as `drake-carry follow` runs
     sim, moved = build_follow_diagram(follow, context.data)
-    result = runs.run(sim, sim.duration_s)
+    result = runner.run(sim, sim.duration_s)
     traces = follow_traces(follow, moved, result)
     metrics = follow_report(follow, sim, result, traces)
     figure = save_follow_plot(context.out / f"follow_{follow.trajectory}.png", follow, metrics,
@@ -50,7 +48,7 @@ def section_carry(context: ReportContext) -> Section:
         return Section("Skipped in --quick (about 25 s of simulation).", {"skipped": "quick"})
     carry = load_scenario(CarryScenario, "carry").validate()  # as `drake-carry carry` runs
     sim, replayed, _ = build_carry_diagram(carry, context.data)
-    result = runs.run(sim, sim.duration_s)
+    result = runner.run(sim, sim.duration_s)
     metrics = carry_report(carry, sim, result, replayed)
     figure = save_carry_plot(context.out / f"carry_{carry.trajectory}.png", carry, metrics,
                              result)

@@ -6,7 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from drake_carry.errors import BadInput
-from drake_carry.plotting import plot_paths
+from drake_carry.viz.plots import plot_paths
 from drake_carry.report.page import ReportContext, Section, markdown_table, plus_minus
 from drake_carry.table_model.comparison import Comparison, compare_one, summarise
 from drake_carry.table_model.generation import TrajectoryGenerator

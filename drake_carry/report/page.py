@@ -8,7 +8,7 @@ from typing import Sequence
 
 import numpy as np
 
-from drake_carry.data import Dataset
+from drake_carry.study.data import Dataset
 
 
 @dataclass

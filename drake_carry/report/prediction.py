@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from drake_carry.assessment import PAPER_TABLE_I, assess, prediction_window, table_i_markdown
-from drake_carry.data import MeanTrajectory
-from drake_carry.plotting import plot_prediction
+from drake_carry.scenarios.prediction_assessment import (PAPER_TABLE_I, assess, prediction_window, table_i_markdown)
+from drake_carry.study.data import MeanTrajectory
+from drake_carry.viz.plots import plot_prediction
 from drake_carry.report.page import ReportContext, Section, markdown_table
 from drake_carry.table_model.weights import PAPER_WEIGHTS
 

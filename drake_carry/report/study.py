@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from drake_carry import analysis
+from drake_carry.study import analysis
 from drake_carry.report.page import ReportContext, Section, markdown_table
 
 

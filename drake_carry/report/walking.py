@@ -3,13 +3,14 @@ walk under the whole-body controller, as `walk-plan` and `walk` run them."""
 
 from __future__ import annotations
 
-from drake_carry import runs
+from drake_carry.scenarios import runner
 from drake_carry.report.page import ReportContext, Section, markdown_table
-from drake_carry.scenarios import (WalkScenario, build_walk_diagram, load_scenario,
-                                   robot_walking_config)
+from drake_carry.scenarios.walk import WalkScenario, build_walk_diagram, walk_report
+from drake_carry.scenarios.settings import load_scenario
+from drake_carry.scenarios.wiring import robot_walking_config
 from drake_carry.walking import plan_walk, standard_path
 from drake_carry.walking.evaluation import summary
-from drake_carry.walking.plots import plot_walk
+from drake_carry.viz.walking_plots import plot_walk
 
 PLANS = (("paper", 0.2), ("fast", 0.4))  # walking config, speed along the straight path (m/s)
 WALK_SPEED_MPS = 0.4  # the report's walk; its other settings are diagrams/walk.yaml's
@@ -56,7 +57,7 @@ def section_walk(context: ReportContext) -> Section:
     walk = load_scenario(WalkScenario, "walk")
     walk.speed_mps = WALK_SPEED_MPS
     sim = build_walk_diagram(walk)
-    metrics = runs.walk_report(walk, sim, runs.run(sim, sim.duration_s))
+    metrics = walk_report(walk, sim, runner.run(sim, sim.duration_s))
     rows = [("fell", metrics["fell"]), ("distance (m)", metrics["distance_m"]),
             ("mean speed over the stepping time (m/s)", metrics["mean_speed_mps"]),
             ("best 2 s CoM speed (m/s)", metrics["sustained_speed_mps"]),

@@ -14,9 +14,9 @@ from pydrake.systems.framework import BasicVector, LeafSystem
 from pydrake.trajectories import PiecewisePolynomial
 
 from drake_carry.errors import BadInput
+from drake_carry.geometry import GRAVITY
 
 PATHS = ("stand", "straight", "turn", "sideways", "backward")
-GRAVITY = 9.81
 ZMP_PLANNER_R = 1e-4  # weight of the CoM acceleration against the ZMP error (Qy = I)
 
 

@@ -10,9 +10,9 @@ from pydrake.multibody.math import SpatialForce, SpatialVelocity
 from pydrake.multibody.plant import ExternallyAppliedSpatialForce, MultibodyPlant
 from pydrake.systems.framework import BasicVector, Context, LeafSystem, ValueProducer
 
+from drake_carry.geometry import GRAVITY, wrap_angle, yaw_of
 from drake_carry.systems.body_points import point_motion
 
-GRAVITY = 9.81
 
 
 @dataclasses.dataclass
@@ -90,9 +90,7 @@ class HumanPartner(LeafSystem):
         heading, saturated."""
         X_WT = self._poses.Eval(context)[self._body]
         omega = self._velocities.Eval(context)[self._body].rotational()[2]
-        R = X_WT.rotation().matrix()
-        error = self._target.Eval(context)[2] - np.arctan2(R[1, 0], R[0, 0])
-        error = (error + np.pi) % (2 * np.pi) - np.pi
+        error = wrap_angle(self._target.Eval(context)[2] - yaw_of(X_WT.rotation()))
         g = self.gains
         torque = g.yaw_stiffness_n_m_per_rad * error - g.yaw_damping_n_m_s_per_rad * omega
         return float(np.clip(torque, -g.max_torque_n_m, g.max_torque_n_m))

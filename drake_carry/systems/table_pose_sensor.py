@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
-import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
+
+from drake_carry.geometry import yaw_of
 
 
 class TablePoseSensor(LeafSystem):
@@ -21,7 +22,5 @@ class TablePoseSensor(LeafSystem):
 
     def _calc_pose(self, context: Context, output: BasicVector) -> None:
         X_WB = self.get_input_port(0).Eval(context)[self._body_index]
-        rotation = X_WB.rotation().matrix()
         position = X_WB.translation()
-        output.SetFromVector([position[0], position[1],
-                              np.arctan2(rotation[1, 0], rotation[0, 0])])
+        output.SetFromVector([position[0], position[1], yaw_of(X_WB.rotation())])

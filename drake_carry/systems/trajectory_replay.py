@@ -6,7 +6,7 @@ import numpy as np
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
 from pydrake.trajectories import PiecewisePolynomial
 
-from drake_carry.data import MeanTrajectory
+from drake_carry.study.data import MeanTrajectory
 
 ENTITIES = ("table", "subject1", "subject2")
 

@@ -15,7 +15,7 @@ from pydrake.multibody.math import SpatialVelocity
 from pydrake.multibody.tree import BodyIndex
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
-from drake_carry.robots import GraspCompliance, HandAttachment
+from drake_carry.robot.table import GraspCompliance, HandAttachment
 from drake_carry.systems.body_points import point_motion
 
 

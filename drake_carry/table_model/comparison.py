@@ -7,8 +7,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from drake_carry.data import MeanTrajectory
-from drake_carry.metrics import path_distances
+from drake_carry.study.data import MeanTrajectory
+from drake_carry.study.distances import path_distances
 from drake_carry.table_model.generation import TableTrajectory, TrajectoryGenerator
 
 

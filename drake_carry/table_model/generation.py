@@ -23,6 +23,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from drake_carry.errors import BadInput
+from drake_carry.geometry import wrap_angle
 from drake_carry.table_model.dynamics import CONTROL_SIZE, STATE_SIZE, rollout
 from drake_carry.table_model.sqp import (BlockPattern, Layout, NewtonShooting, SolverSettings,
                                          SolveResult)
@@ -109,7 +110,7 @@ def bearing(states: np.ndarray, goal: np.ndarray) -> tuple[np.ndarray, np.ndarra
     """psi = atan2(y_f - y, x_f - x) - theta wrapped to [-pi, pi), and d psi/d(x, y, theta)."""
     dx = goal[0] - states[:, 0]
     dy = goal[1] - states[:, 1]
-    psi = (np.arctan2(dy, dx) - states[:, 2] + np.pi) % (2 * np.pi) - np.pi
+    psi = wrap_angle(np.arctan2(dy, dx) - states[:, 2])
     rho2 = np.maximum(dx * dx + dy * dy, PSI_EPSILON)
     gradient = np.column_stack([dy / rho2, -dx / rho2, -np.ones(len(states))])
     return psi, gradient

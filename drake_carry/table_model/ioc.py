@@ -46,7 +46,7 @@ import numpy as np
 import scipy.optimize
 from tqdm import tqdm
 
-from drake_carry.data import MeanTrajectory
+from drake_carry.study.data import MeanTrajectory
 from drake_carry.errors import BadInput
 from drake_carry.table_model.comparison import Comparison
 from drake_carry.table_model.generation import GeneratorSettings, TableTrajectory

@@ -17,7 +17,7 @@ import signal
 from concurrent.futures import ProcessPoolExecutor
 from typing import Sequence
 
-from drake_carry.data import MeanTrajectory
+from drake_carry.study.data import MeanTrajectory
 from drake_carry.table_model.comparison import Comparison, compare_one
 from drake_carry.table_model.generation import (GeneratorSettings, TableTrajectory,
                                                 TrajectoryGenerator)

@@ -8,7 +8,6 @@ from pathlib import Path
 
 from drake_carry.errors import BadInput
 
-GRAVITY = 9.81
 _CONFIG_FILE = "walk_configs.yaml"
 
 

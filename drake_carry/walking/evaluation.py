@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from drake_carry.walking.config import GRAVITY
+from drake_carry.geometry import GRAVITY
 from drake_carry.walking.footsteps import Footstep, polygon_margin, step_offset, support_polygon
 from drake_carry.walking.plan import WalkPlan
 from drake_carry.walking.planner import SIDES

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from drake_carry.walking.config import GRAVITY
+from drake_carry.geometry import GRAVITY
 
 
 def _coefficients(tau: float, derivative: int) -> tuple[np.ndarray, float]:

@@ -35,7 +35,8 @@ import numpy as np
 from pydrake.solvers import (ClarabelSolver, MathematicalProgram, OsqpSolver,
                              SolverOptions)
 
-from drake_carry.walking.config import GRAVITY, WalkingConfig
+from drake_carry.geometry import GRAVITY
+from drake_carry.walking.config import WalkingConfig
 from drake_carry.walking.footsteps import Footstep, rotation, sole_halfspaces, step_offset
 from drake_carry.walking.gait import Gait
 from drake_carry.walking.lipm import Preview

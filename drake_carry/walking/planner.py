@@ -13,7 +13,8 @@ import dataclasses
 
 import numpy as np
 
-from drake_carry.walking.config import GRAVITY, WalkingConfig
+from drake_carry.geometry import GRAVITY
+from drake_carry.walking.config import WalkingConfig
 from drake_carry.walking.footsteps import Footstep, rotation
 from drake_carry.walking.gait import Gait
 from drake_carry.walking.interpolation import Quintic, lift_profile

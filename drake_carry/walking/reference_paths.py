@@ -9,6 +9,8 @@ import numpy as np
 import pandas as pd
 from pydrake.trajectories import PiecewisePolynomial
 
+from drake_carry.geometry import wrap_angle
+
 from drake_carry.errors import BadInput
 
 STANDARD_PATHS = ("straight", "turn", "sideways", "backward")
@@ -125,7 +127,7 @@ def turned_toward_travel(times: np.ndarray, poses: np.ndarray, limit_rad: float,
     velocity = np.gradient(poses[:, :2], np.asarray(times, dtype=float), axis=0)
     speed = np.linalg.norm(velocity, axis=1)
     error = np.arctan2(velocity[:, 1], velocity[:, 0]) - poses[:, 2]
-    error = (error + math.pi) % (2 * math.pi) - math.pi
+    error = wrap_angle(error)
     error -= math.pi * np.round(error / math.pi)  # the nearer of forward/backward (ties: forward)
     poses[:, 2] += np.clip(error, -limit_rad, limit_rad) * np.clip(speed / full_turn_speed, 0, 1)
     return poses

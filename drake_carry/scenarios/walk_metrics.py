@@ -1,14 +1,19 @@
-"""Tracking metrics of a simulated walk against its logged references (CoM, footsteps, distance).
+"""The metrics of a simulated walk: falls, distance, speeds, CoM tracking and landing
+errors against its logged references (`walking_metrics`, shared by walk, follow, carry).
 
 They read only the walking references' port signals, so they hold for any pattern
 generator that drives the whole-body controller.
 """
 
-import dataclasses
+from __future__ import annotations
 
+import dataclasses
 import numpy as np
 
-from drake_carry.robots import build_control_plant, load_model_config
+from drake_carry.robot.talos import build_control_plant, load_model_config
+from drake_carry.scenarios.runner import RunResult
+from drake_carry.scenarios.wiring import LOG_PERIOD, Simulation
+from drake_carry.systems.walking_pattern_generator import WalkingPatternGenerator
 
 
 @dataclasses.dataclass
@@ -87,3 +92,33 @@ def sustained_speed(com: np.ndarray, period: float, window_s: float = 2.0) -> fl
     if len(com) <= w:
         return 0.0
     return float(np.linalg.norm(com[w:, :2] - com[:-w, :2], axis=1).max() / window_s)
+
+
+def _nmpc_ms_median(generator) -> float | None:
+    """Median CPU time of the NMPC iterations (None for the stand-in walker)."""
+    if not isinstance(generator, WalkingPatternGenerator):
+        return None
+    return float(np.median(generator.planner.cpu_times) * 1e3)
+
+
+def walking_metrics(sim: Simulation, result: RunResult, kin: Kinematics) -> dict:
+    """Fall, distance, speeds, CoM tracking, landing error and timings of a simulated walk."""
+    steps = landings(result.references)
+    settle = int(sim.double_support_s / 2 / LOG_PERIOD)
+    landing = landing_errors(kin.soles, steps, settle)
+    distance = travelled_distance(kin.soles, steps, settle)
+    stepping = stepping_time(result.references, LOG_PERIOD)
+    return {
+        "fell": result.fell,
+        "distance_m": distance,
+        "mean_speed_mps": distance / stepping if stepping > 0 else 0.0,
+        "sustained_speed_mps": sustained_speed(kin.com, LOG_PERIOD),
+        "com_tracking_rmse_m": com_rmse(kin.com, result.references),
+        "foot_landing_error_max_m": float(landing.max()) if len(landing) else 0.0,
+        "qp_failures": result.qp_failures,
+        "realtime_factor": result.realtime_factor,
+        "nmpc_ms_median": _nmpc_ms_median(sim.generator),
+        "wbc_ms_median": result.wbc_ms_median,
+        "steps": len(steps),
+        "duration_s": result.duration_s,
+    }

@@ -8,57 +8,26 @@ at the robot's half-sitting stance; the robot keeps that subject's pose in the
 table frame at the start (its grip), and is scored against the subject's measured path.
 """
 
-
 import dataclasses
-import math
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
 
-from drake_carry import tracking
-from drake_carry.data import Dataset, MeanTrajectory
-from drake_carry.errors import BadInput
-from drake_carry.metrics import wrap_angle
-from drake_carry.plotting import plot_follow
-from drake_carry.runs import RunResult, walking_metrics
-from drake_carry.scenarios import (Simulation, build_simulation, initial_feet_and_com, log_port,
-                                   robot_walking_config)
-from drake_carry.systems.predicted_path_reference import PredictedPathReference
+from drake_carry.scenarios import walk_metrics
+from drake_carry.scenarios.replayed_role import (ReplayedRole, add_predictor_lead, grip_offset,
+                                                 moved_to_robot)
+from drake_carry.scenarios.runner import RunResult
+from drake_carry.scenarios.walk_metrics import walking_metrics
+from drake_carry.scenarios.wiring import (Simulation, build_simulation, initial_feet_and_com,
+                                          log_port, robot_walking_config)
+from drake_carry.study.data import Dataset, MeanTrajectory
 from drake_carry.systems.robot_path_adapter import RobotPathAdapter
 from drake_carry.systems.table_predictor import TablePredictor
 from drake_carry.systems.trajectory_replay import TrajectoryReplay
 from drake_carry.systems.walking_pattern_generator import WalkingPatternGenerator
-from drake_carry.table_model.prediction import PredictionSettings
 from drake_carry.table_model.weights import load_weights
-from drake_carry.walking.reference_paths import offset_poses, planar_transform, relative_pose
-
-
-@dataclasses.dataclass
-class ReplayedRole:
-    """A replayed carriage, the subject whose place TALOS takes, its predictor and
-    walking timing (shared by `follow` and `carry`)."""
-
-    trajectory: str = "d2_p7_jaune_1"
-    robot_side: int = 1        # the subject (1 or 2) whose place the robot takes
-    n0: int = 50               # measured table poses the predictor fits
-    n_oc: int = 150            # nodes in all: n_oc - n0 predicted, one per sample
-    weights: str = "paper"
-    walking_config: str = "carry"
-    settle_s: float = 2.0      # simulated after the replay has ended
-
-    def validate(self):
-        """Raise `BadInput` on settings the scenario cannot run with; returns self."""
-        if self.robot_side not in (1, 2):
-            raise BadInput(f"robot side must be 1 or 2, got {self.robot_side}")
-        if not 2 <= self.n0 < self.n_oc:
-            raise BadInput(f"need 2 <= N0 < N_OC, got N0={self.n0}, N_OC={self.n_oc}")
-        if not (math.isfinite(self.settle_s) and self.settle_s >= 0):
-            raise BadInput(f"settle time must be >= 0 s, got {self.settle_s}")
-        return self
-
-    def prediction_settings(self, trajectory: MeanTrajectory) -> PredictionSettings:
-        """One predictor node per sample of the replayed trajectory."""
-        return PredictionSettings(n0=self.n0, n_oc=self.n_oc, step=trajectory.dt)
+from drake_carry.viz.plots import plot_follow
+from drake_carry.walking.reference_paths import offset_poses
 
 
 @dataclasses.dataclass
@@ -66,45 +35,6 @@ class FollowScenario(ReplayedRole):
     """TALOS walks its subject's side of the replayed carriage (no physical table)."""
 
     turn_to_travel_rad: float = 1.0  # the robot turns toward its travel by up to this
-
-
-def grip_offset(trajectory: MeanTrajectory, side: int) -> tuple[float, float, float]:
-    """The subject's pose (forward, left, yaw) in the table frame at the start."""
-    forward, left, yaw = relative_pose(getattr(trajectory, f"subject{side}")[0],
-                                       trajectory.table[0])
-    return float(forward), float(left), float(wrap_angle(yaw))
-
-
-def moved_rigidly(trajectory: MeanTrajectory, anchor, target) -> MeanTrajectory:
-    """The trajectory (table and subjects) moved rigidly in the plane so that the pose
-    `anchor` (x, y, theta) lands on `target`."""
-    def move(poses: np.ndarray) -> np.ndarray:
-        return planar_transform(np.array([relative_pose(p, anchor) for p in poses]), target)
-
-    return dataclasses.replace(trajectory, table=move(trajectory.table),
-                               subject1=move(trajectory.subject1),
-                               subject2=move(trajectory.subject2))
-
-
-def moved_to_robot(trajectory: MeanTrajectory, side: int, stance) -> MeanTrajectory:
-    """The trajectory moved rigidly so that subject `side` starts at `stance` (x, y, yaw)."""
-    return moved_rigidly(trajectory, getattr(trajectory, f"subject{side}")[0], stance)
-
-
-def add_predictor_lead(builder: DiagramBuilder, table_pose_port, generator: LeafSystem,
-                       predictor: TablePredictor, adapter: RobotPathAdapter) -> TablePredictor:
-    """Wire table poses -> `predictor` -> PredictedPathReference -> `adapter` -> the
-    generator's `reference_path`; returns the predictor (added to `builder`)."""
-    builder.AddSystem(predictor)
-    to_reference = builder.AddSystem(PredictedPathReference(predictor.n_points))
-    builder.AddSystem(adapter)
-    builder.Connect(table_pose_port, predictor.GetInputPort("table_pose"))
-    builder.Connect(predictor.GetOutputPort("predicted_path"),
-                    to_reference.GetInputPort("predicted_path"))
-    builder.Connect(to_reference.GetOutputPort("table_path"), adapter.GetInputPort("table_path"))
-    builder.Connect(adapter.GetOutputPort("reference_path"),
-                    generator.GetInputPort("reference_path"))
-    return predictor
 
 
 def build_follow_diagram(scenario: FollowScenario, data: Dataset, html: bool = False
@@ -132,7 +62,7 @@ def build_follow_diagram(scenario: FollowScenario, data: Dataset, html: bool = F
     config = robot_walking_config(scenario.walking_config)
     generator = WalkingPatternGenerator(config)
     duration = float(moved.t[-1]) + scenario.settle_s
-    return build_simulation(generator, duration, config.double_support_s, None, html, False,
+    return build_simulation(generator, duration, config.double_support_s, html, False,
                             feed), moved
 
 
@@ -143,7 +73,7 @@ class FollowTraces:
     table: np.ndarray    # (n, 3) replayed table poses
     partner: np.ndarray  # (n, 2) the subject the robot replaces
     grip: np.ndarray     # (n, 2) the robot's spot beside the measured table
-    kinematics: tracking.Kinematics  # simulated CoM and soles
+    kinematics: walk_metrics.Kinematics  # simulated CoM and soles
 
     @property
     def grip_gap(self) -> np.ndarray:
@@ -160,7 +90,7 @@ def follow_traces(scenario: FollowScenario, moved: MeanTrajectory, result: RunRe
     table = result.references["table_pose"].T
     grip = offset_poses(table, grip_offset(moved, scenario.robot_side))[:, :2]
     return FollowTraces(table, result.references["partner_pose"][:2].T, grip,
-                        tracking.kinematics(result.state))
+                        walk_metrics.kinematics(result.state))
 
 
 def _rms(values: np.ndarray) -> float:
@@ -191,7 +121,7 @@ def follow_report(scenario: FollowScenario, sim: Simulation, result: RunResult,
 def save_follow_plot(path, scenario: FollowScenario, report: dict, traces: FollowTraces,
                      result: RunResult):
     """The run's top view (`plotting.plot_follow`) as a PNG at `path`."""
-    landings = tracking.landings(result.references)
+    landings = walk_metrics.landings(result.references)
     return plot_follow(path, f"{scenario.trajectory}, TALOS as subject {scenario.robot_side}: "
                              f"grip gap {report['grip_gap_rmse_m']:.2f} m RMSE",
                        traces.table, traces.partner, traces.grip, traces.kinematics.com,

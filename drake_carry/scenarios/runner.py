@@ -12,9 +12,8 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import Context, EventStatus
 from tqdm import tqdm
 
-from drake_carry import replay, tracking
-from drake_carry.scenarios import LOG_PERIOD, Simulation, WalkScenario
-from drake_carry.systems.walking_pattern_generator import WalkingPatternGenerator
+from drake_carry.scenarios.wiring import Simulation
+from drake_carry.viz import replay
 
 FALL_DROP_M = 0.3  # a pelvis this much below its start height has fallen
 PROGRESS_STEP_S = 0.1  # simulated time between progress bar updates
@@ -151,40 +150,7 @@ def write_replay(sim: Simulation, result: RunResult, path: str | os.PathLike,
     return replay.write_replay(sim.meshcat, path, camera, target)
 
 
-def _nmpc_ms_median(generator) -> float | None:
-    """Median CPU time of the NMPC iterations (None for the stand-in walker)."""
-    if not isinstance(generator, WalkingPatternGenerator):
-        return None
-    return float(np.median(generator.planner.cpu_times) * 1e3)
 
 
-def walking_metrics(sim: Simulation, result: RunResult, kin: tracking.Kinematics) -> dict:
-    """Fall, distance, speeds, CoM tracking, landing error and timings of a simulated walk."""
-    steps = tracking.landings(result.references)
-    settle = int(sim.double_support_s / 2 / LOG_PERIOD)
-    landing = tracking.landing_errors(kin.soles, steps, settle)
-    distance = tracking.travelled_distance(kin.soles, steps, settle)
-    stepping = tracking.stepping_time(result.references, LOG_PERIOD)
-    return {
-        "fell": result.fell,
-        "distance_m": distance,
-        "mean_speed_mps": distance / stepping if stepping > 0 else 0.0,
-        "sustained_speed_mps": tracking.sustained_speed(kin.com, LOG_PERIOD),
-        "com_tracking_rmse_m": tracking.com_rmse(kin.com, result.references),
-        "foot_landing_error_max_m": float(landing.max()) if len(landing) else 0.0,
-        "qp_failures": result.qp_failures,
-        "realtime_factor": result.realtime_factor,
-        "nmpc_ms_median": _nmpc_ms_median(sim.generator),
-        "wbc_ms_median": result.wbc_ms_median,
-        "steps": len(steps),
-        "duration_s": result.duration_s,
-    }
 
 
-def walk_report(scenario: WalkScenario, sim: Simulation, result: RunResult,
-                kin: tracking.Kinematics | None = None) -> dict:
-    """The `walk` command's metrics of a finished walk (see `walking_metrics`).
-    `kin`: the logged states' kinematics, if already computed."""
-    kin = tracking.kinematics(result.state) if kin is None else kin
-    return {"path": scenario.path, "speed_mps": scenario.speed_mps,
-            "generator": scenario.generator, **walking_metrics(sim, result, kin)}

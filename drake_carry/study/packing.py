@@ -1,7 +1,7 @@
 """Packing a dataset folder in the public layout into the compact copy the package ships.
 
 The copy is one zip archive (LZMA) of the files the loader reads, in the public layout
-and under the same names, so that `drake_carry.data` reads it with the code that reads
+and under the same names, so that `drake_carry.study.data` reads it with the code that reads
 a folder. Numbers are rounded on the way: JSON floats to `DECIMALS` decimals (1e-8 m
 or rad at most off), the `*_wrt_table.dat` rows to `DAT_DIGITS` significant digits. Pair
 keys of the `time_and_vel_*.json` files become `pair_01`, `pair_02`, ... in sorted order
@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_carry.data import DURATION_FILES, MEAN_FILE_PATTERN, Dataset
+from drake_carry.study.data import DURATION_FILES, MEAN_FILE_PATTERN, Dataset
 from drake_carry.files import atomic_write
 
 DECIMALS = 8

@@ -23,20 +23,20 @@ from pydrake.multibody.tree import ModelInstanceIndex
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import ConstantVectorSource
 
-from drake_carry import tracking
-from drake_carry.data import Dataset, MeanTrajectory
+from drake_carry.scenarios import walk_metrics
+from drake_carry.study.data import N_SAMPLES, Dataset, MeanTrajectory
 from drake_carry.errors import BadInput
-from drake_carry.following import ReplayedRole, add_predictor_lead, moved_rigidly
-from drake_carry.metrics import wrap_angle
-from drake_carry.robots import (TABLE_LENGTH_M, TABLE_MASS_KG, GraspCompliance, HandAttachment,
-                                add_compliant_grasps, add_table, build_control_plant,
-                                load_model_config)
-from drake_carry.plotting import plot_carry
-from drake_carry.runs import RunResult, walking_metrics
-from drake_carry.scenarios import (Simulation, build_simulation, initial_feet_and_com, log_port,
-                                   robot_walking_config)
+from drake_carry.scenarios.replayed_role import ReplayedRole, add_predictor_lead, moved_rigidly
+from drake_carry.geometry import GRAVITY, wrap_angle, yaw_of
+from drake_carry.robot.table import (TABLE_LENGTH_M, TABLE_MASS_KG, GraspCompliance,
+                                     HandAttachment, add_compliant_grasps, add_table)
+from drake_carry.robot.talos import build_control_plant, load_model_config
+from drake_carry.viz.plots import plot_carry
+from drake_carry.scenarios.runner import RunResult
+from drake_carry.scenarios.walk_metrics import walking_metrics
+from drake_carry.scenarios.wiring import (Simulation, build_simulation, initial_feet_and_com, log_port, robot_walking_config)
 from drake_carry.systems.force_admittance import AdmittanceGains, ForceAdmittance
-from drake_carry.systems.human_partner import GRAVITY, HumanPartner, PartnerGains
+from drake_carry.systems.human_partner import HumanPartner, PartnerGains
 from drake_carry.systems.robot_path_adapter import RobotPathAdapter
 from drake_carry.systems.table_pose_sensor import TablePoseSensor
 from drake_carry.systems.table_predictor import TablePredictor
@@ -47,7 +47,7 @@ from drake_carry.table_model.generation import TrajectoryGenerator
 from drake_carry.table_model.weights import CostWeights, load_weights
 from drake_carry.walking.reference_paths import relative_pose
 
-REPLAY_SAMPLES = 500  # as the dataset's time-normalised trajectories
+REPLAY_SAMPLES = N_SAMPLES  # as the dataset's time-normalised trajectories
 
 
 @dataclasses.dataclass
@@ -91,8 +91,7 @@ class Grasp:
     @property
     def planar(self) -> np.ndarray:
         """(x, y, theta) of the table at the start."""
-        R = self.X_WT.rotation().matrix()
-        return np.array([*self.X_WT.translation()[:2], math.atan2(R[1, 0], R[0, 0])])
+        return np.array([*self.X_WT.translation()[:2], yaw_of(self.X_WT.rotation())])
 
 
 def grasp(robot_side: int) -> Grasp:
@@ -198,7 +197,7 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
     config = robot_walking_config(scenario.walking_config)
     generator = WalkingPatternGenerator(config)
     duration = float(replay_trajectory.t[-1]) + scenario.settle_s
-    sim = build_simulation(generator, duration, config.double_support_s, None, html, False,
+    sim = build_simulation(generator, duration, config.double_support_s, html, False,
                            feed, add_models=add_models)
     return sim, replay_trajectory, hold
 
@@ -220,7 +219,7 @@ def carry_report(scenario: CarryScenario, sim: Simulation, result: RunResult,
     on_hands = hand_forces(result).sum(axis=0)  # (xyz, t), both hands
     return {
         "trajectory": replay_trajectory.name, "robot_side": scenario.robot_side,
-        **walking_metrics(sim, result, tracking.kinematics(result.state)),
+        **walking_metrics(sim, result, walk_metrics.kinematics(result.state)),
         "table_goal_error_m": float(np.linalg.norm(table[:2, -1] - goal[:2])),
         "table_goal_error_rad": abs(float(wrap_angle(table[2, -1] - goal[2]))),
         "table_height_mean_m": float(np.mean(result.references["human_grip"][2])),

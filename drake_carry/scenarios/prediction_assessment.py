@@ -26,8 +26,8 @@ import numpy as np
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
-from drake_carry.data import MeanTrajectory
-from drake_carry.metrics import d_theta, d_xy, d_xy_time, travel_overlap
+from drake_carry.study.data import MeanTrajectory
+from drake_carry.study.distances import d_theta, d_xy, d_xy_time, travel_overlap
 from drake_carry.systems.prediction_recorder import PredictionRecord, PredictionRecorder
 from drake_carry.systems.table_predictor import PredictorStatus, TablePredictor
 from drake_carry.systems.trajectory_replay import TrajectoryReplay

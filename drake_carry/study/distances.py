@@ -10,14 +10,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
+from drake_carry.geometry import wrap_angle
 from scipy.interpolate import CubicSpline
 
 N_POINTS = 500
-
-
-def wrap_angle(angle: np.ndarray | float) -> np.ndarray | float:
-    """Map angles to [-pi, pi)."""
-    return (np.asarray(angle) + np.pi) % (2.0 * np.pi) - np.pi
 
 
 def resample_by_time(samples: np.ndarray, n_points: int = N_POINTS) -> np.ndarray:

@@ -1,0 +1,1 @@
+"""TALOS from example-robot-data and the table as Drake bodies; meshes for the replays."""

@@ -1,0 +1,86 @@
+"""What `follow` and `carry` share: the replayed carriage and the subject whose place
+TALOS takes (`ReplayedRole`), the trajectory moved to TALOS, and the predictor lead
+(table poses -> TablePredictor -> PredictedPathReference -> RobotPathAdapter -> the
+walking pattern generator's reference)."""
+
+import dataclasses
+import math
+
+import numpy as np
+from pydrake.systems.framework import DiagramBuilder, LeafSystem
+
+from drake_carry.errors import BadInput
+from drake_carry.geometry import wrap_angle
+from drake_carry.study.data import MeanTrajectory
+from drake_carry.systems.predicted_path_reference import PredictedPathReference
+from drake_carry.systems.robot_path_adapter import RobotPathAdapter
+from drake_carry.systems.table_predictor import TablePredictor
+from drake_carry.table_model.prediction import PredictionSettings
+from drake_carry.walking.reference_paths import planar_transform, relative_pose
+
+
+@dataclasses.dataclass
+class ReplayedRole:
+    """A replayed carriage, the subject whose place TALOS takes, its predictor and
+    walking timing (shared by `follow` and `carry`)."""
+
+    trajectory: str = "d2_p7_jaune_1"
+    robot_side: int = 1        # the subject (1 or 2) whose place the robot takes
+    n0: int = 50               # measured table poses the predictor fits
+    n_oc: int = 150            # nodes in all: n_oc - n0 predicted, one per sample
+    weights: str = "paper"
+    walking_config: str = "carry"
+    settle_s: float = 2.0      # simulated after the replay has ended
+
+    def validate(self):
+        """Raise `BadInput` on settings the scenario cannot run with; returns self."""
+        if self.robot_side not in (1, 2):
+            raise BadInput(f"robot side must be 1 or 2, got {self.robot_side}")
+        if not 2 <= self.n0 < self.n_oc:
+            raise BadInput(f"need 2 <= N0 < N_OC, got N0={self.n0}, N_OC={self.n_oc}")
+        if not (math.isfinite(self.settle_s) and self.settle_s >= 0):
+            raise BadInput(f"settle time must be >= 0 s, got {self.settle_s}")
+        return self
+
+    def prediction_settings(self, trajectory: MeanTrajectory) -> PredictionSettings:
+        """One predictor node per sample of the replayed trajectory."""
+        return PredictionSettings(n0=self.n0, n_oc=self.n_oc, step=trajectory.dt)
+
+
+def grip_offset(trajectory: MeanTrajectory, side: int) -> tuple[float, float, float]:
+    """The subject's pose (forward, left, yaw) in the table frame at the start."""
+    forward, left, yaw = relative_pose(getattr(trajectory, f"subject{side}")[0],
+                                       trajectory.table[0])
+    return float(forward), float(left), float(wrap_angle(yaw))
+
+
+def moved_rigidly(trajectory: MeanTrajectory, anchor, target) -> MeanTrajectory:
+    """The trajectory (table and subjects) moved rigidly in the plane so that the pose
+    `anchor` (x, y, theta) lands on `target`."""
+    def move(poses: np.ndarray) -> np.ndarray:
+        return planar_transform(np.array([relative_pose(p, anchor) for p in poses]), target)
+
+    return dataclasses.replace(trajectory, table=move(trajectory.table),
+                               subject1=move(trajectory.subject1),
+                               subject2=move(trajectory.subject2))
+
+
+def moved_to_robot(trajectory: MeanTrajectory, side: int, stance) -> MeanTrajectory:
+    """The trajectory moved rigidly so that subject `side` starts at `stance` (x, y, yaw)."""
+    return moved_rigidly(trajectory, getattr(trajectory, f"subject{side}")[0], stance)
+
+
+def add_predictor_lead(builder: DiagramBuilder, table_pose_port, generator: LeafSystem,
+                       predictor: TablePredictor, adapter: RobotPathAdapter) -> TablePredictor:
+    """Wire table poses -> `predictor` -> PredictedPathReference -> `adapter` -> the
+    generator's `reference_path`; returns the predictor (added to `builder`)."""
+    builder.AddSystem(predictor)
+    to_reference = builder.AddSystem(PredictedPathReference(predictor.n_points))
+    builder.AddSystem(adapter)
+    builder.Connect(table_pose_port, predictor.GetInputPort("table_pose"))
+    builder.Connect(predictor.GetOutputPort("predicted_path"),
+                    to_reference.GetInputPort("predicted_path"))
+    builder.Connect(to_reference.GetOutputPort("table_path"), adapter.GetInputPort("table_path"))
+    builder.Connect(adapter.GetOutputPort("reference_path"),
+                    generator.GetInputPort("reference_path"))
+    return predictor

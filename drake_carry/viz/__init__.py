@@ -1,0 +1,1 @@
+"""Figures (matplotlib) and Meshcat HTML replays."""
