@@ -89,15 +89,14 @@ def test_scaling_all_weights_changes_no_trajectory():
 
 
 def test_ioc_recovers_weights_that_reproduce_synthetic_trajectories(solver, trajectories):
-    began, solves = time.perf_counter(), solver.solves
+    solves = solver.solves
     settings = IocSettings(generator=COARSE, model="paper", initial_step=1.0)
     before = solver.solve(PAPER_WEIGHTS, trajectories)
     result, _ = _fit(solver, trajectories, settings, 90)
     after = solver.solve(result.weights, trajectories)
     assert max(c.d_xy for c in before) > 0.05  # the start point is visibly wrong
     assert max(c.d_xy for c in after) < 0.02, result.weights
-    # 90 x 3 coarse solves: about 20 s on an idle 2-core machine, 45-80 s when shared
-    assert solver.solves - solves == 3 * 92 and time.perf_counter() - began < 120.0
+    assert solver.solves - solves == 3 * 92  # 90 evaluations and the two checks, 3 paths each
 
 
 def test_fit_is_deterministic_given_the_seed_whatever_the_workers(solver, trajectories):

@@ -25,18 +25,17 @@ import argparse
 import time
 from pathlib import Path
 
-import numpy as np
 
 from drake_carry.commands.common import add_data_argument, dataset
 from drake_carry.errors import BadInput, CommandFailed
-from drake_carry.files import atomic_write
-from drake_carry.viz.plots import plot_paths
-from drake_carry.table_model.comparison import Comparison, summarise
 from drake_carry.table_model.generation import GeneratorSettings
-from drake_carry.table_model.ioc import (CRITERIA, METHODS, MODELS, FoldResult, IocSettings,
+from drake_carry.table_model.ioc import (CRITERIA, METHODS, MODELS, IocSettings,
                                          cross_validate, fit, run_config)
 from drake_carry.table_model.ioc_evaluation import InnerSolver, default_workers
+from drake_carry.report.ioc_fit import write_fit_report
 from drake_carry.table_model.ioc_log import EvaluationLog
+from drake_carry.table_model.ioc_summary import (comparison_means, comparison_rows,
+                                                 cross_validation_summary)
 from drake_carry.table_model.weights import (PAPER_WEIGHTS, WEIGHT_NAMES, CostWeights,
                                              load_weights)
 
@@ -87,36 +86,6 @@ def _settings(args: argparse.Namespace) -> IocSettings:
                        generator=GeneratorSettings(n_intervals=args.n_intervals))
 
 
-def _means(comparisons: list[Comparison]) -> dict:
-    summary = summarise(comparisons)
-    keys = ("d_xy_mean", "d_theta_mean", "d_xy_time_mean", "duration_error_mean",
-            "duration_abs_error_max")
-    means = {key: summary[key] for key in keys}
-    means["duration_abs_error_mean"] = float(np.mean([abs(c.duration_error)
-                                                      for c in comparisons]))
-    means["failures"] = sum(not c.generated.success for c in comparisons)
-    return means
-
-
-def _rows(paper: list[Comparison], fitted: list[Comparison]) -> list[dict]:
-    rows = []
-    for before, after in zip(paper, fitted):
-        row = {"trajectory": after.measured.name, "human_duration_s": after.measured.duration_s}
-        for label, c in (("paper", before), ("fitted", after)):
-            row.update({f"d_xy_{label}": c.d_xy, f"d_theta_{label}": c.d_theta,
-                        f"d_xy_time_{label}": c.d_xy_time,
-                        f"duration_s_{label}": c.generated.duration_s,
-                        f"duration_error_{label}": c.duration_error,
-                        f"success_{label}": c.generated.success})
-        rows.append(row)
-    return rows
-
-
-def _fold_row(result: FoldResult) -> dict:
-    return {"goal": result.goal, **result.fit.weights.as_dict(), **_means(result.left_out),
-            "evaluations": result.fit.evaluations}
-
-
 def format_report(report: dict, fitted: CostWeights) -> str:
     lines = [f"{'weight':<16}{'paper (Eq. 5)':>15}{'fitted':>13}"]
     for name, before, after in zip(WEIGHT_NAMES, PAPER_WEIGHTS.values, fitted.values):
@@ -156,20 +125,6 @@ def format_report(report: dict, fitted: CostWeights) -> str:
     return "\n".join(lines)
 
 
-def _write_report(folder: Path, text: str, paper: list[Comparison],
-                  fitted: list[Comparison]) -> None:
-    for before, after in zip(paper, fitted):
-        name = after.measured.name
-        plot_paths(folder / f"{name}.png",
-                   f"{name}: d_xy {before.d_xy:.3f} -> {after.d_xy:.3f} m, "
-                   f"d_theta {before.d_theta:.3f} -> {after.d_theta:.3f} rad",
-                   after.measured.table,
-                   {"OC, paper weights": before.generated.poses,
-                    "OC, fitted weights": after.generated.poses})
-    with atomic_write(folder / "report.txt") as stream:
-        stream.write(text + "\n")
-
-
 def run(args: argparse.Namespace) -> tuple[dict, str]:
     began = time.perf_counter()
     settings = _settings(args)
@@ -183,27 +138,24 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
         paper = solver.solve(PAPER_WEIGHTS, trajectories)
         folds = (cross_validate(trajectories, settings, solver, log, args.max_evals, progress)
                  if args.cv else [])
-    report: dict = {**result.weights.as_dict(), **_means(fitted),
+    report: dict = {**result.weights.as_dict(), **comparison_means(fitted),
                     "criterion": settings.criterion, "criterion_value": result.criterion,
                     "evaluations": result.evaluations,
                     "new_evaluations": result.new_evaluations,
                     "inner_solves": solver.solves,
                     "inner_iterations": result.inner_iterations,
                     "failures": result.failures + sum(f.fit.failures for f in folds),
-                    "workers": args.workers, "paper": _means(paper),
-                    "rows": _rows(paper, fitted)}
+                    "workers": args.workers, "paper": comparison_means(paper),
+                    "rows": comparison_rows(paper, fitted)}
     if folds:
-        rows = [_fold_row(f) for f in folds]
-        report["cv"] = {"folds": rows, **{key: float(np.mean([r[key] for r in rows])) for key in
-                                          ("d_xy_mean", "d_theta_mean", "d_xy_time_mean",
-                                           "duration_abs_error_mean")}}
+        report["cv"] = cross_validation_summary(folds)
     report["wall_s"] = time.perf_counter() - began
     text = format_report(report, result.weights)
     if args.weights_out:
         result.weights.save(args.weights_out)
         report["weights_out"] = args.weights_out
     if args.report:
-        _write_report(Path(args.report), text, paper, fitted)
+        write_fit_report(Path(args.report), text, paper, fitted)
         report["report"] = args.report
     failed = [c.measured.name for c in fitted if not c.generated.success]
     if failed:

@@ -1,0 +1,52 @@
+"""Summaries of an IOC run: the fitted and the paper's weights compared on every
+trajectory, and the cross-validation folds."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from drake_carry.table_model.comparison import Comparison, summarise
+from drake_carry.table_model.ioc import FoldResult
+
+
+def comparison_means(comparisons: list[Comparison]) -> dict:
+    """Mean distances and duration errors of generated against measured paths, and the
+    number of failed generations."""
+    summary = summarise(comparisons)
+    keys = ("d_xy_mean", "d_theta_mean", "d_xy_time_mean", "duration_error_mean",
+            "duration_abs_error_max")
+    means = {key: summary[key] for key in keys}
+    means["duration_abs_error_mean"] = float(np.mean([abs(c.duration_error)
+                                                      for c in comparisons]))
+    means["failures"] = sum(not c.generated.success for c in comparisons)
+    return means
+
+
+def comparison_rows(paper: list[Comparison], fitted: list[Comparison]) -> list[dict]:
+    """One row per trajectory: distances and durations with the paper's and the fitted
+    weights side by side."""
+    rows = []
+    for before, after in zip(paper, fitted):
+        row = {"trajectory": after.measured.name, "human_duration_s": after.measured.duration_s}
+        for label, c in (("paper", before), ("fitted", after)):
+            row.update({f"d_xy_{label}": c.d_xy, f"d_theta_{label}": c.d_theta,
+                        f"d_xy_time_{label}": c.d_xy_time,
+                        f"duration_s_{label}": c.generated.duration_s,
+                        f"duration_error_{label}": c.duration_error,
+                        f"success_{label}": c.generated.success})
+        rows.append(row)
+    return rows
+
+
+def fold_row(result: FoldResult) -> dict:
+    """A cross-validation fold: the left-out goal, its weights and their means on it."""
+    return {"goal": result.goal, **result.fit.weights.as_dict(),
+            **comparison_means(result.left_out),
+            "evaluations": result.fit.evaluations}
+
+
+def cross_validation_summary(folds: list[FoldResult]) -> dict:
+    """Every fold's row and the means over the folds."""
+    rows = [fold_row(f) for f in folds]
+    keys = ("d_xy_mean", "d_theta_mean", "d_xy_time_mean", "duration_abs_error_mean")
+    return {"folds": rows, **{key: float(np.mean([r[key] for r in rows])) for key in keys}}
