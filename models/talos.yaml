@@ -21,7 +21,6 @@ controller:
   # Linearised friction cone used by the QP (inner pyramid of the simulated one).
   friction: 0.7
   min_normal_force: 1.0
-  contact_gain: 0.0
   contact_damping: 20.0
   max_joint_acceleration: 200.0
   regularization: 1.0e-6

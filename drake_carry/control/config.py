@@ -21,7 +21,6 @@ class ControllerConfig:
 
     friction: float = 0.7
     min_normal_force: float = 1.0
-    contact_gain: float = 0.0
     contact_damping: float = 20.0
     max_joint_acceleration: float = 200.0
     regularization: float = 1e-6

@@ -85,7 +85,7 @@ def record_predictions(trajectory: MeanTrajectory, settings: PredictionSettings,
     simulator = Simulator(diagram)
     simulator.Initialize()
     simulator.AdvanceTo(trajectory.duration_s)
-    return list(recorder.records)
+    return recorder.records(simulator.get_context())
 
 
 def fresh_predictions(records: list[PredictionRecord]) -> list[PredictionRecord]:

@@ -11,6 +11,7 @@ from pydrake.systems.framework import DiagramBuilder, LeafSystem
 
 from drake_carry.errors import BadInput
 from drake_carry.geometry import wrap_angle
+from drake_carry.scenarios.prediction_assessment import settings_for
 from drake_carry.study.data import MeanTrajectory
 from drake_carry.systems.predicted_path_reference import PredictedPathReference
 from drake_carry.systems.robot_path_adapter import RobotPathAdapter
@@ -44,7 +45,7 @@ class ReplayedRole:
 
     def prediction_settings(self, trajectory: MeanTrajectory) -> PredictionSettings:
         """One predictor node per sample of the replayed trajectory."""
-        return PredictionSettings(n0=self.n0, n_oc=self.n_oc, step=trajectory.dt)
+        return settings_for(trajectory, self.n0, self.n_oc)
 
 
 def grip_offset(trajectory: MeanTrajectory, side: int) -> tuple[float, float, float]:

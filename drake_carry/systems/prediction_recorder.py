@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import Context, LeafSystem
+from pydrake.systems.framework import Context, LeafSystem, State
 
 from drake_carry.systems.table_predictor import STATUS_SIZE, empty_path
 from drake_carry.table_model.prediction import PredictedPath
@@ -22,25 +22,28 @@ class PredictionRecord:
 
 
 class PredictionRecorder(LeafSystem):
-    """Inputs `predicted_path` (abstract) and `status`; logs them every `period`.
+    """Inputs `predicted_path` (abstract) and `status`; records them every `period` into
+    its abstract state (a tuple of `PredictionRecord`), read back with `records(context)`.
 
     The offset (half a period by default) makes it read each update of a predictor with
-    the same period after that update. Like `VectorLogSink`'s per-system log, the
-    records are kept on the system (`records`); `clear()` empties them.
+    the same period after that update.
     """
 
     def __init__(self, period: float, offset: float | None = None) -> None:
         super().__init__()
-        self.records: list[PredictionRecord] = []
         self.DeclareAbstractInputPort("predicted_path", AbstractValue.Make(empty_path()))
         self.DeclareVectorInputPort("status", STATUS_SIZE)
-        self.DeclarePeriodicPublishEvent(period, 0.5 * period if offset is None else offset,
-                                         self._record)
+        self._records = self.DeclareAbstractState(AbstractValue.Make(()))
+        self.DeclarePeriodicUnrestrictedUpdateEvent(
+            period, 0.5 * period if offset is None else offset, self._record)
 
-    def _record(self, context: Context) -> None:
-        self.records.append(PredictionRecord(
-            t=context.get_time(), path=self.get_input_port(0).Eval(context),
-            status=np.array(self.get_input_port(1).Eval(context))))
+    def _record(self, context: Context, state: State) -> None:
+        record = PredictionRecord(t=context.get_time(), path=self.get_input_port(0).Eval(context),
+                                  status=np.array(self.get_input_port(1).Eval(context)))
+        records = context.get_abstract_state(self._records).get_value()
+        state.get_mutable_abstract_state(self._records).set_value(records + (record,))
 
-    def clear(self) -> None:
-        self.records.clear()
+    def records(self, root_context: Context) -> list[PredictionRecord]:
+        """Every record so far, oldest first, in the Diagram's context `root_context`."""
+        context = self.GetMyContextFromRoot(root_context)
+        return list(context.get_abstract_state(self._records).get_value())
