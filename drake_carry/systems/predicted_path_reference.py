@@ -18,7 +18,7 @@ class PredictedPathReference(LeafSystem):
 
     def __init__(self, n_points: int) -> None:
         super().__init__()
-        model = ReferencePath.from_samples([0.0, HOLD_S], np.zeros((2, 3)))
+        model = ReferencePath.holding(np.zeros(3), duration_s=HOLD_S)
         self._predicted = self.DeclareAbstractInputPort(
             "predicted_path", AbstractValue.Make(empty_path(n_points)))
         self.DeclareAbstractOutputPort("table_path", lambda: AbstractValue.Make(model),
@@ -26,7 +26,7 @@ class PredictedPathReference(LeafSystem):
 
     def _calc(self, context, output: AbstractValue) -> None:
         path = self._predicted.Eval(context)
-        t, poses = np.asarray(path.t, float), np.asarray(path.poses, float)
-        if len(t) < 2:
-            t, poses = np.array([t[0], t[0] + HOLD_S]), np.vstack([poses[:1], poses[:1]])
-        output.set_value(ReferencePath.from_samples(t, poses))
+        if len(path.t) < 2:
+            output.set_value(ReferencePath.holding(path.poses[0], path.t[0], HOLD_S))
+        else:
+            output.set_value(ReferencePath.from_samples(path.t, path.poses))

@@ -41,7 +41,7 @@ class RobotPathAdapter(LeafSystem):
             raise ValueError(f"offset must be 3 finite numbers, got {offset}")
         self._offset = tuple(float(v) for v in offset)
         self._turn_radius = turn_radius_m
-        model = ReferencePath.from_samples([0.0, 1.0], np.zeros((2, 3)))
+        model = ReferencePath.holding(np.zeros(3))
         self._table_path = self.DeclareAbstractInputPort("table_path", AbstractValue.Make(model))
         self._speed = self.DeclareVectorInputPort("table_speed", 1)
         self._lead = self.DeclareVectorInputPort("lead_velocity", 2)
@@ -56,12 +56,10 @@ class RobotPathAdapter(LeafSystem):
         if lead is not None:
             poses = poses.copy()
             poses[:, :2] += np.outer(times - t, lead)
+        if (speed is None and len(times) < 2) or (speed is not None and speed < _STILL_MPS):
+            return ReferencePath.holding(poses[0], t)
         if speed is None:
-            if len(times) < 2:
-                times, poses = np.array([t, t + 1.0]), np.vstack([poses[:1], poses[:1]])
             return ReferencePath.from_samples(times, poses)
-        if speed < _STILL_MPS:
-            return ReferencePath.from_samples([t, t + 1.0], np.vstack([poses[:1], poses[:1]]))
         return retime_at_speed((times, poses), speed, t, self._turn_radius)
 
     def _calc_reference(self, context, output: AbstractValue) -> None:

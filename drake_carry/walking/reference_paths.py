@@ -42,6 +42,13 @@ class ReferencePath:
             return cls(PiecewisePolynomial.FirstOrderHold(t, poses.T))
         return cls(PiecewisePolynomial.CubicShapePreserving(t, poses.T, True))
 
+    @classmethod
+    def holding(cls, pose, t: float = 0.0, duration_s: float = 1.0) -> "ReferencePath":
+        """One pose (x, y, theta) held from time `t` for `duration_s` (then, as any path,
+        after its end)."""
+        pose = np.asarray(pose, dtype=float).reshape(1, 3)
+        return cls.from_samples([t, t + duration_s], np.vstack([pose, pose]))
+
     @property
     def start_time(self) -> float:
         return self.trajectory.start_time()
