@@ -75,9 +75,9 @@ def main(argv: list[str] | None = None) -> None:
     for label, contact in (("double support", (True, True)), ("single support", (True, False))):
         ref = core.standing_references(contact, swing_lift_m=0.03)
         q, v = core.default_posture, np.zeros(core.model.nv)
-        tick_ms, tick_p95 = _median_ms(lambda: core.step(q, v, ref))
+        tick_ms, tick_p95 = _median_ms(lambda q=q, v=v, ref=ref: core.step(q, v, ref))
         H, c, A, upper, lower, sense = _captured_qp(core, ref)
-        daqp_ms, _ = _median_ms(lambda: daqp.solve(H, c, A, upper, lower, sense))
+        daqp_ms, _ = _median_ms(lambda qp=(H, c, A, upper, lower, sense): daqp.solve(*qp))
         osqp_ms, _ = _median_ms(_osqp_tick(H, c, A, upper, lower), n=100)
         rows.append((label, tick_ms, tick_p95, daqp_ms, osqp_ms, H.shape[0], A.shape[0]))
     print(f"{'case':<16} {'tick_median_ms':>15} {'tick_p95_ms':>12} {'daqp_solve_ms':>14} {'osqp_mp_solve_ms':>17} {'variables':>10} {'rows':>5}")

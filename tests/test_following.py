@@ -16,6 +16,10 @@ from drake_carry.table_model.prediction import PredictedPath, PredictionSettings
 from drake_carry.walking.reference_paths import planar_transform, relative_pose
 
 
+
+def path_length(poses: np.ndarray) -> float:
+    return float(np.linalg.norm(np.diff(poses[:, :2], axis=0), axis=1).sum())
+
 def test_relative_pose_inverts_planar_transform():
     frame = (1.0, -2.0, 0.7)
     poses = np.array([[0.3, 0.4, 0.1], [-1.0, 2.0, -3.0]])
@@ -34,8 +38,7 @@ def test_the_moved_trajectory_starts_the_subject_at_the_stance(study_data):
         assert getattr(moved, f"subject{side}")[0] == pytest.approx(stance, abs=1e-12)
         # a rigid move: the grip in the table frame and the path lengths are unchanged
         assert grip_offset(moved, side) == pytest.approx(grip_offset(measured, side))
-        length = lambda p: np.linalg.norm(np.diff(p[:, :2], axis=0), axis=1).sum()
-        assert length(moved.table) == pytest.approx(length(measured.table))
+        assert path_length(moved.table) == pytest.approx(path_length(measured.table))
     forward, _, yaw = grip_offset(measured, 1)
     assert forward > 0.5 and abs(abs(yaw) - math.pi) < 0.5  # in front, facing the table
 

@@ -68,4 +68,5 @@ def test_stl_to_obj_round_trip(tmp_path):
     np.testing.assert_allclose(vertices[faces], triangles)
     write_obj(tmp_path / "square.obj", vertices, faces)
     lines = (tmp_path / "square.obj").read_text().splitlines()
-    assert sum(l.startswith("v ") for l in lines) == 4 and sum(l.startswith("f ") for l in lines) == 2
+    assert sum(line.startswith("v ") for line in lines) == 4
+    assert sum(line.startswith("f ") for line in lines) == 2

@@ -227,7 +227,7 @@ class Dataset:
             name = filename.removesuffix("_mean.json")
             path = self.source.where(filename)
             root = _field(_read_json(self.source, filename), "Trajectoires_Moyennes", path, "")
-            for entity_key, entity in ENTITIES.items():
+            for entity_key in ENTITIES:
                 leaders = _field(root, entity_key, path, "'Trajectoires_Moyennes'")
                 for leader_key, orientations in leaders.items():
                     if leader_key not in LEADERS:

@@ -51,7 +51,7 @@ def _pair_names(folder: Path) -> dict[str, str]:
 def packed_files(folder: str | os.PathLike) -> dict[str, bytes]:
     """The archive's entries (name -> content) for a folder in the public layout."""
     folder = Path(folder)
-    Dataset(folder).frame  # reject a malformed folder before packing it (BadInput)
+    _ = Dataset(folder).frame  # parsed in full: a malformed folder is rejected (BadInput)
     pairs = _pair_names(folder)
     entries = {}
     for path in sorted(folder.iterdir()):
