@@ -10,7 +10,8 @@ from drake_carry.scenarios.carry import CarryScenario, build_carry_diagram, carr
 from drake_carry.errors import BadInput
 from drake_carry.robot.table import TABLE_LENGTH_M, TABLE_MASS_KG, add_table
 from drake_carry.geometry import GRAVITY
-from drake_carry.systems.human_partner import HumanPartner, PartnerGains
+from drake_carry.partner.human import PartnerGains
+from drake_carry.systems.human_partner import HumanPartner
 
 
 def _partner(gains=PartnerGains()):

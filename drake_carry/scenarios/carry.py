@@ -35,8 +35,10 @@ from drake_carry.viz.plots import plot_carry
 from drake_carry.scenarios.runner import RunResult
 from drake_carry.scenarios.walk_metrics import walking_metrics
 from drake_carry.scenarios.wiring import (Simulation, build_simulation, initial_feet_and_com, log_port, robot_walking_config)
-from drake_carry.systems.force_admittance import AdmittanceGains, ForceAdmittance
-from drake_carry.systems.human_partner import HumanPartner, PartnerGains
+from drake_carry.partner.admittance import AdmittanceGains
+from drake_carry.partner.human import PartnerGains
+from drake_carry.systems.force_admittance import ForceAdmittance
+from drake_carry.systems.human_partner import HumanPartner
 from drake_carry.systems.robot_path_adapter import RobotPathAdapter
 from drake_carry.systems.table_pose_sensor import TablePoseSensor
 from drake_carry.systems.table_predictor import TablePredictor

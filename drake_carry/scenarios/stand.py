@@ -11,8 +11,9 @@ from drake_carry.errors import BadInput
 from drake_carry.robot.talos import load_model_config
 from drake_carry.scenarios.walk import make_plan
 from drake_carry.scenarios.wiring import Feed, Simulation, build_simulation
-from drake_carry.systems.fixed_footstep_walker import FixedFootstepWalker, GaitConfig
+from drake_carry.systems.fixed_footstep_walker import FixedFootstepWalker
 from drake_carry.systems.pelvis_push import PelvisPush
+from drake_carry.walking.fixed_footsteps import GaitConfig
 
 
 @dataclasses.dataclass

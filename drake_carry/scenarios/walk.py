@@ -11,10 +11,11 @@ from drake_carry.errors import BadInput
 from drake_carry.scenarios.runner import RunResult
 from drake_carry.scenarios.walk_metrics import Kinematics, kinematics, walking_metrics
 from drake_carry.scenarios.wiring import (Feed, Simulation, build_simulation, initial_feet_and_com, robot_walking_config)
-from drake_carry.systems.fixed_footstep_walker import (PATHS, FixedFootstepWalker, GaitConfig,
-                                                       WalkPlan, gait_for_speed, plan_footsteps)
+from drake_carry.systems.fixed_footstep_walker import FixedFootstepWalker
 from drake_carry.systems.walking_pattern_generator import WalkingPatternGenerator
 from drake_carry.walking import ReferencePath, WalkingConfig, standard_path
+from drake_carry.walking.fixed_footsteps import (PATHS, FixedFootstepPlan, GaitConfig,
+                                                 gait_for_speed, plan_footsteps)
 from drake_carry.walking.planner import MAX_EXTRA_STEPS
 
 
@@ -52,15 +53,15 @@ class WalkScenario:
         return self
 
 
-def make_plan(path: str, distance: float, speed: float, gait: GaitConfig) -> WalkPlan:
+def make_plan(path: str, distance: float, speed: float, gait: GaitConfig) -> FixedFootstepPlan:
     """The stand-in walker's plan from the half-sitting stance."""
     gait = gait_for_speed(gait, path, speed)
     feet_xy, feet_yaw, com = initial_feet_and_com()
     half_width = (feet_xy[0, 1] - feet_xy[1, 1]) / 2
     steps = plan_footsteps(path, distance, speed, half_width, gait)
     origin = feet_xy.mean(axis=0)
-    steps = [dataclasses.replace(s, xy=s.xy + origin) for s in steps]
-    return WalkPlan(feet_xy, feet_yaw, com, steps, gait)
+    steps = [dataclasses.replace(s, x=float(s.x + origin[0]), y=float(s.y + origin[1])) for s in steps]
+    return FixedFootstepPlan(feet_xy, feet_yaw, com, steps, gait)
 
 
 def walk_reference(scenario: WalkScenario, config: WalkingConfig) -> ReferencePath:

@@ -1,8 +1,6 @@
 """`HumanPartner`: a spring-damper human holding the far end of the table."""
 
 
-import dataclasses
-
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
@@ -10,24 +8,9 @@ from pydrake.multibody.math import SpatialForce, SpatialVelocity
 from pydrake.multibody.plant import ExternallyAppliedSpatialForce, MultibodyPlant
 from pydrake.systems.framework import BasicVector, Context, LeafSystem, ValueProducer
 
-from drake_carry.geometry import GRAVITY, wrap_angle, yaw_of
+from drake_carry.geometry import GRAVITY, yaw_of
+from drake_carry.partner.human import PartnerGains, grip_force, yaw_torque
 from drake_carry.systems.body_points import point_motion
-
-
-
-@dataclasses.dataclass
-class PartnerGains:
-    """The simulated human: how stiffly and how hard it leads, and the load it carries."""
-
-    stiffness_n_per_m: float = 150.0   # horizontal pull toward its target grip point
-    damping_n_s_per_m: float = 60.0
-    max_force_n: float = 40.0          # horizontal force limit (a person pulls gently)
-    height_stiffness_n_per_m: float = 2000.0
-    height_damping_n_s_per_m: float = 200.0
-    load_share: float = 0.5            # of the table's weight
-    yaw_stiffness_n_m_per_rad: float = 100.0  # two hands also turn the table
-    yaw_damping_n_m_s_per_rad: float = 30.0
-    max_torque_n_m: float = 30.0
 
 
 class HumanPartner(LeafSystem):
@@ -68,32 +51,18 @@ class HumanPartner(LeafSystem):
                             self._velocities.Eval(context)[self._body], self._p_TG)
 
     def force(self, context: Context) -> np.ndarray:
-        """The force (world) the human applies at the grip point."""
+        """The force (world) the human applies at the grip point: `partner.human.grip_force`."""
         position, velocity = self._grip(context)
-        x, y, theta = self._target.Eval(context)
-        c, s = np.cos(theta), np.sin(theta)
-        goal = np.array([x + c * self._p_TG[0] - s * self._p_TG[1],
-                         y + s * self._p_TG[0] + c * self._p_TG[1]])
-        g = self.gains
-        horizontal = (g.stiffness_n_per_m * (goal - position[:2])
-                      - g.damping_n_s_per_m * velocity[:2])
-        norm = np.linalg.norm(horizontal)
-        if norm > g.max_force_n:
-            horizontal *= g.max_force_n / norm
-        vertical = (g.load_share * self._weight
-                    + g.height_stiffness_n_per_m * (self._height - position[2])
-                    - g.height_damping_n_s_per_m * velocity[2])
-        return np.array([*horizontal, vertical])
+        return grip_force(position, velocity, self._target.Eval(context), self._p_TG,
+                          self._height, self._weight, self.gains)
 
     def torque(self, context: Context) -> float:
         """The yaw torque (N m, about the world z axis) turning the table to the target's
-        heading, saturated."""
+        heading, saturated: `partner.human.yaw_torque`."""
         X_WT = self._poses.Eval(context)[self._body]
         omega = self._velocities.Eval(context)[self._body].rotational()[2]
-        error = wrap_angle(self._target.Eval(context)[2] - yaw_of(X_WT.rotation()))
-        g = self.gains
-        torque = g.yaw_stiffness_n_m_per_rad * error - g.yaw_damping_n_m_s_per_rad * omega
-        return float(np.clip(torque, -g.max_torque_n_m, g.max_torque_n_m))
+        return yaw_torque(yaw_of(X_WT.rotation()), omega, self._target.Eval(context)[2],
+                          self.gains)
 
     def _calc_wrench(self, context: Context, value: AbstractValue) -> None:
         value.set_value(np.append(self.force(context), self.torque(context)))
