@@ -69,3 +69,13 @@ def shared_folder() -> Path:
     if not SHARED_FOLDER.is_dir():
         pytest.skip(f"no shared dataset at {SHARED_FOLDER}")
     return SHARED_FOLDER
+
+
+def assert_drawn_figure(path: Path, min_side_px: int = 200) -> None:
+    """`path` is a PNG of a real figure: big enough, and not one flat colour."""
+    import matplotlib.image
+
+    pixels = matplotlib.image.imread(path)
+    assert min(pixels.shape[:2]) >= min_side_px, pixels.shape
+    rgb = pixels[..., :3].reshape(-1, 3)
+    assert len(np.unique(rgb, axis=0)) > 20  # lines, labels and axes, not a blank canvas

@@ -10,6 +10,7 @@ from drake_carry.cli import main
 from drake_carry.study.data import Dataset
 from drake_carry.systems.prediction_recorder import PredictionRecord
 from drake_carry.table_model.prediction import PredictedPath
+from tests.conftest import assert_drawn_figure
 
 CONTRACT_KEYS = {"n0", "noc", "predictions", "d_xy_mean", "d_xy_std", "d_theta_mean",
                  "d_theta_std", "d_pred_mean", "d_pred_std", "solve_ms_median", "solve_ms_p95"}
@@ -29,7 +30,7 @@ def test_contract_keys_and_plot_on_a_synthetic_folder(synthetic_folder, tmp_path
     # constant-speed prediction passes the end within 16 samples, are not scored
     assert 400 < report["predictions"] <= 484 - 9 + 1 and report["failures"] == 0
     assert report["d_xy_mean"] < 0.02 and report["d_theta_mean"] < 0.01  # a straight line
-    assert (tmp_path / "prediction_d1_p4_gris_1.png").stat().st_size > 0
+    assert_drawn_figure(tmp_path / "prediction_d1_p4_gris_1.png")
 
 
 @pytest.mark.parametrize("n0, noc", [("50", "50"), ("60", "40"), ("1", "10")])

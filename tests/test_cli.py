@@ -5,6 +5,8 @@ from pathlib import Path
 
 import pytest
 
+from tests.conftest import assert_drawn_figure
+
 
 def run_cli(*args: str, env: dict | None = None) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, "-m", "drake_carry.cli", *args],
@@ -70,7 +72,7 @@ def test_compare_on_a_synthetic_folder(synthetic_folder, tmp_path):
     report = last_json(result)
     assert [row["trajectory"] for row in report["rows"]] == ["d1_p4_gris_1"]
     assert report["d_xy_mean"] < 0.05  # a straight 3 m carry: the model goes straight
-    assert (tmp_path / "plots" / "d1_p4_gris_1.png").stat().st_size > 10_000
+    assert_drawn_figure(tmp_path / "plots" / "d1_p4_gris_1.png")
 
 
 def test_the_json_stays_the_last_line_when_stdout_is_a_pipe(tmp_path):

@@ -14,6 +14,7 @@ from drake_carry.systems.predicted_path_reference import PredictedPathReference
 from drake_carry.systems.table_predictor import TablePredictor
 from drake_carry.table_model.prediction import PredictedPath, PredictionSettings
 from drake_carry.walking.reference_paths import planar_transform, relative_pose
+from tests.conftest import assert_drawn_figure
 
 
 
@@ -109,4 +110,4 @@ def test_follow_cli_writes_its_csv_and_plot(study_data, tmp_path):
                  "--plots", str(plots), "--json"]) == 0
     header, *rows = csv.read_text().splitlines()
     assert header.split(",") == list(CSV_COLUMNS) and len(rows) > 8000
-    assert (plots / "follow.png").stat().st_size > 10_000
+    assert_drawn_figure(plots / "follow.png")

@@ -11,7 +11,7 @@ from drake_carry.study.data import Dataset
 from drake_carry.report import ReportContext
 from drake_carry.report.model import section_weights
 from drake_carry.report.prediction import chord_deviation, most_curved
-from tests.conftest import straight_poses, write_durations, write_mean_file
+from tests.conftest import assert_drawn_figure, straight_poses, write_durations, write_mean_file
 
 TABLE_I = "Prediction accuracy (Table I)"
 WALK_PLAN = "Walking plan (Sec. III, Fig. 8)"
@@ -55,7 +55,8 @@ def test_quick_report_on_a_synthetic_folder(tmp_path):
     assert sections["Dynamic walk of the simulated TALOS"] == {"skipped": "quick"}
     for figure in ("model_d1_p4_gris_1.png", "prediction_d1_p4_gris_1.png",
                    "walk_plan_paper.png", "walk_plan_fast.png"):
-        assert (tmp_path / "report" / figure).stat().st_size > 0 and f"({figure})" in page
+        assert_drawn_figure(tmp_path / "report" / figure)
+        assert f"({figure})" in page
 
 
 def test_a_folder_lacking_durations_marks_sections_unavailable(tmp_path):

@@ -30,6 +30,9 @@ def test_recovers_from_a_30_newton_push_on_the_pelvis():
     assert not result.fell
     assert np.max(np.abs(result.pelvis_z - result.pelvis_z[0])) < 0.05
     base_xy = result.state[4:6]
+    push = slice(1000, 1400)  # the push and the 0.2 s after it (1 kHz log)
+    moved = np.abs(base_xy[0, push] - base_xy[0, push.start]).max()
+    assert moved > 0.004  # it was pushed: 8x what it sways standing still (0.7 mm)
     assert np.linalg.norm(base_xy[:, -1] - base_xy[:, 0]) < 0.05  # back over its feet
 
 

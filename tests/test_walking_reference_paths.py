@@ -94,7 +94,9 @@ def test_adapter_feeds_the_walking_pattern_generator():
     context = wpg.GetMyContextFromRoot(simulator.get_context())
     assert list(wpg.GetOutputPort("status").Eval(context)) == [1.0, 0.0]
     com = wpg.GetOutputPort("com_reference").Eval(context)
-    assert -0.9 < com[0] < 0.0  # walking forward from behind the table
+    # from 0.9 m behind the table, forward at about the table's 0.3 m/s since it set off
+    walked = 0.3 * (3.0 - config.initial_double_support_s)
+    assert com[0] + 0.9 == pytest.approx(walked, abs=0.15)
 
 
 def test_turned_toward_travel_limits_and_scales_the_turn():
