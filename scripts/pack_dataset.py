@@ -4,7 +4,7 @@
     python scripts/pack_dataset.py ../shared/data/carriage
     python scripts/pack_dataset.py path/to/pair_during_collaborative_carriage/src/Data/Human
 
-writes drake_carry/resources/carriage/carriage.zip (see drake_carry/data_packing.py).
+writes drake_carry/resources/carriage/carriage.zip (see drake_carry/study/packing.py).
 """
 
 import argparse
