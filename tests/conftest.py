@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from drake_carry.study.data import DATA_ENV_VAR, Dataset
+from drake_carry.study.data import DATA_ENV_VAR, Dataset, MeanTrajectory
 
 SHARED_FOLDER = Path(__file__).resolve().parents[2] / "shared" / "data" / "carriage"
 
@@ -79,3 +79,20 @@ def assert_drawn_figure(path: Path, min_side_px: int = 200) -> None:
     assert min(pixels.shape[:2]) >= min_side_px, pixels.shape
     rgb = pixels[..., :3].reshape(-1, 3)
     assert len(np.unique(rgb, axis=0)) > 20  # lines, labels and axes, not a blank canvas
+
+
+ARC_STEP_S = 0.02  # the sampling of `arc_pose`
+
+
+def arc_pose(k: int) -> np.ndarray:
+    """A table turning at 0.5 rad/s while moving at 0.6 m/s, sample k (every ARC_STEP_S)."""
+    t = k * ARC_STEP_S
+    return np.array([np.sin(0.5 * t) * 1.2, (1 - np.cos(0.5 * t)) * 1.2, 0.5 * t])
+
+
+def synthetic_trajectory(n: int = 120, duration: float = 2.38) -> MeanTrajectory:
+    """`n` samples of `arc_pose` as a mean trajectory, its subjects beside the table."""
+    poses = np.array([arc_pose(k) for k in range(n)])
+    return MeanTrajectory(name="d1_p4_gris_1", leader="all", orientation_group="0",
+                          n_trials=1, table=poses, subject1=poses + [0, 0.9, 0],
+                          subject2=poses - [0, 0.9, 0], duration_s=duration)

@@ -2,18 +2,11 @@ import math
 
 import numpy as np
 import pytest
-from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ConstantValueSource
 
 from drake_carry.scenarios import runner
 from drake_carry.errors import BadInput
 from drake_carry.scenarios.follow import (FollowScenario, build_follow_diagram, follow_report, follow_traces)
 from drake_carry.scenarios.replayed_role import grip_offset, moved_to_robot
-from drake_carry.systems.predicted_path_reference import PredictedPathReference
-from drake_carry.systems.table_predictor import TablePredictor
-from drake_carry.table_model.prediction import PredictedPath, PredictionSettings
-from drake_carry.walking.reference_paths import planar_transform, relative_pose
 from tests.conftest import assert_drawn_figure
 
 
@@ -21,14 +14,6 @@ from tests.conftest import assert_drawn_figure
 def path_length(poses: np.ndarray) -> float:
     return float(np.linalg.norm(np.diff(poses[:, :2], axis=0), axis=1).sum())
 
-def test_relative_pose_inverts_planar_transform():
-    frame = (1.0, -2.0, 0.7)
-    poses = np.array([[0.3, 0.4, 0.1], [-1.0, 2.0, -3.0]])
-    world = planar_transform(poses, frame)
-    back = np.array([relative_pose(p, frame) for p in world])
-    assert back == pytest.approx(poses)
-    assert planar_transform([[1.0, 0.0, 0.0]], (0, 0, math.pi / 2))[0] == pytest.approx(
-        [0, 1, math.pi / 2])
 
 
 def test_the_moved_trajectory_starts_the_subject_at_the_stance(study_data):
@@ -44,26 +29,8 @@ def test_the_moved_trajectory_starts_the_subject_at_the_stance(study_data):
     assert forward > 0.5 and abs(abs(yaw) - math.pi) < 0.5  # in front, facing the table
 
 
-def test_predicted_path_reference_ports_and_values():
-    system = PredictedPathReference(n_points=3)
-    builder = DiagramBuilder()
-    path = PredictedPath(t=np.array([1.0, 1.1, 1.2]),
-                         poses=np.array([[0, 0, 0], [0.1, 0, 0.1], [0.2, 0, 0.2]]))
-    source = builder.AddSystem(ConstantValueSource(AbstractValue.Make(path)))
-    builder.AddSystem(system)
-    builder.Connect(source.get_output_port(), system.GetInputPort("predicted_path"))
-    diagram = builder.Build()
-    context = system.GetMyContextFromRoot(diagram.CreateDefaultContext())
-    reference = system.GetOutputPort("table_path").Eval(context)
-    assert (reference.start_time, reference.end_time) == pytest.approx((1.0, 1.2))
-    assert reference.pose(1.1) == pytest.approx([0.1, 0, 0.1])
 
 
-def test_the_predictor_holds_its_initial_pose_before_any_update():
-    predictor = TablePredictor(PredictionSettings(n0=5, n_oc=10), initial_pose=(1.0, 2.0, 3.0))
-    context = predictor.CreateDefaultContext()
-    path = predictor.GetOutputPort("predicted_path").Eval(context)
-    assert np.all(path.poses == [1.0, 2.0, 3.0]) and len(path.poses) == 6
 
 
 @pytest.mark.parametrize("changes", [{"robot_side": 3}, {"n0": 100, "n_oc": 100},

@@ -105,7 +105,7 @@ def test_the_fig_7_trajectory_is_the_least_straight(tmp_path):
 def test_the_readme_results_table_comes_from_the_shipped_report_run():
     from drake_carry.report.results_table import BEGIN, END, results_block
 
-    repo = Path(__file__).resolve().parents[1]
+    repo = Path(__file__).resolve().parents[2]
     summary = json.loads((repo / "docs" / "results" / "report.json").read_text())
     assert not summary["quick"] and summary["data"] == "embedded"
     readme = (repo / "README.md").read_text()

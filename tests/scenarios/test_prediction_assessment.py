@@ -10,7 +10,11 @@ from drake_carry.cli import main
 from drake_carry.study.data import Dataset
 from drake_carry.systems.prediction_recorder import PredictionRecord
 from drake_carry.table_model.prediction import PredictedPath
-from tests.conftest import assert_drawn_figure
+from drake_carry.scenarios.prediction_assessment import record_predictions
+from drake_carry.systems.table_predictor import PredictorStatus
+from drake_carry.table_model.prediction import PredictionSettings
+from drake_carry.table_model.weights import PAPER_WEIGHTS
+from tests.conftest import assert_drawn_figure, synthetic_trajectory
 
 CONTRACT_KEYS = {"n0", "noc", "predictions", "d_xy_mean", "d_xy_std", "d_theta_mean",
                  "d_theta_std", "d_pred_mean", "d_pred_std", "solve_ms_median", "solve_ms_p95"}
@@ -95,3 +99,15 @@ def test_table_runs_the_three_paper_rows(synthetic_folder, capsys):
     report = json.loads(output.strip().splitlines()[-1])
     assert [(row["n0"], row["noc"]) for row in report["table"]] == list(PAPER_TABLE_I)
     assert "| 50 | 200 |" in output
+
+
+def test_the_replay_diagram_records_one_prediction_per_sample():
+    trajectory = synthetic_trajectory()
+    settings = PredictionSettings(n0=10, n_oc=30, step=trajectory.dt)
+    records = record_predictions(trajectory, settings, PAPER_WEIGHTS)
+    ok = [r for r in records if r.status[0] == PredictorStatus.OK]
+    assert len(records) == 119 and len(ok) == 119 - 9
+    for j, record in enumerate(ok[:5]):  # the prediction made at sample 9 + j
+        assert record.path.t[0] == pytest.approx(trajectory.t[9 + j])
+        np.testing.assert_allclose(record.path.poses[0, :2], trajectory.table[9 + j, :2],
+                                   atol=5e-3)

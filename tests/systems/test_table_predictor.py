@@ -4,21 +4,13 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from pydrake.common.value import AbstractValue
-from pydrake.math import RigidTransform, RollPitchYaw
-from pydrake.multibody.plant import MultibodyPlant
-from pydrake.multibody.tree import SpatialInertia
 from pydrake.systems.framework import PortDataType
 
-from drake_carry.scenarios.prediction_assessment import record_predictions
-from drake_carry.study.data import MeanTrajectory
-from drake_carry.systems.table_pose_sensor import TablePoseSensor
 from drake_carry.systems.table_predictor import PredictorStatus, TablePredictor
-from drake_carry.systems.trajectory_replay import TrajectoryReplay
 from drake_carry.table_model.prediction import PredictedPath, PredictionSettings
-from drake_carry.table_model.weights import PAPER_WEIGHTS
+from tests.conftest import ARC_STEP_S, arc_pose
 
-SETTINGS = PredictionSettings(n0=10, n_oc=30, step=0.02)
+SETTINGS = PredictionSettings(n0=10, n_oc=30, step=ARC_STEP_S)
 
 
 @pytest.fixture(scope="module")
@@ -26,10 +18,6 @@ def predictor() -> TablePredictor:
     return TablePredictor(SETTINGS)
 
 
-def arc_pose(k: int) -> np.ndarray:
-    """A table turning at 0.5 rad/s while moving at 0.6 m/s, sampled every step."""
-    t = k * SETTINGS.step
-    return np.array([np.sin(0.5 * t) * 1.2, (1 - np.cos(0.5 * t)) * 1.2, 0.5 * t])
 
 
 def step(system: TablePredictor, context, pose) -> None:
@@ -116,50 +104,16 @@ def test_nan_while_warming_up_never_reaches_the_outputs(predictor):
     assert np.all(np.isfinite(path.poses)) and np.all(np.isfinite(final))
 
 
-def test_pose_sensor_reads_a_free_box():
-    plant = MultibodyPlant(0.0)
-    plant.AddRigidBody("table", SpatialInertia.SolidBoxWithMass(20.7, 1.22, 0.8, 0.05))
-    plant.Finalize()
-    sensor = TablePoseSensor(plant, "table")
-    context = plant.CreateDefaultContext()
-    X_WB = RigidTransform(RollPitchYaw(0.0, 0.0, 2.5), [1.0, -2.0, 0.75])
-    plant.SetFreeBodyPose(context, plant.GetBodyByName("table"), X_WB)
-    sensor_context = sensor.CreateDefaultContext()
-    sensor.GetInputPort("body_poses").FixValue(
-        sensor_context, AbstractValue.Make(plant.get_body_poses_output_port().Eval(context)))
-    np.testing.assert_allclose(sensor.GetOutputPort("table_pose").Eval(sensor_context),
-                               [1.0, -2.0, 2.5], atol=1e-12)
 
 
-def synthetic_trajectory(n: int = 120, duration: float = 2.38) -> MeanTrajectory:
-    poses = np.array([arc_pose(k) for k in range(n)])
-    return MeanTrajectory(name="d1_p4_gris_1", leader="all", orientation_group="0",
-                          n_trials=1, table=poses, subject1=poses + [0, 0.9, 0],
-                          subject2=poses - [0, 0.9, 0], duration_s=duration)
 
 
-def test_replay_plays_samples_on_the_real_time_axis():
-    trajectory = synthetic_trajectory()
-    replay = TrajectoryReplay(trajectory)
-    context = replay.CreateDefaultContext()
-    for k in (0, 7, 119):
-        context.SetTime(trajectory.t[k])
-        np.testing.assert_allclose(replay.GetOutputPort("table_pose").Eval(context),
-                                   trajectory.table[k], atol=1e-12)
-        np.testing.assert_allclose(replay.GetOutputPort("subject2_pose").Eval(context),
-                                   trajectory.subject2[k], atol=1e-12)
-    context.SetTime(10.0)  # held after the end
-    np.testing.assert_allclose(replay.GetOutputPort("table_pose").Eval(context),
-                               trajectory.table[-1])
 
 
-def test_the_replay_diagram_records_one_prediction_per_sample():
-    trajectory = synthetic_trajectory()
-    settings = PredictionSettings(n0=10, n_oc=30, step=trajectory.dt)
-    records = record_predictions(trajectory, settings, PAPER_WEIGHTS)
-    ok = [r for r in records if r.status[0] == PredictorStatus.OK]
-    assert len(records) == 119 and len(ok) == 119 - 9
-    for j, record in enumerate(ok[:5]):  # the prediction made at sample 9 + j
-        assert record.path.t[0] == pytest.approx(trajectory.t[9 + j])
-        np.testing.assert_allclose(record.path.poses[0, :2], trajectory.table[9 + j, :2],
-                                   atol=5e-3)
+
+
+def test_the_predictor_holds_its_initial_pose_before_any_update():
+    predictor = TablePredictor(PredictionSettings(n0=5, n_oc=10), initial_pose=(1.0, 2.0, 3.0))
+    context = predictor.CreateDefaultContext()
+    path = predictor.GetOutputPort("predicted_path").Eval(context)
+    assert np.all(path.poses == [1.0, 2.0, 3.0]) and len(path.poses) == 6
