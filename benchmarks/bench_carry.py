@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 
 from cli_runs import command_report
+
 from drake_carry.commands import carry
 from drake_carry.study.data import Dataset
 

@@ -10,10 +10,10 @@ import daqp
 import numpy as np
 from pydrake.solvers import MathematicalProgram, OsqpSolver
 
-from drake_carry.robot import talos
-from drake_carry.scenarios import runner
 from drake_carry.control.config import load_controller_config
 from drake_carry.control.controller import References, WholeBodyController
+from drake_carry.robot import talos
+from drake_carry.scenarios import runner
 from drake_carry.scenarios.walk import WalkScenario, build_walk_diagram
 
 TICKS = 400

@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 
 from cli_runs import command_report
+
 from drake_carry.commands import follow
 from drake_carry.study.data import Dataset
 

@@ -12,8 +12,7 @@ import numpy as np
 
 from drake_carry.study.data import Dataset
 from drake_carry.study.distances import path_distances
-from drake_carry.table_model.generation import (GeneratorSettings, TrajectoryGenerator,
-                                                initial_guess)
+from drake_carry.table_model.generation import GeneratorSettings, TrajectoryGenerator, initial_guess
 from drake_carry.table_model.weights import PAPER_WEIGHTS
 
 

@@ -23,8 +23,11 @@ from drake_carry.study.data import Dataset
 from drake_carry.systems.table_predictor import PredictorStatus
 from drake_carry.table_model.dynamics import state_derivative, state_jacobian
 from drake_carry.table_model.generation import control_scale
-from drake_carry.table_model.prediction import (PredictionSettings, guess_from_measurements,
-                                                unwrap_measurements)
+from drake_carry.table_model.prediction import (
+    PredictionSettings,
+    guess_from_measurements,
+    unwrap_measurements,
+)
 from drake_carry.table_model.sqp import Layout
 from drake_carry.table_model.weights import PAPER_WEIGHTS, CostWeights
 

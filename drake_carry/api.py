@@ -8,16 +8,27 @@ from `drake_carry.api` whatever the modules behind it become (see docs/api.md).
     print(carry_report(scenario, sim, result, human_path))
 """
 
-from drake_carry.scenarios.carry import CarryScenario, build_carry_diagram, carry_report
-from drake_carry.study.data import Dataset, MeanTrajectory
-from drake_carry.scenarios.follow import (FollowScenario, build_follow_diagram, follow_report, follow_traces)
 from drake_carry.robot.talos import add_talos_world, build_control_plant, load_model_config
-from drake_carry.scenarios.runner import (RunResult, path_view, result_of, run, start_recording, write_replay)
-from drake_carry.scenarios.walk import walk_report
-from drake_carry.scenarios.wiring import REFERENCE_PORTS, Simulation, robot_walking_config
-from drake_carry.scenarios.stand import StandScenario, build_stand_diagram
-from drake_carry.scenarios.walk import WalkScenario, build_walk_diagram
+from drake_carry.scenarios.carry import CarryScenario, build_carry_diagram, carry_report
+from drake_carry.scenarios.follow import (
+    FollowScenario,
+    build_follow_diagram,
+    follow_report,
+    follow_traces,
+)
+from drake_carry.scenarios.runner import (
+    RunResult,
+    path_view,
+    result_of,
+    run,
+    start_recording,
+    write_replay,
+)
 from drake_carry.scenarios.settings import load_scenario
+from drake_carry.scenarios.stand import StandScenario, build_stand_diagram
+from drake_carry.scenarios.walk import WalkScenario, build_walk_diagram, walk_report
+from drake_carry.scenarios.wiring import REFERENCE_PORTS, Simulation, robot_walking_config
+from drake_carry.study.data import Dataset, MeanTrajectory
 from drake_carry.systems.force_admittance import ForceAdmittance
 from drake_carry.systems.human_partner import HumanPartner
 from drake_carry.systems.robot_path_adapter import RobotPathAdapter

@@ -11,9 +11,17 @@ from pathlib import Path
 
 from pydrake.systems.analysis import Simulator
 
-from drake_carry.api import (CarryScenario, Dataset, build_carry_diagram, carry_report,
-                             load_scenario, path_view, result_of, start_recording,
-                             write_replay)
+from drake_carry.api import (
+    CarryScenario,
+    Dataset,
+    build_carry_diagram,
+    carry_report,
+    load_scenario,
+    path_view,
+    result_of,
+    start_recording,
+    write_replay,
+)
 
 scenario = load_scenario(CarryScenario, "carry")  # the shipped defaults
 scenario.goal = [-3.0, 0.0, 3.1416]               # the table's goal (x, y, theta), world frame

@@ -11,9 +11,16 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantValueSource
 
-from drake_carry.api import (REFERENCE_PORTS, WalkingPatternGenerator, WholeBodyController,
-                             add_talos_world, build_control_plant, load_model_config,
-                             robot_walking_config, standard_path)
+from drake_carry.api import (
+    REFERENCE_PORTS,
+    WalkingPatternGenerator,
+    WholeBodyController,
+    add_talos_world,
+    build_control_plant,
+    load_model_config,
+    robot_walking_config,
+    standard_path,
+)
 
 builder = DiagramBuilder()
 plant, scene_graph, talos = add_talos_world(builder)  # TALOS on a floor, 1 ms SAP

@@ -14,7 +14,6 @@ from pydrake.trajectories import PiecewisePolynomial
 from drake_carry.api import PredictionSettings, PredictorStatus, TablePredictor
 
 
-
 def table_pose(t: np.ndarray) -> np.ndarray:
     """Your table (x, y, theta): 0.5 m/s along x, drifting left, turning at 0.2 rad/s."""
     return np.vstack([0.5 * t, 0.02 * t**2, 0.2 * t])

@@ -11,8 +11,8 @@ import argparse
 import sys
 from pathlib import Path
 
-from drake_carry.study.packing import pack
 from drake_carry.errors import BadInput
+from drake_carry.study.packing import pack
 
 ARCHIVE = Path(__file__).resolve().parents[1] / "drake_carry" / "resources" / "carriage" / "carriage.zip"
 

@@ -5,10 +5,14 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from drake_carry.scenarios.prediction_assessment import (PAPER_TABLE_I, assess, prediction_window, table_i_markdown)
-from drake_carry.commands.common import (add_data_argument, add_weights_argument, dataset,
-                                         weights)
+from drake_carry.commands.common import add_data_argument, add_weights_argument, dataset, weights
 from drake_carry.errors import BadInput
+from drake_carry.scenarios.prediction_assessment import (
+    PAPER_TABLE_I,
+    assess,
+    prediction_window,
+    table_i_markdown,
+)
 from drake_carry.viz.plots import plot_prediction
 
 

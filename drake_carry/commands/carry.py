@@ -6,10 +6,16 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_carry.scenarios import runner
-from drake_carry.scenarios.carry import (CarryScenario, build_carry_diagram, carry_report, hand_forces, save_carry_plot)
 from drake_carry.commands.common import add_replayed_role_arguments, dataset, replayed_role
 from drake_carry.files import write_csv
+from drake_carry.scenarios import runner
+from drake_carry.scenarios.carry import (
+    CarryScenario,
+    build_carry_diagram,
+    carry_report,
+    hand_forces,
+    save_carry_plot,
+)
 
 LOG_COLUMNS = ("t", "table_x", "table_y", "table_theta", "table_height", "target_x",
                "target_y", "target_theta", "human_fx", "human_fy", "human_fz", "pelvis_z",

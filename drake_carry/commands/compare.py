@@ -5,12 +5,11 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from drake_carry.commands.common import (add_data_argument, add_weights_argument, dataset,
-                                         weights)
+from drake_carry.commands.common import add_data_argument, add_weights_argument, dataset, weights
 from drake_carry.errors import CommandFailed
-from drake_carry.viz.plots import plot_paths
 from drake_carry.table_model.comparison import compare_one, summarise
 from drake_carry.table_model.generation import TrajectoryGenerator
+from drake_carry.viz.plots import plot_paths
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

@@ -7,10 +7,17 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_carry.scenarios import runner
 from drake_carry.commands.common import add_replayed_role_arguments, dataset, replayed_role
 from drake_carry.files import write_csv
-from drake_carry.scenarios.follow import (FollowScenario, FollowTraces, build_follow_diagram, follow_report, follow_traces, save_follow_plot)
+from drake_carry.scenarios import runner
+from drake_carry.scenarios.follow import (
+    FollowScenario,
+    FollowTraces,
+    build_follow_diagram,
+    follow_report,
+    follow_traces,
+    save_follow_plot,
+)
 
 CSV_COLUMNS = ("t", "table_x", "table_y", "table_theta", "partner_x", "partner_y",
                "grip_x", "grip_y", "com_x", "com_y", "com_z", "lf_x", "lf_y", "rf_x", "rf_y")

@@ -25,19 +25,27 @@ import argparse
 import time
 from pathlib import Path
 
-
 from drake_carry.commands.common import add_data_argument, dataset
 from drake_carry.errors import BadInput, CommandFailed
-from drake_carry.table_model.generation import GeneratorSettings
-from drake_carry.table_model.ioc import (CRITERIA, METHODS, MODELS, IocSettings,
-                                         cross_validate, fit, run_config)
-from drake_carry.table_model.ioc_evaluation import InnerSolver, default_workers
 from drake_carry.report.ioc_fit import write_fit_report
+from drake_carry.table_model.generation import GeneratorSettings
+from drake_carry.table_model.ioc import (
+    CRITERIA,
+    METHODS,
+    MODELS,
+    IocSettings,
+    cross_validate,
+    fit,
+    run_config,
+)
+from drake_carry.table_model.ioc_evaluation import InnerSolver, default_workers
 from drake_carry.table_model.ioc_log import EvaluationLog
-from drake_carry.table_model.ioc_summary import (comparison_means, comparison_rows,
-                                                 cross_validation_summary)
-from drake_carry.table_model.weights import (PAPER_WEIGHTS, WEIGHT_NAMES, CostWeights,
-                                             load_weights)
+from drake_carry.table_model.ioc_summary import (
+    comparison_means,
+    comparison_rows,
+    cross_validation_summary,
+)
+from drake_carry.table_model.weights import PAPER_WEIGHTS, WEIGHT_NAMES, CostWeights, load_weights
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

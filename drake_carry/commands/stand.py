@@ -4,8 +4,8 @@ import argparse
 
 import numpy as np
 
-from drake_carry.scenarios import runner
 from drake_carry.commands.common import add_scenario_arguments, scenario_from
+from drake_carry.scenarios import runner
 from drake_carry.scenarios.stand import StandScenario, build_stand_diagram
 
 

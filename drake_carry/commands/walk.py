@@ -5,12 +5,16 @@ import argparse
 
 import pandas as pd
 
-from drake_carry.scenarios import runner
-from drake_carry.scenarios import walk_metrics
 from drake_carry.commands.common import add_scenario_arguments, scenario_from
 from drake_carry.files import atomic_write
-from drake_carry.scenarios.walk import (GENERATORS, WALK_PATHS, WalkScenario, build_walk_diagram,
-                                        walk_report)
+from drake_carry.scenarios import runner, walk_metrics
+from drake_carry.scenarios.walk import (
+    GENERATORS,
+    WALK_PATHS,
+    WalkScenario,
+    build_walk_diagram,
+    walk_report,
+)
 
 CSV_COLUMNS = ["t", "com_x", "com_y", "com_z", "com_ref_x", "com_ref_y", "com_ref_z",
                "lf_x", "lf_y", "rf_x", "rf_y", "lf_fz", "rf_fz", "pelvis_z"]

@@ -15,7 +15,6 @@ from typing import Callable, Sequence
 
 from tqdm import tqdm
 
-from drake_carry.study.data import Dataset
 from drake_carry.errors import BadInput
 from drake_carry.files import atomic_write, json_safe
 from drake_carry.report.following import section_carry, section_follow
@@ -24,6 +23,7 @@ from drake_carry.report.page import ReportContext, Section, markdown_table
 from drake_carry.report.prediction import section_prediction_figure, section_table_i
 from drake_carry.report.study import section_analysis
 from drake_carry.report.walking import section_walk, section_walk_plan
+from drake_carry.study.data import Dataset
 
 __all__ = ["SECTIONS", "ReportContext", "Section", "markdown_table", "write_report"]
 

@@ -3,10 +3,21 @@ simulated human, both led by the table predictor."""
 
 from __future__ import annotations
 
-from drake_carry.scenarios import runner
-from drake_carry.scenarios.carry import (CarryScenario, build_carry_diagram, carry_report, save_carry_plot)
-from drake_carry.scenarios.follow import (FollowScenario, build_follow_diagram, follow_report, follow_traces, save_follow_plot)
 from drake_carry.report.page import ReportContext, Section, markdown_table
+from drake_carry.scenarios import runner
+from drake_carry.scenarios.carry import (
+    CarryScenario,
+    build_carry_diagram,
+    carry_report,
+    save_carry_plot,
+)
+from drake_carry.scenarios.follow import (
+    FollowScenario,
+    build_follow_diagram,
+    follow_report,
+    follow_traces,
+    save_follow_plot,
+)
 from drake_carry.scenarios.settings import load_scenario
 
 

@@ -6,12 +6,16 @@ from __future__ import annotations
 from pathlib import Path
 
 from drake_carry.errors import BadInput
-from drake_carry.viz.plots import plot_paths
 from drake_carry.report.page import ReportContext, Section, markdown_table, plus_minus
 from drake_carry.table_model.comparison import Comparison, compare_one, summarise
 from drake_carry.table_model.generation import TrajectoryGenerator
-from drake_carry.table_model.weights import (FITTED_RESOURCES, WEIGHT_NAMES, CostWeights,
-                                             load_weights)
+from drake_carry.table_model.weights import (
+    FITTED_RESOURCES,
+    WEIGHT_NAMES,
+    CostWeights,
+    load_weights,
+)
+from drake_carry.viz.plots import plot_paths
 
 # Sec. II-B.3: the OC model with the fitted weights against the individual trials.
 PAPER_MODEL_DISTANCES = {"d_xy": (0.12, 0.12), "d_theta": (0.36, 0.61)}

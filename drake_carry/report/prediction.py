@@ -5,11 +5,16 @@ from __future__ import annotations
 
 import numpy as np
 
-from drake_carry.scenarios.prediction_assessment import (PAPER_TABLE_I, assess, prediction_window, table_i_markdown)
-from drake_carry.study.data import MeanTrajectory
-from drake_carry.viz.plots import plot_prediction
 from drake_carry.report.page import ReportContext, Section, markdown_table
+from drake_carry.scenarios.prediction_assessment import (
+    PAPER_TABLE_I,
+    assess,
+    prediction_window,
+    table_i_markdown,
+)
+from drake_carry.study.data import MeanTrajectory
 from drake_carry.table_model.weights import PAPER_WEIGHTS
+from drake_carry.viz.plots import plot_prediction
 
 FIGURE_SIZES = (50, 100)  # (N0, N_OC) of the paper's Fig. 7
 FIGURE_INSTANTS = (0.2, 0.5, 0.8)  # where along the scored predictions the figure shows one

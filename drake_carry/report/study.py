@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from drake_carry.study import analysis
 from drake_carry.report.page import ReportContext, Section, markdown_table
+from drake_carry.study import analysis
 
 
 def section_analysis(context: ReportContext) -> Section:

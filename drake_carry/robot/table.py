@@ -7,8 +7,13 @@ import numpy as np
 from pydrake.geometry import Box
 from pydrake.math import RigidTransform
 from pydrake.multibody.plant import MultibodyPlant
-from pydrake.multibody.tree import (BodyIndex, FixedOffsetFrame, LinearBushingRollPitchYaw,
-                                    RigidBody, SpatialInertia)
+from pydrake.multibody.tree import (
+    BodyIndex,
+    FixedOffsetFrame,
+    LinearBushingRollPitchYaw,
+    RigidBody,
+    SpatialInertia,
+)
 
 # The study's table (data README): 1.22 x 0.8 x 0.77 m, 20.7 kg.
 TABLE_LENGTH_M, TABLE_WIDTH_M, TABLE_HEIGHT_M, TABLE_MASS_KG = 1.22, 0.8, 0.77, 20.7

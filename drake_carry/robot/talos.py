@@ -25,7 +25,7 @@ from pydrake.multibody.plant import (
     MultibodyPlant,
     MultibodyPlantConfig,
 )
-from pydrake.multibody.tree import (ModelInstanceIndex, RevoluteJoint)
+from pydrake.multibody.tree import ModelInstanceIndex, RevoluteJoint
 from pydrake.systems.framework import DiagramBuilder
 
 from drake_carry.robot.meshes import cached_obj

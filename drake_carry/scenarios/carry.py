@@ -23,20 +23,31 @@ from pydrake.multibody.tree import ModelInstanceIndex
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import ConstantVectorSource
 
-from drake_carry.scenarios import walk_metrics
-from drake_carry.study.data import N_SAMPLES, Dataset, MeanTrajectory
 from drake_carry.errors import BadInput
-from drake_carry.scenarios.replayed_role import ReplayedRole, add_predictor_lead, moved_rigidly
 from drake_carry.geometry import GRAVITY, wrap_angle, yaw_of
-from drake_carry.robot.table import (TABLE_LENGTH_M, TABLE_MASS_KG, GraspCompliance,
-                                     HandAttachment, add_compliant_grasps, add_table)
-from drake_carry.robot.talos import build_control_plant, load_model_config
-from drake_carry.viz.plots import plot_carry
-from drake_carry.scenarios.runner import RunResult
-from drake_carry.scenarios.walk_metrics import walking_metrics
-from drake_carry.scenarios.wiring import (Simulation, build_simulation, initial_feet_and_com, log_port, robot_walking_config)
 from drake_carry.partner.admittance import AdmittanceGains
 from drake_carry.partner.human import PartnerGains
+from drake_carry.robot.table import (
+    TABLE_LENGTH_M,
+    TABLE_MASS_KG,
+    GraspCompliance,
+    HandAttachment,
+    add_compliant_grasps,
+    add_table,
+)
+from drake_carry.robot.talos import build_control_plant, load_model_config
+from drake_carry.scenarios import walk_metrics
+from drake_carry.scenarios.replayed_role import ReplayedRole, add_predictor_lead, moved_rigidly
+from drake_carry.scenarios.runner import RunResult
+from drake_carry.scenarios.walk_metrics import walking_metrics
+from drake_carry.scenarios.wiring import (
+    Simulation,
+    build_simulation,
+    initial_feet_and_com,
+    log_port,
+    robot_walking_config,
+)
+from drake_carry.study.data import N_SAMPLES, Dataset, MeanTrajectory
 from drake_carry.systems.force_admittance import ForceAdmittance
 from drake_carry.systems.human_partner import HumanPartner
 from drake_carry.systems.robot_path_adapter import RobotPathAdapter
@@ -47,6 +58,7 @@ from drake_carry.systems.walking_pattern_generator import WalkingPatternGenerato
 from drake_carry.systems.wrist_force_sensor import WristForceSensor
 from drake_carry.table_model.generation import TrajectoryGenerator
 from drake_carry.table_model.weights import CostWeights, load_weights
+from drake_carry.viz.plots import plot_carry
 from drake_carry.walking.reference_paths import relative_pose
 
 REPLAY_SAMPLES = N_SAMPLES  # as the dataset's time-normalised trajectories

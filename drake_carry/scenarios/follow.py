@@ -14,12 +14,21 @@ import numpy as np
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
 
 from drake_carry.scenarios import walk_metrics
-from drake_carry.scenarios.replayed_role import (ReplayedRole, add_predictor_lead, grip_offset,
-                                                 moved_to_robot)
+from drake_carry.scenarios.replayed_role import (
+    ReplayedRole,
+    add_predictor_lead,
+    grip_offset,
+    moved_to_robot,
+)
 from drake_carry.scenarios.runner import RunResult
 from drake_carry.scenarios.walk_metrics import walking_metrics
-from drake_carry.scenarios.wiring import (Simulation, build_simulation, initial_feet_and_com,
-                                          log_port, robot_walking_config)
+from drake_carry.scenarios.wiring import (
+    Simulation,
+    build_simulation,
+    initial_feet_and_com,
+    log_port,
+    robot_walking_config,
+)
 from drake_carry.study.data import Dataset, MeanTrajectory
 from drake_carry.systems.robot_path_adapter import RobotPathAdapter
 from drake_carry.systems.table_predictor import TablePredictor

@@ -6,7 +6,6 @@ from typing import TypeVar
 
 from drake_carry.yaml_files import load_typed, resource_text, user_text
 
-
 DIAGRAMS_PACKAGE = "drake_carry.diagrams"  # the repository's diagrams/, installed with the package
 S = TypeVar("S")
 

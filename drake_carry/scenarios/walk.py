@@ -10,14 +10,24 @@ from pydrake.systems.primitives import ConstantValueSource, VectorLogSink
 from drake_carry.errors import BadInput
 from drake_carry.scenarios.runner import RunResult
 from drake_carry.scenarios.walk_metrics import Kinematics, kinematics, walking_metrics
-from drake_carry.scenarios.wiring import (Feed, Simulation, build_simulation, initial_feet_and_com, robot_walking_config)
+from drake_carry.scenarios.wiring import (
+    Feed,
+    Simulation,
+    build_simulation,
+    initial_feet_and_com,
+    robot_walking_config,
+)
 from drake_carry.systems.fixed_footstep_walker import FixedFootstepWalker
 from drake_carry.systems.walking_pattern_generator import WalkingPatternGenerator
 from drake_carry.walking import ReferencePath, WalkingConfig, standard_path
-from drake_carry.walking.fixed_footsteps import (PATHS, FixedFootstepPlan, GaitConfig,
-                                                 gait_for_speed, plan_footsteps)
+from drake_carry.walking.fixed_footsteps import (
+    PATHS,
+    FixedFootstepPlan,
+    GaitConfig,
+    gait_for_speed,
+    plan_footsteps,
+)
 from drake_carry.walking.planner import MAX_EXTRA_STEPS
-
 
 GENERATORS = ("nmpc", "fixed")
 WALK_PATHS = tuple(p for p in PATHS if p != "stand")

@@ -8,6 +8,7 @@ generator that drives the whole-body controller.
 from __future__ import annotations
 
 import dataclasses
+
 import numpy as np
 
 from drake_carry.robot.talos import build_control_plant, load_model_config
@@ -95,10 +96,11 @@ def sustained_speed(com: np.ndarray, period: float, window_s: float = 2.0) -> fl
 
 
 def _nmpc_ms_median(generator) -> float | None:
-    """Median CPU time of the NMPC iterations (None for the stand-in walker)."""
+    """Median CPU time of the NMPC iterations of the last simulation (None for the
+    stand-in walker)."""
     if not isinstance(generator, WalkingPatternGenerator):
         return None
-    return float(np.median(generator.planner.cpu_times) * 1e3)
+    return float(np.median(generator.last_nmpc_times.cpu_s) * 1e3)
 
 
 def walking_metrics(sim: Simulation, result: RunResult, kin: Kinematics) -> dict:

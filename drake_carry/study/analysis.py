@@ -12,9 +12,9 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from drake_carry.study.data import LEADERS, Dataset
 from drake_carry.errors import BadInput
 from drake_carry.geometry import wrap_angle
+from drake_carry.study.data import LEADERS, Dataset
 from drake_carry.study.distances import path_distances
 
 MOVING_FRACTION = 0.1  # of the peak speed: slower samples have no direction of travel

@@ -10,9 +10,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.interpolate import CubicSpline
 
 from drake_carry.geometry import wrap_angle
-from scipy.interpolate import CubicSpline
 
 N_POINTS = 500
 

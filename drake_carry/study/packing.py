@@ -19,8 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_carry.study.data import DURATION_FILES, MEAN_FILE_PATTERN, Dataset
 from drake_carry.files import atomic_write
+from drake_carry.study.data import DURATION_FILES, MEAN_FILE_PATTERN, Dataset
 
 DECIMALS = 8
 DAT_DIGITS = 12

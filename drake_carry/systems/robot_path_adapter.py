@@ -12,8 +12,12 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
-from drake_carry.walking.reference_paths import (ReferencePath, offset_path, retime_at_speed,
-                                                 turned_toward_travel)
+from drake_carry.walking.reference_paths import (
+    ReferencePath,
+    offset_path,
+    retime_at_speed,
+    turned_toward_travel,
+)
 
 _STILL_MPS = 1e-3
 

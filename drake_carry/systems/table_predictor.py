@@ -16,8 +16,7 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import BasicVector, Context, DiscreteValues, LeafSystem
 
-from drake_carry.table_model.prediction import (PathPredictor, PredictedPath,
-                                                PredictionSettings)
+from drake_carry.table_model.prediction import PathPredictor, PredictedPath, PredictionSettings
 from drake_carry.table_model.weights import PAPER_WEIGHTS, CostWeights
 
 STATUS_SIZE = 3  # code, failures so far, duration of the last update's solve (ms)

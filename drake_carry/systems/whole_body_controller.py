@@ -7,7 +7,8 @@ from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from drake_carry.control.config import ControllerConfig, load_controller_config
-from drake_carry.control.controller import References, WholeBodyController as Core
+from drake_carry.control.controller import References
+from drake_carry.control.controller import WholeBodyController as Core
 from drake_carry.robot.talos import TalosModelConfig, load_model_config
 
 STATUS_SIZE = 3  # [solve ok (1/0), failure count, tick time s (dynamics, tasks and QP)]

@@ -22,8 +22,12 @@ import numpy as np
 import scipy.sparse as sp
 from pydrake.solvers import ClarabelSolver, MathematicalProgram, OsqpSolver, SolverOptions
 
-from drake_carry.table_model.dynamics import (CONTROL_SIZE, STATE_SIZE, defect_jacobian_blocks,
-                                              defects)
+from drake_carry.table_model.dynamics import (
+    CONTROL_SIZE,
+    STATE_SIZE,
+    defect_jacobian_blocks,
+    defects,
+)
 from drake_carry.table_model.sqp import BlockPattern, OptimalControlProblem, SolveResult
 
 QP_SOLVERS = {"clarabel": ClarabelSolver, "osqp": OsqpSolver}

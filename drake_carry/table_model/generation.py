@@ -25,8 +25,13 @@ import scipy.sparse as sp
 from drake_carry.errors import BadInput
 from drake_carry.geometry import wrap_angle
 from drake_carry.table_model.dynamics import CONTROL_SIZE, STATE_SIZE, rollout
-from drake_carry.table_model.sqp import (BlockPattern, Layout, NewtonShooting, SolverSettings,
-                                         SolveResult)
+from drake_carry.table_model.sqp import (
+    BlockPattern,
+    Layout,
+    NewtonShooting,
+    SolveResult,
+    SolverSettings,
+)
 from drake_carry.table_model.weights import PAPER_WEIGHTS, CostWeights
 
 DT_REF = 0.1

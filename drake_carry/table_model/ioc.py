@@ -46,8 +46,8 @@ import numpy as np
 import scipy.optimize
 from tqdm import tqdm
 
-from drake_carry.study.data import MeanTrajectory
 from drake_carry.errors import BadInput
+from drake_carry.study.data import MeanTrajectory
 from drake_carry.table_model.comparison import Comparison
 from drake_carry.table_model.generation import GeneratorSettings, TableTrajectory
 from drake_carry.table_model.ioc_evaluation import InnerSolver

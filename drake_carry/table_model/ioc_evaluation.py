@@ -19,8 +19,11 @@ from typing import Sequence
 
 from drake_carry.study.data import MeanTrajectory
 from drake_carry.table_model.comparison import Comparison, compare_one
-from drake_carry.table_model.generation import (GeneratorSettings, TableTrajectory,
-                                                TrajectoryGenerator)
+from drake_carry.table_model.generation import (
+    GeneratorSettings,
+    TableTrajectory,
+    TrajectoryGenerator,
+)
 from drake_carry.table_model.weights import CostWeights
 
 

@@ -27,9 +27,14 @@ import numpy as np
 import scipy.sparse as sp
 from pydrake.solvers import ChooseBestSolver, MakeSolver, MathematicalProgram
 
-from drake_carry.table_model.dynamics import (CONTROL_SIZE, STATE_SIZE,
-                                              defect_curvature_blocks, rollout,
-                                              state_derivative, state_jacobian)
+from drake_carry.table_model.dynamics import (
+    CONTROL_SIZE,
+    STATE_SIZE,
+    defect_curvature_blocks,
+    rollout,
+    state_derivative,
+    state_jacobian,
+)
 
 
 @dataclass(frozen=True)

@@ -9,9 +9,8 @@ import numpy as np
 import pandas as pd
 from pydrake.trajectories import PiecewisePolynomial
 
-from drake_carry.geometry import wrap_angle
-
 from drake_carry.errors import BadInput
+from drake_carry.geometry import wrap_angle
 
 STANDARD_PATHS = ("straight", "turn", "sideways", "backward")
 

@@ -1,9 +1,9 @@
 import numpy as np
 import pytest
 
-from drake_carry.robot import talos
 from drake_carry.control.config import load_controller_config
 from drake_carry.control.controller import WholeBodyController
+from drake_carry.robot import talos
 
 G = 9.81
 

@@ -2,11 +2,11 @@ import numpy as np
 import pytest
 from pydrake.math import RigidTransform, RollPitchYaw
 
-from drake_carry.robot import talos
 from drake_carry.control.config import TaskGains
 from drake_carry.control.contacts import FootContact
 from drake_carry.control.model import RobotModel
 from drake_carry.control.tasks import FrameTask, PostureTask
+from drake_carry.robot import talos
 
 EPS = 1e-6
 

@@ -7,10 +7,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from drake_carry.study.data import Dataset
 from drake_carry.report import ReportContext
 from drake_carry.report.model import section_weights
 from drake_carry.report.prediction import chord_deviation, most_curved
+from drake_carry.study.data import Dataset
 from tests.conftest import assert_drawn_figure, straight_poses, write_durations, write_mean_file
 
 TABLE_I = "Prediction accuracy (Table I)"

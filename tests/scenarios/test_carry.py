@@ -5,12 +5,12 @@ from pydrake.multibody.math import SpatialVelocity
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 from pydrake.systems.framework import DiagramBuilder
 
-from drake_carry.scenarios import runner
-from drake_carry.scenarios.carry import CarryScenario, build_carry_diagram, carry_report, grasp
 from drake_carry.errors import BadInput
-from drake_carry.robot.table import TABLE_LENGTH_M, TABLE_MASS_KG, add_table
 from drake_carry.geometry import GRAVITY
 from drake_carry.partner.human import PartnerGains
+from drake_carry.robot.table import TABLE_LENGTH_M, TABLE_MASS_KG, add_table
+from drake_carry.scenarios import runner
+from drake_carry.scenarios.carry import CarryScenario, build_carry_diagram, carry_report, grasp
 from drake_carry.systems.human_partner import HumanPartner
 
 

@@ -3,12 +3,16 @@ import math
 import numpy as np
 import pytest
 
-from drake_carry.scenarios import runner
 from drake_carry.errors import BadInput
-from drake_carry.scenarios.follow import (FollowScenario, build_follow_diagram, follow_report, follow_traces)
+from drake_carry.scenarios import runner
+from drake_carry.scenarios.follow import (
+    FollowScenario,
+    build_follow_diagram,
+    follow_report,
+    follow_traces,
+)
 from drake_carry.scenarios.replayed_role import grip_offset, moved_to_robot
 from tests.conftest import assert_drawn_figure
-
 
 
 def path_length(poses: np.ndarray) -> float:

@@ -5,14 +5,17 @@ import json
 import numpy as np
 import pytest
 
-from drake_carry.scenarios.prediction_assessment import PAPER_TABLE_I, score, table_i_markdown
 from drake_carry.cli import main
+from drake_carry.scenarios.prediction_assessment import (
+    PAPER_TABLE_I,
+    record_predictions,
+    score,
+    table_i_markdown,
+)
 from drake_carry.study.data import Dataset
 from drake_carry.systems.prediction_recorder import PredictionRecord
-from drake_carry.table_model.prediction import PredictedPath
-from drake_carry.scenarios.prediction_assessment import record_predictions
 from drake_carry.systems.table_predictor import PredictorStatus
-from drake_carry.table_model.prediction import PredictionSettings
+from drake_carry.table_model.prediction import PredictedPath, PredictionSettings
 from drake_carry.table_model.weights import PAPER_WEIGHTS
 from tests.conftest import assert_drawn_figure, synthetic_trajectory
 

@@ -4,11 +4,11 @@ import json
 
 import pytest
 
-from drake_carry.scenarios import settings
-from drake_carry.scenarios.settings import load_scenario
 from drake_carry.cli import main
 from drake_carry.report.page import ReportContext
 from drake_carry.report.walking import section_walk
+from drake_carry.scenarios import settings
+from drake_carry.scenarios.settings import load_scenario
 
 
 def edit_shipped_yaml(monkeypatch, name: str, old: str, new: str) -> None:

@@ -1,9 +1,8 @@
 import numpy as np
 import pytest
 
-from drake_carry.scenarios import runner
-from drake_carry.scenarios import walk_metrics
 from drake_carry.cli import main
+from drake_carry.scenarios import runner, walk_metrics
 from drake_carry.scenarios.walk import WalkScenario, build_walk_diagram
 
 

@@ -5,9 +5,9 @@ from importlib import resources
 import numpy as np
 import pytest
 
+from drake_carry.errors import BadInput
 from drake_carry.study import packing
 from drake_carry.study.data import DATA_ENV_VAR, EMBEDDED, EMBEDDED_ARCHIVE, Dataset
-from drake_carry.errors import BadInput
 
 
 def test_the_embedded_copy_holds_every_trajectory(study_data):

@@ -1,8 +1,15 @@
 import numpy as np
 import pytest
 
-from drake_carry.study.distances import (d_pred, d_theta, d_xy, d_xy_time, path_distances,
-                                 resample_by_length, travel_overlap)
+from drake_carry.study.distances import (
+    d_pred,
+    d_theta,
+    d_xy,
+    d_xy_time,
+    path_distances,
+    resample_by_length,
+    travel_overlap,
+)
 
 
 def curve(n: int = 300) -> np.ndarray:

@@ -1,7 +1,7 @@
 import numpy as np
 
-from tests.conftest import synthetic_trajectory
 from drake_carry.systems.trajectory_replay import TrajectoryReplay
+from tests.conftest import synthetic_trajectory
 
 
 def test_replay_plays_samples_on_the_real_time_axis():

@@ -1,9 +1,14 @@
 import numpy as np
 import pytest
 
-from drake_carry.table_model.dynamics import (defect_curvature_blocks, defect_jacobian_blocks,
-                                              defects, rollout, state_derivative,
-                                              state_jacobian)
+from drake_carry.table_model.dynamics import (
+    defect_curvature_blocks,
+    defect_jacobian_blocks,
+    defects,
+    rollout,
+    state_derivative,
+    state_jacobian,
+)
 
 
 def test_forward_acceleration_integrates_to_the_euler_sum():

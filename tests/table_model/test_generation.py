@@ -3,9 +3,13 @@ import pytest
 
 from drake_carry.errors import BadInput
 from drake_carry.geometry import wrap_angle
-from drake_carry.table_model.generation import (GenerationProblem, GeneratorSettings,
-                                                TrajectoryGenerator, initial_guess)
 from drake_carry.table_model.dynamics import defects
+from drake_carry.table_model.generation import (
+    GenerationProblem,
+    GeneratorSettings,
+    TrajectoryGenerator,
+    initial_guess,
+)
 from drake_carry.table_model.weights import PAPER_WEIGHTS, CostWeights, load_weights
 
 

@@ -10,19 +10,27 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tests.conftest import write_durations, write_mean_file
-from drake_carry.study.data import Dataset
 from drake_carry.errors import BadInput
+from drake_carry.study.data import Dataset
 from drake_carry.study.distances import resample_by_time
-from drake_carry.table_model.generation import GeneratorSettings, TrajectoryGenerator
 from drake_carry.table_model.comparison import compare_one
-from drake_carry.table_model.ioc import (EXTENSION_START, FAILURE_PENALTY, IocSettings,
-                                         cross_validate, fit, run_config, searched_indices,
-                                         start_vector, weight_vector)
+from drake_carry.table_model.generation import GeneratorSettings, TrajectoryGenerator
+from drake_carry.table_model.ioc import (
+    EXTENSION_START,
+    FAILURE_PENALTY,
+    IocSettings,
+    cross_validate,
+    fit,
+    run_config,
+    searched_indices,
+    start_vector,
+    weight_vector,
+)
 from drake_carry.table_model.ioc_evaluation import InnerSolver
 from drake_carry.table_model.ioc_log import COLUMNS, EvaluationLog, read_log
 from drake_carry.table_model.sqp import SolverSettings
 from drake_carry.table_model.weights import PAPER_WEIGHTS, CostWeights, load_weights
+from tests.conftest import write_durations, write_mean_file
 
 COARSE = GeneratorSettings(n_intervals=12)
 # The paper's weights but a 5x dearer turn rate: paths 0.06-0.11 m from the paper's.

@@ -5,10 +5,9 @@ import pytest
 
 from drake_carry.geometry import wrap_angle
 from drake_carry.table_model.collocation import CollocationGaussNewton
-from drake_carry.table_model.generation import GenerationProblem, GeneratorSettings
 from drake_carry.table_model.dynamics import rollout
-from drake_carry.table_model.prediction import (PathPredictor, PredictionSettings,
-                                                shift_solution)
+from drake_carry.table_model.generation import GenerationProblem, GeneratorSettings
+from drake_carry.table_model.prediction import PathPredictor, PredictionSettings, shift_solution
 from drake_carry.table_model.sqp import NewtonShooting
 from drake_carry.table_model.weights import PAPER_WEIGHTS, CostWeights
 

@@ -4,8 +4,13 @@ import numpy as np
 import pytest
 
 from drake_carry.errors import BadInput
-from drake_carry.walking.fixed_footsteps import (FixedFootstepPlan, GaitConfig, gait_for_speed,
-                                                 plan_footsteps, swing_windows)
+from drake_carry.walking.fixed_footsteps import (
+    FixedFootstepPlan,
+    GaitConfig,
+    gait_for_speed,
+    plan_footsteps,
+    swing_windows,
+)
 
 HALF_WIDTH = 0.085
 FEET_XY = np.array([[0.0, HALF_WIDTH], [0.0, -HALF_WIDTH]])  # left, right

@@ -1,8 +1,13 @@
 import numpy as np
 import pytest
 
-from drake_carry.walking.footsteps import (Footstep, polygon_margin, sole_halfspaces,
-                                           step_offset, support_polygon)
+from drake_carry.walking.footsteps import (
+    Footstep,
+    polygon_margin,
+    sole_halfspaces,
+    step_offset,
+    support_polygon,
+)
 
 
 def test_single_sole_margin_is_the_distance_to_the_nearest_edge():

@@ -4,8 +4,13 @@ import numpy as np
 import pytest
 from pydrake.trajectories import PiecewisePolynomial
 
-from drake_carry.walking import (ReferencePath, WalkingPlanner, load_walking_config, plan_walk,
-                                 standard_path)
+from drake_carry.walking import (
+    ReferencePath,
+    WalkingPlanner,
+    load_walking_config,
+    plan_walk,
+    standard_path,
+)
 from drake_carry.walking.evaluation import step_table, summary
 from drake_carry.walking.nmpc import NmpcResult
 
