@@ -29,6 +29,7 @@ demo: $(STAMP)
 	$(VENV)/bin/drake-carry follow --html $(OUT)/follow.html --plots $(OUT)
 
 test: $(STAMP)
+	$(VENV)/bin/ruff check .
 	$(PY) -m pytest -q -m "not slow"
 
 test-all: $(STAMP)
