@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import numpy as np
+from pydrake.math import RigidTransform
+from pydrake.multibody.math import SpatialVelocity
 
 GRAVITY = 9.81  # m/s^2, downward along the world z axis
 
@@ -17,3 +19,11 @@ def yaw_of(rotation) -> float:
     atan2(R[1, 0], R[0, 0]); `rotation` is a 3x3 matrix or a Drake `RotationMatrix`."""
     R = rotation.matrix() if hasattr(rotation, "matrix") else np.asarray(rotation)
     return float(np.arctan2(R[1, 0], R[0, 0]))
+
+
+def point_motion(X_WB: RigidTransform, V_WB: SpatialVelocity, p_BQ: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """Position and velocity (world, m and m/s) of the point Q fixed at `p_BQ` on body B:
+    p_WQ = p_WB + R_WB p_BQ, v_WQ = v_WB + w_WB x (R_WB p_BQ)."""
+    p_BQ_W = X_WB.rotation().matrix() @ p_BQ
+    return X_WB.translation() + p_BQ_W, V_WB.translational() + np.cross(V_WB.rotational(), p_BQ_W)

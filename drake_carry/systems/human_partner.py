@@ -8,9 +8,8 @@ from pydrake.multibody.math import SpatialForce, SpatialVelocity
 from pydrake.multibody.plant import ExternallyAppliedSpatialForce, MultibodyPlant
 from pydrake.systems.framework import BasicVector, Context, LeafSystem, ValueProducer
 
-from drake_carry.geometry import GRAVITY, yaw_of
+from drake_carry.geometry import GRAVITY, point_motion, yaw_of
 from drake_carry.partner.human import PartnerGains, grip_force, yaw_torque
-from drake_carry.systems.body_points import point_motion
 
 
 class HumanPartner(LeafSystem):

@@ -15,8 +15,8 @@ from pydrake.multibody.math import SpatialVelocity
 from pydrake.multibody.tree import BodyIndex
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
+from drake_carry.geometry import point_motion
 from drake_carry.robot.table import GraspCompliance, HandAttachment
-from drake_carry.systems.body_points import point_motion
 
 
 class WristForceSensor(LeafSystem):

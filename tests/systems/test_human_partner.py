@@ -5,10 +5,9 @@ from pydrake.multibody.math import SpatialVelocity
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 from pydrake.systems.framework import DiagramBuilder
 
-from drake_carry.geometry import GRAVITY, yaw_of
+from drake_carry.geometry import GRAVITY, point_motion, yaw_of
 from drake_carry.partner.human import PartnerGains, grip_force, yaw_torque
 from drake_carry.robot.table import TABLE_LENGTH_M, TABLE_MASS_KG, add_table
-from drake_carry.systems.body_points import point_motion
 from drake_carry.systems.human_partner import HumanPartner
 
 GRIP = np.array([-TABLE_LENGTH_M / 2, 0.05, 0.01])
