@@ -1,4 +1,5 @@
-"""Whole-body controller timing: QP tick (daqp vs Drake's OSQP on the same QP) and walk real-time factor.
+"""Whole-body controller timing: QP tick (daqp vs Drake's OSQP on the same QP) \
+and walk real-time factor.
 
 Run: `.venv/bin/python benchmarks/bench_controller.py [--walk-seconds S]`.
 """
@@ -67,7 +68,8 @@ def _osqp_tick(H, c, A, upper, lower):
 
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--walk-seconds", type=float, default=4.0, help="simulated seconds of walk to time")
+    parser.add_argument("--walk-seconds", type=float, default=4.0,
+                        help="simulated seconds of walk to time")
     args = parser.parse_args(argv)
     model = talos.load_model_config()
     core = WholeBodyController(talos.build_control_plant(model), model, load_controller_config())
@@ -80,7 +82,8 @@ def main(argv: list[str] | None = None) -> None:
         daqp_ms, _ = _median_ms(lambda qp=(H, c, A, upper, lower, sense): daqp.solve(*qp))
         osqp_ms, _ = _median_ms(_osqp_tick(H, c, A, upper, lower), n=100)
         rows.append((label, tick_ms, tick_p95, daqp_ms, osqp_ms, H.shape[0], A.shape[0]))
-    print(f"{'case':<16} {'tick_median_ms':>15} {'tick_p95_ms':>12} {'daqp_solve_ms':>14} {'osqp_mp_solve_ms':>17} {'variables':>10} {'rows':>5}")
+    print(f"{'case':<16} {'tick_median_ms':>15} {'tick_p95_ms':>12} {'daqp_solve_ms':>14} "
+          f"{'osqp_mp_solve_ms':>17} {'variables':>10} {'rows':>5}")
     for label, tick, p95, dq, osqp, n, m in rows:
         print(f"{label:<16} {tick:>15.3f} {p95:>12.3f} {dq:>14.3f} {osqp:>17.3f} {n:>10d} {m:>5d}")
 
@@ -88,9 +91,11 @@ def main(argv: list[str] | None = None) -> None:
     sim = build_walk_diagram(scenario)
     result = runner.run(sim, args.walk_seconds)
     print()
-    print(f"{'closed loop':<16} {'sim_s':>6} {'wall_s':>7} {'realtime_factor':>16} {'wbc_ms_median':>14} {'wbc_ms_p95':>11}")
+    print(f"{'closed loop':<16} {'sim_s':>6} {'wall_s':>7} {'realtime_factor':>16} "
+          f"{'wbc_ms_median':>14} {'wbc_ms_p95':>11}")
     p95 = float(np.percentile(result.status[2, 1:], 95) * 1e3)
-    print(f"{'walk 0.2 m/s':<16} {result.duration_s:>6.1f} {result.wall_s:>7.2f} {result.realtime_factor:>16.2f} {result.wbc_ms_median:>14.3f} {p95:>11.3f}")
+    print(f"{'walk 0.2 m/s':<16} {result.duration_s:>6.1f} {result.wall_s:>7.2f} "
+          f"{result.realtime_factor:>16.2f} {result.wbc_ms_median:>14.3f} {p95:>11.3f}")
 
 
 if __name__ == "__main__":

@@ -40,8 +40,9 @@ def main(argv: list[str] | None = None) -> None:
     if result.returncode != 0:
         sys.exit(f"ioc failed ({result.returncode}): {result.stderr.strip()}")
     report = json.loads(result.stdout.strip().splitlines()[-1])
-    values = (args.model, args.criterion, args.workers, report["evaluations"], report["inner_solves"],
-              report["failures"], f"{wall:.0f}", f"{wall / report['evaluations']:.2f}",
+    values = (args.model, args.criterion, args.workers, report["evaluations"],
+              report["inner_solves"], report["failures"], f"{wall:.0f}",
+              f"{wall / report['evaluations']:.2f}",
               f"{report['d_xy_mean']:.4f}", f"{report['d_theta_mean']:.4f}")
     widths = [max(len(c), len(str(v))) for c, v in zip(COLUMNS, values)]
     print("  ".join(c.rjust(w) for c, w in zip(COLUMNS, widths)))

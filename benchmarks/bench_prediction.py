@@ -137,7 +137,8 @@ def drake_update_times(trajectory, settings: PredictionSettings, weights: CostWe
         with Timer() as timer:
             simulator.AdvanceTo(trajectory.t[k] + 0.5 * trajectory.dt)
         advance.append(timer.ms)
-    fresh = [(i, r) for i, r in enumerate(recorder.records(simulator.get_context())) if r.status[0] == PredictorStatus.OK]
+    fresh = [(i, r) for i, r in enumerate(recorder.records(simulator.get_context()))
+             if r.status[0] == PredictorStatus.OK]
     fresh = fresh[1:]  # the first, cold solve is not an update
     return np.array([advance[i] for i, _ in fresh]), [r.path.poses for _, r in fresh]
 

@@ -23,8 +23,8 @@ CASES = (  # path, speed m/s, distance m, walking config
     ("straight", 0.2, 2.0, "paper"),
     ("straight", 0.6, 3.0, "fast"), ("straight", 0.8, 3.0, "fast"), ("straight", 1.0, 3.0, "fast"),
 )
-COLUMNS = ("path", "speed", "config", "fell", "distance_m", "mean_speed", "speed_2s", "com_rmse_mm", "landing_max_mm",
-           "qp_failures", "nmpc_ms", "wbc_ms", "rtf")
+COLUMNS = ("path", "speed", "config", "fell", "distance_m", "mean_speed", "speed_2s",
+           "com_rmse_mm", "landing_max_mm", "qp_failures", "nmpc_ms", "wbc_ms", "rtf")
 
 
 def _walk(path: str, speed: float, distance: float, config: str) -> dict:
@@ -43,9 +43,10 @@ def main(argv: list[str] | None = None) -> None:
     print(" ".join(f"{c:>12}" for c in COLUMNS), flush=True)
     for path, speed, distance, config in CASES[:3] if args.quick else CASES:
         r = _walk(path, speed, distance, config)
-        values = (path, f"{speed:g}", config, str(r["fell"]), f"{r['distance_m']:.2f}", f"{r['mean_speed_mps']:.2f}",
-                  f"{r['sustained_speed_mps']:.2f}",
-                  f"{r['com_tracking_rmse_m'] * 1e3:.1f}", f"{r['foot_landing_error_max_m'] * 1e3:.1f}",
+        values = (path, f"{speed:g}", config, str(r["fell"]), f"{r['distance_m']:.2f}",
+                  f"{r['mean_speed_mps']:.2f}", f"{r['sustained_speed_mps']:.2f}",
+                  f"{r['com_tracking_rmse_m'] * 1e3:.1f}",
+                  f"{r['foot_landing_error_max_m'] * 1e3:.1f}",
                   str(r["qp_failures"]), f"{r['nmpc_ms_median']:.2f}", f"{r['wbc_ms_median']:.3f}",
                   f"{r['realtime_factor']:.2f}")
         print(" ".join(f"{v:>12}" for v in values), flush=True)

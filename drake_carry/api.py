@@ -57,7 +57,7 @@ __all__ = [
     "add_talos_world", "build_control_plant", "load_model_config", "robot_walking_config",
     "REFERENCE_PORTS", "ReferencePath", "standard_path",
     # LeafSystems
-    "TablePredictor", "PredictorStatus", "WalkingPatternGenerator", "WholeBodyController", "HumanPartner",
-    "ForceAdmittance", "RobotPathAdapter", "TablePoseSensor", "TrajectoryReplay",
+    "TablePredictor", "PredictorStatus", "WalkingPatternGenerator", "WholeBodyController",
+    "HumanPartner", "ForceAdmittance", "RobotPathAdapter", "TablePoseSensor", "TrajectoryReplay",
     "WristForceSensor",
 ]

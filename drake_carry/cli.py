@@ -24,10 +24,13 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "walk-plan": ("walk_plan", "Plan CoM and footsteps along a path with the NMPC WPG."),
     "assess-prediction": ("assess_prediction", "Assess the table path predictor (Table I)."),
     "stand": ("stand", "TALOS standing under the whole-body controller, optionally pushed."),
-    "walk": ("walk", "TALOS walking a path: NMPC walking pattern generator and whole-body controller."),
+    "walk": ("walk", "TALOS walking a path: NMPC walking pattern generator and "
+                     "whole-body controller."),
     "ioc": ("ioc", "Fit the OC model's cost weights to the measured mean paths (IOC)."),
-    "follow": ("follow", "TALOS walking its partner's side of a replayed carriage, led by the predictor."),
-    "carry": ("carry", "TALOS and a simulated human carrying the table (physical), led by the predictor."),
+    "follow": ("follow", "TALOS walking its partner's side of a replayed carriage, "
+                         "led by the predictor."),
+    "carry": ("carry", "TALOS and a simulated human carrying the table (physical), "
+                       "led by the predictor."),
 }
 
 

@@ -14,7 +14,8 @@ from pathlib import Path
 from drake_carry.errors import BadInput
 from drake_carry.study.packing import pack
 
-ARCHIVE = Path(__file__).resolve().parents[1] / "drake_carry" / "resources" / "carriage" / "carriage.zip"
+ARCHIVE = (Path(__file__).resolve().parents[1] / "drake_carry" / "resources" / "carriage"
+           / "carriage.zip")
 
 
 def main() -> int:

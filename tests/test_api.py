@@ -51,5 +51,6 @@ def test_the_leafsystem_table_lists_every_port(study_data):
     for name, (inputs, outputs) in documented.items():
         assert name in systems, f"{name} is documented but no Diagram here builds it"
         assert ports(systems[name]) == (inputs, outputs), name
-    package_systems = {n for n, s in systems.items() if type(s).__module__.startswith("drake_carry")}
+    package_systems = {n for n, s in systems.items()
+                       if type(s).__module__.startswith("drake_carry")}
     assert package_systems <= set(documented)

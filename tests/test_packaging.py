@@ -19,7 +19,8 @@ def test_the_listed_packages_are_the_tree():
     mapped = setuptools["package-dir"]
     in_tree = {".".join(p.parent.relative_to(REPO).parts)
                for p in (REPO / "drake_carry").rglob("__init__.py")}
-    in_tree |= {package for package, folder in mapped.items() if (REPO / folder / "__init__.py").is_file()}
+    in_tree |= {package for package, folder in mapped.items()
+                if (REPO / folder / "__init__.py").is_file()}
     assert set(setuptools["packages"]) == in_tree
 
 
@@ -34,7 +35,8 @@ def test_the_wheel_installed_elsewhere_runs_with_the_embedded_data(tmp_path):
     # The dependencies: those already installed for this run (no download); the package
     # itself only from the wheel (a .pth folder's own .pth files, the editable hook among
     # them, are not read).
-    site = subprocess.run([str(python), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
+    site = subprocess.run([str(python), "-c",
+                           "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
                           check=True, capture_output=True, text=True).stdout.strip()
     Path(site, "dependencies.pth").write_text(sysconfig.get_paths()["purelib"] + "\n")
     subprocess.run([str(python), "-m", "pip", "install", "-q", "--no-deps", str(wheel)], check=True)

@@ -13,7 +13,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_scenario_arguments(parser, "stand")
     parser.add_argument("--duration", type=float, help="simulated seconds")
     parser.add_argument("--push", type=float,
-                        help="pelvis push force, N (0: none), for push_duration_s from push_start_s")
+                        help="pelvis push force, N (0: none), "
+                             "for push_duration_s from push_start_s")
 
 
 def run(args: argparse.Namespace) -> tuple[dict, str]:

@@ -52,9 +52,15 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
     if args.html:
         report["html_bytes"] = result.html_bytes
     text = (
-        f"walk {scenario.path} at {scenario.speed_mps:g} m/s: {'FELL' if result.fell else 'stayed up'}, "
-        f"{report['distance_m']:.2f} m in {report['steps']} steps ({report['mean_speed_mps']:.2f} m/s mean, {report['sustained_speed_mps']:.2f} over 2 s), CoM RMSE {report['com_tracking_rmse_m'] * 100:.2f} cm, "
-        f"worst landing {report['foot_landing_error_max_m'] * 100:.2f} cm, {result.qp_failures} QP failures, "
-        f"controller tick {result.wbc_ms_median:.3f} ms median, real-time factor {result.realtime_factor:.2f}"
+        f"walk {scenario.path} at {scenario.speed_mps:g} m/s: "
+        f"{'FELL' if result.fell else 'stayed up'}, "
+        f"{report['distance_m']:.2f} m in {report['steps']} steps "
+        f"({report['mean_speed_mps']:.2f} m/s mean, "
+        f"{report['sustained_speed_mps']:.2f} over 2 s), "
+        f"CoM RMSE {report['com_tracking_rmse_m'] * 100:.2f} cm, "
+        f"worst landing {report['foot_landing_error_max_m'] * 100:.2f} cm, "
+        f"{result.qp_failures} QP failures, "
+        f"controller tick {result.wbc_ms_median:.3f} ms median, "
+        f"real-time factor {result.realtime_factor:.2f}"
     )
     return report, text

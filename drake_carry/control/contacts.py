@@ -24,7 +24,8 @@ class FootContact:
         self.corners = np.asarray(corners, float)
         self.damping = damping
         # |f_t| <= mu f_z per tangential axis: 4 rows per corner, A_f f <= 0.
-        rows = np.array([[1, 0, -friction], [-1, 0, -friction], [0, 1, -friction], [0, -1, -friction]])
+        rows = np.array([[1, 0, -friction], [-1, 0, -friction], [0, 1, -friction],
+                         [0, -1, -friction]])
         self.friction_matrix = np.kron(np.eye(4), rows)
         self._corner_skews = np.vstack([_skew(c) for c in self.corners])  # (12, 3), sole frame
         self.J = self.bias = self.corner_jacobian = None

@@ -35,7 +35,8 @@ class References:
     contact: tuple[bool, bool]  # left, right
     posture: np.ndarray | None = None  # (nq,) full configuration whose joints are tracked
     hand_wrench: np.ndarray | None = None  # (12,) [torque, force] on left then right hand, world
-    hand_poses: np.ndarray | None = None  # (14,) [x y z qw qx qy qz] of the left then right hand frame
+    # (14,) [x y z qw qx qy qz] of the left then right hand frame
+    hand_poses: np.ndarray | None = None
 
 
 class WholeBodyController:
@@ -86,7 +87,8 @@ class WholeBodyController:
         return References(np.concatenate([com, np.zeros(6)]), feet[0], feet[1], contact)
 
     def step(self, q: np.ndarray, v: np.ndarray, ref: References) -> QpSolution:
-        """Update the dynamics and the references, then solve the QP (a failure if the state is not finite)."""
+        """Update the dynamics and the references, then solve the QP (a failure if the state is
+        not finite)."""
         m = self.model
         if not np.isfinite(q.sum() + v.sum()):  # any NaN or infinity
             return QpSolution.failure(m.nv, len(self.contacts))
@@ -95,10 +97,12 @@ class WholeBodyController:
         tasks = [self.com, self.waist, self.torso, self.posture]
         if ref.hand_poses is not None:
             for task, pose in zip(self.hand_tasks, np.reshape(ref.hand_poses, (2, 7))):
-                task.set_reference(RigidTransform(Quaternion(pose[3:] / np.linalg.norm(pose[3:])), pose[:3]))
+                task.set_reference(RigidTransform(Quaternion(pose[3:] / np.linalg.norm(pose[3:])),
+                                                  pose[:3]))
                 tasks.append(task)
         yaws = []
-        for foot_ref, task, in_contact in zip((ref.left_foot, ref.right_foot), self.swing, ref.contact):
+        for foot_ref, task, in_contact in zip((ref.left_foot, ref.right_foot), self.swing,
+                                              ref.contact):
             yaws.append(foot_ref[3])
             if not in_contact:
                 task.set_reference(*foot_reference_to_pose(foot_ref))

@@ -134,7 +134,8 @@ class FrameTask(Task):
         R_err = self.pose.rotation() @ self._X.rotation().inverse()
         angle_axis = R_err.ToAngleAxis()
         error = np.concatenate(
-            [angle_axis.angle() * angle_axis.axis(), self.pose.translation() - self._X.translation()]
+            [angle_axis.angle() * angle_axis.axis(),
+             self.pose.translation() - self._X.translation()]
         )
         return error[self.rows]
 

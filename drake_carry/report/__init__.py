@@ -54,7 +54,8 @@ def write_report(data: Dataset, out: Path, quick: bool = False,
         except BadInput as reason:
             sections[title] = Section(f"Unavailable: {reason}", {"unavailable": str(reason)})
         seconds[title] = time.perf_counter() - started
-    options = "".join(f" --weights {spec}" for spec in extra_weights) + (" --quick" if quick else "")
+    options = ("".join(f" --weights {spec}" for spec in extra_weights)
+               + (" --quick" if quick else ""))
     page = [f"# drake_carry report\n\nData: `{data.label}`"
             f"{' (quick: reduced)' if quick else ''}. Regenerate with "
             f"`drake-carry report --out {out}{options}`; "

@@ -36,7 +36,8 @@ def results_rows(sections: dict) -> list[str]:
     follow = sections["TALOS following a replayed carriage"]
     carry = sections["TALOS carrying the table with a simulated human"]
     rows = [
-        f"| forward vs reversed return path: d_xy / d_theta | {_pm(study, 'symmetry_', 'd_xy', 'm')}"
+        f"| forward vs reversed return path: d_xy / d_theta | "
+        f"{_pm(study, 'symmetry_', 'd_xy', 'm')}"
         f" / {_pm(study, 'symmetry_', 'd_theta', 'rad')} | 0.17 ± 0.11 m / 0.16 ± 0.14 rad |",
         _model_row("paper", "Eq. 5 weights", model,
                    "0.12 ± 0.12 m / 0.36 ± 0.61 rad (fitted weights)"),
@@ -49,7 +50,8 @@ def results_rows(sections: dict) -> list[str]:
                     f"({row['solve_ms_median']:.1f} ms median solve) | {row['d_xy_mean']:.3f} m / "
                     f"{row['d_theta_mean']:.3f} rad / {row['d_pred_mean']:.2f} m | {paper} |")
     rows += [
-        f"| walking plan, `paper` config (T = {plan['period_s']:g} s, {plan['step_duration_s']:g} s "
+        f"| walking plan, `paper` config (T = {plan['period_s']:g} s, "
+        f"{plan['step_duration_s']:g} s "
         f"steps), {plan['reference_speed_mps']:.1f} m/s | ZMP margin ≥ "
         f"{plan['zmp_margin_min_m'] * 1e3:.0f} mm, steps ≤ {plan['max_step_m']:.2f} m, CoM at "
         f"{plan['mean_speed_mps']:.2f} m/s | 0.2 m/s, steps up to 0.4 m |",

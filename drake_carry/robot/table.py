@@ -36,7 +36,8 @@ def add_table(plant: MultibodyPlant) -> RigidBody:
     inset = TABLE_LEG_SIDE_M
     for sx in (-1, 1):
         for sy in (-1, 1):
-            X_TL = RigidTransform([sx * (TABLE_LENGTH_M / 2 - inset), sy * (TABLE_WIDTH_M / 2 - inset),
+            X_TL = RigidTransform([sx * (TABLE_LENGTH_M / 2 - inset),
+                                   sy * (TABLE_WIDTH_M / 2 - inset),
                                    -(TABLE_HEIGHT_M + TABLE_TOP_THICKNESS_M) / 2])
             plant.RegisterVisualGeometry(table, X_TL, leg, f"leg_{sx}_{sy}", wood)
     return table

@@ -153,7 +153,8 @@ def add_talos(plant: MultibodyPlant, config: TalosModelConfig | None = None) -> 
     return talos
 
 
-def _add_sole_spheres(plant: MultibodyPlant, talos: ModelInstanceIndex, config: TalosModelConfig) -> None:
+def _add_sole_spheres(plant: MultibodyPlant, talos: ModelInstanceIndex,
+                      config: TalosModelConfig) -> None:
     friction = CoulombFriction(config.friction, config.friction)
     r = config.contact_sphere_radius
     for frame_name in (config.left_sole_frame, config.right_sole_frame):
@@ -187,7 +188,9 @@ def add_floor(plant: MultibodyPlant, friction: float = 1.0) -> None:
     plant.RegisterCollisionGeometry(world, RigidTransform([0, 0, -FLOOR_THICKNESS_M / 2]),
                                     Box(FLOOR_SIZE_M, FLOOR_SIZE_M, FLOOR_THICKNESS_M), "floor",
                                     CoulombFriction(friction, friction))
-    plant.RegisterVisualGeometry(world, RigidTransform([0, 0, -0.005]), Box(FLOOR_SIZE_M, FLOOR_SIZE_M, 0.01), "floor", [0.8, 0.8, 0.75, 1])
+    plant.RegisterVisualGeometry(world, RigidTransform([0, 0, -0.005]),
+                                 Box(FLOOR_SIZE_M, FLOOR_SIZE_M, 0.01), "floor",
+                                 [0.8, 0.8, 0.75, 1])
 
 
 def plant_config(time_step: float = TIME_STEP) -> MultibodyPlantConfig:

@@ -1,1 +1,2 @@
-"""The scenarios (stand, walk, follow, carry, the predictor assessment): their settings, their Diagrams, the runner and the run metrics."""
+"""The scenarios (stand, walk, follow, carry, the predictor assessment): their settings, their
+Diagrams, the runner and the run metrics."""

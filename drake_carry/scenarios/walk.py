@@ -70,7 +70,8 @@ def make_plan(path: str, distance: float, speed: float, gait: GaitConfig) -> Fix
     half_width = (feet_xy[0, 1] - feet_xy[1, 1]) / 2
     steps = plan_footsteps(path, distance, speed, half_width, gait)
     origin = feet_xy.mean(axis=0)
-    steps = [dataclasses.replace(s, x=float(s.x + origin[0]), y=float(s.y + origin[1])) for s in steps]
+    steps = [dataclasses.replace(s, x=float(s.x + origin[0]), y=float(s.y + origin[1]))
+             for s in steps]
     return FixedFootstepPlan(feet_xy, feet_yaw, com, steps, gait)
 
 
@@ -90,7 +91,8 @@ def constant_reference(reference: ReferencePath) -> Feed:
     return feed
 
 
-def build_walk_diagram(scenario: WalkScenario, html: bool = False, foot_forces: bool = False) -> Simulation:
+def build_walk_diagram(scenario: WalkScenario, html: bool = False,
+                       foot_forces: bool = False) -> Simulation:
     """TALOS walking the scenario's path under the whole-body controller, its references
     from the NMPC walking pattern generator (or the stand-in fixed-footstep walker)."""
     scenario.validate()

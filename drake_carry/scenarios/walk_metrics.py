@@ -70,7 +70,8 @@ def com_rmse(com: np.ndarray, references: dict[str, np.ndarray]) -> float:
 def landing_errors(soles: np.ndarray, steps: list[Landing], settle: int) -> np.ndarray:
     """Horizontal distance of each sole, `settle` samples after touchdown, from its planned spot."""
     last = soles.shape[1] - 1
-    return np.array([np.linalg.norm(soles[s.foot, min(s.index + settle, last), :2] - s.xy) for s in steps])
+    return np.array([np.linalg.norm(soles[s.foot, min(s.index + settle, last), :2] - s.xy)
+                     for s in steps])
 
 
 def travelled_distance(soles: np.ndarray, steps: list[Landing], settle: int) -> float:

@@ -94,7 +94,8 @@ def build_simulation(generator: LeafSystem, duration_s: float, double_support_s:
     foot_force_log = None
     if foot_forces:
         soles = (model.left_sole_frame, model.right_sole_frame)
-        sensor = builder.AddSystem(FootForceSensor(*[plant.GetFrameByName(f, talos).body().index() for f in soles]))
+        sensor = builder.AddSystem(
+            FootForceSensor(*[plant.GetFrameByName(f, talos).body().index() for f in soles]))
         builder.Connect(plant.get_contact_results_output_port(), sensor.get_input_port())
         foot_force_log = log_port(builder, sensor.get_output_port())
     state_log = log_port(builder, plant.get_state_output_port(talos))

@@ -1,1 +1,2 @@
-"""The human-human study: its data (loading, the embedded copy), analysis and trajectory distances."""
+"""The human-human study: its data (loading, the embedded copy), analysis and trajectory
+distances."""

@@ -9,14 +9,16 @@ from pydrake.systems.framework import LeafSystem
 
 
 class PelvisPush(LeafSystem):
-    """Output `spatial_forces`: `force_W` (N, world) at the body origin for t in [start, start + duration)."""
+    """Output `spatial_forces`: `force_W` (N, world) at the body origin for t in
+    [start, start + duration)."""
 
     def __init__(self, body_index: BodyIndex, force_W: np.ndarray, start: float, duration: float):
         super().__init__()
         self.body_index, self.force_W = body_index, np.asarray(force_W, float)
         self.start, self.stop = start, start + duration
         self.DeclareAbstractOutputPort(
-            "spatial_forces", lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]), self._calc
+            "spatial_forces", lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
+            self._calc
         )
 
     def _calc(self, context, output) -> None:

@@ -35,7 +35,8 @@ class WholeBodyController(LeafSystem):
     ):
         super().__init__()
         self.core = Core(plant, model or load_model_config(), config or load_controller_config())
-        self.nq, self.nv, self.nu = plant.num_positions(), plant.num_velocities(), plant.num_actuators()
+        self.nq, self.nv, self.nu = (plant.num_positions(), plant.num_velocities(),
+                                     plant.num_actuators())
         self.plant_state = self.DeclareVectorInputPort("plant_state", self.nq + self.nv)
         self.com_reference = self.DeclareVectorInputPort("com_reference", 9)
         self.left_foot_reference = self.DeclareVectorInputPort("left_foot_reference", 12)

@@ -203,8 +203,8 @@ class GenerationProblem:
         return lower, upper
 
 
-def initial_guess(start: np.ndarray, goal: np.ndarray, n_intervals: int) -> tuple[np.ndarray,
-                                                                                  np.ndarray, float]:
+def initial_guess(start: np.ndarray, goal: np.ndarray,
+                  n_intervals: int) -> tuple[np.ndarray, np.ndarray, float]:
     """A dynamically consistent guess: straight line, smooth speed, heading interpolated."""
     distance = float(np.hypot(*(goal[:2] - start[:2])))
     turn = abs(float(goal[2] - start[2]))

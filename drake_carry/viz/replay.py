@@ -24,22 +24,27 @@ def side_view(start_xy, end_xy) -> tuple[np.ndarray, np.ndarray]:
 
 
 def add_recorder(builder: DiagramBuilder, scene_graph: SceneGraph) -> Meshcat:
-    """A Meshcat (own local server) drawing the illustration geometry; call `start` before simulating."""
+    """A Meshcat (own local server) drawing the illustration geometry; call `start` before
+    simulating."""
     meshcat = Meshcat()
-    params = MeshcatVisualizerParams(role=Role.kIllustration, publish_period=1.0 / FRAMES_PER_SECOND)
+    params = MeshcatVisualizerParams(role=Role.kIllustration,
+                                     publish_period=1.0 / FRAMES_PER_SECOND)
     MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat, params)
     return meshcat
 
 
 def start(meshcat: Meshcat) -> None:
     """Record animation frames instead of drawing them live."""
-    meshcat.StartRecording(frames_per_second=FRAMES_PER_SECOND, set_visualizations_while_recording=False)
+    meshcat.StartRecording(frames_per_second=FRAMES_PER_SECOND,
+                           set_visualizations_while_recording=False)
 
 
 def write_replay(
-    meshcat: Meshcat, path: str | os.PathLike, camera_in_world: np.ndarray, target_in_world: np.ndarray
+    meshcat: Meshcat, path: str | os.PathLike, camera_in_world: np.ndarray,
+    target_in_world: np.ndarray
 ) -> int:
-    """Stop recording, frame the camera, write the static HTML atomically; returns its size in bytes."""
+    """Stop recording, frame the camera, write the static HTML atomically; returns its size in
+    bytes."""
     meshcat.StopRecording()
     meshcat.PublishRecording()
     meshcat.SetCameraPose(np.asarray(camera_in_world, float), np.asarray(target_in_world, float))

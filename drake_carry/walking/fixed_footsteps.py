@@ -39,7 +39,8 @@ class GaitConfig:
 
 
 def _advance_per_step(path: str) -> int:
-    """How many step periods the feet's midpoint travels per footstep stride (side steps go in pairs)."""
+    """How many step periods the feet's midpoint travels per footstep stride (side steps go in
+    pairs)."""
     return 2 if path == "sideways" else 1
 
 
@@ -51,14 +52,16 @@ def gait_for_speed(gait: GaitConfig, path: str, speed: float) -> GaitConfig:
         return gait
     scale = gait.max_step_m / stride
     return dataclasses.replace(
-        gait, single_support_s=gait.single_support_s * scale, double_support_s=gait.double_support_s * scale
+        gait, single_support_s=gait.single_support_s * scale,
+        double_support_s=gait.double_support_s * scale
     )
 
 
 def path_centre(path: str, s: float, radius: float) -> tuple[np.ndarray, float]:
     """Pose (xy, yaw) of the feet's midpoint after travelling s along a path, start frame."""
     if path == "turn":
-        return np.array([radius * np.sin(s / radius), radius * (1 - np.cos(s / radius))]), s / radius
+        return (np.array([radius * np.sin(s / radius), radius * (1 - np.cos(s / radius))]),
+                s / radius)
     direction = {"straight": (1, 0), "backward": (-1, 0), "sideways": (0, 1), "stand": (0, 0)}[path]
     return s * np.array(direction, float), 0.0
 
@@ -75,7 +78,8 @@ def swing_windows(gait: GaitConfig, n_steps: int) -> tuple[list[tuple[float, flo
     return windows, lift
 
 
-def plan_footsteps(path: str, distance: float, speed: float, half_width: float, gait: GaitConfig) -> list[Footstep]:
+def plan_footsteps(path: str, distance: float, speed: float, half_width: float,
+                   gait: GaitConfig) -> list[Footstep]:
     """Footsteps along a path at `speed`: alternating strides, or paired side steps for `sideways`.
 
     A stride advances the feet's midpoint by `speed * T` per step (T = single + double
@@ -105,7 +109,8 @@ def plan_footsteps(path: str, distance: float, speed: float, half_width: float, 
     return steps
 
 
-def _swing(tau: np.ndarray, start: np.ndarray, target: np.ndarray, duration: float, height: float) -> np.ndarray:
+def _swing(tau: np.ndarray, start: np.ndarray, target: np.ndarray, duration: float,
+           height: float) -> np.ndarray:
     """Foot reference rows (len(tau), 12) from pose start to target [x, y, yaw], tau in [0, 1).
 
     x, y and yaw follow a quintic blend; z = 64 h tau^3 (1 - tau)^3 peaks at h mid-swing.
@@ -127,15 +132,18 @@ def _swing(tau: np.ndarray, start: np.ndarray, target: np.ndarray, duration: flo
     return rows
 
 
-def _com_from_zmp(t: np.ndarray, zmp_t: list[float], zmp: list[np.ndarray], com: np.ndarray) -> np.ndarray:
+def _com_from_zmp(t: np.ndarray, zmp_t: list[float], zmp: list[np.ndarray],
+                  com: np.ndarray) -> np.ndarray:
     """CoM [p, v, a] (len(t), 9) at constant height tracking a piecewise-linear ZMP."""
     planner = ZmpPlanner()
     zmp_d = PiecewisePolynomial.FirstOrderHold(zmp_t, np.array(zmp).T)
     # A light CoM-acceleration weight, so the planned ZMP stays on the footsteps.
-    planner.Plan(zmp_d, np.concatenate([com[:2], np.zeros(2)]), com[2], GRAVITY, np.eye(2), ZMP_PLANNER_R * np.eye(2))
+    planner.Plan(zmp_d, np.concatenate([com[:2], np.zeros(2)]), com[2], GRAVITY, np.eye(2),
+                 ZMP_PLANNER_R * np.eye(2))
     samples = np.zeros((len(t), 9))
     samples[:, 2] = com[2]
-    trajectories = (planner.get_nominal_com(), planner.get_nominal_comd(), planner.get_nominal_comdd())
+    trajectories = (planner.get_nominal_com(), planner.get_nominal_comd(),
+                    planner.get_nominal_comdd())
     for k, trajectory in enumerate(trajectories):
         samples[:, 3 * k : 3 * k + 2] = np.array([trajectory.value(ti).ravel() for ti in t])
     return samples
@@ -151,7 +159,8 @@ class FixedFootstepPlan:
     (2,): the initial left and right soles; `com` (3,): the initial CoM.
     """
 
-    def __init__(self, feet_xy: np.ndarray, feet_yaw: np.ndarray, com: np.ndarray, steps: list[Footstep], gait: GaitConfig, dt: float = 1e-3):
+    def __init__(self, feet_xy: np.ndarray, feet_yaw: np.ndarray, com: np.ndarray,
+                 steps: list[Footstep], gait: GaitConfig, dt: float = 1e-3):
         ss, ds = gait.single_support_s, gait.double_support_s
         self.dt, self.steps = dt, steps
         self.t = np.arange(0.0, gait.start_s + len(steps) * (ss + ds) + gait.end_s + dt / 2, dt)
@@ -171,7 +180,8 @@ class FixedFootstepPlan:
             zmp += [pose[1 - foot, :2].copy()] * 2
             swing = (self.t >= lift) & (self.t < touchdown)
             target = np.array([step.x, step.y, step.yaw])
-            self.feet[foot, swing] = _swing((self.t[swing] - lift) / ss, pose[foot], target, ss, gait.step_height_m)
+            self.feet[foot, swing] = _swing((self.t[swing] - lift) / ss, pose[foot], target, ss,
+                                            gait.step_height_m)
             self.contact[swing, foot] = 0.0
             landed = self.t >= touchdown  # held there until a later swing overwrites
             self.feet[foot, landed] = np.concatenate([target[:2], [0.0], target[2:], np.zeros(8)])

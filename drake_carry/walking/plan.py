@@ -41,8 +41,9 @@ def plan_walk(reference: ReferencePath, config: WalkingConfig,
 
     By default the robot walks until the reference has ended and its next stance is
     centred on the path's end (`WalkingPlanner.stop_when_arrived`), then closes its
-    feet and stands for one step duration. `n_steps` fixes the number of steps instead, `duration` the
-    planned time; `footsteps` (initial feet, then each step) fixes the footstep plan.
+    feet and stands for one step duration. `n_steps` fixes the number of steps instead,
+    `duration` the planned time; `footsteps` (initial feet, then each step) fixes the
+    footstep plan.
     """
     planner = WalkingPlanner(config, n_steps, footsteps)
     period_ms = round(config.period_s * RATE_HZ)

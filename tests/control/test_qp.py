@@ -22,7 +22,8 @@ def inside_sole(core, k, cop):
     m, config = core.model, talos.load_model_config()
     X = m.frame_pose(core.soles[k])
     local = X.inverse().multiply(np.array([*cop, 0.0]))
-    return abs(local[0]) <= config.sole_length / 2 + 1e-9 and abs(local[1]) <= config.sole_width / 2 + 1e-9
+    return (abs(local[0]) <= config.sole_length / 2 + 1e-9
+            and abs(local[1]) <= config.sole_width / 2 + 1e-9)
 
 
 def test_standing_forces_balance_gravity_with_cop_inside_soles(core):
@@ -121,7 +122,8 @@ def test_hand_pose_task_moves_the_hand_towards_its_reference(core):
     poses = []
     for frame in core.hands:
         X = m.frame_pose(frame)
-        poses.append(np.concatenate([X.translation() + [0.0, 0.0, 0.05], X.rotation().ToQuaternion().wxyz()]))
+        poses.append(np.concatenate([X.translation() + [0.0, 0.0, 0.05],
+                                     X.rotation().ToQuaternion().wxyz()]))
     ref.hand_poses = np.concatenate(poses)
     solution = core.step(core.default_posture, np.zeros(m.nv), ref)
     assert solution.ok

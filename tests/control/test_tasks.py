@@ -40,7 +40,8 @@ def test_frame_jacobian_matches_finite_differences(model):
     task = FrameTask(frame, TaskGains())
     model.update(q, v)
     J, _ = task.compute_jacobian(model)
-    numeric = (position_after(model, frame, q, v, np.zeros(3), EPS) - position_after(model, frame, q, v, np.zeros(3), -EPS)) / (2 * EPS)
+    numeric = (position_after(model, frame, q, v, np.zeros(3), EPS)
+               - position_after(model, frame, q, v, np.zeros(3), -EPS)) / (2 * EPS)
     np.testing.assert_allclose(J[3:] @ v, numeric, atol=1e-6)
 
 
@@ -52,8 +53,10 @@ def test_corner_jacobian_matches_finite_differences(model):
     model.update(q, v)
     contact.update(model)
     for i, corner in enumerate(config.sole_corners()):
-        numeric = (position_after(model, frame, q, v, corner, EPS) - position_after(model, frame, q, v, corner, -EPS)) / (2 * EPS)
-        np.testing.assert_allclose(contact.corner_jacobian[3 * i : 3 * i + 3] @ v, numeric, atol=1e-6)
+        numeric = (position_after(model, frame, q, v, corner, EPS)
+                   - position_after(model, frame, q, v, corner, -EPS)) / (2 * EPS)
+        np.testing.assert_allclose(contact.corner_jacobian[3 * i : 3 * i + 3] @ v, numeric,
+                                   atol=1e-6)
 
 
 def test_frame_error_is_the_world_rotation_and_translation_to_the_reference(model):
@@ -62,7 +65,8 @@ def test_frame_error_is_the_world_rotation_and_translation_to_the_reference(mode
     frame = model.plant.GetFrameByName("torso_2_link")
     X = frame.CalcPoseInWorld(model.context)
     task = FrameTask(frame, TaskGains())
-    task.set_reference(RigidTransform(RollPitchYaw(0, 0, 0.05).ToRotationMatrix() @ X.rotation(), X.translation() + [0.01, 0, 0]))
+    task.set_reference(RigidTransform(RollPitchYaw(0, 0, 0.05).ToRotationMatrix() @ X.rotation(),
+                                      X.translation() + [0.01, 0, 0]))
     task.compute_jacobian(model)
     np.testing.assert_allclose(task.compute_error(model), [0, 0, 0.05, 0.01, 0, 0], atol=1e-9)
     orientation = FrameTask(frame, TaskGains(), orientation_only=True)

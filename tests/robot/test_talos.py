@@ -58,7 +58,8 @@ def test_mass_and_half_sitting_com_height():
 
 
 def test_stl_to_obj_round_trip(tmp_path):
-    triangles = np.array([[[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[1, 0, 0], [1, 1, 0], [0, 1, 0]]], np.float32)
+    triangles = np.array([[[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[1, 0, 0], [1, 1, 0], [0, 1, 0]]],
+                         np.float32)
     records = np.zeros(2, dtype=[("n", "<f4", 3), ("v", "<f4", (3, 3)), ("a", "<u2")])
     records["v"] = triangles
     stl = tmp_path / "square.stl"

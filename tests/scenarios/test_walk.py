@@ -21,7 +21,8 @@ def test_walks_half_a_metre_tracking_the_plan(generator):
     assert walk_metrics.com_rmse(kin.com, result.references) < 0.01
     assert walk_metrics.landing_errors(kin.soles, steps, 100).max() < 0.01
     assert walk_metrics.travelled_distance(kin.soles, steps, 100) == pytest.approx(0.5, abs=0.02)
-    assert np.all(result.foot_fz.sum(axis=0)[-100:] > 0.9 * 90.27 * 9.81)  # standing again at the end
+    # standing again at the end
+    assert np.all(result.foot_fz.sum(axis=0)[-100:] > 0.9 * 90.27 * 9.81)
 
 
 @pytest.mark.parametrize("flags, key", [(["--speed", "0"], "speed_mps"),

@@ -32,7 +32,8 @@ def test_tidy_frame_has_every_entity_and_leader(study_data):
     assert set(frame.entity) == {"table", "subject1", "subject2"}
     assert set(frame.leader) == {"all", "subject1", "subject2", "both"}
     assert set(frame.direction) == {"forward", "return"}
-    assert frame.groupby(["trajectory", "entity", "leader", "orientation_group"]).size().eq(500).all()
+    assert (frame.groupby(["trajectory", "entity", "leader", "orientation_group"])
+            .size().eq(500).all())
 
 
 def test_subject_offsets_are_in_the_table_frame(study_data):
@@ -72,7 +73,8 @@ def test_packing_numbers_the_pairs_and_keeps_the_layout(synthetic_folder, tmp_pa
     with zipfile.ZipFile(tmp_path / "packed.zip") as packed:
         durations = json.loads(packed.read("time_and_vel_sub1_2_leader.json"))
         assert list(durations) == ["pair_01", "pair_02"]
-        assert set(packed.namelist()) == {"d1_p4_gris_1_mean.json", "time_and_vel_sub1_2_leader.json"}
+        assert set(packed.namelist()) == {"d1_p4_gris_1_mean.json",
+                                          "time_and_vel_sub1_2_leader.json"}
 
 
 def test_data_comes_from_the_flag_then_the_environment_then_the_package(synthetic_folder,

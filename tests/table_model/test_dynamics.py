@@ -66,9 +66,11 @@ def test_defect_jacobians_match_finite_differences():
     for i in range(6):
         e = np.zeros_like(states)
         e[0, i] = eps
-        numeric = (defects(states + e, controls, h) - defects(states - e, controls, h))[0] / (2 * eps)
+        numeric = (defects(states + e, controls, h)
+                   - defects(states - e, controls, h))[0] / (2 * eps)
         np.testing.assert_allclose(d_state[0][:, i], numeric, atol=1e-7)
-    numeric_h = (defects(states, controls, h + eps) - defects(states, controls, h - eps)) / (2 * eps)
+    numeric_h = (defects(states, controls, h + eps)
+                 - defects(states, controls, h - eps)) / (2 * eps)
     np.testing.assert_allclose(d_step, numeric_h, atol=1e-7)
     np.testing.assert_allclose(d_next[0], np.eye(6))
     np.testing.assert_allclose(d_control[0][3:], -h * np.eye(3))

@@ -70,7 +70,8 @@ def test_initial_guess_is_dynamically_consistent():
 def test_a_larger_time_weight_makes_it_faster():
     slow = TrajectoryGenerator().generate((0, 0, 0), (3, 0, 0))
     alpha = (10 * PAPER_WEIGHTS.alpha[0], *PAPER_WEIGHTS.alpha[1:])
-    fast = TrajectoryGenerator(CostWeights(alpha, PAPER_WEIGHTS.beta)).generate((0, 0, 0), (3, 0, 0))
+    fast = TrajectoryGenerator(CostWeights(alpha, PAPER_WEIGHTS.beta)).generate(
+        (0, 0, 0), (3, 0, 0))
     assert fast.duration_s < 0.8 * slow.duration_s
 
 

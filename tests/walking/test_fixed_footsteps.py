@@ -39,7 +39,8 @@ def test_footsteps_keep_the_feet_apart_and_end_side_by_side(path):
 def test_footsteps_alternate_and_land_on_the_gait_timing():
     gait = GaitConfig()
     steps = plan_footsteps("straight", 0.5, 0.2, HALF_WIDTH, gait)
-    assert [s.side for s in steps] == ["left", "right", "left", "right", "left"]  # 4 strides, then together
+    # 4 strides, then together
+    assert [s.side for s in steps] == ["left", "right", "left", "right", "left"]
     windows, end = swing_windows(gait, len(steps))
     assert [s.touchdown_s for s in steps] == [touchdown for _, touchdown in windows]
     assert windows[0] == (gait.start_s, gait.start_s + gait.single_support_s)
