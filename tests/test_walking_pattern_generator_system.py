@@ -2,19 +2,21 @@ import numpy as np
 import pytest
 from pydrake.common.value import AbstractValue
 from pydrake.systems.analysis import Simulator
-from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.framework import DiagramBuilder, PortDataType
 from pydrake.systems.primitives import ConstantValueSource, ConstantVectorSource
 
 from drake_carry.systems.walking_pattern_generator import WalkingPatternGenerator
 from drake_carry.walking import ReferencePath, load_walking_config, plan_walk, standard_path
+from drake_carry.walking.nmpc import NmpcResult
+from drake_carry.walking.planner import PlanView
 
 VECTOR_OUTPUTS = {"com_reference": 9, "left_foot_reference": 12, "right_foot_reference": 12,
                   "contact_phase": 2, "zmp_reference": 2, "status": 2}
 
 
-def _diagram(config, reference, n_steps=6, com_measured=None):
+def _diagram(config, reference, n_steps=6, com_measured=None, stop_at_path_end=False):
     builder = DiagramBuilder()
-    wpg = builder.AddSystem(WalkingPatternGenerator(config, n_steps))
+    wpg = builder.AddSystem(WalkingPatternGenerator(config, n_steps, stop_at_path_end))
     source = builder.AddSystem(ConstantValueSource(AbstractValue.Make(reference)))
     builder.Connect(source.get_output_port(), wpg.GetInputPort("reference_path"))
     if com_measured is not None:
@@ -23,31 +25,75 @@ def _diagram(config, reference, n_steps=6, com_measured=None):
     return builder.Build(), wpg
 
 
-def test_ports_names_sizes_and_update_period():
-    config = load_walking_config("fast")
-    wpg = WalkingPatternGenerator(config)
-    assert wpg.num_input_ports() == 2
-    assert wpg.GetInputPort("com_state_measured").size() == 6
-    wpg.GetInputPort("reference_path")  # abstract
+def _straight(config):
+    return standard_path("straight", 0.3, config.initial_double_support_s)
+
+
+def test_ports_names_sizes_and_types():
+    wpg = WalkingPatternGenerator(load_walking_config("fast"))
+    inputs = {wpg.get_input_port(i).get_name(): wpg.get_input_port(i)
+              for i in range(wpg.num_input_ports())}
+    assert set(inputs) == {"reference_path", "com_state_measured"}
+    assert inputs["reference_path"].get_data_type() == PortDataType.kAbstractValued
+    assert inputs["com_state_measured"].get_data_type() == PortDataType.kVectorValued
+    assert inputs["com_state_measured"].size() == 6
+    names = {wpg.get_output_port(i).get_name() for i in range(wpg.num_output_ports())}
+    assert names == set(VECTOR_OUTPUTS) | {"footsteps"}
     for name, size in VECTOR_OUTPUTS.items():
-        assert wpg.GetOutputPort(name).size() == size
-    wpg.GetOutputPort("footsteps")
+        port = wpg.GetOutputPort(name)
+        assert port.get_data_type() == PortDataType.kVectorValued and port.size() == size
+    assert wpg.GetOutputPort("footsteps").get_data_type() == PortDataType.kAbstractValued
+    assert wpg.num_abstract_states() == 2  # the plan and the NMPC timings
+
+
+def test_before_any_update_the_outputs_stand_still():
+    wpg = WalkingPatternGenerator(load_walking_config("fast"))
+    context = wpg.CreateDefaultContext()  # no initialisation event has run
+    assert list(wpg.GetOutputPort("com_reference").Eval(context)) == [0.0] * 9
+    assert list(wpg.GetOutputPort("contact_phase").Eval(context)) == [1.0, 1.0]
+    assert list(wpg.GetOutputPort("status").Eval(context)) == [1.0, 0.0]
+    assert wpg.GetOutputPort("footsteps").Eval(context) == []
+    assert len(wpg.nmpc_times(context)) == 0
 
 
 def test_the_nmpc_runs_once_per_period():
     config = load_walking_config("fast")
-    reference = standard_path("straight", 0.3, config.initial_double_support_s)
-    diagram, wpg = _diagram(config, reference)
+    diagram, wpg = _diagram(config, _straight(config))
     simulator = Simulator(diagram)
     simulator.AdvanceTo(0.75)
-    assert len(wpg.planner.solve_times) == 8  # t = 0, 0.1, ..., 0.7
     context = wpg.GetMyContextFromRoot(simulator.get_context())
-    assert context.get_abstract_state(0).get_value().t_update == pytest.approx(0.7)
+    times = wpg.nmpc_times(context)
+    assert len(times) == len(times.cpu_s) == 8  # t = 0, 0.1, ..., 0.7
+    assert all(t > 0 for t in times.wall_s)
+    assert wpg.last_nmpc_times == times
+    assert wpg.plan_state(context).t_update == pytest.approx(0.7)
+    simulator.AdvanceTo(1.05)
+    assert len(wpg.nmpc_times(context)) == 11
+
+
+def test_the_com_reference_moves_along_the_reference_path():
+    config = load_walking_config("fast")
+    reference = _straight(config)
+    diagram, wpg = _diagram(config, reference, n_steps=None)
+    simulator = Simulator(diagram)
+    context = wpg.GetMyContextFromRoot(simulator.get_context())
+    times = np.arange(0.0, 6.01, 0.25)
+    com = []
+    for t in times:
+        simulator.AdvanceTo(t)
+        com.append(wpg.GetOutputPort("com_reference").Eval(context).copy())
+    com = np.array(com)
+    target = reference.poses(times)[:, :2]
+    assert np.all(np.diff(com[:, 0]) >= 0.0)  # forward only
+    assert np.abs(com[:, 1]).max() < config.foot_separation_m / 2  # swaying between the feet
+    assert np.abs(com[:, 0] - target[:, 0]).max() < 0.15  # a step's lag at most
+    assert com[-1, 0] > 1.3  # 6 s at 0.3 m/s from 1 s: 1.5 m travelled by the reference
+    assert np.all(com[:, 2] == config.com_height_m) and np.all(com[:, 5] == 0.0)
 
 
 def test_simulated_outputs_match_the_offline_plan():
     config = load_walking_config("fast")
-    reference = standard_path("straight", 0.3, config.initial_double_support_s)
+    reference = _straight(config)
     diagram, wpg = _diagram(config, reference)
     simulator = Simulator(diagram)
     simulator.AdvanceTo(2.5)
@@ -55,43 +101,95 @@ def test_simulated_outputs_match_the_offline_plan():
     offline = plan_walk(reference, config, duration=2.5, n_steps=6)
     com = wpg.GetOutputPort("com_reference").Eval(context)
     assert com == pytest.approx(offline.com[-1].reshape(-1), abs=1e-9)
-    left = wpg.GetOutputPort("left_foot_reference").Eval(context)
-    assert left == pytest.approx(offline.feet["left"][-1].reshape(-1), abs=1e-9)
+    for side in ("left", "right"):
+        foot = wpg.GetOutputPort(f"{side}_foot_reference").Eval(context)
+        assert foot == pytest.approx(offline.feet[side][-1].reshape(-1), abs=1e-9)
+    zmp = wpg.GetOutputPort("zmp_reference").Eval(context)
+    assert zmp == pytest.approx(offline.zmp[-1], abs=1e-9)
     contact = wpg.GetOutputPort("contact_phase").Eval(context)
     assert list(contact) == [offline.contact["left"][-1], offline.contact["right"][-1]]
     assert list(wpg.GetOutputPort("status").Eval(context)) == [1.0, 0.0]
     footsteps = wpg.GetOutputPort("footsteps").Eval(context)
-    assert len(footsteps) >= 4 and footsteps[0].side in ("left", "right")
+    assert len(footsteps) == len(offline.footsteps) >= 6  # the initial feet, then planned
+    assert [f.side for f in footsteps] == [f.side for f in offline.footsteps]
+    # Those landed by now (the offline plan has one more update, at 2.5 s, for the others).
+    landed = [(f.x, f.y, f.yaw) for f in footsteps if f.touchdown_s <= 2.5]
+    assert len(landed) >= 4
+    assert np.array(landed) == pytest.approx(
+        np.array([(f.x, f.y, f.yaw) for f in offline.footsteps[:len(landed)]]), abs=1e-9)
+
+
+def test_the_status_port_counts_failed_qps_and_the_plan_survives_them():
+    config = load_walking_config("fast")
+    diagram, wpg = _diagram(config, _straight(config), n_steps=None)
+    simulator = Simulator(diagram)
+    simulator.AdvanceTo(1.05)  # 11 good updates
+    context = wpg.GetMyContextFromRoot(simulator.get_context())
+    status = wpg.GetOutputPort("status")
+    assert list(status.Eval(context)) == [1.0, 0.0]
+    nmpc = wpg._planner.nmpc
+    solve = nmpc.solve
+    nmpc.solve = lambda *args: NmpcResult(False, np.full((config.horizon, 2), np.nan), 0, [],
+                                          0.0, 0.0)
+    try:
+        simulator.AdvanceTo(1.35)  # updates at 1.1, 1.2, 1.3 fail
+    finally:
+        nmpc.solve = solve
+    assert list(status.Eval(context)) == [0.0, 3.0]
     for name in VECTOR_OUTPUTS:
         assert np.all(np.isfinite(wpg.GetOutputPort(name).Eval(context)))
+    simulator.AdvanceTo(1.45)
+    assert list(status.Eval(context)) == [1.0, 3.0]  # solving again, the count kept
 
 
 def test_measured_com_feeds_back_into_the_plan():
     config = load_walking_config("fast")
-    reference = standard_path("straight", 0.3, config.initial_double_support_s)
+    reference = _straight(config)
     measured = np.array([0.02, 0.0, 0.87, 0.0, 0.0, 0.0])
     diagram, wpg = _diagram(config, reference, com_measured=measured)
     simulator = Simulator(diagram)
     simulator.Initialize()
     context = wpg.GetMyContextFromRoot(simulator.get_context())
-    assert wpg.GetOutputPort("com_reference").Eval(context)[0] == pytest.approx(0.02)
+    com = wpg.GetOutputPort("com_reference").Eval(context)
+    assert com[0] == pytest.approx(0.02) and com[1] == pytest.approx(0.0)
+    open_loop, wpg_open = _diagram(config, reference)
+    open_simulator = Simulator(open_loop)
+    open_simulator.Initialize()
+    open_context = wpg_open.GetMyContextFromRoot(open_simulator.get_context())
+    assert wpg_open.GetOutputPort("com_reference").Eval(open_context)[0] == pytest.approx(0.0)
 
 
 def test_stops_at_the_path_end_when_asked():
     config = load_walking_config("fast")
     start = config.initial_double_support_s
     reference = ReferencePath.from_samples([start, start + 1.0], [[0, 0, 0], [0.3, 0, 0]])
-    builder = DiagramBuilder()
-    wpg = builder.AddSystem(WalkingPatternGenerator(config, stop_at_path_end=True))
-    source = builder.AddSystem(ConstantValueSource(AbstractValue.Make(reference)))
-    builder.Connect(source.get_output_port(), wpg.GetInputPort("reference_path"))
-    simulator = Simulator(builder.Build())
+    diagram, wpg = _diagram(config, reference, n_steps=None, stop_at_path_end=True)
+    simulator = Simulator(diagram)
     simulator.AdvanceTo(2.0)
     assert not wpg.finished(wpg.GetMyContextFromRoot(simulator.get_context()))
     simulator.AdvanceTo(8.0)
     context = wpg.GetMyContextFromRoot(simulator.get_context())
-    assert context.get_abstract_state(0).get_value().n_steps is not None
-    assert wpg.finished(context) and 8.0 >= wpg.planner.end_time() > start + 1.0
+    plan = wpg.plan_state(context)
+    assert plan.n_steps is not None
+    assert wpg.finished(context) and 8.0 >= PlanView(config, plan).end_time() > start + 1.0
     assert list(wpg.GetOutputPort("contact_phase").Eval(context)) == [1.0, 1.0]
     com = wpg.GetOutputPort("com_reference").Eval(context)
     assert np.hypot(com[0] - 0.3, com[1]) < 0.05 and np.abs(com[3:]).max() < 0.05
+
+
+def test_evaluating_outputs_leaves_the_context_and_the_system_unchanged():
+    config = load_walking_config("fast")
+    diagram, wpg = _diagram(config, _straight(config))
+    simulator = Simulator(diagram)
+    simulator.AdvanceTo(1.55)
+    context = wpg.GetMyContextFromRoot(simulator.get_context())
+    before = [np.array(wpg.GetOutputPort(n).Eval(context)) for n in VECTOR_OUTPUTS]
+    other = Simulator(diagram)  # a second simulation, evaluated in between
+    other.AdvanceTo(0.35)
+    other_context = wpg.GetMyContextFromRoot(other.get_context())
+    for name in [*VECTOR_OUTPUTS, "footsteps"]:
+        wpg.GetOutputPort(name).Eval(other_context)
+    after = [np.array(wpg.GetOutputPort(n).Eval(context)) for n in VECTOR_OUTPUTS]
+    for a, b in zip(before, after):
+        np.testing.assert_array_equal(a, b)
+    assert len(wpg.nmpc_times(context)) == 16 and len(wpg.nmpc_times(other_context)) == 4

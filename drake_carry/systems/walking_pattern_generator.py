@@ -10,20 +10,43 @@ Input `com_state_measured` (6: p_xyz, v_xyz) is optional: when connected, its
 horizontal position and velocity replace the planned ones at each NMPC update
 (feedback; the plan can then jump by the measured error). Unconnected, the generator
 runs open loop on its own LIPM state.
+
+Everything that persists lives in the Context, so that a Diagram simulated twice from
+fresh contexts gives bit-identical outputs: abstract state 0 is the `PlanState` (the
+NMPC's warm start included), changed only by the update events; abstract state 1 is
+the `NmpcTimes` record of the iterations (wall-clock and CPU seconds: the only values
+that differ between runs, read by no output). Outputs are functions of the Context
+alone: one cache entry samples the plan at the context time, the ports copy from it.
+The planner the system holds is a QP workspace, re-set by each update from the Context.
 """
 
 from __future__ import annotations
 
 import copy
+import dataclasses
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import BasicVector, EventStatus, LeafSystem
+from pydrake.systems.framework import BasicVector, EventStatus, LeafSystem, ValueProducer
 
 from drake_carry.walking import ReferencePath, WalkingConfig
-from drake_carry.walking.planner import PlanState, WalkingPlanner, WalkSample
+from drake_carry.walking.planner import PlanState, PlanView, WalkingPlanner, WalkSample
 
 FOOT_SIZE = 12  # x, y, z, yaw, their velocities, their accelerations
+
+
+@dataclasses.dataclass(frozen=True)
+class NmpcTimes:
+    """Wall-clock and CPU seconds of each NMPC iteration of one simulation, in order."""
+
+    wall_s: tuple[float, ...] = ()
+    cpu_s: tuple[float, ...] = ()
+
+    def __len__(self) -> int:
+        return len(self.wall_s)
+
+    def appended(self, wall_s: float, cpu_s: float) -> "NmpcTimes":
+        return NmpcTimes(self.wall_s + (wall_s,), self.cpu_s + (cpu_s,))
 
 
 class WalkingPatternGenerator(LeafSystem):
@@ -41,69 +64,86 @@ class WalkingPatternGenerator(LeafSystem):
     def __init__(self, config: WalkingConfig, n_steps: int | None = None,
                  stop_at_path_end: bool = False):
         super().__init__()
+        # The QP workspace: each update sets its state from the Context, nothing is kept.
         self._planner = WalkingPlanner(config, n_steps)
+        self._config = self._planner.config
         self._stop_at_path_end = stop_at_path_end
-        self._memo: tuple | None = None
+        self._last_times = NmpcTimes()
         model_path = ReferencePath.from_samples([0.0, 1.0], np.zeros((2, 3)))
         self._reference = self.DeclareAbstractInputPort(
             "reference_path", AbstractValue.Make(model_path))
         self._com_measured = self.DeclareVectorInputPort("com_state_measured", 6)
-        self._state = self.DeclareAbstractState(AbstractValue.Make(self._planner.state))
+        self._state = self.DeclareAbstractState(
+            AbstractValue.Make(PlanState(self._config.horizon, n_steps)))
+        self._times = self.DeclareAbstractState(AbstractValue.Make(NmpcTimes()))
         self.DeclareInitializationUnrestrictedUpdateEvent(self._update)
         self.DeclarePeriodicUnrestrictedUpdateEvent(config.period_s, 0.0, self._update)
-        self.DeclareVectorOutputPort("com_reference", 9, self._calc_com)
+        plan = {self.abstract_state_ticket(self._state)}
+        self._sample_cache = self.DeclareCacheEntry(
+            "the plan at the context time (None before the first update)",
+            ValueProducer(allocate=lambda: AbstractValue.Make(None), calc=self._calc_sample),
+            {self.time_ticket(), *plan})
+        sample = {self._sample_cache.ticket()}
+        self.DeclareVectorOutputPort("com_reference", 9, self._calc_com, sample)
         self.DeclareVectorOutputPort("left_foot_reference", FOOT_SIZE,
-                                     lambda c, out: self._calc_foot(c, out, "left"))
+                                     lambda c, out: self._calc_foot(c, out, "left"), sample)
         self.DeclareVectorOutputPort("right_foot_reference", FOOT_SIZE,
-                                     lambda c, out: self._calc_foot(c, out, "right"))
-        self.DeclareVectorOutputPort("contact_phase", 2, self._calc_contact)
-        self.DeclareVectorOutputPort("zmp_reference", 2, self._calc_zmp)
+                                     lambda c, out: self._calc_foot(c, out, "right"), sample)
+        self.DeclareVectorOutputPort("contact_phase", 2, self._calc_contact, sample)
+        self.DeclareVectorOutputPort("zmp_reference", 2, self._calc_zmp, sample)
         self.DeclareAbstractOutputPort("footsteps", lambda: AbstractValue.Make([]),
-                                       self._calc_footsteps)
-        self.DeclareVectorOutputPort("status", 2, self._calc_status)
+                                       self._calc_footsteps, plan)
+        self.DeclareVectorOutputPort("status", 2, self._calc_status, plan)
+
+    def plan_state(self, context) -> PlanState:
+        """The plan of this system's `context` (do not modify it)."""
+        return context.get_abstract_state(self._state).get_value()
+
+    def nmpc_times(self, context) -> NmpcTimes:
+        """The NMPC iterations' timings of the simulation that reached `context`."""
+        return context.get_abstract_state(self._times).get_value()
 
     @property
-    def planner(self) -> WalkingPlanner:
-        """The shared core (its `solve_times` log every NMPC iteration of this system)."""
-        return self._planner
+    def last_nmpc_times(self) -> NmpcTimes:
+        """`nmpc_times` of the context this system last updated, for code that no longer
+        has the context once a simulation is over (the walk metrics). A copy of a value
+        of the Context, written by the update events and read by nothing in the
+        simulation: it cannot change a result. Per context, use `nmpc_times`."""
+        return self._last_times
 
     def finished(self, context) -> bool:
         """Whether the walk is over at the context time (`WalkingPlanner.end_time`)."""
-        self._planner.state = self._plan_state(context)
-        end = self._planner.end_time()
+        end = PlanView(self._config, self.plan_state(context)).end_time()
         return end is not None and context.get_time() >= end
 
     def _update(self, context, state) -> EventStatus:
-        current = self._plan_state(context)
+        current = self.plan_state(context)
         if current.t_update == context.get_time():  # initialisation and periodic at t0
             return EventStatus.DidNothing()
         planner = self._planner
-        planner.state = copy.deepcopy(current)
+        planner.state = copy.deepcopy(current)  # the Context's value stays as it was
         reference = self._reference.Eval(context)
         measured = None
         if self._com_measured.HasValue(context):
             value = self._com_measured.Eval(context)
             measured = np.array([value[0:2], value[3:5]])
-        planner.update(context.get_time(), reference, measured)
+        result = planner.advance(context.get_time(), reference, measured)
         if self._stop_at_path_end:
             planner.stop_when_arrived(context.get_time(), reference)
         state.get_mutable_abstract_state(self._state).set_value(planner.state)
+        times = self.nmpc_times(context).appended(result.solve_time_s, result.cpu_time_s)
+        state.get_mutable_abstract_state(self._times).set_value(times)
+        self._last_times = times
         return EventStatus.Succeeded()
 
-    def _plan_state(self, context) -> PlanState:
-        return context.get_abstract_state(self._state).get_value()
+    def _calc_sample(self, context, value: AbstractValue) -> None:
+        plan_state = self.plan_state(context)
+        value.set_value(None if plan_state.t_update is None
+                        else PlanView(self._config, plan_state).sample(context.get_time()))
 
     def _sample(self, context) -> WalkSample | None:
-        """The plan at the context time (memoised per time and state); None before the
-        first update."""
-        plan_state, t = self._plan_state(context), context.get_time()
-        if plan_state.t_update is None:
-            return None
-        key = (t, id(plan_state), plan_state.t_update)
-        if self._memo is None or self._memo[0] != key:
-            self._planner.state = plan_state
-            self._memo = (key, self._planner.sample(t))
-        return self._memo[1]
+        """The plan at the context time (cached); None before the first update."""
+        return self._sample_cache.Eval(context)
 
     def _calc_com(self, context, output: BasicVector) -> None:
         sample = self._sample(context)
@@ -124,9 +164,8 @@ class WalkingPatternGenerator(LeafSystem):
         output.SetFromVector(np.zeros(2) if sample is None else sample.zmp)
 
     def _calc_footsteps(self, context, output: AbstractValue) -> None:
-        self._planner.state = self._plan_state(context)
-        output.set_value(self._planner.footsteps())
+        output.set_value(PlanView(self._config, self.plan_state(context)).footsteps())
 
     def _calc_status(self, context, output: BasicVector) -> None:
-        plan_state = self._plan_state(context)
+        plan_state = self.plan_state(context)
         output.SetFromVector([float(plan_state.last_ok), float(plan_state.failures)])

@@ -11,9 +11,12 @@ the footstep positions: velocity and position tracking, ZMP centring, jerk and
 footstep regularisation; ZMP inside the support polygon at several points per
 period, footsteps inside the reachability box. Both programs are built once; each
 iteration updates their coefficients in place and warm-starts from the shifted
-previous solution. Footsteps landing within the next period are frozen. A terminal
-constraint keeps the capture point at the horizon end `capture_margin_m` inside the
-support polygon then, so that the next iteration stays feasible.
+previous solution, which the caller keeps (`NmpcResult.warm_start`, passed back to the
+next `solve`; the walking pattern generator keeps it in its Drake Context): the programs
+are only a workspace, re-set in full by every solve. Footsteps landing within the next
+period are frozen. A terminal constraint keeps the capture point at the horizon end
+`capture_margin_m` inside the support polygon then, so that the next iteration stays
+feasible.
 
 ZMP polygon: a single sole in single support. In double support the ZMP is kept in
 c(s) + K, with c(s) the centre blended from the old to the new sole by the phase
@@ -32,8 +35,7 @@ import sys
 import time
 
 import numpy as np
-from pydrake.solvers import (ClarabelSolver, MathematicalProgram, OsqpSolver,
-                             SolverOptions)
+from pydrake.solvers import ClarabelSolver, MathematicalProgram, OsqpSolver, SolverOptions
 
 from drake_carry.geometry import GRAVITY
 from drake_carry.walking.config import WalkingConfig
@@ -51,8 +53,9 @@ _LIBC = ctypes.CDLL(None)
 
 @dataclasses.dataclass
 class NmpcResult:
-    """Jerks (N, 2) over the horizon, the free footsteps (from step `first_free`), and
-    the iteration's wall-clock and CPU times."""
+    """Jerks (N, 2) over the horizon, the free footsteps (from step `first_free`), the
+    iteration's wall-clock and CPU times, and (when ok) the positions QP's solution: the
+    next iteration's warm start, as `(first_free, solution)`."""
 
     ok: bool
     jerk: np.ndarray
@@ -60,13 +63,29 @@ class NmpcResult:
     footsteps: list[Footstep]
     solve_time_s: float
     cpu_time_s: float
+    solution: np.ndarray | None = None
+
+    @property
+    def warm_start(self) -> tuple[int, np.ndarray] | None:
+        """What to pass as the next `solve`'s `warm_start` (None after a failure)."""
+        return (self.first_free, self.solution) if self.ok else None
 
 
 @contextlib.contextmanager
 def _silenced_stdout():
-    """OSQP prints a polishing notice even when not verbose: drop C-level stdout (of
-    the whole process, for the duration of one solve). C's stdio buffer is flushed
-    before fd 1 is restored, or a notice buffered by a pipe would reach it later."""
+    """Drop C-level stdout (file descriptor 1, of the whole process) for one solve.
+
+    Why: OSQP 1.x's polishing step prints "Polishing not needed - no active set
+    detected at optimal point" with a bare `c_print` whenever no constraint is active
+    at the optimum (121 times in the ~580 solves of a 3 m straight `fast` plan).
+    `verbose=0` does not guard that print and no OSQP setting does; the only option
+    that stops it, `polishing=0`, also changes the solutions (polishing refines them
+    whenever constraints are active), so it is not an option. The notice is written
+    below Python's `sys.stdout`, hence the file-descriptor redirection; two `dup2`
+    cost microseconds against a millisecond solve. Anything else the process writes
+    to fd 1 during the solve (another thread) is dropped too. Python's buffer is
+    flushed before, C's stdio buffer before fd 1 is restored (a notice buffered by a
+    pipe would otherwise reach the real stdout later, e.g. before `--json`'s line)."""
     sys.stdout.flush()
     saved = os.dup(1)
     os.dup2(_DEVNULL_FD, 1)
@@ -104,7 +123,6 @@ class WalkingNmpc:
         self.pos_x, self.pos_u = self._rows(samples, np.full(n, t), "pos")
         self.sample_checks = np.arange(m - 1, n * m, m)  # checks at the samples
         self._build_programs()
-        self._previous: tuple[int, np.ndarray] | None = None
 
     def _rows(self, ks, taus, quantity):
         rows = [self.preview.rows(int(k), float(tau), quantity) for k, tau in zip(ks, taus)]
@@ -153,9 +171,14 @@ class WalkingNmpc:
         return i
 
     def solve(self, t0: float, com_state: np.ndarray, steps: dict[int, Footstep],
-              reference: ReferencePath) -> NmpcResult:
+              reference: ReferencePath,
+              warm_start: tuple[int, np.ndarray] | None = None) -> NmpcResult:
         """Plan from time t0 and CoM state (3, 2) = (c, c_dot, c_ddot) x (x, y), given
-        the footsteps known so far (at least every step before the first free one)."""
+        the footsteps known so far (at least every step before the first free one).
+        `warm_start`: the previous successful iteration's `NmpcResult.warm_start` (None:
+        start from the nominal footsteps and zero jerks). Nothing of the call is kept
+        (the programs are a workspace that every solve re-sets in full): the result
+        depends only on the arguments and on the gait's `n_steps` at the call."""
         start, start_cpu = time.perf_counter(), time.process_time()
         i0 = self.first_free_step(t0)
         exists = np.array([self.gait.exists(i0 + j) for j in range(self.nf)])
@@ -163,7 +186,8 @@ class WalkingNmpc:
         if not ok:
             return NmpcResult(False, np.zeros((self.n, 2)), i0, [], time.perf_counter() - start,
                               time.process_time() - start_cpu)
-        solution, ok = self._solve_positions(t0, i0, exists, yaws, com_state, steps, reference)
+        solution, ok = self._solve_positions(t0, i0, exists, yaws, com_state, steps, reference,
+                                             warm_start)
         footsteps = []
         if ok:
             fx = solution[self.n:self.nv_axis]
@@ -174,7 +198,7 @@ class WalkingNmpc:
             footsteps = self._flag_reach_limits(i0, footsteps, steps)
         jerk = np.stack([solution[:self.n], solution[self.nv_axis:self.nv_axis + self.n]], 1)
         return NmpcResult(ok, jerk, i0, footsteps, time.perf_counter() - start,
-                          time.process_time() - start_cpu)
+                          time.process_time() - start_cpu, solution if ok else None)
 
     def _solve_yaws(self, i0, exists, steps, reference):
         c, nf = self.config, self.nf
@@ -195,7 +219,7 @@ class WalkingNmpc:
         result = self._solve(self.yaw_prog)
         return result.GetSolution(self.yaw_vars), result.is_success()
 
-    def _solve_positions(self, t0, i0, exists, yaws, com_state, steps, reference):
+    def _solve_positions(self, t0, i0, exists, yaws, com_state, steps, reference, warm_start):
         c, n, nf, nva = self.config, self.n, self.nf, self.nv_axis
         gait = self.gait
 
@@ -308,12 +332,10 @@ class WalkingNmpc:
                               free_u, self._fixed_slots(i0, lambda f: f.y, 0.0, exists)])
         free = np.isnan(pin)
         self.pin.set_bounds(np.where(free, -_INF, pin), np.where(free, _INF, pin))
-        self.prog.SetInitialGuess(self.vars, self._warm_start(i0, nominal))
+        self.prog.SetInitialGuess(self.vars, self._warm_start(i0, nominal, warm_start))
         result = self._solve(self.prog)
         solution = result.GetSolution(self.vars)
         ok = result.is_success() and bool(np.all(np.isfinite(solution)))
-        if ok:
-            self._previous = (i0, solution)
         return solution, ok
 
     def _fixed_slots(self, i0, value, unused, exists) -> np.ndarray:
@@ -330,14 +352,15 @@ class WalkingNmpc:
             result = self.fallback.Solve(prog, None, None)
         return result
 
-    def _warm_start(self, i0: int, nominal: np.ndarray) -> np.ndarray:
+    def _warm_start(self, i0: int, nominal: np.ndarray,
+                    warm_start: tuple[int, np.ndarray] | None) -> np.ndarray:
         """The previous solution shifted by one period (jerks) and to the new slots."""
         n, nva = self.n, self.nv_axis
         guess = np.zeros(2 * nva)
         guess[n:nva], guess[nva + n:] = nominal[:, 0], nominal[:, 1]
-        if self._previous is None:
+        if warm_start is None:
             return guess
-        previous_i0, previous = self._previous
+        previous_i0, previous = warm_start
         shift = i0 - previous_i0
         for axis in range(2):
             u = previous[axis * nva:axis * nva + n]

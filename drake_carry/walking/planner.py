@@ -5,6 +5,11 @@
 `sample(t)` evaluates the plan at any time (the CoM is the exact LIPM cubic, swing
 feet are quintics re-planned at each update from their current state, with the lift
 profile of `interpolation.lift_profile`). A failed QP keeps the previous plan.
+
+Everything an iteration depends on is in its `PlanState` (the NMPC's warm start
+included): a planner given a copy of a state continues it exactly. `PlanView` reads a
+state (sample, footsteps, end time) without a planner and without changing anything,
+which is what the LeafSystem's outputs use.
 """
 
 from __future__ import annotations
@@ -19,7 +24,7 @@ from drake_carry.walking.footsteps import Footstep, rotation
 from drake_carry.walking.gait import Gait
 from drake_carry.walking.interpolation import Quintic, lift_profile
 from drake_carry.walking.lipm import step as lipm_step
-from drake_carry.walking.nmpc import WalkingNmpc
+from drake_carry.walking.nmpc import NmpcResult, WalkingNmpc
 from drake_carry.walking.reference_paths import ReferencePath
 
 SIDES = ("left", "right")
@@ -50,29 +55,22 @@ class PlanState:
     swings: dict[int, Quintic] = dataclasses.field(default_factory=dict)
     failures: int = 0
     last_ok: bool = True
+    # The last successful positions QP (first free step, solution): the next warm start.
+    warm_start: tuple[int, np.ndarray] | None = None
 
     def __post_init__(self):
         if self.jerk is None:
             self.jerk = np.zeros((self.horizon, 2))
 
 
-class WalkingPlanner:
-    """NMPC walking pattern generator for one configuration: the QP workspace (reused
-    across iterations, with its warm start) and a `PlanState`."""
+class PlanView:
+    """A `PlanState` of one configuration, read: the plan at any time, its footsteps and
+    when the walk ends. Nothing here changes the state (cheap to make: one per read)."""
 
-    def __init__(self, config: WalkingConfig, n_steps: int | None = None,
-                 fixed_footsteps: list[Footstep] | None = None):
-        """`fixed_footsteps`: the initial left/right feet then every step, to follow a
-        given footstep plan (sets n_steps) instead of planning the footsteps."""
-        self.config = config.validate()
-        self.fixed = {} if fixed_footsteps is None else dict(enumerate(fixed_footsteps, -2))
-        if fixed_footsteps is not None:
-            n_steps = len(fixed_footsteps) - 2
-        self.gait = Gait(config, n_steps)
-        self.nmpc = WalkingNmpc(config, self.gait, self.fixed)
-        self.state = PlanState(config.horizon, n_steps)
-        self.solve_times: list[float] = []  # wall clock, per NMPC iteration
-        self.cpu_times: list[float] = []
+    def __init__(self, config: WalkingConfig, state: PlanState):
+        self.config = config
+        self.gait = Gait(config, state.n_steps)
+        self.state = state
 
     @property
     def state(self) -> PlanState:
@@ -82,91 +80,6 @@ class WalkingPlanner:
     def state(self, value: PlanState) -> None:
         self._state = value
         self.gait.n_steps = value.n_steps
-
-    # -- initial state ------------------------------------------------------------------
-
-    def _initialise(self, t: float, reference: ReferencePath) -> None:
-        x, y, yaw = reference.pose(t)
-        half = self.config.foot_separation_m / 2
-        if self.fixed:
-            self.state.steps.update({i: self.fixed[i] for i in (-2, -1)})
-            x, y = (self.fixed[-2].position + self.fixed[-1].position) / 2
-        for index in (-2, -1):
-            if index in self.state.steps:
-                continue
-            side = self.gait.side(index)
-            sign = 1.0 if side == "left" else -1.0
-            px, py = np.array([x, y]) + rotation(yaw)[:, 1] * sign * half
-            self.state.steps[index] = Footstep(side, float(px), float(py), float(yaw), -np.inf)
-        self.state.com_state = np.zeros((3, 2))
-        self.state.com_state[0] = (x, y)
-
-    # -- NMPC update --------------------------------------------------------------------
-
-    def update(self, t: float, reference: ReferencePath,
-               com_measured: np.ndarray | None = None) -> bool:
-        """One NMPC iteration at time t; `com_measured` = (p_xy, v_xy) replaces the
-        planned CoM position and velocity (feedback). Returns whether the QP succeeded."""
-        if self.state.t_update is None:
-            self._initialise(t, reference)
-        else:
-            self.state.com_state = self._com_state(t)
-        if com_measured is not None:
-            self.state.com_state[:2] = np.asarray(com_measured, dtype=float).reshape(2, 2)
-        swing_state = {i: self.state.swings[i](t) for i in self._swinging_steps(t)
-                       if i in self.state.swings}
-        result = self.nmpc.solve(t, self.state.com_state, self.state.steps, reference)
-        self.solve_times.append(result.solve_time_s)
-        self.cpu_times.append(result.cpu_time_s)
-        self.state.last_ok = result.ok
-        elapsed = (0 if self.state.t_update is None
-                   else round((t - self.state.t_update) / self.config.period_s))
-        if result.ok:
-            self.state.jerk = result.jerk
-            for j, footstep in enumerate(result.footsteps):
-                self.state.steps[result.first_free + j] = footstep
-        else:
-            self.state.failures += 1
-            self.state.jerk = np.vstack([self.state.jerk[elapsed:], np.zeros((elapsed, 2))])
-            self._step_in_place_until(self.nmpc.first_free_step(t) + self.nmpc.nf)
-        self.state.t_update = t
-        self._replan_swings(t, swing_state)
-        return result.ok
-
-    def _step_in_place_until(self, last: int) -> None:
-        """Fill never-planned footsteps (after failed QPs) beside their support foot."""
-        for i in range(last):
-            if i not in self.state.steps and self.gait.exists(i):
-                support = self.state.steps[i - 1]
-                sign = 1.0 if self.gait.side(i) == "left" else -1.0
-                x, y = support.position + rotation(support.yaw)[:, 1] * sign * \
-                    self.config.foot_separation_m
-                self.state.steps[i] = Footstep(self.gait.side(i), float(x), float(y),
-                                               support.yaw, self.gait.touchdown(i))
-
-    def _swinging_steps(self, t: float) -> list[int]:
-        """Steps whose foot is in the air at some time in [t, t + period]."""
-        i = max(self.gait.step_index(t), 0)
-        horizon = t + self.config.period_s
-        return [s for s in (i, i + 1) if self.gait.exists(s)
-                and self.gait.liftoff(s) < horizon and self.gait.touchdown(s) > t]
-
-    def _replan_swings(self, t: float, state_at_t: dict[int, np.ndarray]) -> None:
-        """Swing quintics to the (possibly moved) targets, from the foot's state at t."""
-        for i in self._swinging_steps(t):
-            target = self._pose(self.state.steps[i])
-            liftoff = self.gait.liftoff(i)
-            if i in state_at_t and t > liftoff:
-                p0, v0, a0 = state_at_t[i]
-                self.state.swings[i] = Quintic(t, self.gait.touchdown(i), p0, v0, a0, target)
-            else:
-                p0 = self._pose(self.state.steps[i - 2])
-                self.state.swings[i] = Quintic(liftoff, self.gait.touchdown(i), p0, 0 * p0,
-                                               0 * p0, target)
-        for old in [i for i in self.state.swings if i < self.gait.step_index(t) - 1]:
-            del self.state.swings[old]
-
-    # -- sampling -----------------------------------------------------------------------
 
     @staticmethod
     def _pose(step: Footstep) -> np.ndarray:
@@ -202,7 +115,7 @@ class WalkingPlanner:
         return j
 
     def sample(self, t: float) -> WalkSample:
-        """The plan at time t (call `update` first)."""
+        """The plan at time t (after at least one update)."""
         h = self.config.com_height_m
         state = self._com_state(t)
         com = np.zeros((3, 3))
@@ -232,6 +145,130 @@ class WalkingPlanner:
         end = reference.pose(reference.end_time)[:2]
         return bool(np.linalg.norm(middle - end) < ARRIVAL_TOLERANCE_M)
 
+    def end_time(self) -> float | None:
+        """When the walk is over (feet closed, then one step duration standing), once
+        the number of steps is known; None while it keeps stepping."""
+        if self.gait.n_steps is None:
+            return None
+        return self.gait.liftoff(self.gait.n_steps) + self.config.step_duration_s
+
+    def footsteps(self) -> list[Footstep]:
+        """Every footstep so far and planned, in order (the initial feet first)."""
+        return [self.state.steps[i] for i in sorted(self.state.steps) if self.gait.exists(i)]
+
+
+class WalkingPlanner(PlanView):
+    """NMPC walking pattern generator for one configuration: the QP workspace (reused
+    across iterations; it keeps nothing between them) and a `PlanState`, which `update`
+    advances. `solve_times` and `cpu_times` log this planner's `update`s (the offline
+    plan's timings); `advance` is `update` without them."""
+
+    def __init__(self, config: WalkingConfig, n_steps: int | None = None,
+                 fixed_footsteps: list[Footstep] | None = None):
+        """`fixed_footsteps`: the initial left/right feet then every step, to follow a
+        given footstep plan (sets n_steps) instead of planning the footsteps."""
+        fixed = {} if fixed_footsteps is None else dict(enumerate(fixed_footsteps, -2))
+        if fixed_footsteps is not None:
+            n_steps = len(fixed_footsteps) - 2
+        super().__init__(config.validate(), PlanState(config.horizon, n_steps))
+        self.fixed = fixed
+        self.nmpc = WalkingNmpc(config, self.gait, self.fixed)
+        self.solve_times: list[float] = []  # wall clock, per NMPC iteration
+        self.cpu_times: list[float] = []
+
+    # -- initial state ------------------------------------------------------------------
+
+    def _initialise(self, t: float, reference: ReferencePath) -> None:
+        x, y, yaw = reference.pose(t)
+        half = self.config.foot_separation_m / 2
+        if self.fixed:
+            self.state.steps.update({i: self.fixed[i] for i in (-2, -1)})
+            x, y = (self.fixed[-2].position + self.fixed[-1].position) / 2
+        for index in (-2, -1):
+            if index in self.state.steps:
+                continue
+            side = self.gait.side(index)
+            sign = 1.0 if side == "left" else -1.0
+            px, py = np.array([x, y]) + rotation(yaw)[:, 1] * sign * half
+            self.state.steps[index] = Footstep(side, float(px), float(py), float(yaw), -np.inf)
+        self.state.com_state = np.zeros((3, 2))
+        self.state.com_state[0] = (x, y)
+
+    # -- NMPC update --------------------------------------------------------------------
+
+    def update(self, t: float, reference: ReferencePath,
+               com_measured: np.ndarray | None = None) -> bool:
+        """One NMPC iteration at time t; `com_measured` = (p_xy, v_xy) replaces the
+        planned CoM position and velocity (feedback). Returns whether the QP succeeded;
+        its times are appended to `solve_times` and `cpu_times`."""
+        result = self.advance(t, reference, com_measured)
+        self.solve_times.append(result.solve_time_s)
+        self.cpu_times.append(result.cpu_time_s)
+        return result.ok
+
+    def advance(self, t: float, reference: ReferencePath,
+                com_measured: np.ndarray | None = None) -> NmpcResult:
+        """`update`, keeping nothing but the new `state`: returns the NMPC's result (its
+        timings included)."""
+        if self.state.t_update is None:
+            self._initialise(t, reference)
+        else:
+            self.state.com_state = self._com_state(t)
+        if com_measured is not None:
+            self.state.com_state[:2] = np.asarray(com_measured, dtype=float).reshape(2, 2)
+        swing_state = {i: self.state.swings[i](t) for i in self._swinging_steps(t)
+                       if i in self.state.swings}
+        result = self.nmpc.solve(t, self.state.com_state, self.state.steps, reference,
+                                 self.state.warm_start)
+        self.state.last_ok = result.ok
+        elapsed = (0 if self.state.t_update is None
+                   else round((t - self.state.t_update) / self.config.period_s))
+        if result.ok:
+            self.state.warm_start = result.warm_start
+            self.state.jerk = result.jerk
+            for j, footstep in enumerate(result.footsteps):
+                self.state.steps[result.first_free + j] = footstep
+        else:
+            self.state.failures += 1
+            self.state.jerk = np.vstack([self.state.jerk[elapsed:], np.zeros((elapsed, 2))])
+            self._step_in_place_until(self.nmpc.first_free_step(t) + self.nmpc.nf)
+        self.state.t_update = t
+        self._replan_swings(t, swing_state)
+        return result
+
+    def _step_in_place_until(self, last: int) -> None:
+        """Fill never-planned footsteps (after failed QPs) beside their support foot."""
+        for i in range(last):
+            if i not in self.state.steps and self.gait.exists(i):
+                support = self.state.steps[i - 1]
+                sign = 1.0 if self.gait.side(i) == "left" else -1.0
+                x, y = support.position + rotation(support.yaw)[:, 1] * sign * \
+                    self.config.foot_separation_m
+                self.state.steps[i] = Footstep(self.gait.side(i), float(x), float(y),
+                                               support.yaw, self.gait.touchdown(i))
+
+    def _swinging_steps(self, t: float) -> list[int]:
+        """Steps whose foot is in the air at some time in [t, t + period]."""
+        i = max(self.gait.step_index(t), 0)
+        horizon = t + self.config.period_s
+        return [s for s in (i, i + 1) if self.gait.exists(s)
+                and self.gait.liftoff(s) < horizon and self.gait.touchdown(s) > t]
+
+    def _replan_swings(self, t: float, state_at_t: dict[int, np.ndarray]) -> None:
+        """Swing quintics to the (possibly moved) targets, from the foot's state at t."""
+        for i in self._swinging_steps(t):
+            target = self._pose(self.state.steps[i])
+            liftoff = self.gait.liftoff(i)
+            if i in state_at_t and t > liftoff:
+                p0, v0, a0 = state_at_t[i]
+                self.state.swings[i] = Quintic(t, self.gait.touchdown(i), p0, v0, a0, target)
+            else:
+                p0 = self._pose(self.state.steps[i - 2])
+                self.state.swings[i] = Quintic(liftoff, self.gait.touchdown(i), p0, 0 * p0,
+                                               0 * p0, target)
+        for old in [i for i in self.state.swings if i < self.gait.step_index(t) - 1]:
+            del self.state.swings[old]
+
     def stop(self, t: float) -> None:
         """Make the step after the current one the last (it closes the feet)."""
         self.state.n_steps = self.gait.n_steps = max(self.gait.step_index(t), 0) + 2
@@ -244,14 +281,3 @@ class WalkingPlanner:
         give_up = reference.end_time + MAX_EXTRA_STEPS * self.config.step_duration_s
         if self.arrived(reference) or t >= give_up:
             self.stop(t)
-
-    def end_time(self) -> float | None:
-        """When the walk is over (feet closed, then one step duration standing), once
-        the number of steps is known; None while it keeps stepping."""
-        if self.gait.n_steps is None:
-            return None
-        return self.gait.liftoff(self.gait.n_steps) + self.config.step_duration_s
-
-    def footsteps(self) -> list[Footstep]:
-        """Every footstep so far and planned, in order (the initial feet first)."""
-        return [self.state.steps[i] for i in sorted(self.state.steps) if self.gait.exists(i)]
