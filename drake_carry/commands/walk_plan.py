@@ -11,8 +11,8 @@ import numpy as np
 from drake_carry.errors import BadInput
 from drake_carry.files import write_csv
 from drake_carry.walking import load_walking_config, path_from_csv, plan_walk, standard_path
-from drake_carry.walking.evaluation import summary
 from drake_carry.walking.plan import WalkPlan
+from drake_carry.walking.plan_checks import summary
 from drake_carry.walking.reference_paths import STANDARD_PATHS, retime_at_speed
 
 CSV_COLUMNS = ("t", "com_x", "com_y", "com_z", "com_vx", "com_vy", "com_ax", "com_ay",

@@ -10,7 +10,7 @@ from drake_carry.scenarios.walk import WalkScenario, build_walk_diagram, walk_re
 from drake_carry.scenarios.wiring import robot_walking_config
 from drake_carry.viz.walking_plots import plot_walk
 from drake_carry.walking import plan_walk, standard_path
-from drake_carry.walking.evaluation import summary
+from drake_carry.walking.plan_checks import summary
 
 PLANS = (("paper", 0.2), ("fast", 0.4))  # walking config, speed along the straight path (m/s)
 WALK_SPEED_MPS = 0.4  # the report's walk; its other settings are diagrams/walk.yaml's

@@ -11,8 +11,8 @@ from drake_carry.walking import (
     plan_walk,
     standard_path,
 )
-from drake_carry.walking.evaluation import step_table, summary
 from drake_carry.walking.nmpc import NmpcResult
+from drake_carry.walking.plan_checks import step_table, summary
 
 
 def _check_bars(report):
