@@ -103,8 +103,6 @@ def test_walking_pattern_generator_keeps_its_nmpc_timings_per_context():
         simulator = Simulator(diagram)
         simulator.AdvanceTo(duration)
         counts.append(len(wpg.nmpc_times(wpg.GetMyContextFromRoot(simulator.get_context()))))
-        assert wpg.last_nmpc_times.cpu_s == wpg.nmpc_times(
-            wpg.GetMyContextFromRoot(simulator.get_context())).cpu_s
     assert counts == [11, 6]  # each simulation's own iterations, none of the other's
 
 
@@ -172,16 +170,12 @@ def test_whole_body_controller_simulated_twice_gives_the_same_walk():
             "actuation": sim.controller.GetOutputPort("actuation").Eval(
                 sim.controller.GetMyContextFromRoot(root)).copy(),
             **{name: log.FindLog(root).data().copy()
-               for name, log in sim.reference_logs.items()},
+               for name, log in sim.signal_logs.items()},
         })
     assert runs[0]["status"][1, -1] == 0  # no failed QP
     _assert_identical(runs[0], runs[1])
 
 
-@pytest.mark.xfail(strict=True, reason="WholeBodyController's core keeps the last "
-                   "posture_reference it was given (control/controller.py sets the posture "
-                   "task's reference only when the port is connected): another context's "
-                   "posture leaks into a context without one")
 def test_whole_body_controller_context_without_posture_ignores_another_contexts():
     model = load_model_config()
     plant = build_control_plant(model)
@@ -230,7 +224,7 @@ def _carry():
 
 
 def _reproducible(result: runner.RunResult) -> dict:
-    references = dict(result.references)
+    references = dict(result.signals)
     if "predictor_status" in references:
         references["predictor_status"] = np.delete(references["predictor_status"],
                                                    TIMING_ROW, axis=0)

@@ -52,7 +52,7 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
                       progress=not args.quiet)
     report = carry_report(scenario, sim, result, replayed)
     if args.log:
-        r = result.references
+        r = result.signals
         hands = hand_forces(result).sum(axis=0)
         lead = r.get("lead_velocity", np.zeros((2, len(result.t))))
         write_csv(args.log, LOG_COLUMNS, np.column_stack([

@@ -44,7 +44,7 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
     kin = walk_metrics.kinematics(result.state)
     report = walk_report(scenario, sim, result, kin)
     if args.csv:
-        reference = result.references["com_reference"][:3]
+        reference = result.signals["com_reference"][:3]
         columns = [result.t, *kin.com.T, *reference, *kin.soles[0, :, :2].T, *kin.soles[1, :, :2].T,
                    *result.foot_fz, result.pelvis_z]
         with atomic_write(args.csv) as stream:

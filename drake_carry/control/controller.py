@@ -111,8 +111,7 @@ class WholeBodyController:
         trunk = RigidTransform(RotationMatrix.MakeZRotation(yaw), np.zeros(3))
         self.waist.set_reference(trunk)
         self.torso.set_reference(trunk)
-        if ref.posture is not None:
-            self.posture.set_reference(ref.posture)
+        self.posture.set_reference(self.default_posture if ref.posture is None else ref.posture)
         external, self.com.external_force = None, np.zeros(3)
         if ref.hand_wrench is not None:
             wrenches = np.reshape(ref.hand_wrench, (2, 6))

@@ -218,16 +218,16 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
 
 def hand_forces(result: RunResult) -> np.ndarray:
     """The logged force (world) on each of TALOS's hands from the table: (hand, xyz, t)."""
-    return result.references["hand_wrench"].reshape(2, 6, -1)[:, 3:]
+    return result.signals["hand_wrench"].reshape(2, 6, -1)[:, 3:]
 
 
 def carry_report(scenario: CarryScenario, sim: Simulation, result: RunResult,
                  replay_trajectory: MeanTrajectory) -> dict:
     """The DESIGN's `carry` keys, the table's lag behind the replay, the human's forces
     and the walking metrics."""
-    table = result.references["table_pose"]
-    target = result.references["table_target"]
-    force = result.references["human_force"]
+    table = result.signals["table_pose"]
+    target = result.signals["table_target"]
+    force = result.signals["human_force"]
     goal = replay_trajectory.table[-1]
     lag = np.linalg.norm(table[:2] - target[:2], axis=0)
     on_hands = hand_forces(result).sum(axis=0)  # (xyz, t), both hands
@@ -236,20 +236,20 @@ def carry_report(scenario: CarryScenario, sim: Simulation, result: RunResult,
         **walking_metrics(sim, result, walk_metrics.kinematics(result.state)),
         "table_goal_error_m": float(np.linalg.norm(table[:2, -1] - goal[:2])),
         "table_goal_error_rad": abs(float(wrap_angle(table[2, -1] - goal[2]))),
-        "table_height_mean_m": float(np.mean(result.references["human_grip"][2])),
+        "table_height_mean_m": float(np.mean(result.signals["human_grip"][2])),
         "hand_vertical_force_mean_n": float(np.mean(-on_hands[2])),
         "hand_horizontal_force_mean_n": float(np.mean(np.linalg.norm(on_hands[:2], axis=0))),
         "human_horizontal_force_mean_n": float(np.mean(np.linalg.norm(force[:2], axis=0))),
         "table_lag_rmse_m": float(np.sqrt(np.mean(lag**2))),
         "table_speed_mean_mps": float(np.linalg.norm(table[:2, -1] - table[:2, 0])
                                       / result.duration_s),
-        "predictor_failures": int(result.references["predictor_status"][1, -1]),
+        "predictor_failures": int(result.signals["predictor_status"][1, -1]),
     }
 
 
 def save_carry_plot(path, scenario: CarryScenario, report: dict, result: RunResult):
     """The run's table path and human force (`plotting.plot_carry`) as a PNG at `path`."""
-    r = result.references
+    r = result.signals
     return plot_carry(path, f"{report['trajectory']}, TALOS at subject {scenario.robot_side}'s "
                             f"end: table {report['table_goal_error_m']:.2f} m from its goal",
                       result.t, r["table_pose"].T, r["table_target"].T, r["human_force"].T)

@@ -96,9 +96,9 @@ class FollowTraces:
 def follow_traces(scenario: FollowScenario, moved: MeanTrajectory, result: RunResult
                   ) -> FollowTraces:
     """The table, partner and grip-spot paths beside the simulated CoM and soles."""
-    table = result.references["table_pose"].T
+    table = result.signals["table_pose"].T
     grip = offset_poses(table, grip_offset(moved, scenario.robot_side))[:, :2]
-    return FollowTraces(table, result.references["partner_pose"][:2].T, grip,
+    return FollowTraces(table, result.signals["partner_pose"][:2].T, grip,
                         walk_metrics.kinematics(result.state))
 
 
@@ -112,7 +112,7 @@ def follow_report(scenario: FollowScenario, sim: Simulation, result: RunResult,
     gap) and from its grip spot beside the measured table (grip gap: the lag of the
     predictor-led walk), horizontal distances over time; the predictor's health."""
     grip, partner = traces.grip_gap, traces.partner_gap
-    status = result.references["predictor_status"]
+    status = result.signals["predictor_status"]
     solved = status[2][status[2] > 0]
     return {
         "trajectory": scenario.trajectory, "robot_side": scenario.robot_side,
@@ -130,7 +130,7 @@ def follow_report(scenario: FollowScenario, sim: Simulation, result: RunResult,
 def save_follow_plot(path, scenario: FollowScenario, report: dict, traces: FollowTraces,
                      result: RunResult):
     """The run's top view (`plotting.plot_follow`) as a PNG at `path`."""
-    landings = walk_metrics.landings(result.references)
+    landings = walk_metrics.landings(result.signals)
     return plot_follow(path, f"{scenario.trajectory}, TALOS as subject {scenario.robot_side}: "
                              f"grip gap {report['grip_gap_rmse_m']:.2f} m RMSE",
                        traces.table, traces.partner, traces.grip, traces.kinematics.com,

@@ -13,6 +13,7 @@ from pydrake.systems.framework import Context, EventStatus
 from tqdm import tqdm
 
 from drake_carry.scenarios.wiring import Simulation
+from drake_carry.systems.walking_pattern_generator import WalkingPatternGenerator
 from drake_carry.viz import replay
 
 FALL_DROP_M = 0.3  # a pelvis this much below its start height has fallen
@@ -28,11 +29,12 @@ class RunResult:
     state: np.ndarray  # (nq + nv, n)
     status: np.ndarray  # (3, n): ok, failures, controller tick time s
     foot_fz: np.ndarray | None  # (2, n) vertical contact force on each foot, if logged
-    references: dict[str, np.ndarray]  # walking references by port name, (size, n) each
+    signals: dict[str, np.ndarray]  # logged signals by name (walking references, table...)
     duration_s: float
     wall_s: float
     fell: bool
     html_bytes: int | None
+    nmpc_cpu_s: tuple[float, ...] = ()  # CPU time of each NMPC iteration (NMPC walks)
 
     @property
     def realtime_factor(self) -> float:
@@ -80,13 +82,13 @@ View = Callable[[dict[str, np.ndarray]], tuple[Sequence[float], Sequence[float]]
 def path_view(key: str) -> View:
     """A replay camera beside the path of the logged signal `key` (x, y first), from its
     first to its last sample (`replay.side_view`)."""
-    def view(references: dict[str, np.ndarray]):
-        xy = references[key][:2]
+    def view(signals: dict[str, np.ndarray]):
+        xy = signals[key][:2]
         return replay.side_view(xy[:, 0], xy[:, -1])
     return view
 
 
-def _default_view(references: dict[str, np.ndarray]):
+def _default_view(signals: dict[str, np.ndarray]):
     """TALOS at the origin, from the front left."""
     return [1.8, -1.8, 1.3], [0.0, 0.0, 0.75]
 
@@ -95,7 +97,7 @@ def run(sim: Simulation, duration: float, html: str | None = None, view: View | 
         progress: bool = False) -> RunResult:
     """Simulate `duration` seconds (or until `sim.finished`) from the half-sitting default;
     write the replay if asked, its camera (position, target) from `view` of the logged
-    references. `progress`: a progress bar on a terminal."""
+    signals. `progress`: a progress bar on a terminal."""
     simulator = Simulator(sim.diagram)
     bar = _progress_bar(duration, progress)
     monitor = _monitor(sim, bar)
@@ -132,21 +134,30 @@ def result_of(sim: Simulation, context: Context, wall_s: float = math.nan) -> Ru
         state=state,
         status=sim.status_log.FindLog(context).data(),
         foot_fz=None if sim.foot_force_log is None else sim.foot_force_log.FindLog(context).data(),
-        references={name: log.FindLog(context).data() for name, log in sim.reference_logs.items()},
+        signals={name: log.FindLog(context).data() for name, log in sim.signal_logs.items()},
         duration_s=context.get_time(),
         wall_s=wall_s,
         fell=bool(state[BASE_Z].min() < state[BASE_Z, 0] - FALL_DROP_M),
         html_bytes=None,
+        nmpc_cpu_s=_nmpc_cpu_s(sim, context),
     )
+
+
+def _nmpc_cpu_s(sim: Simulation, context: Context) -> tuple[float, ...]:
+    """The NMPC iterations' CPU seconds, from the generator's context (none for the
+    stand-in walker)."""
+    if not isinstance(sim.generator, WalkingPatternGenerator):
+        return ()
+    return sim.generator.nmpc_times(sim.generator.GetMyContextFromRoot(context)).cpu_s
 
 
 def write_replay(sim: Simulation, result: RunResult, path: str | os.PathLike,
                  view: View | None = None) -> int:
     """Write the recorded replay as one HTML file, its camera from `view` of the logged
-    references (default: TALOS's start from the front left); returns its size in bytes."""
+    signals (default: TALOS's start from the front left); returns its size in bytes."""
     if sim.meshcat is None:
         raise ValueError("the Diagram was built without a replay recorder (html=False)")
-    camera, target = (view or _default_view)(result.references)
+    camera, target = (view or _default_view)(result.signals)
     return replay.write_replay(sim.meshcat, path, camera, target)
 
 

@@ -14,7 +14,6 @@ import numpy as np
 from drake_carry.robot.talos import build_control_plant, load_model_config
 from drake_carry.scenarios.runner import RunResult
 from drake_carry.scenarios.wiring import LOG_PERIOD, Simulation
-from drake_carry.systems.walking_pattern_generator import WalkingPatternGenerator
 
 
 @dataclasses.dataclass
@@ -50,10 +49,10 @@ class Landing:
     xy: np.ndarray
 
 
-def landings(references: dict[str, np.ndarray]) -> list[Landing]:
+def landings(signals: dict[str, np.ndarray]) -> list[Landing]:
     """Touchdowns where `contact_phase` switches a foot from 0 to 1, in time order."""
-    phase = references["contact_phase"] > 0.5
-    feet = (references["left_foot_reference"], references["right_foot_reference"])
+    phase = signals["contact_phase"] > 0.5
+    feet = (signals["left_foot_reference"], signals["right_foot_reference"])
     found = [
         Landing(foot, int(k), feet[foot][:2, k])
         for foot in range(2)
@@ -62,9 +61,9 @@ def landings(references: dict[str, np.ndarray]) -> list[Landing]:
     return sorted(found, key=lambda landing: landing.index)
 
 
-def com_rmse(com: np.ndarray, references: dict[str, np.ndarray]) -> float:
+def com_rmse(com: np.ndarray, signals: dict[str, np.ndarray]) -> float:
     """Root-mean-square 3D distance between the simulated and the reference CoM."""
-    return float(np.sqrt(np.mean(np.sum((com - references["com_reference"][:3].T) ** 2, axis=1))))
+    return float(np.sqrt(np.mean(np.sum((com - signals["com_reference"][:3].T) ** 2, axis=1))))
 
 
 def landing_errors(soles: np.ndarray, steps: list[Landing], settle: int) -> np.ndarray:
@@ -82,9 +81,9 @@ def travelled_distance(soles: np.ndarray, steps: list[Landing], settle: int) -> 
     return float(np.sum(np.linalg.norm(np.diff(midpoints, axis=0), axis=1)))
 
 
-def stepping_time(references: dict[str, np.ndarray], period: float) -> float:
+def stepping_time(signals: dict[str, np.ndarray], period: float) -> float:
     """Seconds from the first lift-off to the last touchdown (0 if no foot ever lifts)."""
-    airborne = np.flatnonzero((references["contact_phase"] < 0.5).any(axis=0))
+    airborne = np.flatnonzero((signals["contact_phase"] < 0.5).any(axis=0))
     return float((airborne[-1] + 1 - airborne[0]) * period) if len(airborne) else 0.0
 
 
@@ -96,31 +95,24 @@ def sustained_speed(com: np.ndarray, period: float, window_s: float = 2.0) -> fl
     return float(np.linalg.norm(com[w:, :2] - com[:-w, :2], axis=1).max() / window_s)
 
 
-def _nmpc_ms_median(generator) -> float | None:
-    """Median CPU time of the NMPC iterations of the last simulation (None for the
-    stand-in walker)."""
-    if not isinstance(generator, WalkingPatternGenerator):
-        return None
-    return float(np.median(generator.last_nmpc_times.cpu_s) * 1e3)
-
-
 def walking_metrics(sim: Simulation, result: RunResult, kin: Kinematics) -> dict:
     """Fall, distance, speeds, CoM tracking, landing error and timings of a simulated walk."""
-    steps = landings(result.references)
+    steps = landings(result.signals)
     settle = int(sim.double_support_s / 2 / LOG_PERIOD)
     landing = landing_errors(kin.soles, steps, settle)
     distance = travelled_distance(kin.soles, steps, settle)
-    stepping = stepping_time(result.references, LOG_PERIOD)
+    stepping = stepping_time(result.signals, LOG_PERIOD)
     return {
         "fell": result.fell,
         "distance_m": distance,
         "mean_speed_mps": distance / stepping if stepping > 0 else 0.0,
         "sustained_speed_mps": sustained_speed(kin.com, LOG_PERIOD),
-        "com_tracking_rmse_m": com_rmse(kin.com, result.references),
+        "com_tracking_rmse_m": com_rmse(kin.com, result.signals),
         "foot_landing_error_max_m": float(landing.max()) if len(landing) else 0.0,
         "qp_failures": result.qp_failures,
         "realtime_factor": result.realtime_factor,
-        "nmpc_ms_median": _nmpc_ms_median(sim.generator),
+        "nmpc_ms_median": (float(np.median(result.nmpc_cpu_s) * 1e3) if result.nmpc_cpu_s
+                           else None),  # None for the stand-in walker
         "wbc_ms_median": result.wbc_ms_median,
         "steps": len(steps),
         "duration_s": result.duration_s,

@@ -32,7 +32,7 @@ class Simulation:
     state_log: VectorLogSink
     status_log: VectorLogSink
     foot_force_log: VectorLogSink | None  # only when asked: contact results cost ~5% of a step
-    reference_logs: dict[str, VectorLogSink]  # the walking references, by port name
+    signal_logs: dict[str, VectorLogSink]  # 1 kHz logs: walking references and the rest
     meshcat: Meshcat | None
     duration_s: float  # how long the references last (at most, if `finished` is set)
     generator: LeafSystem  # the walking pattern generator feeding the controller
@@ -85,10 +85,10 @@ def build_simulation(generator: LeafSystem, duration_s: float, double_support_s:
     model = load_model_config()
     controller = builder.AddSystem(WholeBodyController(build_control_plant(model), model))
     builder.AddSystem(generator)
-    reference_logs = {} if feed is None else feed(builder, generator, plant, controller)
+    signal_logs = {} if feed is None else feed(builder, generator, plant, controller)
     for name in REFERENCE_PORTS:
         builder.Connect(generator.GetOutputPort(name), controller.GetInputPort(name))
-        reference_logs[name] = log_port(builder, generator.GetOutputPort(name))
+        signal_logs[name] = log_port(builder, generator.GetOutputPort(name))
     builder.Connect(plant.get_state_output_port(talos), controller.GetInputPort("plant_state"))
     builder.Connect(controller.GetOutputPort("actuation"), plant.get_actuation_input_port(talos))
     foot_force_log = None
@@ -103,7 +103,7 @@ def build_simulation(generator: LeafSystem, duration_s: float, double_support_s:
     meshcat = replay.add_recorder(builder, scene_graph) if html else None
     return Simulation(
         builder.Build(), plant, controller, state_log, status_log, foot_force_log,
-        reference_logs, meshcat, duration_s, generator, double_support_s, finished,
+        signal_logs, meshcat, duration_s, generator, double_support_s, finished,
     )
 
 

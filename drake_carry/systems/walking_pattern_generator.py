@@ -68,8 +68,7 @@ class WalkingPatternGenerator(LeafSystem):
         self._planner = WalkingPlanner(config, n_steps)
         self._config = self._planner.config
         self._stop_at_path_end = stop_at_path_end
-        self._last_times = NmpcTimes()
-        model_path = ReferencePath.from_samples([0.0, 1.0], np.zeros((2, 3)))
+        model_path = ReferencePath.holding(np.zeros(3))
         self._reference = self.DeclareAbstractInputPort(
             "reference_path", AbstractValue.Make(model_path))
         self._com_measured = self.DeclareVectorInputPort("com_state_measured", 6)
@@ -103,14 +102,6 @@ class WalkingPatternGenerator(LeafSystem):
         """The NMPC iterations' timings of the simulation that reached `context`."""
         return context.get_abstract_state(self._times).get_value()
 
-    @property
-    def last_nmpc_times(self) -> NmpcTimes:
-        """`nmpc_times` of the context this system last updated, for code that no longer
-        has the context once a simulation is over (the walk metrics). A copy of a value
-        of the Context, written by the update events and read by nothing in the
-        simulation: it cannot change a result. Per context, use `nmpc_times`."""
-        return self._last_times
-
     def finished(self, context) -> bool:
         """Whether the walk is over at the context time (`WalkingPlanner.end_time`)."""
         end = PlanView(self._config, self.plan_state(context)).end_time()
@@ -133,7 +124,6 @@ class WalkingPatternGenerator(LeafSystem):
         state.get_mutable_abstract_state(self._state).set_value(planner.state)
         times = self.nmpc_times(context).appended(result.solve_time_s, result.cpu_time_s)
         state.get_mutable_abstract_state(self._times).set_value(times)
-        self._last_times = times
         return EventStatus.Succeeded()
 
     def _calc_sample(self, context, value: AbstractValue) -> None:

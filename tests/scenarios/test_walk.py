@@ -15,10 +15,10 @@ def test_walks_half_a_metre_tracking_the_plan(generator):
     assert not result.fell and result.qp_failures == 0
     assert result.duration_s < sim.duration_s or generator == "fixed"  # the NMPC walk ends itself
     kin = walk_metrics.kinematics(result.state)
-    steps = walk_metrics.landings(result.references)
+    steps = walk_metrics.landings(result.signals)
     feet = [s.foot for s in steps]
     assert len(steps) >= 3 and all(a != b for a, b in zip(feet, feet[1:-1]))  # alternating
-    assert walk_metrics.com_rmse(kin.com, result.references) < 0.01
+    assert walk_metrics.com_rmse(kin.com, result.signals) < 0.01
     assert walk_metrics.landing_errors(kin.soles, steps, 100).max() < 0.01
     assert walk_metrics.travelled_distance(kin.soles, steps, 100) == pytest.approx(0.5, abs=0.02)
     # standing again at the end

@@ -65,7 +65,6 @@ def test_the_nmpc_runs_once_per_period():
     times = wpg.nmpc_times(context)
     assert len(times) == len(times.cpu_s) == 8  # t = 0, 0.1, ..., 0.7
     assert all(t > 0 for t in times.wall_s)
-    assert wpg.last_nmpc_times == times
     assert wpg.plan_state(context).t_update == pytest.approx(0.7)
     simulator.AdvanceTo(1.05)
     assert len(wpg.nmpc_times(context)) == 11
