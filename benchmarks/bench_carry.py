@@ -12,25 +12,18 @@ QP failures and the real-time factor.
 
 from __future__ import annotations
 
-import argparse
-
-from cli_runs import command_report
+from cli_runs import command_report, print_row, trajectory_sweep
 
 from drake_carry.commands import carry
-from drake_carry.study.data import Dataset
 
-DEFAULT_TRAJECTORIES = ("d2_p7_jaune_1", "d1_p4_gris_1", "d1_p6_jaune_2", "d3_p7_gris_2")
 COLUMNS = ("trajectory", "side", "yields", "fell", "speed_mps", "goal_err_m",
            "goal_err_rad", "lag_rmse_m", "human_f_n", "hands_f_n", "qp_fail", "rtf")
 
 
 def main(argv: list[str] | None = None) -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--all", action="store_true", help="every mean trajectory")
-    args = parser.parse_args(argv)
-    names = Dataset().names() if args.all else DEFAULT_TRAJECTORIES
+    args, names = trajectory_sweep(__doc__.splitlines()[0], argv)
     modes = (True,) if args.all else (True, False)
-    print(" ".join(f"{c:>14}" for c in COLUMNS), flush=True)
+    print_row(COLUMNS)
     for name in names:
         for side in (1, 2):
             for yields in modes:
@@ -42,7 +35,7 @@ def main(argv: list[str] | None = None) -> None:
                           f"{r['human_horizontal_force_mean_n']:.0f}",
                           f"{r['hand_horizontal_force_mean_n']:.0f}", r["qp_failures"],
                           f"{r['realtime_factor']:.2f}")
-                print(" ".join(f"{str(v):>14}" for v in values), flush=True)
+                print_row(values)
 
 
 if __name__ == "__main__":

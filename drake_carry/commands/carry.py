@@ -6,7 +6,12 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_carry.commands.common import add_replayed_role_arguments, dataset, replayed_role
+from drake_carry.commands.common import (
+    add_replay_size,
+    add_replayed_role_arguments,
+    dataset,
+    replayed_role,
+)
 from drake_carry.files import write_csv
 from drake_carry.scenarios import runner
 from drake_carry.scenarios.carry import (
@@ -60,8 +65,7 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
             r["human_force"].T, result.pelvis_z, hands.T, lead.T]))
     if args.plots:
         save_carry_plot(Path(args.plots) / "carry.png", scenario, report, result)
-    if args.html:
-        report["html_bytes"] = result.html_bytes
+    add_replay_size(args, report, result)
     text = (f"carry {report['trajectory']}, TALOS at subject {scenario.robot_side}'s end, human "
             f"force <= {scenario.partner.max_force_n:g} N: "
             f"{'FELL' if report['fell'] else 'stayed up'}; table moved at "

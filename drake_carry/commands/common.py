@@ -82,3 +82,9 @@ def replayed_role(args: argparse.Namespace, schema: type[S], scenario_file: str,
     role = {"trajectory": args.trajectory, "robot_side": args.robot_side, "n0": args.n0,
             "n_oc": args.noc, "weights": args.weights, "walking_config": args.config}
     return scenario_from(args, schema, scenario_file, {**role, **(overrides or {})})
+
+
+def add_replay_size(args: argparse.Namespace, report: dict, result) -> None:
+    """With `--html`, the replay's size (bytes) in the report."""
+    if args.html:
+        report["html_bytes"] = result.html_bytes

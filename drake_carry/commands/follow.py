@@ -7,7 +7,12 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_carry.commands.common import add_replayed_role_arguments, dataset, replayed_role
+from drake_carry.commands.common import (
+    add_replay_size,
+    add_replayed_role_arguments,
+    dataset,
+    replayed_role,
+)
 from drake_carry.files import write_csv
 from drake_carry.scenarios import runner
 from drake_carry.scenarios.follow import (
@@ -47,8 +52,7 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
         _write_csv(args.csv, result.t, traces)
     if args.plots:
         save_follow_plot(Path(args.plots) / "follow.png", scenario, report, traces, result)
-    if args.html:
-        report["html_bytes"] = result.html_bytes
+    add_replay_size(args, report, result)
     text = (f"follow {scenario.trajectory} as subject {scenario.robot_side} "
             f"(N0={scenario.n0}, N_OC={scenario.n_oc}): "
             f"{'FELL' if result.fell else 'stayed up'}, {report['distance_m']:.2f} m in "

@@ -5,7 +5,7 @@ import argparse
 
 import pandas as pd
 
-from drake_carry.commands.common import add_scenario_arguments, scenario_from
+from drake_carry.commands.common import add_replay_size, add_scenario_arguments, scenario_from
 from drake_carry.files import atomic_write
 from drake_carry.scenarios import runner, walk_metrics
 from drake_carry.scenarios.walk import (
@@ -49,8 +49,7 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
                    *result.foot_fz, result.pelvis_z]
         with atomic_write(args.csv) as stream:
             pd.DataFrame(dict(zip(CSV_COLUMNS, columns))).to_csv(stream, index=False)
-    if args.html:
-        report["html_bytes"] = result.html_bytes
+    add_replay_size(args, report, result)
     text = (
         f"walk {scenario.path} at {scenario.speed_mps:g} m/s: "
         f"{'FELL' if result.fell else 'stayed up'}, "

@@ -29,6 +29,16 @@ def _straight(config):
     return standard_path("straight", 0.3, config.initial_double_support_s)
 
 
+def _walked(duration_s: float, **diagram_options):
+    """The WPG on the straight path (fast config) simulated for `duration_s`:
+    (diagram, simulator, wpg, its context)."""
+    config = load_walking_config("fast")
+    diagram, wpg = _diagram(config, _straight(config), **diagram_options)
+    simulator = Simulator(diagram)
+    simulator.AdvanceTo(duration_s)
+    return diagram, simulator, wpg, wpg.GetMyContextFromRoot(simulator.get_context())
+
+
 def test_ports_names_sizes_and_types():
     wpg = WalkingPatternGenerator(load_walking_config("fast"))
     inputs = {wpg.get_input_port(i).get_name(): wpg.get_input_port(i)
@@ -57,11 +67,7 @@ def test_before_any_update_the_outputs_stand_still():
 
 
 def test_the_nmpc_runs_once_per_period():
-    config = load_walking_config("fast")
-    diagram, wpg = _diagram(config, _straight(config))
-    simulator = Simulator(diagram)
-    simulator.AdvanceTo(0.75)
-    context = wpg.GetMyContextFromRoot(simulator.get_context())
+    _, simulator, wpg, context = _walked(0.75)
     times = wpg.nmpc_times(context)
     assert len(times) == len(times.cpu_s) == 8  # t = 0, 0.1, ..., 0.7
     assert all(t > 0 for t in times.wall_s)
@@ -119,17 +125,13 @@ def test_simulated_outputs_match_the_offline_plan():
 
 
 def test_the_status_port_counts_failed_qps_and_the_plan_survives_them():
-    config = load_walking_config("fast")
-    diagram, wpg = _diagram(config, _straight(config), n_steps=None)
-    simulator = Simulator(diagram)
-    simulator.AdvanceTo(1.05)  # 11 good updates
-    context = wpg.GetMyContextFromRoot(simulator.get_context())
+    _, simulator, wpg, context = _walked(1.05, n_steps=None)  # 11 good updates
     status = wpg.GetOutputPort("status")
     assert list(status.Eval(context)) == [1.0, 0.0]
     nmpc = wpg._planner.nmpc
     solve = nmpc.solve
-    nmpc.solve = lambda *args: NmpcResult(False, np.full((config.horizon, 2), np.nan), 0, [],
-                                          0.0, 0.0)
+    horizon = load_walking_config("fast").horizon
+    nmpc.solve = lambda *args: NmpcResult(False, np.full((horizon, 2), np.nan), 0, [], 0.0, 0.0)
     try:
         simulator.AdvanceTo(1.35)  # updates at 1.1, 1.2, 1.3 fail
     finally:
@@ -177,11 +179,7 @@ def test_stops_at_the_path_end_when_asked():
 
 
 def test_evaluating_outputs_leaves_the_context_and_the_system_unchanged():
-    config = load_walking_config("fast")
-    diagram, wpg = _diagram(config, _straight(config))
-    simulator = Simulator(diagram)
-    simulator.AdvanceTo(1.55)
-    context = wpg.GetMyContextFromRoot(simulator.get_context())
+    diagram, simulator, wpg, context = _walked(1.55)
     before = [np.array(wpg.GetOutputPort(n).Eval(context)) for n in VECTOR_OUTPUTS]
     other = Simulator(diagram)  # a second simulation, evaluated in between
     other.AdvanceTo(0.35)
