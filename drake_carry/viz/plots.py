@@ -90,9 +90,11 @@ def plot_follow(path: str | os.PathLike, title: str, table: np.ndarray, partner:
 
 
 def plot_carry(path: str | os.PathLike, title: str, t: np.ndarray, table: np.ndarray,
-               target: np.ndarray, force: np.ndarray) -> Path:
+               target: np.ndarray, force: np.ndarray,
+               phases: Sequence[tuple[str, float, float]] = ()) -> Path:
     """A carry run: top view of the simulated table (green) against the replayed path the
-    human leads along (grey), and the human's force over time."""
+    human leads along (grey), and the human's force over time, its `phases` (name, start s,
+    end s) shaded in turn and named above the axes."""
     fig, (top, forces) = plt.subplots(1, 2, figsize=(11, 4.5))
     top.plot(target[:, 0], target[:, 1], color="grey", lw=1, ls="--", label="replayed table")
     heading_arrows(top, target, "grey", count=8)
@@ -100,8 +102,19 @@ def plot_carry(path: str | os.PathLike, title: str, t: np.ndarray, table: np.nda
     heading_arrows(top, table, "green", count=8)
     forces.plot(t, np.linalg.norm(force[:, :2], axis=1), color="purple", label="horizontal")
     forces.plot(t, force[:, 2], color="black", label="vertical")
+    _shade_phases(forces, phases)
     forces.set_xlabel("t (s)")
     forces.set_ylabel("human force on the table (N)")
     forces.grid(alpha=0.3)
     forces.legend(fontsize=8)
     return _save_plan_view(fig, top, title, path)
+
+
+def _shade_phases(ax, phases: Sequence[tuple[str, float, float]]) -> None:
+    """Shade every other (name, start s, end s) span of `phases` on `ax`'s time axis and
+    write each name above its span, over the axes."""
+    for index, (name, start, end) in enumerate(phases):
+        if index % 2 == 0:
+            ax.axvspan(start, end, color="grey", alpha=0.15, lw=0)
+        ax.text((start + end) / 2, 1.01, name, transform=ax.get_xaxis_transform(),
+                ha="center", va="bottom", fontsize=7)
