@@ -1,22 +1,48 @@
-# drake-carry carry (flags override): TALOS takes subject `robot_side`'s end of the
-# 20.7 kg table; a spring-damper human holds the other end and leads it along the
-# replayed mean carriage `trajectory`.
+# drake-carry carry (flags override): TALOS and a spring-damper human handle the 20.7 kg
+# table: it stands on the floor in front of TALOS, they grasp and lift it, the human
+# leads it along the replayed mean carriage `trajectory` (TALOS takes subject
+# `robot_side`'s place), then they set it down and let go.
 trajectory: d2_p7_jaune_1
 robot_side: 1
 n0: 50
 n_oc: 150
 weights: paper
 walking_config: carry
-settle_s: 2.0
-# A goal [x, y, theta] for the table (world frame) replaces the replay by the OC path there.
+# After the replay, the carry goes on until the table is within handling.arrive_m and
+# arrive_rad of its goal, for at most settle_s.
+settle_s: 4.0
+# A goal [x, y, dtheta]: the table's centre at (x, y) in the world frame (TALOS starts at
+# the origin facing +x) and its heading turned by dtheta; it replaces the replay by the
+# OC model's path there.
 goal: []
+# simulated: the predictor reads the simulated table; replay: the replayed measured one.
+predict_from: simulated
+hold_forward_m: 0.26
+load_filter_s: 0.1
+# The human (`--partner leading|paper|FILE.yaml` replaces this section):
+# diagrams/partners/leading.yaml.
 partner:
-  stiffness_n_per_m: 150.0
-  damping_n_s_per_m: 60.0
-  max_force_n: 40.0
-  height_stiffness_n_per_m: 2000.0
-  height_damping_n_s_per_m: 200.0
+  pull_toward: table
+  stiffness_n_per_m: 75.0
+  damping_n_s_per_m: 30.0
+  max_force_n: 20.0
+  height_stiffness_n_per_m: 1000.0
+  height_damping_n_s_per_m: 100.0
   load_share: 0.5
-  yaw_stiffness_n_m_per_rad: 100.0
-  yaw_damping_n_m_s_per_rad: 30.0
-  max_torque_n_m: 30.0
+handling:
+  reach_s: 1.5
+  grasp_tolerance_m: 0.01
+  gate_timeout_s: 1.0
+  grip_s: 0.4
+  lift_s: 1.5
+  carry_height_m: 0.90
+  arrive_m: 0.10
+  arrive_rad: 0.10
+  arrive_speed_mps: 0.05
+  crouch_m: 0.08
+  set_down_s: 1.5
+  press_m: 0.01
+  set_down_grip: 0.2
+  leg_load_n: 5.0
+  release_s: 0.4
+  stand_s: 1.0

@@ -46,7 +46,8 @@ controller:
     weight: 0.05
     kp: 30.0
     kd: 10.0
-  hand:  # used only when hand poses are given
+  hand:  # used only when hand poses are given; the grip's position matters most
     weight: 10.0
-    kp: 100.0
-    kd: 20.0
+    kp: 400.0
+    kd: 40.0
+    rotation_weight: 0.5

@@ -13,6 +13,7 @@ class TaskGains:
     weight: float = 1.0
     kp: float = 100.0
     kd: float = 20.0
+    rotation_weight: float | None = None  # of a frame task's rotation rows (default: weight)
 
 
 @dataclasses.dataclass

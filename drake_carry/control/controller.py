@@ -37,6 +37,8 @@ class References:
     hand_wrench: np.ndarray | None = None  # (12,) [torque, force] on left then right hand, world
     # (14,) [x y z qw qx qy qz] of the left then right hand frame
     hand_poses: np.ndarray | None = None
+    # (12,) [w; v] of the left then right hand frame (world), with `hand_poses`
+    hand_velocities: np.ndarray | None = None
 
 
 class WholeBodyController:
@@ -96,9 +98,12 @@ class WholeBodyController:
         self.com.set_reference(ref.com)
         tasks = [self.com, self.waist, self.torso, self.posture]
         if ref.hand_poses is not None:
-            for task, pose in zip(self.hand_tasks, np.reshape(ref.hand_poses, (2, 7))):
+            velocities = (np.zeros((2, 6)) if ref.hand_velocities is None
+                          else np.reshape(ref.hand_velocities, (2, 6)))
+            for task, pose, velocity in zip(self.hand_tasks, np.reshape(ref.hand_poses, (2, 7)),
+                                            velocities):
                 task.set_reference(RigidTransform(Quaternion(pose[3:] / np.linalg.norm(pose[3:])),
-                                                  pose[:3]))
+                                                  pose[:3]), velocity)
                 tasks.append(task)
         yaws = []
         for foot_ref, task, in_contact in zip((ref.left_foot, ref.right_foot), self.swing,

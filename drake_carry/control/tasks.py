@@ -145,6 +145,18 @@ class FrameTask(Task):
     def reference_acceleration(self):
         return self.acceleration[self.rows]
 
+    def objective(self, model: RobotModel) -> Objective:
+        """The weighted least squares with the rotation rows weighted by
+        `gains.rotation_weight` (when set) instead of `gains.weight`."""
+        g = self.gains
+        if g.rotation_weight is None or g.rotation_weight == g.weight:
+            return super().objective(model)
+        J, bias = self.compute_jacobian(model)
+        target = self.desired_acceleration(model) - bias
+        w = np.full(len(target), g.weight)
+        w[:3] = g.rotation_weight  # rows are [rotation; translation]
+        return Objective(H=J.T @ (w[:, None] * J), c=-J.T @ (w * target))
+
 
 class PostureTask(Task):
     """Joint positions (all one-dof joints) towards a reference posture."""

@@ -1,35 +1,54 @@
-"""The simulated human's force law: a spring-damper holding the far end of the table.
+"""The simulated human's force law: two hands on its end of the table, each a
+spring-damper (the paper's Eq. 6, with a weight share and a force limit added).
 
 Pure functions of plain numpy arrays (world frame, SI units); `systems.HumanPartner`
-evaluates the plant's ports and applies what they return at the grip point.
+evaluates the plant's ports and applies what they return at the hands' holds.
 """
 
 import dataclasses
+import math
 
 import numpy as np
 
-from drake_carry.geometry import wrap_angle
+PULL_TARGETS = ("table", "subject")
 
 
 # Field types stay real types (no `from __future__ import annotations`): scenario YAML
 # files are loaded into `PartnerGains` by pydrake's typed YAML loader.
 @dataclasses.dataclass
 class PartnerGains:
-    """The simulated human: how stiffly and how hard it leads, and the load it carries."""
+    """The simulated human, per hand: where it pulls, how stiffly and how hard, and the
+    load it carries. `diagrams/partners/` holds the presets (`leading`, `paper`)."""
 
-    stiffness_n_per_m: float = 150.0   # horizontal pull toward its target grip point
-    damping_n_s_per_m: float = 60.0
-    max_force_n: float = 40.0          # horizontal force limit (a person pulls gently)
-    height_stiffness_n_per_m: float = 2000.0
-    height_damping_n_s_per_m: float = 200.0
-    load_share: float = 0.5            # of the table's weight
-    yaw_stiffness_n_m_per_rad: float = 100.0  # two hands also turn the table
-    yaw_damping_n_m_s_per_rad: float = 30.0
-    max_torque_n_m: float = 30.0
+    # "table": each hand toward its hold on the replayed table pose (a couple turns the
+    # table); "subject": both toward the replayed subject's measured position (Eq. 6).
+    pull_toward: str = "table"
+    stiffness_n_per_m: float = 75.0    # horizontal, K
+    damping_n_s_per_m: float = 30.0    # horizontal, mu
+    max_force_n: float = 20.0          # horizontal limit per hand (.inf: none)
+    height_stiffness_n_per_m: float = 1000.0  # K_z, toward the hold height z_ref
+    height_damping_n_s_per_m: float = 100.0   # mu_z
+    load_share: float = 0.5            # of the table's weight, both hands together
+
+    def validate(self) -> "PartnerGains":
+        """Raise ValueError naming the first bad gain; returns self."""
+        if self.pull_toward not in PULL_TARGETS:
+            raise ValueError(f"partner.pull_toward must be one of {PULL_TARGETS}, got "
+                             f"{self.pull_toward!r}")
+        for name in ("stiffness_n_per_m", "damping_n_s_per_m", "height_stiffness_n_per_m",
+                     "height_damping_n_s_per_m"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value >= 0):
+                raise ValueError(f"partner.{name} must be a finite number >= 0, got {value}")
+        if not self.max_force_n >= 0:  # +inf allowed
+            raise ValueError(f"partner.max_force_n must be >= 0 N, got {self.max_force_n}")
+        if not 0 <= self.load_share <= 1:
+            raise ValueError(f"partner.load_share must be in [0, 1], got {self.load_share}")
+        return self
 
 
 def grip_goal(target: np.ndarray, p_TG: np.ndarray) -> np.ndarray:
-    """Where (x, y, m, world) the grip `p_TG` (m, table frame) is when the table is at
+    """Where (x, y, m, world) the point `p_TG` (m, table frame) is when the table is at
     `target` = (x, y, theta) (m, m, rad): [x, y] + R(theta) p_TG[:2]."""
     x, y, theta = target
     c, s = np.cos(theta), np.sin(theta)
@@ -37,35 +56,30 @@ def grip_goal(target: np.ndarray, p_TG: np.ndarray) -> np.ndarray:
                      y + s * p_TG[0] + c * p_TG[1]])
 
 
-def grip_force(position: np.ndarray, velocity: np.ndarray, target: np.ndarray,
-               p_TG: np.ndarray, height: float, weight: float,
-               gains: PartnerGains) -> np.ndarray:
-    """The force (N, world, 3) the human applies at the grip, from the grip's `position`
-    (m) and `velocity` (m/s), both world 3-vectors, and the table `target` (x, y, theta).
+def hand_force(position: np.ndarray, velocity: np.ndarray, goal_xy: np.ndarray,
+               height: float, weight_share_n: float, gains: PartnerGains) -> np.ndarray:
+    """The force (N, world, 3) one hand applies at its hold, from the hold's `position`
+    (m) and `velocity` (m/s), world 3-vectors, toward `goal_xy` (m) and `height` (m):
 
-    Horizontally a spring-damper toward `grip_goal(target, p_TG)`, saturated in norm:
-    f_xy = k (goal - p_xy) - d v_xy, scaled down to `max_force_n` if longer.
-    Vertically `load_share` of `weight` (N) plus a spring-damper holding the grip at
-    `height` (m): f_z = share * weight + k_z (height - p_z) - d_z v_z.
-    """
-    goal = grip_goal(target, p_TG)
+        f_xy = K (goal_xy - p_xy) - mu v_xy, scaled down to `max_force_n` if longer,
+        f_z  = weight_share_n + K_z (height - p_z) - mu_z v_z.
+
+    With `weight_share_n` = 0 and no limit this is the paper's Eq. 6."""
     g = gains
-    horizontal = (g.stiffness_n_per_m * (goal - position[:2])
+    horizontal = (g.stiffness_n_per_m * (np.asarray(goal_xy) - position[:2])
                   - g.damping_n_s_per_m * velocity[:2])
     norm = np.linalg.norm(horizontal)
     if norm > g.max_force_n:
         horizontal *= g.max_force_n / norm
-    vertical = (g.load_share * weight
-                + g.height_stiffness_n_per_m * (height - position[2])
+    vertical = (weight_share_n + g.height_stiffness_n_per_m * (height - position[2])
                 - g.height_damping_n_s_per_m * velocity[2])
     return np.array([*horizontal, vertical])
 
 
-def yaw_torque(yaw: float, yaw_rate: float, target_yaw: float, gains: PartnerGains) -> float:
-    """The torque (N m, about the world z axis) turning the table from `yaw` (rad),
-    turning at `yaw_rate` (rad/s), toward `target_yaw` (rad):
-    clip(k wrap(target_yaw - yaw) - d yaw_rate, +-max_torque_n_m)."""
-    error = wrap_angle(target_yaw - yaw)
-    g = gains
-    torque = g.yaw_stiffness_n_m_per_rad * error - g.yaw_damping_n_m_s_per_rad * yaw_rate
-    return float(np.clip(torque, -g.max_torque_n_m, g.max_torque_n_m))
+def hand_goals(table_target: np.ndarray, subject_target: np.ndarray, holds: np.ndarray,
+               gains: PartnerGains) -> np.ndarray:
+    """(hands, 2) where each hand pulls: its hold `holds[k]` (table frame) on the
+    `table_target` pose, or the `subject_target` position for every hand (Eq. 6)."""
+    if gains.pull_toward == "subject":
+        return np.tile(np.asarray(subject_target)[:2], (len(holds), 1))
+    return np.array([grip_goal(table_target, hold) for hold in holds])

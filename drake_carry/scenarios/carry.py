@@ -1,16 +1,17 @@
-"""The carry scenario: TALOS and a simulated human carry the study's table.
+"""The carry scenario: TALOS and a simulated human handle the study's table.
 
-The table (20.7 kg) is a free body; TALOS's hands hold its near corners, where they are
-in half-sitting (their height, 0.78 m, is the table's), through compliant grasps (one
-stiff bushing per hand, `robots.add_compliant_grasps`). The `HumanPartner` holds the far
-edge: it carries `load_share` of the weight and pulls, with a limited force, toward
-where a replayed human-human carriage had the table (moved rigidly to start at the
-simulated table). TALOS sees the table and feels its hands:
-TablePoseSensor -> TablePredictor -> PredictedPathReference -> RobotPathAdapter ->
-WalkingPatternGenerator -> WholeBodyController (told the hands' share of the weight),
-and WristForceSensor -> ForceAdmittance -> the adapter's lead velocity: TALOS yields to
-the pull at once instead of waiting until the table's motion shows in the prediction
-(`yield_to_force=False` gives the paper's prediction-only robot).
+The table (20.7 kg, `robot.table`) stands on the floor in front of TALOS. A
+`HandlingSupervisor` runs the task: reach, grasp, lift, carry, stop, set down, release,
+stand (`handling.phases`). TALOS's hands hold the near legs through `GraspSprings`
+(grips whose stiffness ramps up once each hand is at its hold); the `HumanPartner`
+holds the far legs with two hands and leads along a replayed human-human carriage
+(moved rigidly to start at the table), or along the OC model's path to a `goal`.
+TALOS sees the table and feels its hands:
+TablePoseSensor (or the replay) -> TablePredictor -> PredictedPathReference ->
+RobotPathAdapter -> WalkingPatternGenerator -> HandlingReferences -> WholeBodyController
+(told the low-passed wrist wrenches), and GraspSprings' wrist wrenches -> ForceAdmittance
+-> the adapter's lead velocity (`yield_to_force=False` gives the paper's prediction-only
+robot).
 """
 
 import dataclasses
@@ -18,29 +19,32 @@ import math
 
 import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
-from pydrake.multibody.plant import MultibodyPlant
+from pydrake.multibody.plant import ExternallyAppliedSpatialForceMultiplexer, MultibodyPlant
 from pydrake.multibody.tree import ModelInstanceIndex
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
-from pydrake.systems.primitives import ConstantVectorSource
+from pydrake.systems.primitives import LinearSystem
 
 from drake_carry.errors import BadInput
-from drake_carry.geometry import GRAVITY, wrap_angle, yaw_of
+from drake_carry.handling.phases import HandlingSchedule
 from drake_carry.partner.admittance import AdmittanceGains
 from drake_carry.partner.human import PartnerGains
 from drake_carry.robot.table import (
-    TABLE_LENGTH_M,
+    GRASP_HEIGHT_ON_FLOOR_M,
+    LEG_X_M,
+    TABLE_HEIGHT_M,
     TABLE_MASS_KG,
     GraspCompliance,
     HandAttachment,
-    add_compliant_grasps,
     add_table,
+    grasp_spots,
+    leg_geometries,
 )
 from drake_carry.robot.talos import build_control_plant, load_model_config
-from drake_carry.scenarios import walk_metrics
+from drake_carry.scenarios.carry_metrics import carry_metrics
 from drake_carry.scenarios.replayed_role import ReplayedRole, add_predictor_lead, moved_rigidly
 from drake_carry.scenarios.runner import RunResult
-from drake_carry.scenarios.walk_metrics import walking_metrics
 from drake_carry.scenarios.wiring import (
+    LOG_PERIOD,
     Simulation,
     build_simulation,
     initial_feet_and_com,
@@ -49,85 +53,112 @@ from drake_carry.scenarios.wiring import (
 )
 from drake_carry.study.data import N_SAMPLES, Dataset, MeanTrajectory
 from drake_carry.systems.force_admittance import ForceAdmittance
+from drake_carry.systems.grasp_springs import GraspSprings
+from drake_carry.systems.handling_references import HandlingReferences
+from drake_carry.systems.handling_supervisor import HandlingSupervisor
 from drake_carry.systems.human_partner import HumanPartner
 from drake_carry.systems.robot_path_adapter import RobotPathAdapter
+from drake_carry.systems.table_leg_forces import TableLegForces
 from drake_carry.systems.table_pose_sensor import TablePoseSensor
 from drake_carry.systems.table_predictor import TablePredictor
 from drake_carry.systems.trajectory_replay import TrajectoryReplay
 from drake_carry.systems.walking_pattern_generator import WalkingPatternGenerator
-from drake_carry.systems.wrist_force_sensor import WristForceSensor
 from drake_carry.table_model.generation import TrajectoryGenerator
 from drake_carry.table_model.weights import CostWeights, load_weights
 from drake_carry.viz.plots import plot_carry
 from drake_carry.walking.reference_paths import relative_pose
 
 REPLAY_SAMPLES = N_SAMPLES  # as the dataset's time-normalised trajectories
+PREDICT_FROM = ("simulated", "replay")
 
 
 @dataclasses.dataclass
 class CarryScenario(ReplayedRole):
-    """`ReplayedRole` plus the human partner's gains. With a `goal` (x, y, theta of the
-    table, world frame) the human leads along the OC model's path from the table's start
-    to that goal instead of the replayed `trajectory`."""
+    """`ReplayedRole` plus the human partner, the task's schedule and TALOS's grasp. With a
+    `goal` (x, y of the table's centre in the world frame, TALOS starting at the origin
+    facing +x, and its heading change from the start) the human leads along the OC
+    model's path there instead of the replayed `trajectory`."""
 
     partner: PartnerGains = dataclasses.field(default_factory=PartnerGains)
     goal: list[float] = dataclasses.field(default_factory=list)
     grasp: GraspCompliance = dataclasses.field(default_factory=GraspCompliance)
     admittance: AdmittanceGains = dataclasses.field(default_factory=AdmittanceGains)
+    handling: HandlingSchedule = dataclasses.field(default_factory=HandlingSchedule)
     yield_to_force: bool = True   # False: TALOS follows the table's motion only (paper)
+    predict_from: str = "simulated"  # or "replay": the predictor reads the measured table
+    hold_forward_m: float = 0.26  # TALOS's hands ahead of its feet, holding the table
+    load_filter_s: float = 0.1    # time constant of the wrist wrenches the controller feels
 
     def validate(self) -> "CarryScenario":
         super().validate()
         if self.goal and (len(self.goal) != 3 or not all(math.isfinite(v) for v in self.goal)):
             raise BadInput(f"the goal must be 3 finite numbers (x, y, theta), got {self.goal}")
-        if not 0 <= self.partner.load_share <= 1:
-            raise BadInput(f"the partner's load share must be in [0, 1], got "
-                           f"{self.partner.load_share}")
-        if not self.partner.max_force_n >= 0:
-            raise BadInput(f"the partner's force limit must be >= 0 N, got "
-                           f"{self.partner.max_force_n}")
+        if self.predict_from not in PREDICT_FROM:
+            raise BadInput(f"predict_from must be one of {PREDICT_FROM}, got "
+                           f"{self.predict_from!r}")
+        if not 0.15 <= self.hold_forward_m <= 0.5:
+            raise BadInput(f"hold_forward_m must be in [0.15, 0.5] m, got {self.hold_forward_m}")
+        if not (math.isfinite(self.load_filter_s) and self.load_filter_s > 0):
+            raise BadInput(f"load_filter_s must be > 0 s, got {self.load_filter_s}")
         try:
+            self.partner.validate()
             self.admittance.validate()
+            self.handling.validate()
         except ValueError as error:
             raise BadInput(str(error)) from None
         return self
 
 
 @dataclasses.dataclass(frozen=True)
-class Grasp:
-    """Where the table starts (held in half-sitting) and where each partner holds it."""
+class Layout:
+    """Where the table stands at the start and where each partner holds it."""
 
-    X_WT: RigidTransform           # the table frame (top centre) at the start
-    hands_in_table: list[RigidTransform]
-    human_grip: np.ndarray         # the human's grip point, table frame
-    height: float                  # of the table top
+    X_WT: RigidTransform                 # the table frame (top centre) at the start
+    robot_holds: list[RigidTransform]    # each TALOS hand frame's hold, table frame
+    hands_in_robot: list[RigidTransform]  # the same hand frames in TALOS's walking frame
+    human_holds: np.ndarray              # (2, 3) the human's hands' holds, table frame
+    start_hand_height_m: float           # TALOS's hands in half-sitting
 
     @property
     def planar(self) -> np.ndarray:
         """(x, y, theta) of the table at the start."""
-        return np.array([*self.X_WT.translation()[:2], yaw_of(self.X_WT.rotation())])
+        p = self.X_WT.translation()
+        return np.array([p[0], p[1], math.atan2(self.X_WT.rotation().matrix()[1, 0],
+                                                self.X_WT.rotation().matrix()[0, 0])])
 
 
-def grasp(robot_side: int) -> Grasp:
-    """The table with its near edge in TALOS's half-sitting hands. Its x axis points
-    toward subject 1's end, as in the data: toward TALOS if it replaces subject 1."""
+def layout(robot_side: int, hold_forward_m: float) -> Layout:
+    """The table standing on the floor `hold_forward_m` ahead of TALOS's feet, its near legs
+    at TALOS's hands. Its x axis points toward subject 1's end, as in the data: toward
+    TALOS if it replaces subject 1."""
     model = load_model_config()
     plant = build_control_plant(model)
     context = plant.CreateDefaultContext()
     hands = [plant.GetFrameByName(f).CalcPoseInWorld(context)
              for f in (model.left_hand_frame, model.right_hand_frame)]
-    edge = np.mean([h.translation() for h in hands], axis=0)
-    yaw = math.pi if robot_side == 1 else 0.0
-    X_WT = RigidTransform(RotationMatrix.MakeZRotation(yaw),
-                          [edge[0] + TABLE_LENGTH_M / 2, 0.0, edge[2]])
-    human = np.array([-TABLE_LENGTH_M / 2 if robot_side == 1 else TABLE_LENGTH_M / 2, 0.0, 0.0])
-    return Grasp(X_WT, [X_WT.inverse() @ h for h in hands], human, float(edge[2]))
+    feet_xy, _, _ = initial_feet_and_com()
+    X_WF = RigidTransform([*feet_xy.mean(axis=0), 0.0])  # the walking frame at the start
+    end = 1 if robot_side == 1 else -1  # the table end TALOS holds
+    near_legs_x = X_WF.translation()[0] + hold_forward_m
+    X_WT = RigidTransform(RotationMatrix.MakeZRotation(0.0 if end < 0 else math.pi),
+                          [near_legs_x + LEG_X_M, 0.0, TABLE_HEIGHT_M])
+    holds_W = [RigidTransform(hand.rotation(), X_WT @ spot)
+               for hand, spot in zip(hands, grasp_spots(end))]
+    return Layout(X_WT, [X_WT.inverse() @ X for X in holds_W],
+                  [X_WF.inverse() @ X for X in holds_W], grasp_spots(-end),
+                  float(hands[0].translation()[2]))
+
+
+def world_goal(goal, start: np.ndarray) -> np.ndarray:
+    """A user's goal (x, y, heading change) as the table's world pose (x, y, theta)."""
+    return np.array([goal[0], goal[1], start[2] + goal[2]])
 
 
 def generated_carriage(start, goal, weights: CostWeights,
                        samples: int = REPLAY_SAMPLES) -> MeanTrajectory:
-    """The OC model's table path from `start` to `goal` (x, y, theta) as a trajectory the
-    human can lead along: `samples` poses evenly timed (its subjects stand at the table)."""
+    """The OC model's table path from `start` to `goal` (x, y, theta, world) as a
+    trajectory the human can lead along: `samples` poses evenly timed (its subjects
+    stand at the table)."""
     generated = TrajectoryGenerator(weights).generate(start, goal)
     if not generated.success:
         raise BadInput(f"the OC model found no path to the goal {list(goal)}: "
@@ -139,117 +170,163 @@ def generated_carriage(start, goal, weights: CostWeights,
                           duration_s=float(generated.t[-1]))
 
 
-def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = False
-                        ) -> tuple[Simulation, MeanTrajectory, Grasp]:
-    """The carry Diagram, the replay the human follows and the grasp."""
-    scenario.validate()
-    hold = grasp(scenario.robot_side)
-    weights = load_weights(scenario.weights)
+def carriage(scenario: CarryScenario, data: Dataset, start: np.ndarray,
+             weights: CostWeights) -> MeanTrajectory:
+    """The carriage the human leads along, starting at the table's `start` pose."""
     if scenario.goal:
-        replay_trajectory = generated_carriage(hold.planar, scenario.goal, weights)
-    else:
-        measured = data.trajectory(scenario.trajectory)
-        replay_trajectory = moved_rigidly(measured, measured.table[0], hold.planar)
+        return generated_carriage(start, world_goal(scenario.goal, start), weights)
+    measured = data.trajectory(scenario.trajectory)
+    return moved_rigidly(measured, measured.table[0], start)
+
+
+def low_pass(size: int, time_constant_s: float, period_s: float = LOG_PERIOD) -> LinearSystem:
+    """A discrete first-order low-pass filter: x+ = a x + (1 - a) u, y = x,
+    a = exp(-period / time constant)."""
+    a = math.exp(-period_s / time_constant_s)
+    eye = np.eye(size)
+    return LinearSystem(a * eye, (1 - a) * eye, eye, 0 * eye, period_s)
+
+
+def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = False
+                        ) -> tuple[Simulation, MeanTrajectory, Layout]:
+    """The carry Diagram, the carriage the human follows and the layout."""
+    scenario.validate()
+    place = layout(scenario.robot_side, scenario.hold_forward_m)
+    weights = load_weights(scenario.weights)
+    replay_trajectory = carriage(scenario, data, place.planar, weights)
     feet_xy, _, _ = initial_feet_and_com()
-    robot_in_table = relative_pose([*feet_xy.mean(axis=0), 0.0], hold.planar)
+    robot_in_table = relative_pose([*feet_xy.mean(axis=0), 0.0], place.planar)
     settings = scenario.prediction_settings(replay_trajectory)
     model = load_model_config()
-    hand_load = (1 - scenario.partner.load_share) * TABLE_MASS_KG * GRAVITY / 2
+    schedule = scenario.handling
     attachments: list[HandAttachment] = []
+    legs: list = []
+    made: dict[str, HandlingSupervisor] = {}
 
     def add_models(plant: MultibodyPlant, talos: ModelInstanceIndex) -> None:
         table = add_table(plant)
+        legs.extend(leg_geometries(plant, table))
         for name, X_TH in zip((model.left_hand_frame, model.right_hand_frame),
-                              hold.hands_in_table):
+                              place.robot_holds):
             hand = plant.GetFrameByName(name, talos)
             attachments.append(HandAttachment(hand.body().index(), hand.GetFixedPoseInBodyFrame(),
                                               X_TH))
-        add_compliant_grasps(plant, table, attachments, scenario.grasp)
-        plant.SetDefaultFloatingBaseBodyPose(table, hold.X_WT)
+        plant.SetDefaultFloatingBaseBodyPose(table, place.X_WT)
+
+    carry_s = float(replay_trajectory.t[-1]) + scenario.settle_s
 
     def feed(builder: DiagramBuilder, generator: LeafSystem, plant: MultibodyPlant,
              controller: LeafSystem) -> dict:
+        poses, velocities = (plant.get_body_poses_output_port(),
+                             plant.get_body_spatial_velocities_output_port())
+        supervisor = builder.AddSystem(HandlingSupervisor(
+            schedule, len(attachments), float(replay_trajectory.t[-1]), scenario.settle_s,
+            replay_trajectory.table[-1], place.start_hand_height_m, GRASP_HEIGHT_ON_FLOOR_M))
+        made["supervisor"] = supervisor
+        grasps = builder.AddSystem(GraspSprings(plant.GetBodyByName("table").index(),
+                                                attachments, scenario.grasp))
+        leg_forces = builder.AddSystem(TableLegForces(legs))
         replay = builder.AddSystem(TrajectoryReplay(replay_trajectory))
-        human = builder.AddSystem(HumanPartner(plant, "table", hold.human_grip, hold.height,
+        human = builder.AddSystem(HumanPartner(plant, "table", place.human_holds,
                                                TABLE_MASS_KG, scenario.partner))
-        builder.Connect(plant.get_body_poses_output_port(), human.GetInputPort("body_poses"))
-        builder.Connect(plant.get_body_spatial_velocities_output_port(),
-                        human.GetInputPort("body_spatial_velocities"))
+        references = builder.AddSystem(HandlingReferences(place.hands_in_robot))
+        for system in (grasps, human):
+            builder.Connect(poses, system.GetInputPort("body_poses"))
+            builder.Connect(velocities, system.GetInputPort("body_spatial_velocities"))
+            builder.Connect(supervisor.GetOutputPort("grip"), system.GetInputPort("grip"))
+        builder.Connect(plant.get_contact_results_output_port(), leg_forces.get_input_port())
+        builder.Connect(grasps.GetOutputPort("hold_error"), supervisor.GetInputPort("hold_error"))
+        builder.Connect(leg_forces.get_output_port(), supervisor.GetInputPort("leg_forces"))
+        builder.Connect(generator.GetOutputPort("walking"), supervisor.GetInputPort("walking"))
+        builder.Connect(supervisor.GetOutputPort("stop_walking"),
+                        generator.GetInputPort("stop_walking"))
+        builder.Connect(supervisor.GetOutputPort("replay_time"), replay.GetInputPort("replay_time"))
         builder.Connect(replay.GetOutputPort("table_pose"), human.GetInputPort("table_target"))
-        builder.Connect(human.GetOutputPort("applied_force"),
-                        plant.get_applied_spatial_force_input_port())
-        sensor = builder.AddSystem(TablePoseSensor(plant, "table"))
-        builder.Connect(plant.get_body_poses_output_port(), sensor.get_input_port(0))
-        adapter = RobotPathAdapter(tuple(robot_in_table))
-        predictor = add_predictor_lead(builder, sensor.get_output_port(0), generator,
-                                       TablePredictor(settings, weights, hold.planar), adapter)
-        wrist = builder.AddSystem(WristForceSensor(plant.GetBodyByName("table").index(),
-                                                   attachments, scenario.grasp))
-        builder.Connect(plant.get_body_poses_output_port(), wrist.GetInputPort("body_poses"))
-        builder.Connect(plant.get_body_spatial_velocities_output_port(),
-                        wrist.GetInputPort("body_spatial_velocities"))
-        # The controller is told the hands' share of the weight, not the measured force:
-        # fed back at 1 kHz, the grasps' stepping-shaken force made the walk unstable.
-        load = builder.AddSystem(ConstantVectorSource(  # [torque, force] on each hand, world
-            np.array([0, 0, 0, 0, 0, -hand_load] * 2, dtype=float)))
+        subject = 2 if scenario.robot_side == 1 else 1  # the one the human plays
+        builder.Connect(replay.GetOutputPort(f"subject{subject}_pose"),
+                        human.GetInputPort("subject_target"))
+        builder.Connect(supervisor.GetOutputPort("hold_height"), human.GetInputPort("hold_height"))
+        forces = builder.AddSystem(ExternallyAppliedSpatialForceMultiplexer(2))
+        builder.Connect(grasps.GetOutputPort("applied_force"), forces.get_input_port(0))
+        builder.Connect(human.GetOutputPort("applied_force"), forces.get_input_port(1))
+        builder.Connect(forces.get_output_port(), plant.get_applied_spatial_force_input_port())
+        for name in ("com_reference", "left_foot_reference", "right_foot_reference"):
+            builder.Connect(generator.GetOutputPort(name), references.GetInputPort(name))
+        for name in ("hold_height", "crouch"):
+            builder.Connect(supervisor.GetOutputPort(name), references.GetInputPort(name))
+        for name in ("com_reference", "hand_poses", "hand_velocities"):
+            builder.Connect(references.GetOutputPort(name), controller.GetInputPort(name))
+        # The controller feels the wrist wrenches low-passed: fed back raw at 1 kHz, the
+        # grasps' stepping-shaken force made the walk unstable.
+        load = builder.AddSystem(low_pass(6 * len(attachments), scenario.load_filter_s))
+        builder.Connect(grasps.GetOutputPort("hand_wrench"), load.get_input_port())
         builder.Connect(load.get_output_port(), controller.GetInputPort("hand_wrench"))
+        sensor = builder.AddSystem(TablePoseSensor(plant, "table"))
+        builder.Connect(poses, sensor.get_input_port(0))
+        builder.Connect(sensor.get_output_port(0), supervisor.GetInputPort("table_pose"))
+        table_pose = (sensor.get_output_port(0) if scenario.predict_from == "simulated"
+                      else replay.GetOutputPort("table_pose"))
+        adapter = RobotPathAdapter(tuple(robot_in_table))
+        predictor = add_predictor_lead(builder, table_pose, generator,
+                                       TablePredictor(settings, weights, place.planar), adapter)
+        builder.Connect(supervisor.GetOutputPort("stop_walking"), adapter.GetInputPort("hold"))
         logs = {}
         if scenario.yield_to_force:
             admittance = builder.AddSystem(ForceAdmittance(len(attachments), scenario.admittance))
-            builder.Connect(wrist.GetOutputPort("hand_wrench"),
+            builder.Connect(grasps.GetOutputPort("hand_wrench"),
                             admittance.GetInputPort("hand_wrench"))
             builder.Connect(admittance.GetOutputPort("lead_velocity"),
                             adapter.GetInputPort("lead_velocity"))
             logs["lead_velocity"] = log_port(builder, admittance.GetOutputPort("lead_velocity"))
-        return {**logs, "hand_wrench": log_port(builder, wrist.GetOutputPort("hand_wrench")),
-                "table_pose": log_port(builder, sensor.get_output_port(0)),
-                "table_target": log_port(builder, replay.GetOutputPort("table_pose")),
-                "human_force": log_port(builder, human.GetOutputPort("force")),
-                "human_grip": log_port(builder, human.GetOutputPort("grip_position")),
-                "predictor_status": log_port(builder, predictor.GetOutputPort("status"))}
+        logged = {"hand_wrench": grasps.GetOutputPort("hand_wrench"),
+                  "robot_holds": grasps.GetOutputPort("hold_positions"),
+                  "table_pose": sensor.get_output_port(0),
+                  "table_target": replay.GetOutputPort("table_pose"),
+                  "human_forces": human.GetOutputPort("hand_forces"),
+                  "human_hands": human.GetOutputPort("hand_positions"),
+                  "leg_forces": leg_forces.get_output_port(),
+                  "phase": supervisor.GetOutputPort("phase"),
+                  "table_state": plant.get_state_output_port(
+                      plant.GetModelInstanceByName("table")),
+                  "com_reference": references.GetOutputPort("com_reference"),
+                  "predictor_status": predictor.GetOutputPort("status")}
+        return {**logs, **{name: log_port(builder, port) for name, port in logged.items()}}
 
     config = robot_walking_config(scenario.walking_config)
+    config.standing_s = schedule.carry_start_s()
     generator = WalkingPatternGenerator(config)
-    duration = float(replay_trajectory.t[-1]) + scenario.settle_s
+    # At most: the schedule, the carry, stopping, a slow set-down, then standing.
+    h = schedule
+    duration = (h.carry_start_s() + h.gate_timeout_s + carry_s + 3 * config.step_duration_s
+                + h.set_down_s + 2 * h.gate_timeout_s + h.release_s + h.stand_s)
+
+    def finished(root_context) -> bool:
+        supervisor = made["supervisor"]
+        return supervisor.finished(supervisor.GetMyContextFromRoot(root_context))
+
     sim = build_simulation(generator, duration, config.double_support_s, html, False,
-                           feed, add_models=add_models)
-    return sim, replay_trajectory, hold
-
-
-def hand_forces(result: RunResult) -> np.ndarray:
-    """The logged force (world) on each of TALOS's hands from the table: (hand, xyz, t)."""
-    return result.signals["hand_wrench"].reshape(2, 6, -1)[:, 3:]
+                           feed, finished=finished, add_models=add_models)
+    return sim, replay_trajectory, place
 
 
 def carry_report(scenario: CarryScenario, sim: Simulation, result: RunResult,
-                 replay_trajectory: MeanTrajectory) -> dict:
-    """The DESIGN's `carry` keys, the table's lag behind the replay, the human's forces
-    and the walking metrics."""
-    table = result.signals["table_pose"]
-    target = result.signals["table_target"]
-    force = result.signals["human_force"]
-    goal = replay_trajectory.table[-1]
-    lag = np.linalg.norm(table[:2] - target[:2], axis=0)
-    on_hands = hand_forces(result).sum(axis=0)  # (xyz, t), both hands
-    return {
-        "trajectory": replay_trajectory.name, "robot_side": scenario.robot_side,
-        **walking_metrics(sim, result, walk_metrics.kinematics(result.state)),
-        "table_goal_error_m": float(np.linalg.norm(table[:2, -1] - goal[:2])),
-        "table_goal_error_rad": abs(float(wrap_angle(table[2, -1] - goal[2]))),
-        "table_height_mean_m": float(np.mean(result.signals["human_grip"][2])),
-        "hand_vertical_force_mean_n": float(np.mean(-on_hands[2])),
-        "hand_horizontal_force_mean_n": float(np.mean(np.linalg.norm(on_hands[:2], axis=0))),
-        "human_horizontal_force_mean_n": float(np.mean(np.linalg.norm(force[:2], axis=0))),
-        "table_lag_rmse_m": float(np.sqrt(np.mean(lag**2))),
-        "table_speed_mean_mps": float(np.linalg.norm(table[:2, -1] - table[:2, 0])
-                                      / result.duration_s),
-        "predictor_failures": int(result.signals["predictor_status"][1, -1]),
-    }
+                 replayed: MeanTrajectory, place: Layout) -> dict:
+    """The DESIGN's `carry` keys (`carry_metrics`), with the run's settings and where the
+    table started and was to go."""
+    lead = "predictor" if scenario.yield_to_force else "prediction-only"
+    return {"robot_side": scenario.robot_side, "lead": lead,
+            "predict_from": scenario.predict_from, "partner": scenario.partner.pull_toward,
+            "table_start": place.planar.tolist(), "table_goal": replayed.table[-1].tolist(),
+            "faults": [],
+            **carry_metrics(sim, result, replayed, scenario.partner.max_force_n)}
 
 
 def save_carry_plot(path, scenario: CarryScenario, report: dict, result: RunResult):
-    """The run's table path and human force (`plotting.plot_carry`) as a PNG at `path`."""
+    """The run's table path and the human's force (`plots.plot_carry`), with the task's
+    phases, as a PNG at `path`."""
     r = result.signals
+    human = r["human_forces"].reshape(2, 3, -1).sum(axis=0)
+    phases = [(p["name"], p["start_s"], p["end_s"]) for p in report["phases"]]
     return plot_carry(path, f"{report['trajectory']}, TALOS at subject {scenario.robot_side}'s "
                             f"end: table {report['table_goal_error_m']:.2f} m from its goal",
-                      result.t, r["table_pose"].T, r["table_target"].T, r["human_force"].T)
+                      result.t, r["table_pose"].T, r["table_target"].T, human.T, phases=phases)

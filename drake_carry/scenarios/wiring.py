@@ -86,9 +86,11 @@ def build_simulation(generator: LeafSystem, duration_s: float, double_support_s:
     controller = builder.AddSystem(WholeBodyController(build_control_plant(model), model))
     builder.AddSystem(generator)
     signal_logs = {} if feed is None else feed(builder, generator, plant, controller)
-    for name in REFERENCE_PORTS:
-        builder.Connect(generator.GetOutputPort(name), controller.GetInputPort(name))
-        signal_logs[name] = log_port(builder, generator.GetOutputPort(name))
+    for name in REFERENCE_PORTS:  # unless `feed` connected (and logged) the input itself
+        if not builder.IsConnectedOrExported(controller.GetInputPort(name)):
+            builder.Connect(generator.GetOutputPort(name), controller.GetInputPort(name))
+        if name not in signal_logs:
+            signal_logs[name] = log_port(builder, generator.GetOutputPort(name))
     builder.Connect(plant.get_state_output_port(talos), controller.GetInputPort("plant_state"))
     builder.Connect(controller.GetOutputPort("actuation"), plant.get_actuation_input_port(talos))
     foot_force_log = None

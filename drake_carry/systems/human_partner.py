@@ -1,4 +1,4 @@
-"""`HumanPartner`: a spring-damper human holding the far end of the table."""
+"""`HumanPartner`: a spring-damper human holding its end of the table with two hands."""
 
 
 import numpy as np
@@ -8,74 +8,73 @@ from pydrake.multibody.math import SpatialForce, SpatialVelocity
 from pydrake.multibody.plant import ExternallyAppliedSpatialForce, MultibodyPlant
 from pydrake.systems.framework import BasicVector, Context, LeafSystem, ValueProducer
 
-from drake_carry.geometry import GRAVITY, point_motion, yaw_of
-from drake_carry.partner.human import PartnerGains, grip_force, yaw_torque
+from drake_carry.geometry import GRAVITY, point_motion
+from drake_carry.partner.human import PartnerGains, hand_force, hand_goals
 
 
 class HumanPartner(LeafSystem):
-    """Inputs `body_poses`, `body_spatial_velocities` (the plant's) and `table_target`
-    (x, y, theta: where the human wants the table, e.g. a replayed path). Output
-    `applied_force` (for the plant's applied spatial force input) at the grip point
-    `p_TG` on the table body: horizontally a saturated spring-damper pulling the grip
-    toward its place on the target table pose, vertically `load_share` of the weight
-    plus a spring-damper holding the grip at `height`, and a saturated yaw torque toward
-    the target's heading; `force` (3, world) and
-    `grip_position` (3, world)."""
+    """Inputs `body_poses`, `body_spatial_velocities` (the plant's), `table_target` and
+    `subject_target` (x, y, theta each: the replayed table and the replayed subject the
+    human plays), `hold_height` (1: m, z_ref) and `grip` (1: 0 open .. 1 holding).
+    Outputs `applied_force` (for the plant's applied spatial force input: one force at
+    each hold `holds[k]` on the table body), `hand_forces` (3 per hand, N, world) and
+    `hand_positions` (3 per hand, m, world). Each hand's force is
+    `grip * partner.human.hand_force`, carrying `load_share` of the weight of `mass`
+    (kg) split evenly over the hands."""
 
-    def __init__(self, plant: MultibodyPlant, table_body: str, p_TG, height: float,
+    def __init__(self, plant: MultibodyPlant, table_body: str, holds: np.ndarray,
                  mass: float, gains: PartnerGains = PartnerGains()) -> None:
         super().__init__()
         self._body = plant.GetBodyByName(table_body).index()
-        self._p_TG = np.asarray(p_TG, dtype=float)
-        self._height, self._weight, self.gains = height, mass * GRAVITY, gains
+        self._holds = np.asarray(holds, dtype=float).reshape(-1, 3)
+        self.gains = gains.validate()
+        n = len(self._holds)
+        self._weight_share = gains.load_share * mass * GRAVITY / n
         self._poses = self.DeclareAbstractInputPort("body_poses",
                                                     AbstractValue.Make([RigidTransform()]))
         self._velocities = self.DeclareAbstractInputPort(
             "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()]))
-        self._target = self.DeclareVectorInputPort("table_target", 3)
-        # The force and torque, computed once per input change for both outputs.
-        self._wrench = self.DeclareCacheEntry(
-            "force and yaw torque", ValueProducer(
-                allocate=lambda: AbstractValue.Make(np.zeros(4)), calc=self._calc_wrench),
+        self._table_target = self.DeclareVectorInputPort("table_target", 3)
+        self._subject_target = self.DeclareVectorInputPort("subject_target", 3)
+        self._height = self.DeclareVectorInputPort("hold_height", 1)
+        self._grip = self.DeclareVectorInputPort("grip", 1)
+        # Per hand [force (3), position (3)], computed once per input change.
+        self._hands = self.DeclareCacheEntry(
+            "hand forces and positions", ValueProducer(
+                allocate=lambda: AbstractValue.Make(np.zeros((n, 6))), calc=self._calc_hands),
             {self.all_input_ports_ticket()})
         self.DeclareAbstractOutputPort(
             "applied_force", lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
             self._calc_applied)
-        self.DeclareVectorOutputPort("force", 3, self._calc_force)
-        self.DeclareVectorOutputPort("grip_position", 3, self._calc_grip)
+        self.DeclareVectorOutputPort("hand_forces", 3 * n,
+                                     lambda c, o: self._output(c, o, slice(0, 3)))
+        self.DeclareVectorOutputPort("hand_positions", 3 * n,
+                                     lambda c, o: self._output(c, o, slice(3, 6)))
 
-    def _grip(self, context: Context) -> tuple[np.ndarray, np.ndarray]:
-        """Position and velocity (world) of the grip point."""
-        return point_motion(self._poses.Eval(context)[self._body],
-                            self._velocities.Eval(context)[self._body], self._p_TG)
-
-    def force(self, context: Context) -> np.ndarray:
-        """The force (world) the human applies at the grip point: `partner.human.grip_force`."""
-        position, velocity = self._grip(context)
-        return grip_force(position, velocity, self._target.Eval(context), self._p_TG,
-                          self._height, self._weight, self.gains)
-
-    def torque(self, context: Context) -> float:
-        """The yaw torque (N m, about the world z axis) turning the table to the target's
-        heading, saturated: `partner.human.yaw_torque`."""
+    def _calc_hands(self, context: Context, value: AbstractValue) -> None:
         X_WT = self._poses.Eval(context)[self._body]
-        omega = self._velocities.Eval(context)[self._body].rotational()[2]
-        return yaw_torque(yaw_of(X_WT.rotation()), omega, self._target.Eval(context)[2],
-                          self.gains)
+        V_WT = self._velocities.Eval(context)[self._body]
+        goals = hand_goals(self._table_target.Eval(context), self._subject_target.Eval(context),
+                           self._holds, self.gains)
+        height = self._height.Eval(context)[0]
+        grip = float(np.clip(self._grip.Eval(context)[0], 0.0, 1.0))
+        rows = []
+        for hold, goal in zip(self._holds, goals):
+            position, velocity = point_motion(X_WT, V_WT, hold)
+            force = grip * hand_force(position, velocity, goal, height, self._weight_share,
+                                      self.gains)
+            rows.append([*force, *position])
+        value.set_value(np.array(rows))
 
-    def _calc_wrench(self, context: Context, value: AbstractValue) -> None:
-        value.set_value(np.append(self.force(context), self.torque(context)))
+    def _output(self, context: Context, output: BasicVector, columns: slice) -> None:
+        output.SetFromVector(np.ravel(self._hands.Eval(context)[:, columns]))
 
     def _calc_applied(self, context: Context, output: AbstractValue) -> None:
-        wrench = self._wrench.Eval(context)
-        applied = ExternallyAppliedSpatialForce()
-        applied.body_index = self._body
-        applied.p_BoBq_B = self._p_TG
-        applied.F_Bq_W = SpatialForce([0.0, 0.0, wrench[3]], wrench[:3])
-        output.set_value([applied])
-
-    def _calc_force(self, context: Context, output: BasicVector) -> None:
-        output.SetFromVector(self._wrench.Eval(context)[:3])
-
-    def _calc_grip(self, context: Context, output: BasicVector) -> None:
-        output.SetFromVector(self._grip(context)[0])
+        applied = []
+        for hold, row in zip(self._holds, self._hands.Eval(context)):
+            force = ExternallyAppliedSpatialForce()
+            force.body_index = self._body
+            force.p_BoBq_B = hold
+            force.F_Bq_W = SpatialForce(np.zeros(3), row[:3])
+            applied.append(force)
+        output.set_value(applied)

@@ -33,6 +33,8 @@ class RobotPathAdapter(LeafSystem):
     (below 1 mm/s the robot holds its current pose); unconnected, it keeps the table
     path's timing. With `lead_velocity` connected, the path's positions from now on
     move ahead by that velocity times the time from now (e.g. `ForceAdmittance`).
+    With `hold` (1) connected and above 0.5, the robot holds its current pose on the moved
+    path (e.g. while a supervisor stops the walk).
     """
 
     def __init__(self, offset: tuple[float, float, float], turn_radius_m: float = 0.5,
@@ -49,14 +51,17 @@ class RobotPathAdapter(LeafSystem):
         self._table_path = self.DeclareAbstractInputPort("table_path", AbstractValue.Make(model))
         self._speed = self.DeclareVectorInputPort("table_speed", 1)
         self._lead = self.DeclareVectorInputPort("lead_velocity", 2)
+        self._hold = self.DeclareVectorInputPort("hold", 1)
         self.DeclareAbstractOutputPort("reference_path", lambda: AbstractValue.Make(model),
                                        self._calc_reference)
 
     def robot_path(self, table_path: ReferencePath, t: float, speed: float | None,
-                   lead: np.ndarray | None = None) -> ReferencePath:
+                   lead: np.ndarray | None = None, hold: bool = False) -> ReferencePath:
         """The robot's reference from time t (see the class docstring)."""
         times, poses = offset_path(table_path, self._offset, t_from=t)
         poses = turned_toward_travel(times, poses, self._turn_to_travel)
+        if hold:
+            return ReferencePath.holding(poses[0], t)
         if lead is not None:
             poses = poses.copy()
             poses[:, :2] += np.outer(times - t, lead)
@@ -69,5 +74,7 @@ class RobotPathAdapter(LeafSystem):
     def _calc_reference(self, context, output: AbstractValue) -> None:
         speed = float(self._speed.Eval(context)[0]) if self._speed.HasValue(context) else None
         lead = self._lead.Eval(context) if self._lead.HasValue(context) else None
-        path = self.robot_path(self._table_path.Eval(context), context.get_time(), speed, lead)
+        hold = self._hold.HasValue(context) and self._hold.Eval(context)[0] > 0.5
+        path = self.robot_path(self._table_path.Eval(context), context.get_time(), speed, lead,
+                               hold)
         output.set_value(path)

@@ -13,12 +13,15 @@ ENTITIES = ("table", "subject1", "subject2")
 
 class TrajectoryReplay(LeafSystem):
     """Outputs `table_pose`, `subject1_pose`, `subject2_pose` (x, y, theta each),
-    linearly interpolated between samples and held before the first and after the last."""
+    linearly interpolated between samples and held before the first and after the last.
+    Optional input `replay_time` (1: s on the trajectory's time axis, e.g. a task
+    supervisor's clock); unconnected, the context time."""
 
     def __init__(self, trajectory: MeanTrajectory) -> None:
         super().__init__()
         self.trajectory = trajectory
         self._start, self._end = float(trajectory.t[0]), float(trajectory.t[-1])
+        self._clock = self.DeclareVectorInputPort("replay_time", 1)
         for entity in ENTITIES:
             poses = np.asarray(getattr(trajectory, entity), dtype=float)
             curve = PiecewisePolynomial.FirstOrderHold(trajectory.t, poses.T)
@@ -27,5 +30,7 @@ class TrajectoryReplay(LeafSystem):
                                                                                      output))
 
     def _calc(self, curve: PiecewisePolynomial, context: Context, output: BasicVector) -> None:
-        t = min(max(context.get_time(), self._start), self._end)
+        t = (self._clock.Eval(context)[0] if self._clock.HasValue(context)
+             else context.get_time())
+        t = min(max(t, self._start), self._end)
         output.SetFromVector(curve.value(t).ravel())

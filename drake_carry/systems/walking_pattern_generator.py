@@ -53,7 +53,11 @@ class WalkingPatternGenerator(LeafSystem):
     """NMPC walking pattern generator (Naveau et al., RA-L 2017) with ports
     `reference_path`, `com_state_measured` -> `com_reference` (9), `left_foot_reference`,
     `right_foot_reference` (12), `contact_phase` (2), `zmp_reference` (2), `footsteps`
-    (list of Footstep), `status` (2: last_solve_ok, qp_failure_count).
+    (list of Footstep), `status` (2: last_solve_ok, qp_failure_count), `walking` (1: 1
+    until the walk is over, then 0).
+
+    Input `stop_walking` (1) is optional: above 0.5 at an update, the step after the
+    current one becomes the last (it closes the feet) and the robot then stands.
 
     `n_steps=None` keeps stepping (in place once the reference stops); an integer
     makes that many steps and then stands in double support. `stop_at_path_end` stops
@@ -72,6 +76,7 @@ class WalkingPatternGenerator(LeafSystem):
         self._reference = self.DeclareAbstractInputPort(
             "reference_path", AbstractValue.Make(model_path))
         self._com_measured = self.DeclareVectorInputPort("com_state_measured", 6)
+        self._stop = self.DeclareVectorInputPort("stop_walking", 1)
         self._state = self.DeclareAbstractState(
             AbstractValue.Make(PlanState(self._config.horizon, n_steps)))
         self._times = self.DeclareAbstractState(AbstractValue.Make(NmpcTimes()))
@@ -93,6 +98,8 @@ class WalkingPatternGenerator(LeafSystem):
         self.DeclareAbstractOutputPort("footsteps", lambda: AbstractValue.Make([]),
                                        self._calc_footsteps, plan)
         self.DeclareVectorOutputPort("status", 2, self._calc_status, plan)
+        self.DeclareVectorOutputPort("walking", 1, self._calc_walking,
+                                     {self.time_ticket(), *plan})
 
     def plan_state(self, context) -> PlanState:
         """The plan of this system's `context` (do not modify it)."""
@@ -121,6 +128,9 @@ class WalkingPatternGenerator(LeafSystem):
         result = planner.advance(context.get_time(), reference, measured)
         if self._stop_at_path_end:
             planner.stop_when_arrived(context.get_time(), reference)
+        if (planner.state.n_steps is None and self._stop.HasValue(context)
+                and self._stop.Eval(context)[0] > 0.5):
+            planner.stop(context.get_time())
         state.get_mutable_abstract_state(self._state).set_value(planner.state)
         times = self.nmpc_times(context).appended(result.solve_time_s, result.cpu_time_s)
         state.get_mutable_abstract_state(self._times).set_value(times)
@@ -155,6 +165,9 @@ class WalkingPatternGenerator(LeafSystem):
 
     def _calc_footsteps(self, context, output: AbstractValue) -> None:
         output.set_value(PlanView(self._config, self.plan_state(context)).footsteps())
+
+    def _calc_walking(self, context, output: BasicVector) -> None:
+        output.SetFromVector([0.0 if self.finished(context) else 1.0])
 
     def _calc_status(self, context, output: BasicVector) -> None:
         plan_state = self.plan_state(context)

@@ -21,7 +21,8 @@ class WholeBodyController(LeafSystem):
     `left_foot_reference`, `right_foot_reference` (12 each, sole centres), `contact_phase`
     (2: left, right in contact); optional `posture_reference` (nq), `hand_wrench` (12:
     [torque, force] on the left then right hand frame, world) and `hand_poses` (14: [x y z
-    qw qx qy qz] of each hand frame in world; the hand pose tasks run only when connected).
+    qw qx qy qz] of each hand frame in world; the hand pose tasks run only when connected)
+    with optional `hand_velocities` (12: [w; v] of each hand frame, world).
     Outputs: `actuation` (nu) and `status` [ok, failures, tick_time_s]. A failed solve
     keeps the previous torques and counts the failure.
     """
@@ -45,6 +46,7 @@ class WholeBodyController(LeafSystem):
         self.posture_reference = self.DeclareVectorInputPort("posture_reference", self.nq)
         self.hand_wrench = self.DeclareVectorInputPort("hand_wrench", 12)
         self.hand_poses = self.DeclareVectorInputPort("hand_poses", 14)
+        self.hand_velocities = self.DeclareVectorInputPort("hand_velocities", 12)
         self._state = self.DeclareDiscreteState(self.nu + STATUS_SIZE)
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
         self.DeclareInitializationDiscreteUpdateEvent(self._update)
@@ -54,7 +56,8 @@ class WholeBodyController(LeafSystem):
     def _references(self, context) -> References:
         optional = [
             p.Eval(context) if p.HasValue(context) else None
-            for p in (self.posture_reference, self.hand_wrench, self.hand_poses)
+            for p in (self.posture_reference, self.hand_wrench, self.hand_poses,
+                      self.hand_velocities)
         ]
         contact = self.contact_phase.Eval(context) > 0.5
         return References(
@@ -65,6 +68,7 @@ class WholeBodyController(LeafSystem):
             posture=optional[0],
             hand_wrench=optional[1],
             hand_poses=optional[2],
+            hand_velocities=optional[3],
         )
 
     def _update(self, context, discrete_state) -> None:

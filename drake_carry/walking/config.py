@@ -30,6 +30,7 @@ class WalkingConfig:
     step_duration_s: float = 0.8
     double_support_s: float = 0.2
     initial_double_support_s: float = 0.8
+    standing_s: float = 0.0  # standing still (ZMP between the feet) before that
     com_height_m: float = 0.87
     swing_height_m: float = 0.05
     sole_length_m: float = 0.20
@@ -62,6 +63,8 @@ class WalkingConfig:
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
                 raise BadInput(f"walking config: {name} must be positive, got {value}")
+        if not (math.isfinite(self.standing_s) and self.standing_s >= 0):
+            raise BadInput(f"walking config: standing_s must be >= 0, got {self.standing_s}")
         if self.horizon < 2:
             raise BadInput(f"walking config: horizon must be >= 2, got {self.horizon}")
         if self.double_support_s >= self.step_duration_s:

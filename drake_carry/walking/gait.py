@@ -3,8 +3,9 @@
 Footstep indices: -2 and -1 are the initial feet (-2 swings first); step i >= 0 lifts
 off at `liftoff(i)`, touches down `single_support_s` later, and is followed by a
 double support in which the ZMP moves from step i - 1 to step i. Before the first
-step the ZMP moves from between the feet to foot -1; after the last step it returns
-half-way between the feet and the robot stands.
+step the robot stands for `standing_s` (ZMP between the feet), then the ZMP moves to
+foot -1 over the initial double support; after the last step it returns half-way
+between the feet and the robot stands.
 """
 
 from __future__ import annotations
@@ -36,7 +37,8 @@ class Gait:
     def __init__(self, config: WalkingConfig, n_steps: int | None = None):
         self.config = config
         self.n_steps = n_steps
-        self.start = config.initial_double_support_s
+        self.standing = config.standing_s
+        self.start = config.standing_s + config.initial_double_support_s
 
     def side(self, step: int) -> str:
         """'left' or 'right': the foot that makes footstep `step`."""
@@ -87,6 +89,7 @@ class Gait:
             swing = np.where(standing, NO_SWING, swing)
         before = i < 0
         from_step, to_step = np.where(before, -2, from_step), np.where(before, -1, to_step)
-        blend = np.where(before, 0.5 + 0.5 * np.maximum(times, 0.0) / self.start, blend)
+        transfer = np.clip((times - self.standing) / (self.start - self.standing), 0.0, 1.0)
+        blend = np.where(before, 0.5 + 0.5 * transfer, blend)
         swing = np.where(before, NO_SWING, swing)
         return from_step, to_step, blend, swing

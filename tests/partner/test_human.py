@@ -1,79 +1,78 @@
 import numpy as np
 import pytest
 
-from drake_carry.partner.human import PartnerGains, grip_force, grip_goal, yaw_torque
+from drake_carry.partner.human import PartnerGains, grip_goal, hand_force, hand_goals
+from drake_carry.scenarios.settings import DIAGRAMS_PACKAGE
+from drake_carry.yaml_files import load_typed, resource_text
 
 GAINS = PartnerGains()
-P_TG = np.array([-0.6, 0.1, 0.0])  # grip in the table frame
-HEIGHT, WEIGHT = 0.78, 100.0
+HEIGHT = 0.9
 ZERO = np.zeros(3)
+HOLDS = np.array([[-0.56, 0.38, -0.06], [-0.56, -0.38, -0.06]])
 
 
-def _at_goal(target) -> np.ndarray:
-    return np.array([*grip_goal(np.asarray(target, float), P_TG), HEIGHT])
+def _preset(name: str) -> PartnerGains:
+    return load_typed(PartnerGains, resource_text(DIAGRAMS_PACKAGE, f"partners/{name}.yaml"),
+                      name)
 
 
-def test_the_grip_goal_is_the_grip_on_the_target_pose():
-    assert grip_goal(np.array([1.0, 2.0, 0.0]), P_TG) == pytest.approx([0.4, 2.1])
-    assert grip_goal(np.array([1.0, 2.0, np.pi / 2]), P_TG) == pytest.approx([0.9, 1.4])
+def test_the_grip_goal_is_the_point_on_the_target_pose():
+    p_TG = np.array([-0.6, 0.1, 0.0])
+    assert grip_goal(np.array([1.0, 2.0, 0.0]), p_TG) == pytest.approx([0.4, 2.1])
+    assert grip_goal(np.array([1.0, 2.0, np.pi / 2]), p_TG) == pytest.approx([0.9, 1.4])
 
 
-def test_no_horizontal_force_at_rest_on_the_target():
-    target = np.array([1.0, -0.5, 0.7])
-    force = grip_force(_at_goal(target), ZERO, target, P_TG, HEIGHT, WEIGHT, GAINS)
-    assert force == pytest.approx([0.0, 0.0, GAINS.load_share * WEIGHT], abs=1e-12)
+@pytest.mark.parametrize("seed", range(3))
+def test_the_paper_preset_is_eq_6(seed):
+    """F_x = -K (x - x_S) - mu v_x, F_y likewise, F_z = -K_z (z - z_ref) - mu_z v_z, with
+    K = 1, mu = 4, K_z = 300, mu_z = 50 and no weight term or limit."""
+    paper = _preset("paper")
+    rng = np.random.default_rng(seed)
+    position, velocity = rng.normal(size=3), rng.normal(size=3)
+    subject = rng.normal(size=3)
+    goal, = hand_goals(np.zeros(3), subject, HOLDS[:1], paper)
+    force = hand_force(position, velocity, goal, HEIGHT, 0.0, paper)
+    expected = [-1.0 * (position[0] - subject[0]) - 4.0 * velocity[0],
+                -1.0 * (position[1] - subject[1]) - 4.0 * velocity[1],
+                -300.0 * (position[2] - HEIGHT) - 50.0 * velocity[2]]
+    assert force == pytest.approx(expected, rel=1e-12)
+    far = hand_force(position + [100.0, 0, 0], velocity, goal, HEIGHT, 0.0, paper)
+    assert far[0] == pytest.approx(expected[0] - 100.0)  # no limit
 
 
-def test_the_pull_is_a_spring_toward_the_goal_saturated_at_max_force():
-    target = np.array([0.0, 0.0, 0.0])
-    near = _at_goal(target) - [0.1, 0.0, 0.0]  # 0.1 m short of the goal along x
-    force = grip_force(near, ZERO, target, P_TG, HEIGHT, WEIGHT, GAINS)
-    assert force[:2] == pytest.approx([GAINS.stiffness_n_per_m * 0.1, 0.0])
-    far = _at_goal(target) - [3.0, 4.0, 0.0]
-    force = grip_force(far, ZERO, target, P_TG, HEIGHT, WEIGHT, GAINS)
-    assert np.linalg.norm(force[:2]) == pytest.approx(GAINS.max_force_n)
-    assert force[:2] / GAINS.max_force_n == pytest.approx([0.6, 0.8])  # along the error
-    assert force[2] == pytest.approx(GAINS.load_share * WEIGHT)  # the limit is horizontal only
+def test_the_leading_hands_pull_toward_their_holds_on_the_target():
+    target = np.array([2.0, 1.0, np.pi / 2])
+    goals = hand_goals(target, np.zeros(3), HOLDS, GAINS)
+    np.testing.assert_allclose(goals, [grip_goal(target, hold) for hold in HOLDS])
+    at_rest = hand_force(np.array([*goals[0], HEIGHT]), ZERO, goals[0], HEIGHT, 50.0, GAINS)
+    assert at_rest == pytest.approx([0.0, 0.0, 50.0], abs=1e-12)
 
 
-def test_damping_opposes_the_grip_velocity():
-    target = np.array([0.0, 0.0, 0.0])
-    velocity = np.array([0.1, -0.2, -0.05])
-    force = grip_force(_at_goal(target), velocity, target, P_TG, HEIGHT, WEIGHT, GAINS)
-    assert force[:2] == pytest.approx(-GAINS.damping_n_s_per_m * velocity[:2])
-    assert force[2] == pytest.approx(GAINS.load_share * WEIGHT
-                                     + GAINS.height_damping_n_s_per_m * 0.05)
+def test_the_horizontal_pull_saturates_along_the_error():
+    goal = np.zeros(2)
+    near = hand_force(np.array([-0.1, 0.0, HEIGHT]), ZERO, goal, HEIGHT, 0.0, GAINS)
+    assert near[:2] == pytest.approx([GAINS.stiffness_n_per_m * 0.1, 0.0])
+    far = hand_force(np.array([-3.0, -4.0, HEIGHT]), ZERO, goal, HEIGHT, 0.0, GAINS)
+    assert np.linalg.norm(far[:2]) == pytest.approx(GAINS.max_force_n)
+    assert far[:2] / GAINS.max_force_n == pytest.approx([0.6, 0.8])
+    assert far[2] == pytest.approx(0.0)  # the limit is horizontal only
 
 
-def test_the_vertical_force_is_the_load_share_plus_a_height_spring():
-    target = np.array([0.0, 0.0, 0.0])
-    low = _at_goal(target) - [0.0, 0.0, 0.02]
-    gains = PartnerGains(load_share=0.3)
-    force = grip_force(low, ZERO, target, P_TG, HEIGHT, WEIGHT, gains)
-    assert force[2] == pytest.approx(0.3 * WEIGHT + gains.height_stiffness_n_per_m * 0.02)
+def test_the_vertical_force_is_the_weight_share_plus_a_height_spring_damper():
+    force = hand_force(np.array([0.0, 0.0, HEIGHT - 0.02]), np.array([0.0, 0.0, -0.1]),
+                       np.zeros(2), HEIGHT, 50.0, GAINS)
+    assert force[2] == pytest.approx(50.0 + GAINS.height_stiffness_n_per_m * 0.02
+                                     + GAINS.height_damping_n_s_per_m * 0.1)
 
 
-def test_the_yaw_torque_turns_toward_the_target_heading():
-    assert yaw_torque(0.0, 0.0, 0.1, GAINS) == pytest.approx(GAINS.yaw_stiffness_n_m_per_rad * 0.1)
-    assert yaw_torque(0.1, 0.0, 0.0, GAINS) == pytest.approx(-GAINS.yaw_stiffness_n_m_per_rad * 0.1)
-    assert yaw_torque(0.0, 0.2, 0.0, GAINS) == pytest.approx(-GAINS.yaw_damping_n_m_s_per_rad * 0.2)
+def test_the_shipped_presets_load_and_the_leading_one_is_the_default():
+    assert _preset("leading") == PartnerGains()
+    assert _preset("paper").max_force_n == np.inf
 
 
-def test_the_yaw_error_wraps_the_short_way_round():
-    # from 3.1 rad to -3.1 rad is +0.083 rad through pi, not -6.2 rad back
-    torque = yaw_torque(3.1, 0.0, -3.1, GAINS)
-    assert torque == pytest.approx(GAINS.yaw_stiffness_n_m_per_rad * (2 * np.pi - 6.2))
-
-
-def test_the_yaw_torque_saturates():
-    assert yaw_torque(0.0, 0.0, 2.0, GAINS) == GAINS.max_torque_n_m
-    assert yaw_torque(0.0, 0.0, -2.0, GAINS) == -GAINS.max_torque_n_m
-    assert yaw_torque(0.0, 10.0, 0.0, GAINS) == -GAINS.max_torque_n_m
-    assert isinstance(yaw_torque(0.0, 0.0, 0.1, GAINS), float)
-
-
-def test_the_gains_load_from_yaml():
-    from pydrake.common.yaml import yaml_load_typed
-
-    gains = yaml_load_typed(schema=PartnerGains, data="max_force_n: 25.0\nload_share: 0.4\n")
-    assert gains == PartnerGains(max_force_n=25.0, load_share=0.4)
+@pytest.mark.parametrize("field, value", [
+    ("pull_toward", "nowhere"), ("stiffness_n_per_m", -1.0), ("damping_n_s_per_m", np.nan),
+    ("max_force_n", -5.0), ("load_share", 1.5)])
+def test_bad_gains_are_named(field, value):
+    with pytest.raises(ValueError, match=f"partner.{field}"):
+        PartnerGains(**{field: value}).validate()

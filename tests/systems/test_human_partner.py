@@ -5,13 +5,13 @@ from pydrake.multibody.math import SpatialVelocity
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 from pydrake.systems.framework import DiagramBuilder
 
-from drake_carry.geometry import GRAVITY, point_motion, yaw_of
-from drake_carry.partner.human import PartnerGains, grip_force, yaw_torque
-from drake_carry.robot.table import TABLE_LENGTH_M, TABLE_MASS_KG, add_table
+from drake_carry.geometry import GRAVITY, point_motion
+from drake_carry.partner.human import PartnerGains, hand_force, hand_goals
+from drake_carry.robot.table import TABLE_MASS_KG, add_table, grasp_spots
 from drake_carry.systems.human_partner import HumanPartner
 
-GRIP = np.array([-TABLE_LENGTH_M / 2, 0.05, 0.01])
-HEIGHT = 0.78
+HOLDS = grasp_spots(-1)
+HEIGHT = 0.9
 
 
 @pytest.fixture(scope="module")
@@ -19,46 +19,76 @@ def setup():
     plant, _ = AddMultibodyPlantSceneGraph(DiagramBuilder(), 1e-3)
     add_table(plant)
     plant.Finalize()
-    return plant, HumanPartner(plant, "table", GRIP, HEIGHT, TABLE_MASS_KG, PartnerGains())
+    return plant, HumanPartner(plant, "table", HOLDS, TABLE_MASS_KG, PartnerGains())
 
 
-def test_the_ports_by_name_and_size(setup):
-    _, partner = setup
-    inputs = {partner.get_input_port(i).get_name(): partner.get_input_port(i)
-              for i in range(partner.num_input_ports())}
-    outputs = {partner.get_output_port(i).get_name(): partner.get_output_port(i)
-               for i in range(partner.num_output_ports())}
-    assert set(inputs) == {"body_poses", "body_spatial_velocities", "table_target"}
-    assert set(outputs) == {"applied_force", "force", "grip_position"}
-    assert inputs["table_target"].size() == 3
-    assert outputs["force"].size() == 3 and outputs["grip_position"].size() == 3
-
-
-@pytest.mark.parametrize("seed", range(4))
-def test_the_outputs_are_the_force_law_at_the_grip(setup, seed):
-    plant, partner = setup
-    rng = np.random.default_rng(seed)
+def _context(plant, partner, X_WT, V_WT, table_target, subject_target, grip):
     body = plant.GetBodyByName("table").index()
-    X_WT = RigidTransform(RollPitchYaw(*rng.normal(scale=[0.05, 0.05, 2.0])),
-                          [*rng.normal(size=2), HEIGHT + rng.normal(scale=0.02)])
-    V_WT = SpatialVelocity(rng.normal(scale=0.3, size=6))
-    target = rng.normal(scale=[0.5, 0.5, 2.0])
     poses = [RigidTransform()] * plant.num_bodies()
     velocities = [SpatialVelocity(np.zeros(6))] * plant.num_bodies()
     poses[body], velocities[body] = X_WT, V_WT
     context = partner.CreateDefaultContext()
     partner.GetInputPort("body_poses").FixValue(context, poses)
     partner.GetInputPort("body_spatial_velocities").FixValue(context, velocities)
-    partner.GetInputPort("table_target").FixValue(context, target)
+    partner.GetInputPort("table_target").FixValue(context, table_target)
+    partner.GetInputPort("subject_target").FixValue(context, subject_target)
+    partner.GetInputPort("hold_height").FixValue(context, [HEIGHT])
+    partner.GetInputPort("grip").FixValue(context, [grip])
+    return context, body
 
-    position, velocity = point_motion(X_WT, V_WT, GRIP)
-    force = grip_force(position, velocity, target, GRIP, HEIGHT, TABLE_MASS_KG * GRAVITY,
-                       PartnerGains())
-    torque = yaw_torque(yaw_of(X_WT.rotation()), V_WT.rotational()[2], target[2], PartnerGains())
-    np.testing.assert_array_equal(partner.GetOutputPort("force").Eval(context), force)
-    np.testing.assert_array_equal(partner.GetOutputPort("grip_position").Eval(context), position)
+
+def test_the_ports_by_name_and_size(setup):
+    _, partner = setup
+    inputs = {partner.get_input_port(i).get_name(): partner.get_input_port(i).size()
+              for i in range(partner.num_input_ports())
+              if partner.get_input_port(i).get_name().endswith(("target", "height", "grip"))}
+    outputs = [partner.get_output_port(i).get_name() for i in range(partner.num_output_ports())]
+    assert inputs == {"table_target": 3, "subject_target": 3, "hold_height": 1, "grip": 1}
+    assert outputs == ["applied_force", "hand_forces", "hand_positions"]
+    assert partner.GetOutputPort("hand_forces").size() == 6
+
+
+@pytest.mark.parametrize("seed, grip", [(0, 1.0), (1, 0.5), (2, 1.0)])
+def test_each_hand_applies_the_force_law_at_its_hold(setup, seed, grip):
+    plant, partner = setup
+    rng = np.random.default_rng(seed)
+    X_WT = RigidTransform(RollPitchYaw(*rng.normal(scale=[0.05, 0.05, 2.0])),
+                          [*rng.normal(size=2), HEIGHT + 0.06 + rng.normal(scale=0.02)])
+    V_WT = SpatialVelocity(rng.normal(scale=0.3, size=6))
+    target, subject = rng.normal(scale=[0.5, 0.5, 2.0]), rng.normal(size=3)
+    context, body = _context(plant, partner, X_WT, V_WT, target, subject, grip)
+    goals = hand_goals(target, subject, HOLDS, partner.gains)
+    forces = partner.GetOutputPort("hand_forces").Eval(context).reshape(2, 3)
+    positions = partner.GetOutputPort("hand_positions").Eval(context).reshape(2, 3)
     applied = partner.GetOutputPort("applied_force").Eval(context)
-    assert len(applied) == 1 and applied[0].body_index == body
-    np.testing.assert_array_equal(applied[0].p_BoBq_B, GRIP)
-    np.testing.assert_array_equal(applied[0].F_Bq_W.translational(), force)
-    np.testing.assert_array_equal(applied[0].F_Bq_W.rotational(), [0.0, 0.0, torque])
+    share = 0.5 * TABLE_MASS_KG * GRAVITY / 2
+    for k, hold in enumerate(HOLDS):
+        position, velocity = point_motion(X_WT, V_WT, hold)
+        expected = grip * hand_force(position, velocity, goals[k], HEIGHT, share, partner.gains)
+        np.testing.assert_allclose(forces[k], expected, rtol=1e-12)
+        np.testing.assert_allclose(positions[k], position, rtol=1e-12)
+        assert applied[k].body_index == body
+        np.testing.assert_array_equal(applied[k].p_BoBq_B, hold)
+        np.testing.assert_array_equal(applied[k].F_Bq_W.translational(), forces[k])
+        np.testing.assert_array_equal(applied[k].F_Bq_W.rotational(), np.zeros(3))
+
+
+def test_an_open_hand_applies_nothing(setup):
+    plant, partner = setup
+    context, _ = _context(plant, partner, RigidTransform([0, 0, 0.5]),
+                          SpatialVelocity(np.ones(6)), np.ones(3), np.ones(3), 0.0)
+    assert partner.GetOutputPort("hand_forces").Eval(context) == pytest.approx(np.zeros(6))
+
+
+def test_the_two_hands_turn_the_table_by_a_couple(setup):
+    """Holding the table at rest on its target but for a heading 0.1 rad short, the two
+    hands pull opposite ways along the table: a torque about the vertical."""
+    plant, partner = setup
+    X_WT = RigidTransform(RollPitchYaw(0, 0, -0.1), [0.0, 0.0, HEIGHT + 0.06])
+    context, _ = _context(plant, partner, X_WT, SpatialVelocity(np.zeros(6)),
+                          np.zeros(3), np.zeros(3), 1.0)
+    forces = partner.GetOutputPort("hand_forces").Eval(context).reshape(2, 3)
+    positions = partner.GetOutputPort("hand_positions").Eval(context).reshape(2, 3)
+    assert forces[0, 0] == pytest.approx(-forces[1, 0], rel=0.2) and abs(forces[0, 0]) > 1.0
+    torque = sum(p[0] * f[1] - p[1] * f[0] for p, f in zip(positions, forces))
+    assert torque > 1.0  # turns it toward +0.1 rad

@@ -1,0 +1,116 @@
+"""What a carry run did, from its logs: the task's phases, how the table was lifted,
+carried, set down and released, who carried and led it, and the walking metrics (the
+DESIGN's `carry` keys)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from pydrake.common.eigen_geometry import Quaternion
+from pydrake.math import RotationMatrix
+
+from drake_carry.geometry import wrap_angle
+from drake_carry.handling.phases import Phase
+from drake_carry.robot.table import LEG_LENGTH_M, TABLE_TOP_THICKNESS_M, leg_centres
+from drake_carry.scenarios import walk_metrics
+from drake_carry.scenarios.runner import RunResult
+from drake_carry.scenarios.wiring import LOG_PERIOD, Simulation
+from drake_carry.study.data import MeanTrajectory
+
+AT_LIMIT = 0.98  # a hand's horizontal force this close to its limit is "at the limit"
+ARRIVED_M = 0.2  # the table this close to its goal has arrived
+
+
+def phases(phase_log: np.ndarray, t: np.ndarray) -> list[dict]:
+    """The phases in order: [{name, start_s, end_s}] from the logged phase numbers."""
+    numbers = np.round(phase_log).astype(int)
+    changes = np.flatnonzero(np.diff(numbers)) + 1
+    starts = np.concatenate([[0], changes])
+    ends = np.concatenate([changes, [len(t) - 1]])
+    return [{"name": Phase(int(numbers[a])).label, "start_s": float(t[a]), "end_s": float(t[b])}
+            for a, b in zip(starts, ends)]
+
+
+def table_geometry(table_state: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """From the table's logged state (13, n: qw qx qy qz x y z, velocities): the tilt (n:
+    rad, its z axis from the vertical) and the lowest leg bottom's height (n: m)."""
+    n = table_state.shape[1]
+    tilt, lowest = np.zeros(n), np.zeros(n)
+    bottoms = np.column_stack([leg_centres(),
+                               np.full(4, -TABLE_TOP_THICKNESS_M - LEG_LENGTH_M)])
+    for k in range(n):
+        q = table_state[:4, k]
+        R = RotationMatrix(Quaternion(q / np.linalg.norm(q))).matrix()
+        tilt[k] = math.acos(float(np.clip(R[2, 2], -1.0, 1.0)))
+        lowest[k] = float(np.min(table_state[6, k] + bottoms @ R[2]))
+    return tilt, lowest
+
+
+def carry_metrics(sim: Simulation, result: RunResult, replayed: MeanTrajectory,
+                  force_limit_n: float) -> dict:
+    """The task, table, effort and walking metrics of a carry run (see the module)."""
+    r, t = result.signals, result.t
+    phase = np.round(r["phase"][0]).astype(int)
+    carrying = phase == Phase.CARRY
+    reached = set(phase.tolist())
+    tilt, lowest = table_geometry(r["table_state"])
+    table, target = r["table_pose"], r["table_target"]
+    human_forces = r["human_forces"].reshape(2, 3, -1)
+    human_hands = r["human_hands"].reshape(2, 3, -1)
+    robot_holds = r["robot_holds"].reshape(2, 3, -1)
+    on_hands = r["hand_wrench"].reshape(2, 6, -1)[:, 3:].sum(axis=0)  # (xyz, n), both
+    goal = replayed.table[-1]
+    set_down = bool(Phase.RELEASE in reached)
+    released = bool(Phase.STAND in reached)
+    carry = carrying
+    human_horizontal = np.linalg.norm(human_forces[:, :2].sum(axis=0), axis=0)
+    per_hand = np.linalg.norm(human_forces[:, :2], axis=1)  # (2, n)
+    hand_velocity = np.gradient(human_hands, LOG_PERIOD, axis=2)
+    power = np.abs(np.sum(human_forces * hand_velocity, axis=1)).sum(axis=0)
+    heights = np.concatenate([human_hands[:, 2], robot_holds[:, 2]])  # (4, n)
+    lag = np.linalg.norm(table[:2] - target[:2], axis=0)
+    carry_time = float(carrying.sum() * LOG_PERIOD)
+    travel = float(np.linalg.norm(table[:2, -1] - table[:2, 0]))
+    near_goal = np.flatnonzero(carrying & (np.linalg.norm(table[:2] - goal[:2, None], axis=0)
+                                           <= ARRIVED_M))
+    carry_start = float(t[carrying][0]) if carry.any() else math.nan
+    return {
+        "trajectory": replayed.name,
+        **walk_metrics.walking_metrics(sim, result, walk_metrics.kinematics(result.state)),
+        "phases": phases(r["phase"][0], t),
+        "lifted": bool(carry.any() and lowest[carry].min() > 0.0),
+        "released": released,
+        "table_height_mean_m": _mean(heights.mean(axis=0), carry),
+        "table_clearance_min_m": float(lowest[carry].min()) if carry.any() else None,
+        "table_tilt_max_rad": float(tilt[carry].max()) if carry.any() else None,
+        "set_down_error_m": (float(np.linalg.norm(table[:2, -1] - goal[:2])) if set_down
+                             else None),
+        "set_down_error_rad": (abs(float(wrap_angle(table[2, -1] - goal[2]))) if set_down
+                               else None),
+        "table_goal_error_m": float(np.linalg.norm(table[:2, -1] - goal[:2])),
+        "table_goal_error_rad": abs(float(wrap_angle(table[2, -1] - goal[2]))),
+        "hand_vertical_force_mean_n": _mean(-on_hands[2], carry),
+        "hand_horizontal_force_mean_n": _mean(np.linalg.norm(on_hands[:2], axis=0), carry),
+        "human_vertical_force_mean_n": _mean(human_forces[:, 2].sum(axis=0), carry),
+        "human_force_mean_n": _mean(human_horizontal, carry),
+        "human_force_p95_n": (float(np.percentile(human_horizontal[carry], 95)) if carry.any()
+                              else None),
+        "human_work_j": float(power[carry].sum() * LOG_PERIOD),
+        "human_force_limit_fraction": (
+            float(np.mean(per_hand[:, carry] >= AT_LIMIT * force_limit_n))
+            if carry.any() and math.isfinite(force_limit_n) else 0.0),
+        "human_hands_height_mean_m": _mean(human_hands[:, 2].mean(axis=0), carry),
+        "table_lag_rmse_m": (float(np.sqrt(np.mean(lag[carry] ** 2))) if carry.any()
+                             else None),
+        "table_speed_mean_mps": travel / carry_time if carry_time > 0 else 0.0,
+        "replay_speed_mean_mps": float(np.linalg.norm(replayed.table[-1, :2]
+                                                      - replayed.table[0, :2])
+                                       / replayed.duration_s),
+        "time_to_goal_s": (float(t[near_goal[0]] - carry_start) if len(near_goal) else None),
+        "predictor_failures": int(r["predictor_status"][1, -1]),
+    }
+
+
+def _mean(values: np.ndarray, mask: np.ndarray) -> float | None:
+    return float(np.mean(values[mask])) if mask.any() else None

@@ -1,0 +1,91 @@
+"""`GraspSprings`: TALOS's hands holding the table, with a grip that closes and opens.
+
+Each hand holds its spot on the table through a spring-damper (`robot.grasp`: a linear
+bushing's law, as the compliance of the grip and of a wrist force-torque sensor) whose
+gains are scaled by the `grip` input, so a grasp is switched on by ramping its
+stiffness up from zero, never by moving a body. The same wrenches are the wrist
+sensors' readings.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform
+from pydrake.multibody.math import SpatialForce, SpatialVelocity
+from pydrake.multibody.plant import ExternallyAppliedSpatialForce
+from pydrake.multibody.tree import BodyIndex
+from pydrake.systems.framework import BasicVector, Context, LeafSystem, ValueProducer
+
+from drake_carry.geometry import point_motion
+from drake_carry.robot.grasp import grasp_wrench
+from drake_carry.robot.table import GraspCompliance, HandAttachment
+
+
+class GraspSprings(LeafSystem):
+    """Inputs `body_poses`, `body_spatial_velocities` (the plant's) and `grip` (1: 0 open
+    to 1 closed, e.g. `HandlingSupervisor`'s). Outputs `applied_force` (for the plant's
+    applied spatial force input: each hand's wrench on its body and the opposite on
+    the table, at the hand frame's origin), `hand_wrench` (6 per hand: [torque, force]
+    on each hand from the table, world, as the controller's `hand_wrench` input),
+    `hold_error` (1 per hand: m, from the hand frame to its hold, whatever the grip) and
+    `hold_positions` (3 per hand: the holds on the table, world)."""
+
+    def __init__(self, table: BodyIndex, hands: list[HandAttachment],
+                 compliance: GraspCompliance = GraspCompliance()) -> None:
+        super().__init__()
+        self._table, self._hands, self._compliance = table, hands, compliance
+        n = len(hands)
+        self._poses = self.DeclareAbstractInputPort("body_poses",
+                                                    AbstractValue.Make([RigidTransform()]))
+        self._velocities = self.DeclareAbstractInputPort(
+            "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()]))
+        self._grip = self.DeclareVectorInputPort("grip", 1)
+        # Per hand: [torque, force, p_A, p_C, |p_C - p_A|] (13), once per input change.
+        self._grasps = self.DeclareCacheEntry(
+            "grasp wrenches", ValueProducer(
+                allocate=lambda: AbstractValue.Make(np.zeros((n, 13))), calc=self._calc_grasps),
+            {self.all_input_ports_ticket()})
+        self.DeclareAbstractOutputPort(
+            "applied_force", lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
+            self._calc_applied)
+        self.DeclareVectorOutputPort("hand_wrench", 6 * n,
+                                     lambda c, o: self._output(c, o, slice(0, 6)))
+        self.DeclareVectorOutputPort("hold_error", n, lambda c, o: self._output(c, o, 12))
+        self.DeclareVectorOutputPort("hold_positions", 3 * n,
+                                     lambda c, o: self._output(c, o, slice(9, 12)))
+
+    def _calc_grasps(self, context: Context, value: AbstractValue) -> None:
+        poses, velocities = self._poses.Eval(context), self._velocities.Eval(context)
+        grip = float(np.clip(self._grip.Eval(context)[0], 0.0, 1.0))
+        X_WT, V_WT = poses[self._table], velocities[self._table]
+        rows = []
+        for hand in self._hands:
+            X_WB, V_WB = poses[hand.hand], velocities[hand.hand]
+            p_A, v_A = point_motion(X_WB, V_WB, hand.X_BH.translation())
+            p_C, v_C = point_motion(X_WT, V_WT, hand.X_TH.translation())
+            wrench = grasp_wrench(p_A, v_A, V_WB.rotational(),
+                                  X_WB.rotation() @ hand.X_BH.rotation(),
+                                  p_C, v_C, V_WT.rotational(),
+                                  X_WT.rotation() @ hand.X_TH.rotation(),
+                                  self._compliance, grip)
+            rows.append([*wrench, *p_A, *p_C, np.linalg.norm(p_C - p_A)])
+        value.set_value(np.array(rows))
+
+    def _output(self, context: Context, output: BasicVector, columns) -> None:
+        output.SetFromVector(np.ravel(self._grasps.Eval(context)[:, columns]))
+
+    def _calc_applied(self, context: Context, output: AbstractValue) -> None:
+        grasps = self._grasps.Eval(context)
+        X_TW = self._poses.Eval(context)[self._table].inverse()
+        applied = []
+        for hand, row in zip(self._hands, grasps):
+            p_A = row[6:9]
+            X_BW = self._poses.Eval(context)[hand.hand].inverse()
+            for body, sign, X_W in ((hand.hand, 1.0, X_BW), (self._table, -1.0, X_TW)):
+                force = ExternallyAppliedSpatialForce()
+                force.body_index = body
+                force.p_BoBq_B = X_W @ p_A
+                force.F_Bq_W = SpatialForce(sign * row[:3], sign * row[3:6])
+                applied.append(force)
+        output.set_value(applied)

@@ -1,0 +1,121 @@
+"""`HandlingSupervisor`: the table-handling task's phase, and what it asks of everyone.
+
+A LeafSystem rather than a fixed schedule because two phases end on what the plant
+does, not on the clock: the grips close only once both hands are at their holds, and
+the set-down ends only once all four legs carry load on the floor. The phase logic is
+`handling.phases`; the phases before the carry take `HandlingSchedule.carry_start_s()`
+when their gates are met on time, which is when the walking pattern generator's first
+step is due (its gait is a fixed timeline).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, Context, DiscreteValues, LeafSystem
+
+from drake_carry.geometry import wrap_angle
+from drake_carry.handling.phases import (
+    HandlingSchedule,
+    Phase,
+    Signals,
+    next_phase,
+    setpoints,
+)
+
+UPDATE_PERIOD_S = 0.01
+OUTPUTS = ("phase", "grip", "hold_height", "crouch", "replay_time", "stop_walking")
+
+
+class HandlingSupervisor(LeafSystem):
+    """Inputs `hold_error` (`n_hands`: m, e.g. `GraspSprings`'), `leg_forces` (4: N, each
+    leg's floor force), `walking` (1: the generator's) and `table_pose` (3: x, y, theta).
+    Outputs (1 each): `phase`
+    (a `Phase` number), `grip` (0..1), `hold_height` (m, the grasp spots' target),
+    `crouch` (m, the CoM lowered by), `replay_time` (s since the carry started, 0 before),
+    `stop_walking` (1 from the `stop` phase on).
+
+    Discrete state [phase, the time it started, the table's last x, y], updated every
+    10 ms. The carry lasts the replayed carriage's `replay_s`, then until the table is
+    within `schedule.arrive_m` and `arrive_rad` of `goal` (x, y, theta), slower than
+    `arrive_speed_mps`, or `settle_s` more have passed;
+    `finished(context)` is true once the stand (or an abort) has lasted `schedule.stand_s`.
+    """
+
+    def __init__(self, schedule: HandlingSchedule, n_hands: int, replay_s: float,
+                 settle_s: float, goal, start_height_m: float, floor_height_m: float) -> None:
+        super().__init__()
+        self.schedule = schedule.validate()
+        self._replay_s, self._carry_s = float(replay_s), float(replay_s + settle_s)
+        self._goal = np.asarray(goal, dtype=float)
+        self._heights = (float(start_height_m), float(floor_height_m))
+        self._hold_error = self.DeclareVectorInputPort("hold_error", n_hands)
+        self._leg_forces = self.DeclareVectorInputPort("leg_forces", 4)
+        self._walking = self.DeclareVectorInputPort("walking", 1)
+        self._table = self.DeclareVectorInputPort("table_pose", 3)
+        # [phase, the time it started, the table's x, y at the last update]
+        self._state = self.DeclareDiscreteState(np.array([float(Phase.REACH), 0.0, 0.0, 0.0]))
+        self.DeclarePeriodicDiscreteUpdateEvent(UPDATE_PERIOD_S, 0.0, self._update)
+        for name in OUTPUTS:
+            self.DeclareVectorOutputPort(name, 1, lambda c, o, n=name: self._output(c, o, n),
+                                         {self.xd_ticket(), self.time_ticket()})
+
+    def phase(self, context: Context) -> tuple[Phase, float]:
+        """The phase and how long it has lasted (s), in this system's `context`."""
+        phase, start = context.get_discrete_state(self._state).get_value()[:2]
+        return Phase(int(phase)), context.get_time() - start
+
+    def finished(self, context: Context) -> bool:
+        """Whether the task is over (this system's `context`)."""
+        phase, elapsed = self.phase(context)
+        return phase in (Phase.STAND, Phase.ABORTED) and elapsed >= self.schedule.stand_s
+
+    def _carry_clock(self, context: Context) -> float:
+        """Seconds since the carry started (0 before it)."""
+        phase, elapsed = self.phase(context)
+        if phase < Phase.CARRY or phase == Phase.ABORTED:
+            return 0.0
+        if phase == Phase.CARRY:
+            return elapsed
+        return self._replay_s  # the replay is over: its clock holds at its end
+
+    def _carry_over(self, context: Context, elapsed: float) -> bool:
+        """The replay has ended and the table has arrived (near its goal and slow), or the
+        settling time is over."""
+        if elapsed < self._replay_s:
+            return False
+        table = self._table.Eval(context)
+        last = context.get_discrete_state(self._state).get_value()[2:]
+        h = self.schedule
+        arrived = (np.linalg.norm(table[:2] - self._goal[:2]) <= h.arrive_m
+                   and abs(wrap_angle(table[2] - self._goal[2])) <= h.arrive_rad
+                   and np.linalg.norm(table[:2] - last) <= h.arrive_speed_mps * UPDATE_PERIOD_S)
+        return arrived or elapsed >= self._carry_s
+
+    def _update(self, context: Context, state: DiscreteValues) -> None:
+        phase, elapsed = self.phase(context)
+        signals = Signals(
+            elapsed_s=elapsed,
+            hold_errors_m=tuple(self._hold_error.Eval(context)),
+            leg_forces_n=tuple(self._leg_forces.Eval(context)),
+            carry_over=phase == Phase.CARRY and self._carry_over(context, elapsed),
+            walking=bool(self._walking.Eval(context)[0] > 0.5))
+        after = next_phase(phase, signals, self.schedule)
+        value = np.array(context.get_discrete_state(self._state).get_value())
+        if after != phase:
+            value[:2] = float(after), context.get_time()
+        value[2:] = self._table.Eval(context)[:2]
+        state.get_mutable_vector(self._state).SetFromVector(value)
+
+    def _output(self, context: Context, output: BasicVector, name: str) -> None:
+        phase, elapsed = self.phase(context)
+        if name == "phase":
+            value = float(phase)
+        elif name == "replay_time":
+            value = self._carry_clock(context)
+        elif name == "stop_walking":
+            value = float(Phase.STOP <= phase)
+        else:
+            point = setpoints(phase, elapsed, self.schedule, *self._heights)
+            value = {"grip": point.grip, "hold_height": point.hold_height_m,
+                     "crouch": point.crouch_m}[name]
+        output.SetFromVector([value])

@@ -1,0 +1,31 @@
+"""`TableLegForces`: how much of the table each leg puts on the floor."""
+
+from pydrake.common.value import AbstractValue
+from pydrake.geometry import GeometryId
+from pydrake.multibody.plant import ContactResults
+from pydrake.systems.framework import BasicVector, Context, LeafSystem
+
+
+class TableLegForces(LeafSystem):
+    """Input `contact_results` (the plant's); output `leg_forces` (one per geometry of
+    `legs`: N, the world-z contact force on that leg, positive when it presses on what
+    it stands on)."""
+
+    def __init__(self, legs: list[GeometryId]) -> None:
+        super().__init__()
+        self._legs = {leg: k for k, leg in enumerate(legs)}
+        self.DeclareAbstractInputPort("contact_results", AbstractValue.Make(ContactResults()))
+        self.DeclareVectorOutputPort("leg_forces", len(legs), self._calc)
+
+    def _calc(self, context: Context, output: BasicVector) -> None:
+        results = self.get_input_port().Eval(context)
+        forces = [0.0] * len(self._legs)
+        for i in range(results.num_point_pair_contacts()):
+            info = results.point_pair_contact_info(i)
+            pair = info.point_pair()
+            force_on_b = info.contact_force()[2]
+            if pair.id_B in self._legs:
+                forces[self._legs[pair.id_B]] += force_on_b
+            if pair.id_A in self._legs:
+                forces[self._legs[pair.id_A]] -= force_on_b
+        output.SetFromVector(forces)

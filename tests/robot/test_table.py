@@ -1,0 +1,72 @@
+import pytest
+from pydrake.math import RigidTransform
+from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, DiscreteContactApproximation
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+
+from drake_carry.geometry import GRAVITY
+from drake_carry.robot.table import (
+    GRASP_HEIGHT_ON_FLOOR_M,
+    LEG_X_M,
+    TABLE_HEIGHT_M,
+    TABLE_MASS_KG,
+    add_table,
+    grasp_spots,
+    leg_centres,
+    leg_geometries,
+)
+from drake_carry.robot.talos import add_floor
+from drake_carry.systems.table_leg_forces import TableLegForces
+
+
+def _table_on_the_floor(drop_m: float = 0.0):
+    builder = DiagramBuilder()
+    plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 1e-3)
+    plant.set_discrete_contact_approximation(DiscreteContactApproximation.kSap)
+    table = add_table(plant)
+    add_floor(plant)
+    plant.Finalize()
+    plant.SetDefaultFloatingBaseBodyPose(
+        table, RigidTransform([0.3, -0.2, TABLE_HEIGHT_M + drop_m]))
+    legs = builder.AddSystem(TableLegForces(leg_geometries(plant, table)))
+    builder.Connect(plant.get_contact_results_output_port(), legs.get_input_port())
+    return builder.Build(), plant, table, legs, scene_graph
+
+
+def test_the_mass_is_spread_over_the_top_and_legs():
+    _, plant, table, _, _ = _table_on_the_floor()
+    context = plant.CreateDefaultContext()
+    assert plant.CalcTotalMass(context) == pytest.approx(TABLE_MASS_KG)
+    com = table.CalcCenterOfMassInBodyFrame(context)
+    assert com[:2] == pytest.approx([0, 0], abs=1e-12)
+    assert -0.25 < com[2] < -0.05  # lower than a solid top's: the legs weigh
+
+
+def test_the_legs_are_registered_in_order():
+    _, plant, table, _, scene_graph = _table_on_the_floor()
+    inspector = scene_graph.model_inspector()
+    names = [inspector.GetName(g) for g in leg_geometries(plant, table)]
+    assert names == [f"table::leg_{i}" for i in range(4)] or names == [f"leg_{i}" for i in
+                                                                         range(4)]
+    assert leg_centres()[0] == pytest.approx([-LEG_X_M, -0.35])
+
+
+def test_the_table_stands_on_its_four_legs():
+    diagram, plant, table, legs, _ = _table_on_the_floor(drop_m=0.002)
+    simulator = Simulator(diagram)
+    simulator.AdvanceTo(0.5)
+    context = simulator.get_context()
+    forces = legs.get_output_port().Eval(legs.GetMyContextFromRoot(context))
+    assert forces.sum() == pytest.approx(TABLE_MASS_KG * GRAVITY, rel=0.02)
+    assert all(0.15 < f / forces.sum() < 0.35 for f in forces)  # each leg its part
+    z = plant.EvalBodyPoseInWorld(plant.GetMyContextFromRoot(context), table).translation()[2]
+    assert z == pytest.approx(TABLE_HEIGHT_M, abs=2e-3)
+
+
+def test_the_grasp_spots_are_on_the_legs_under_the_top():
+    for end in (1, -1):
+        spots = grasp_spots(end)
+        assert spots[:, 0] == pytest.approx([end * LEG_X_M] * 2)
+        assert spots[:, 2] + TABLE_HEIGHT_M == pytest.approx([GRASP_HEIGHT_ON_FLOOR_M] * 2)
+        # left then right for a carrier at that end facing the table (facing -end * x)
+        assert spots[0, 1] * end < 0 < spots[1, 1] * end

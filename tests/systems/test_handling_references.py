@@ -1,0 +1,50 @@
+import numpy as np
+import pytest
+from pydrake.common.eigen_geometry import Quaternion
+from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
+
+from drake_carry.systems.handling_references import HandlingReferences
+
+HANDS = [RigidTransform(RollPitchYaw(0.2, -0.4, 0.2), [0.26, 0.38, 0.7]),
+         RigidTransform(RollPitchYaw(0.2, 0.4, 2.9), [0.26, -0.38, 0.7])]
+
+
+def _context(system, com, yaw_left, yaw_right, height=0.9, crouch=0.05):
+    context = system.CreateDefaultContext()
+    system.GetInputPort("com_reference").FixValue(context, com)
+    for side, yaw in (("left", yaw_left), ("right", yaw_right)):
+        foot = np.zeros(12)
+        foot[3] = yaw
+        system.GetInputPort(f"{side}_foot_reference").FixValue(context, foot)
+    system.GetInputPort("hold_height").FixValue(context, [height])
+    system.GetInputPort("crouch").FixValue(context, [crouch])
+    return context
+
+
+def test_the_com_is_lowered_by_the_crouch():
+    system = HandlingReferences(HANDS)
+    com = np.arange(9, dtype=float)
+    out = system.GetOutputPort("com_reference").Eval(_context(system, com, 0, 0, crouch=0.05))
+    assert out == pytest.approx(com - [0, 0, 0.05, 0, 0, 0, 0, 0, 0])
+
+
+def test_the_hands_move_with_the_walking_frame_at_the_asked_height():
+    system = HandlingReferences(HANDS)
+    com = np.array([1.0, 2.0, 0.8, 0.3, -0.1, 0.0, 0.0, 0.0, 0.0])
+    context = _context(system, com, 0.4, 0.6, height=0.9)  # heading 0.5 rad
+    poses = system.GetOutputPort("hand_poses").Eval(context).reshape(2, 7)
+    X_WF = RigidTransform(RotationMatrix.MakeZRotation(0.5), [1.0, 2.0, 0.0])
+    for pose, X_FH in zip(poses, HANDS):
+        expected = X_WF @ X_FH
+        assert pose[:2] == pytest.approx(expected.translation()[:2])
+        assert pose[2] == 0.9
+        R = RotationMatrix(Quaternion(pose[3:]))
+        assert R.matrix() == pytest.approx(expected.rotation().matrix(), abs=1e-12)
+    velocities = system.GetOutputPort("hand_velocities").Eval(context).reshape(2, 6)
+    assert velocities == pytest.approx(np.tile([0, 0, 0, 0.3, -0.1, 0], (2, 1)))
+
+
+def test_the_heading_is_the_feet_mean_across_pi():
+    system = HandlingReferences(HANDS)
+    X_WF = system.walking_frame(_context(system, np.zeros(9), 3.1, -3.1))
+    assert abs(np.cos(RollPitchYaw(X_WF.rotation()).yaw_angle())) == pytest.approx(1.0)

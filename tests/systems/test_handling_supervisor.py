@@ -1,0 +1,81 @@
+import numpy as np
+import pytest
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource
+
+from drake_carry.handling.phases import HandlingSchedule, Phase
+from drake_carry.systems.handling_supervisor import HandlingSupervisor
+
+SCHEDULE = HandlingSchedule(reach_s=0.5, grip_s=0.2, lift_s=0.5, set_down_s=0.3,
+                            release_s=0.2, stand_s=0.3)
+GOAL = np.array([2.0, 0.0, np.pi])
+
+
+def _run(until: float, hold_error=(0.0, 0.0), legs=(40.0,) * 4, walking=1.0,
+         table=GOAL, replay_s=1.0, settle_s=2.0):
+    builder = DiagramBuilder()
+    supervisor = builder.AddSystem(HandlingSupervisor(SCHEDULE, 2, replay_s, settle_s, GOAL,
+                                                      0.78, 0.71))
+    for name, value in (("hold_error", hold_error), ("leg_forces", legs),
+                        ("walking", [walking]), ("table_pose", table)):
+        source = builder.AddSystem(ConstantVectorSource(np.asarray(value, float)))
+        builder.Connect(source.get_output_port(), supervisor.GetInputPort(name))
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    simulator.AdvanceTo(until)
+    context = supervisor.GetMyContextFromRoot(simulator.get_context())
+    outputs = {supervisor.get_output_port(i).get_name():
+               supervisor.get_output_port(i).Eval(context)[0]
+               for i in range(supervisor.num_output_ports())}
+    return supervisor, context, outputs
+
+
+def test_the_ports():
+    supervisor, _, outputs = _run(0.0)
+    inputs = {supervisor.get_input_port(i).get_name(): supervisor.get_input_port(i).size()
+              for i in range(supervisor.num_input_ports())}
+    assert inputs == {"hold_error": 2, "leg_forces": 4, "walking": 1, "table_pose": 3}
+    assert set(outputs) == {"phase", "grip", "hold_height", "crouch", "replay_time",
+                            "stop_walking"}
+    assert outputs["phase"] == Phase.REACH and outputs["grip"] == 0.0
+
+
+def test_it_grasps_lifts_and_carries_on_schedule():
+    _, _, grasping = _run(SCHEDULE.reach_s + 0.1)
+    assert grasping["phase"] == Phase.GRASP and 0 < grasping["grip"] < 1
+    _, _, carrying = _run(SCHEDULE.carry_start_s() + 0.5)
+    assert carrying["phase"] == Phase.CARRY
+    assert carrying["replay_time"] == pytest.approx(0.5, abs=0.011)
+    assert carrying["hold_height"] == SCHEDULE.carry_height_m and carrying["grip"] == 1.0
+
+
+def test_hands_away_from_their_holds_abort_the_task():
+    supervisor, context, outputs = _run(SCHEDULE.reach_s + SCHEDULE.gate_timeout_s + 0.05,
+                                        hold_error=(0.0, 0.05))
+    assert outputs["phase"] == Phase.ABORTED and outputs["grip"] == 0.0
+    assert outputs["stop_walking"] == 1.0 and not supervisor.finished(context)
+
+
+def test_the_carry_waits_for_the_table_to_arrive_then_times_out():
+    after_replay = SCHEDULE.carry_start_s() + 1.5  # the replay lasts 1 s
+    _, _, arrived = _run(after_replay)
+    assert arrived["phase"] == Phase.STOP and arrived["stop_walking"] == 1.0
+    assert arrived["replay_time"] == 1.0  # held at the replay's end
+    away = GOAL + [0.5, 0.0, 0.0]
+    _, _, waiting = _run(after_replay, table=away)
+    assert waiting["phase"] == Phase.CARRY
+    _, _, gave_up = _run(SCHEDULE.carry_start_s() + 3.05, table=away)
+    assert gave_up["phase"] == Phase.STOP
+
+
+def test_a_full_task_ends_standing_with_open_hands():
+    supervisor, context, outputs = _run(10.0, walking=0.0)
+    assert outputs["phase"] == Phase.STAND and supervisor.finished(context)
+    assert outputs["grip"] == 0.0 and outputs["hold_height"] == pytest.approx(0.78)
+
+
+def test_the_set_down_waits_for_the_legs():
+    _, _, outputs = _run(SCHEDULE.carry_start_s() + 1.5 + 0.5, walking=0.0,
+                         legs=(40.0, 40.0, 40.0, 0.0))
+    assert outputs["phase"] == Phase.SET_DOWN
