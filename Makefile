@@ -42,11 +42,12 @@ bench-controller: $(STAMP)
 	$(PY) benchmarks/bench_controller.py
 
 # Render a Meshcat replay to PNG in headless Chromium (apt-get install chromium).
-# `make screenshot REPLAY=file.html` renders an existing replay; by default a short walk.
+# `make screenshot REPLAY=file.html [AT=seconds]` renders an existing replay (at a replay
+# time if given); by default a short walk.
 REPLAY ?= $(OUT)/walk.html
 screenshot: $(STAMP)
 	test -f $(REPLAY) || $(VENV)/bin/drake-carry walk --path straight --speed 0.4 --distance 1.2 --html $(REPLAY)
-	scripts/screenshot.sh $(REPLAY) $(basename $(REPLAY)).png
+	$(PY) scripts/screenshot_replay.py $(REPLAY) $(basename $(REPLAY)).png $(if $(AT),--time $(AT))
 
 clean:
 	rm -rf $(VENV) $(OUT)

@@ -28,7 +28,7 @@ partner:
   max_force_n: 20.0
   height_stiffness_n_per_m: 1000.0
   height_damping_n_s_per_m: 100.0
-  load_share: 0.5
+  load_share: 0.6
 handling:
   reach_s: 1.5
   grasp_tolerance_m: 0.01

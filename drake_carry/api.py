@@ -3,13 +3,21 @@ and the LeafSystems to wire into a Diagram of one's own. Everything here stays i
 from `drake_carry.api` whatever the modules behind it become (see docs/api.md).
 
     scenario = load_scenario(CarryScenario, "carry")    # diagrams/carry.yaml
-    sim, human_path, _ = build_carry_diagram(scenario, Dataset(), html=True)
-    result = run(sim, sim.duration_s, "carry.html")     # or a Drake Simulator + result_of
-    print(carry_report(scenario, sim, result, human_path))
+    sim, human_path, place = build_carry_diagram(scenario, Dataset(), html=True)
+    result = run(sim, sim.duration_s, "carry.html",     # or a Drake Simulator + result_of
+                 overlays=draw_overlays)
+    print(carry_report(scenario, sim, result, human_path, place))
 """
 
 from drake_carry.robot.talos import add_talos_world, build_control_plant, load_model_config
-from drake_carry.scenarios.carry import CarryScenario, build_carry_diagram, carry_report
+from drake_carry.handling.phases import HandlingSchedule, Phase
+from drake_carry.partner.human import PartnerGains
+from drake_carry.scenarios.carry import (
+    CarryScenario,
+    build_carry_diagram,
+    carry_report,
+    draw_overlays,
+)
 from drake_carry.scenarios.follow import (
     FollowScenario,
     build_follow_diagram,
@@ -30,14 +38,18 @@ from drake_carry.scenarios.walk import WalkScenario, build_walk_diagram, walk_re
 from drake_carry.scenarios.wiring import REFERENCE_PORTS, Simulation, robot_walking_config
 from drake_carry.study.data import Dataset, MeanTrajectory
 from drake_carry.systems.force_admittance import ForceAdmittance
+from drake_carry.systems.grasp_springs import GraspSprings
+from drake_carry.systems.handling_references import HandlingReferences
+from drake_carry.systems.handling_supervisor import HandlingSupervisor
 from drake_carry.systems.human_partner import HumanPartner
 from drake_carry.systems.robot_path_adapter import RobotPathAdapter
+from drake_carry.systems.snapshot_recorder import SnapshotRecorder
+from drake_carry.systems.table_leg_forces import TableLegForces
 from drake_carry.systems.table_pose_sensor import TablePoseSensor
 from drake_carry.systems.table_predictor import PredictorStatus, TablePredictor
 from drake_carry.systems.trajectory_replay import TrajectoryReplay
 from drake_carry.systems.walking_pattern_generator import WalkingPatternGenerator
 from drake_carry.systems.whole_body_controller import WholeBodyController
-from drake_carry.systems.wrist_force_sensor import WristForceSensor
 from drake_carry.table_model.generation import TrajectoryGenerator
 from drake_carry.table_model.prediction import PredictedPath, PredictionSettings
 from drake_carry.table_model.weights import CostWeights, load_weights
@@ -51,6 +63,7 @@ __all__ = [
     "load_scenario", "StandScenario", "WalkScenario", "FollowScenario", "CarryScenario",
     "Simulation", "build_stand_diagram", "build_walk_diagram", "build_follow_diagram",
     "build_carry_diagram", "walk_report", "follow_report", "follow_traces", "carry_report",
+    "draw_overlays", "PartnerGains", "HandlingSchedule", "Phase",
     # running and replays
     "run", "start_recording", "result_of", "write_replay", "path_view", "RunResult",
     # TALOS and walking references
@@ -59,5 +72,6 @@ __all__ = [
     # LeafSystems
     "TablePredictor", "PredictorStatus", "WalkingPatternGenerator", "WholeBodyController",
     "HumanPartner", "ForceAdmittance", "RobotPathAdapter", "TablePoseSensor", "TrajectoryReplay",
-    "WristForceSensor",
+    "GraspSprings", "HandlingSupervisor", "HandlingReferences", "TableLegForces",
+    "SnapshotRecorder",
 ]

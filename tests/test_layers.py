@@ -12,7 +12,7 @@ LAYERS = [
     {"study"},
     {"table_model"},
     {"robot"},
-    {"walking", "control", "partner"},
+    {"walking", "control", "partner", "handling"},
     {"systems"},
     {"viz"},
     {"scenarios"},
@@ -20,7 +20,7 @@ LAYERS = [
     {"commands", "cli", "api"},
 ]
 LAYER_OF = {unit: level for level, units in enumerate(LAYERS) for unit in units}
-SEPARATE = {"walking", "control", "partner"}  # one layer, independent of each other
+SEPARATE = {"walking", "control", "partner", "handling"}  # one layer, independent of each other
 
 
 def unit_of(module: str) -> str | None:

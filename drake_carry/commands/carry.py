@@ -1,5 +1,6 @@
-"""`drake-carry carry`: TALOS and a simulated human carry the table; TALOS walks where
-its table predictor says the table is going, the human leads along a replayed carriage."""
+"""`drake-carry carry`: TALOS and a simulated human handle the table: they grasp it where it
+stands, lift it, carry it (TALOS walks where its table predictor says the table is
+going, the human leads along a replayed carriage or to a goal), set it down and let go."""
 
 import argparse
 from pathlib import Path
@@ -13,70 +14,116 @@ from drake_carry.commands.common import (
     replayed_role,
 )
 from drake_carry.files import write_csv
+from drake_carry.partner.human import PartnerGains
 from drake_carry.scenarios import runner
 from drake_carry.scenarios.carry import (
+    PREDICT_FROM,
     CarryScenario,
     build_carry_diagram,
     carry_report,
-    hand_forces,
+    draw_overlays,
     save_carry_plot,
 )
+from drake_carry.scenarios.settings import DIAGRAMS_PACKAGE
+from drake_carry.yaml_files import load_typed, resource_text, user_text
 
-LOG_COLUMNS = ("t", "table_x", "table_y", "table_theta", "table_height", "target_x",
-               "target_y", "target_theta", "human_fx", "human_fy", "human_fz", "pelvis_z",
-               "hands_fx", "hands_fy", "hands_fz", "lead_vx", "lead_vy")
+PARTNER_PRESETS = ("leading", "paper")
+# The table's centre at the start (world frame), as `scenarios.carry.layout` places it.
+TABLE_START_TEXT = "x = 0.81 m, y = 0"
+LOG_COLUMNS = ("t", "phase", "table_x", "table_y", "table_theta", "table_z", "target_x",
+               "target_y", "target_theta",
+               *(f"{who}_{hand}_f{axis}" for who in ("human", "robot")
+                 for hand in ("left", "right") for axis in "xyz"),
+               *(f"leg{k}_fz" for k in range(4)), "pelvis_z", "lead_vx", "lead_vy")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_replayed_role_arguments(parser, "carry")
-    parser.add_argument("--goal", type=float, nargs=3, metavar=("X", "Y", "THETA"),
+    parser.add_argument("--goal", type=float, nargs=3, metavar=("X", "Y", "DTHETA"),
                         help="the human leads the table along the OC model's path to this "
-                             "pose (world frame; TALOS starts at the origin facing +x) "
-                             "instead of replaying --trajectory")
+                             "pose instead of replaying --trajectory: its centre at (X, Y) in "
+                             "the world frame (TALOS starts at the origin facing +x; the "
+                             f"table starts in front of it, {TABLE_START_TEXT}) and its "
+                             "heading turned by DTHETA rad (0: carried straight ahead keeps "
+                             "its heading; e.g. --goal 3 0 0, --goal 3 1 1.57)")
+    parser.add_argument("--partner", metavar="leading|paper|FILE.yaml",
+                        help="the simulated human: 'leading' (the default: leads, carries "
+                             "half the weight), 'paper' (Eq. 6 exactly) or a YAML file of "
+                             "PartnerGains")
+    parser.add_argument("--predict-from", choices=PREDICT_FROM,
+                        help="what the predictor reads: the simulated table (default) or, as "
+                             "in the paper's simulation, the replayed measured one")
     parser.add_argument("--human-force", type=float,
-                        help="the human's horizontal force limit, N (default 40)")
+                        help="each human hand's horizontal force limit, N (default 20)")
     parser.add_argument("--no-yield", action="store_true",
                         help="TALOS ignores the force it feels and follows the table's "
                              "motion only, as the paper's robot (default: it yields to it)")
     parser.add_argument("--log", help=f"write {', '.join(LOG_COLUMNS)} at 1 kHz here")
-    parser.add_argument("--plots", help="write carry.png (table path, human force) here")
+    parser.add_argument("--plots", help="write carry.png (table path, human force, phases) "
+                                        "here")
+
+
+def partner_gains(name_or_path: str) -> PartnerGains:
+    """A preset of diagrams/partners/ or a user's YAML file of PartnerGains."""
+    if name_or_path in PARTNER_PRESETS:
+        text = resource_text(DIAGRAMS_PACKAGE, f"partners/{name_or_path}.yaml")
+        return load_typed(PartnerGains, text, f"diagrams/partners/{name_or_path}.yaml")
+    return load_typed(PartnerGains, user_text(name_or_path, "partner file"), name_or_path)
 
 
 def _scenario(args: argparse.Namespace) -> CarryScenario:
-    return replayed_role(args, CarryScenario, "carry", {
-        "partner.max_force_n": args.human_force,
+    scenario = replayed_role(args, CarryScenario, "carry", {
         "goal": None if args.goal is None else list(args.goal),
         "yield_to_force": False if args.no_yield else None,
-    }).validate()
+        "predict_from": args.predict_from,
+    })
+    if args.partner is not None:
+        scenario.partner = partner_gains(args.partner)
+    if args.human_force is not None:
+        scenario.partner.max_force_n = args.human_force
+    return scenario.validate()
+
+
+def _write_log(path: str, result: runner.RunResult) -> None:
+    r, n = result.signals, len(result.t)
+    robot = -r["hand_wrench"].reshape(2, 6, n)[:, 3:].reshape(6, n)  # TALOS's, on the table
+    lead = r.get("lead_velocity", np.zeros((2, n)))
+    write_csv(path, LOG_COLUMNS, np.column_stack([
+        result.t, r["phase"][0], r["table_pose"].T, r["table_state"][6], r["table_target"].T,
+        r["human_forces"].T, robot.T, r["leg_forces"].T, result.pelvis_z, lead.T]))
 
 
 def run(args: argparse.Namespace) -> tuple[dict, str]:
     scenario = _scenario(args)
-    sim, replayed, _ = build_carry_diagram(scenario, dataset(args), html=args.html is not None)
+    sim, replayed, place = build_carry_diagram(scenario, dataset(args),
+                                               html=args.html is not None)
     result = runner.run(sim, sim.duration_s, args.html, view=runner.path_view("table_pose"),
-                      progress=not args.quiet)
-    report = carry_report(scenario, sim, result, replayed)
+                        progress=not args.quiet, overlays=draw_overlays)
+    report = carry_report(scenario, sim, result, replayed, place)
     if args.log:
-        r = result.signals
-        hands = hand_forces(result).sum(axis=0)
-        lead = r.get("lead_velocity", np.zeros((2, len(result.t))))
-        write_csv(args.log, LOG_COLUMNS, np.column_stack([
-            result.t, r["table_pose"].T, r["human_grip"][2], r["table_target"].T,
-            r["human_force"].T, result.pelvis_z, hands.T, lead.T]))
+        _write_log(args.log, result)
     if args.plots:
         save_carry_plot(Path(args.plots) / "carry.png", scenario, report, result)
     add_replay_size(args, report, result)
-    text = (f"carry {report['trajectory']}, TALOS at subject {scenario.robot_side}'s end, human "
-            f"force <= {scenario.partner.max_force_n:g} N: "
-            f"{'FELL' if report['fell'] else 'stayed up'}; table moved at "
-            f"{report['table_speed_mean_mps']:.2f} m/s, {report['table_lag_rmse_m']:.2f} m RMSE "
-            f"behind the replay, {report['table_goal_error_m']:.2f} m / "
-            f"{report['table_goal_error_rad']:.2f} rad from its goal; height "
-            f"{report['table_height_mean_m']:.2f} m; TALOS's hands carried "
-            f"{report['hand_vertical_force_mean_n']:.0f} N and felt "
-            f"{report['hand_horizontal_force_mean_n']:.0f} N horizontally"
-            f"{'' if scenario.yield_to_force else ' (not yielding)'}; "
-            f"{report['qp_failures']} QP and "
+    return report, _summary(scenario, report)
+
+
+def _summary(scenario: CarryScenario, report: dict) -> str:
+    def number(key: str, form: str) -> str:
+        return "n/a" if report[key] is None else format(report[key], form)
+
+    phases = " > ".join(p["name"] for p in report["phases"])
+    return (f"carry {report['trajectory']}, TALOS at subject {scenario.robot_side}'s end, "
+            f"{scenario.partner.pull_toward}-led human: {phases}; "
+            f"{'FELL' if report['fell'] else 'stayed up'}; "
+            f"lifted {report['lifted']} (clearance {number('table_clearance_min_m', '.2f')} m, "
+            f"height {number('table_height_mean_m', '.2f')} m, tilt "
+            f"{number('table_tilt_max_rad', '.3f')} rad); table at "
+            f"{report['table_speed_mean_mps']:.2f} m/s, set down "
+            f"{number('set_down_error_m', '.2f')} m / {number('set_down_error_rad', '.2f')} rad "
+            f"from its goal, released {report['released']}; TALOS's hands carried "
+            f"{number('hand_vertical_force_mean_n', '.0f')} N, the human pulled "
+            f"{number('human_force_mean_n', '.0f')} N; {report['qp_failures']} QP and "
             f"{report['predictor_failures']} predictor failures; real-time factor "
             f"{report['realtime_factor']:.2f}")
-    return report, text
+

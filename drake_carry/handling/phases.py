@@ -9,7 +9,9 @@ on the legs just under the top), metres above the floor; times in seconds.
               within `grasp_tolerance_m` of their holds
     lift      both partners raise the table to `carry_height_m`, the CoM back up
     carry     the human leads along the replayed carriage (its clock starts here)
-    stop      the replay is over and the table has arrived: TALOS closes its feet
+    settle    the replay is over: TALOS no longer follows the prediction, only the pull
+              it feels, until the human has brought the table to rest at its goal
+    stop      TALOS closes its feet
     set_down  both partners lower the table, the grips softening (`set_down_grip`) so it
               settles, until all four legs carry `leg_load_n`
     release   the grips open (stiffness ramped from 1 to 0)
@@ -29,18 +31,16 @@ class Phase(enum.IntEnum):
     GRASP = 1
     LIFT = 2
     CARRY = 3
-    STOP = 4
-    SET_DOWN = 5
-    RELEASE = 6
-    STAND = 7
-    ABORTED = 8
+    SETTLE = 4
+    STOP = 5
+    SET_DOWN = 6
+    RELEASE = 7
+    STAND = 8
+    ABORTED = 9
 
     @property
     def label(self) -> str:
         return self.name.lower()
-
-
-HOLDING = (Phase.GRASP, Phase.LIFT, Phase.CARRY, Phase.STOP, Phase.SET_DOWN)
 
 
 @dataclasses.dataclass
@@ -53,9 +53,9 @@ class HandlingSchedule:
     grip_s: float = 0.4
     lift_s: float = 1.5
     carry_height_m: float = 0.90      # the paper's z_ref
-    arrive_m: float = 0.10            # after the replay, the carry goes on until the table
-    arrive_rad: float = 0.10          # is this close to its goal and this slow (or the
-    arrive_speed_mps: float = 0.05    # scenario's settle_s has passed)
+    arrive_m: float = 0.10            # the table has arrived when this close to its goal
+    arrive_rad: float = 0.10          # and this slow (or the scenario's settle_s after the
+    arrive_speed_mps: float = 0.05    # replay's end)
     crouch_m: float = 0.08            # the CoM lowered to reach the table on the floor
     set_down_s: float = 1.5
     press_m: float = 0.01             # the set-down aims this far under the legs' floor height
@@ -92,7 +92,8 @@ class Signals:
     elapsed_s: float                  # time in the current phase
     hold_errors_m: tuple[float, ...]  # each hand from its hold
     leg_forces_n: tuple[float, ...]   # each leg's floor force
-    carry_over: bool                  # the replayed carriage has ended (and settled)
+    replay_over: bool                 # the replayed carriage has ended
+    settled: bool                     # the table has arrived (or the settling time is over)
     walking: bool                     # the walking pattern generator is still stepping
 
 
@@ -109,7 +110,9 @@ def next_phase(phase: Phase, s: Signals, schedule: HandlingSchedule) -> Phase:
         duration, after = timed[phase]
         return after if s.elapsed_s >= duration else phase
     if phase == Phase.CARRY:
-        return Phase.STOP if s.carry_over else phase
+        return Phase.SETTLE if s.replay_over else phase
+    if phase == Phase.SETTLE:
+        return Phase.STOP if s.settled else phase
     if phase == Phase.STOP:
         return Phase.SET_DOWN if not s.walking else phase
     if phase == Phase.SET_DOWN and s.elapsed_s >= h.set_down_s:
@@ -154,7 +157,7 @@ def setpoints(phase: Phase, elapsed_s: float, schedule: HandlingSchedule,
     if phase == Phase.LIFT:
         return Setpoints(1.0, ramp(floor_height_m, carry, h.lift_s),
                          ramp(h.crouch_m, 0.0, h.lift_s))
-    if phase in (Phase.CARRY, Phase.STOP):
+    if phase in (Phase.CARRY, Phase.SETTLE, Phase.STOP):
         return Setpoints(1.0, carry, 0.0)
     if phase == Phase.SET_DOWN:  # the grips soften over its second half
         soften = smooth_step(2.0 * elapsed_s / h.set_down_s - 1.0)

@@ -25,7 +25,9 @@ LEG_Y_M = TABLE_WIDTH_M / 2 - LEG_INSET_M
 LEG_LENGTH_M = TABLE_HEIGHT_M - TABLE_TOP_THICKNESS_M
 GRASP_BELOW_TOP_M = 0.06  # the carriers hold the legs just under the top board
 GRASP_HEIGHT_ON_FLOOR_M = TABLE_HEIGHT_M - GRASP_BELOW_TOP_M  # of a grasp spot, table standing
-HAND_OUTSIDE_LEG_M = 0.03  # a hand's grasp point is beside the leg's outer face
+# A hand's grasp point is beside the leg's inner face: held wider, TALOS's shoulder roll
+# (22 N m) and elbow (18 N m) torque limits are reached at the carrying height.
+HAND_INSIDE_LEG_M = 0.03
 
 
 def leg_centres() -> np.ndarray:
@@ -36,8 +38,8 @@ def leg_centres() -> np.ndarray:
 def grasp_spots(end: int) -> np.ndarray:
     """(2, 3) the two grasp points (table frame) at the table's `end` (+1: the +x legs,
     -1: the -x legs), left then right as seen by a carrier standing at that end facing
-    the table: on the legs' outer faces, `GRASP_BELOW_TOP_M` under the top."""
-    lateral = LEG_Y_M + HAND_OUTSIDE_LEG_M
+    the table: on the legs' inner faces, `GRASP_BELOW_TOP_M` under the top."""
+    lateral = LEG_Y_M - HAND_INSIDE_LEG_M
     left = -end  # facing -x from the +x end, the carrier's left is the table's -y
     return np.array([[end * LEG_X_M, side * lateral, -GRASP_BELOW_TOP_M]
                      for side in (left, -left)], dtype=float)

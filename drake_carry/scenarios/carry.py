@@ -18,6 +18,7 @@ import dataclasses
 import math
 
 import numpy as np
+from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.plant import ExternallyAppliedSpatialForceMultiplexer, MultibodyPlant
 from pydrake.multibody.tree import ModelInstanceIndex
@@ -58,17 +59,20 @@ from drake_carry.systems.handling_references import HandlingReferences
 from drake_carry.systems.handling_supervisor import HandlingSupervisor
 from drake_carry.systems.human_partner import HumanPartner
 from drake_carry.systems.robot_path_adapter import RobotPathAdapter
+from drake_carry.systems.snapshot_recorder import SnapshotRecorder
 from drake_carry.systems.table_leg_forces import TableLegForces
 from drake_carry.systems.table_pose_sensor import TablePoseSensor
-from drake_carry.systems.table_predictor import TablePredictor
+from drake_carry.systems.table_predictor import TablePredictor, empty_path
 from drake_carry.systems.trajectory_replay import TrajectoryReplay
 from drake_carry.systems.walking_pattern_generator import WalkingPatternGenerator
 from drake_carry.table_model.generation import TrajectoryGenerator
 from drake_carry.table_model.weights import CostWeights, load_weights
+from drake_carry.viz.carry_overlays import CarryOverlay, draw_carry_overlays
 from drake_carry.viz.plots import plot_carry
 from drake_carry.walking.reference_paths import relative_pose
 
 REPLAY_SAMPLES = N_SAMPLES  # as the dataset's time-normalised trajectories
+SNAPSHOT_PERIOD_S = 0.25  # predictions and footstep plans kept for the replay
 PREDICT_FROM = ("simulated", "replay")
 
 
@@ -201,7 +205,7 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
     schedule = scenario.handling
     attachments: list[HandAttachment] = []
     legs: list = []
-    made: dict[str, HandlingSupervisor] = {}
+    made: dict[str, LeafSystem] = {}  # systems the run's readers need
 
     def add_models(plant: MultibodyPlant, talos: ModelInstanceIndex) -> None:
         table = add_table(plant)
@@ -269,7 +273,7 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
         adapter = RobotPathAdapter(tuple(robot_in_table))
         predictor = add_predictor_lead(builder, table_pose, generator,
                                        TablePredictor(settings, weights, place.planar), adapter)
-        builder.Connect(supervisor.GetOutputPort("stop_walking"), adapter.GetInputPort("hold"))
+        builder.Connect(supervisor.GetOutputPort("hold_path"), adapter.GetInputPort("hold"))
         logs = {}
         if scenario.yield_to_force:
             admittance = builder.AddSystem(ForceAdmittance(len(attachments), scenario.admittance))
@@ -278,6 +282,13 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
             builder.Connect(admittance.GetOutputPort("lead_velocity"),
                             adapter.GetInputPort("lead_velocity"))
             logs["lead_velocity"] = log_port(builder, admittance.GetOutputPort("lead_velocity"))
+        for name, port, model in (
+                ("predictions", predictor.GetOutputPort("predicted_path"),
+                 AbstractValue.Make(empty_path())),
+                ("footsteps", generator.GetOutputPort("footsteps"), AbstractValue.Make([]))):
+            recorder = builder.AddSystem(SnapshotRecorder(model, SNAPSHOT_PERIOD_S))
+            builder.Connect(port, recorder.get_input_port())
+            made[name] = recorder
         logged = {"hand_wrench": grasps.GetOutputPort("hand_wrench"),
                   "robot_holds": grasps.GetOutputPort("hold_positions"),
                   "table_pose": sensor.get_output_port(0),
@@ -306,7 +317,23 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
 
     sim = build_simulation(generator, duration, config.double_support_s, html, False,
                            feed, finished=finished, add_models=add_models)
+    sim.snapshots = {name: made[name] for name in ("predictions", "footsteps")}
     return sim, replay_trajectory, place
+
+
+def draw_overlays(sim: Simulation, result: RunResult) -> None:
+    """The human, the hands' forces on the table, the predicted table path and the
+    planned footsteps, into the run's replay recording (`viz.carry_overlays`)."""
+    r = result.signals
+    on_table = -r["hand_wrench"].reshape(2, 6, -1)[:, 3:].reshape(6, -1)
+    predictions = [(t, path.poses) for t, path in result.snapshots["predictions"]
+                   if len(path.poses)]
+    footsteps = [(t, np.array([[f.x, f.y, f.yaw] for f in steps]))
+                 for t, steps in result.snapshots["footsteps"] if steps]
+    draw_carry_overlays(sim.meshcat, CarryOverlay(
+        t=result.t, human_hands=r["human_hands"], human_forces=r["human_forces"],
+        robot_hands=r["robot_holds"], robot_forces=on_table, predictions=predictions,
+        footsteps=footsteps, path_height_m=TABLE_HEIGHT_M))
 
 
 def carry_report(scenario: CarryScenario, sim: Simulation, result: RunResult,

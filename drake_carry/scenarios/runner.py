@@ -35,6 +35,7 @@ class RunResult:
     fell: bool
     html_bytes: int | None
     nmpc_cpu_s: tuple[float, ...] = ()  # CPU time of each NMPC iteration (NMPC walks)
+    snapshots: dict[str, list] = dataclasses.field(default_factory=dict)  # (t, value) lists
 
     @property
     def realtime_factor(self) -> float:
@@ -94,10 +95,12 @@ def _default_view(signals: dict[str, np.ndarray]):
 
 
 def run(sim: Simulation, duration: float, html: str | None = None, view: View | None = None,
-        progress: bool = False) -> RunResult:
+        progress: bool = False,
+        overlays: Callable[[Simulation, RunResult], None] | None = None) -> RunResult:
     """Simulate `duration` seconds (or until `sim.finished`) from the half-sitting default;
     write the replay if asked, its camera (position, target) from `view` of the logged
-    signals. `progress`: a progress bar on a terminal."""
+    signals, after `overlays` has drawn into its recording. `progress`: a progress bar on
+    a terminal."""
     simulator = Simulator(sim.diagram)
     bar = _progress_bar(duration, progress)
     monitor = _monitor(sim, bar)
@@ -114,6 +117,8 @@ def run(sim: Simulation, duration: float, html: str | None = None, view: View | 
             bar.close()
     result = result_of(sim, simulator.get_context(), time.perf_counter() - start)
     if html is not None:
+        if overlays is not None:
+            overlays(sim, result)
         result.html_bytes = write_replay(sim, result, html, view)
     return result
 
@@ -140,6 +145,7 @@ def result_of(sim: Simulation, context: Context, wall_s: float = math.nan) -> Ru
         fell=bool(state[BASE_Z].min() < state[BASE_Z, 0] - FALL_DROP_M),
         html_bytes=None,
         nmpc_cpu_s=_nmpc_cpu_s(sim, context),
+        snapshots={name: recorder.snapshots(context) for name, recorder in sim.snapshots.items()},
     )
 
 

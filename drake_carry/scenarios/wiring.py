@@ -14,6 +14,7 @@ from pydrake.systems.primitives import VectorLogSink
 from drake_carry.geometry import yaw_of
 from drake_carry.robot.talos import add_talos_world, build_control_plant, load_model_config
 from drake_carry.systems.foot_force_sensor import FootForceSensor
+from drake_carry.systems.snapshot_recorder import SnapshotRecorder
 from drake_carry.systems.whole_body_controller import WholeBodyController
 from drake_carry.viz import replay
 from drake_carry.walking import WalkingConfig, load_walking_config
@@ -38,6 +39,8 @@ class Simulation:
     generator: LeafSystem  # the walking pattern generator feeding the controller
     double_support_s: float  # of the generator's gait (feet settle within it)
     finished: Callable[[Context], bool] | None = None  # the walk is over (root context)
+    # Sampled abstract signals (e.g. predictions, footstep plans) by name.
+    snapshots: dict[str, SnapshotRecorder] = dataclasses.field(default_factory=dict)
 
 
 def initial_feet_and_com():

@@ -23,7 +23,8 @@ from drake_carry.handling.phases import (
 )
 
 UPDATE_PERIOD_S = 0.01
-OUTPUTS = ("phase", "grip", "hold_height", "crouch", "replay_time", "stop_walking")
+OUTPUTS = ("phase", "grip", "hold_height", "crouch", "replay_time", "hold_path",
+           "stop_walking")
 
 
 class HandlingSupervisor(LeafSystem):
@@ -32,12 +33,13 @@ class HandlingSupervisor(LeafSystem):
     Outputs (1 each): `phase`
     (a `Phase` number), `grip` (0..1), `hold_height` (m, the grasp spots' target),
     `crouch` (m, the CoM lowered by), `replay_time` (s since the carry started, 0 before),
+    `hold_path` (1 from the `settle` phase on: follow the felt pull only) and
     `stop_walking` (1 from the `stop` phase on).
 
     Discrete state [phase, the time it started, the table's last x, y], updated every
-    10 ms. The carry lasts the replayed carriage's `replay_s`, then until the table is
-    within `schedule.arrive_m` and `arrive_rad` of `goal` (x, y, theta), slower than
-    `arrive_speed_mps`, or `settle_s` more have passed;
+    10 ms. The carry lasts the replayed carriage's `replay_s`; the settling after it lasts
+    until the table is within `schedule.arrive_m` and `arrive_rad` of `goal` (x, y,
+    theta) and slower than `arrive_speed_mps`, or for `settle_s` at most;
     `finished(context)` is true once the stand (or an abort) has lasted `schedule.stand_s`.
     """
 
@@ -45,7 +47,7 @@ class HandlingSupervisor(LeafSystem):
                  settle_s: float, goal, start_height_m: float, floor_height_m: float) -> None:
         super().__init__()
         self.schedule = schedule.validate()
-        self._replay_s, self._carry_s = float(replay_s), float(replay_s + settle_s)
+        self._replay_s, self._settle_s = float(replay_s), float(settle_s)
         self._goal = np.asarray(goal, dtype=float)
         self._heights = (float(start_height_m), float(floor_height_m))
         self._hold_error = self.DeclareVectorInputPort("hold_error", n_hands)
@@ -78,18 +80,15 @@ class HandlingSupervisor(LeafSystem):
             return elapsed
         return self._replay_s  # the replay is over: its clock holds at its end
 
-    def _carry_over(self, context: Context, elapsed: float) -> bool:
-        """The replay has ended and the table has arrived (near its goal and slow), or the
-        settling time is over."""
-        if elapsed < self._replay_s:
-            return False
+    def _settled(self, context: Context, elapsed: float) -> bool:
+        """The table has arrived (near its goal and slow), or the settling time is over."""
         table = self._table.Eval(context)
         last = context.get_discrete_state(self._state).get_value()[2:]
         h = self.schedule
         arrived = (np.linalg.norm(table[:2] - self._goal[:2]) <= h.arrive_m
                    and abs(wrap_angle(table[2] - self._goal[2])) <= h.arrive_rad
                    and np.linalg.norm(table[:2] - last) <= h.arrive_speed_mps * UPDATE_PERIOD_S)
-        return arrived or elapsed >= self._carry_s
+        return arrived or elapsed >= self._settle_s
 
     def _update(self, context: Context, state: DiscreteValues) -> None:
         phase, elapsed = self.phase(context)
@@ -97,7 +96,8 @@ class HandlingSupervisor(LeafSystem):
             elapsed_s=elapsed,
             hold_errors_m=tuple(self._hold_error.Eval(context)),
             leg_forces_n=tuple(self._leg_forces.Eval(context)),
-            carry_over=phase == Phase.CARRY and self._carry_over(context, elapsed),
+            replay_over=phase == Phase.CARRY and elapsed >= self._replay_s,
+            settled=phase == Phase.SETTLE and self._settled(context, elapsed),
             walking=bool(self._walking.Eval(context)[0] > 0.5))
         after = next_phase(phase, signals, self.schedule)
         value = np.array(context.get_discrete_state(self._state).get_value())
@@ -112,6 +112,8 @@ class HandlingSupervisor(LeafSystem):
             value = float(phase)
         elif name == "replay_time":
             value = self._carry_clock(context)
+        elif name == "hold_path":
+            value = float(Phase.SETTLE <= phase)
         elif name == "stop_walking":
             value = float(Phase.STOP <= phase)
         else:

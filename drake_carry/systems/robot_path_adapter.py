@@ -33,8 +33,9 @@ class RobotPathAdapter(LeafSystem):
     (below 1 mm/s the robot holds its current pose); unconnected, it keeps the table
     path's timing. With `lead_velocity` connected, the path's positions from now on
     move ahead by that velocity times the time from now (e.g. `ForceAdmittance`).
-    With `hold` (1) connected and above 0.5, the robot holds its current pose on the moved
-    path (e.g. while a supervisor stops the walk).
+    With `hold` (1) connected and above 0.5, the robot no longer follows the path: it
+    holds its current pose on it, moved by the lead velocity only (e.g. while a
+    supervisor lets the partner settle the table).
     """
 
     def __init__(self, offset: tuple[float, float, float], turn_radius_m: float = 0.5,
@@ -61,7 +62,8 @@ class RobotPathAdapter(LeafSystem):
         times, poses = offset_path(table_path, self._offset, t_from=t)
         poses = turned_toward_travel(times, poses, self._turn_to_travel)
         if hold:
-            return ReferencePath.holding(poses[0], t)
+            moved = poses[0] + (0.0 if lead is None else np.append(lead, 0.0))
+            return ReferencePath.from_samples([t, t + 1.0], np.vstack([poses[0], moved]))
         if lead is not None:
             poses = poses.copy()
             poses[:, :2] += np.outer(times - t, lead)

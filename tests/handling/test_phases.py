@@ -14,7 +14,7 @@ from drake_carry.handling.phases import (
 SCHEDULE = HandlingSchedule()
 START, FLOOR = 0.78, 0.71
 CALM = Signals(elapsed_s=0.0, hold_errors_m=(0.0, 0.0), leg_forces_n=(50.0,) * 4,
-               carry_over=False, walking=True)
+               replay_over=False, settled=False, walking=True)
 
 
 def _after(phase: Phase, **changes) -> Phase:
@@ -37,9 +37,11 @@ def test_the_timed_phases_follow_each_other():
     assert _after(Phase.RELEASE, elapsed_s=SCHEDULE.release_s) == Phase.STAND
 
 
-def test_the_carry_ends_when_it_is_over_and_the_set_down_once_the_walk_is():
+def test_the_carry_settles_after_the_replay_and_the_set_down_waits_for_the_walk():
     assert _after(Phase.CARRY, elapsed_s=100.0) == Phase.CARRY
-    assert _after(Phase.CARRY, carry_over=True) == Phase.STOP
+    assert _after(Phase.CARRY, replay_over=True) == Phase.SETTLE
+    assert _after(Phase.SETTLE, elapsed_s=100.0) == Phase.SETTLE
+    assert _after(Phase.SETTLE, settled=True) == Phase.STOP
     assert _after(Phase.STOP, elapsed_s=5.0) == Phase.STOP
     assert _after(Phase.STOP, walking=False) == Phase.SET_DOWN
 
@@ -61,7 +63,8 @@ def test_the_end_phases_last(phase):
 
 def test_the_setpoints_are_continuous_across_every_phase_change():
     sequence = [(Phase.REACH, SCHEDULE.reach_s), (Phase.GRASP, SCHEDULE.grip_s),
-                (Phase.LIFT, SCHEDULE.lift_s), (Phase.CARRY, 3.0), (Phase.STOP, 1.0),
+                (Phase.LIFT, SCHEDULE.lift_s), (Phase.CARRY, 3.0), (Phase.SETTLE, 1.0),
+                (Phase.STOP, 1.0),
                 (Phase.SET_DOWN, SCHEDULE.set_down_s), (Phase.RELEASE, SCHEDULE.release_s),
                 (Phase.STAND, SCHEDULE.stand_s)]
     for (phase, duration), (after, _) in zip(sequence, sequence[1:]):

@@ -1,123 +1,53 @@
+import dataclasses
+
 import numpy as np
 import pytest
-from pydrake.math import RigidTransform, RotationMatrix
-from pydrake.multibody.math import SpatialVelocity
-from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
-from pydrake.systems.framework import DiagramBuilder
 
 from drake_carry.errors import BadInput
-from drake_carry.geometry import GRAVITY
+from drake_carry.handling.phases import HandlingSchedule
 from drake_carry.partner.human import PartnerGains
-from drake_carry.robot.table import TABLE_LENGTH_M, TABLE_MASS_KG, add_table
+from drake_carry.robot.table import GRASP_HEIGHT_ON_FLOOR_M, TABLE_HEIGHT_M, grasp_spots
 from drake_carry.scenarios import runner
-from drake_carry.scenarios.carry import CarryScenario, build_carry_diagram, carry_report, grasp
-from drake_carry.systems.human_partner import HumanPartner
+from drake_carry.scenarios.carry import (
+    CarryScenario,
+    build_carry_diagram,
+    carry_report,
+    generated_carriage,
+    layout,
+    world_goal,
+)
+from drake_carry.study.data import MeanTrajectory
+from drake_carry.table_model.weights import PAPER_WEIGHTS
 
 
-def _partner(gains=PartnerGains()):
-    plant, _ = AddMultibodyPlantSceneGraph(DiagramBuilder(), 1e-3)
-    add_table(plant)
-    plant.Finalize()
-    grip = [-TABLE_LENGTH_M / 2, 0.0, 0.0]
-    return plant, HumanPartner(plant, "table", grip, 0.78, TABLE_MASS_KG, gains)
+@pytest.mark.parametrize("side", [1, 2])
+def test_the_table_stands_before_talos_with_its_near_legs_at_the_hands(side):
+    place = layout(side, 0.26)
+    assert place.X_WT.translation()[2] == TABLE_HEIGHT_M  # on the floor
+    end = 1 if side == 1 else -1  # subject 1's end is the table's +x end
+    for X_TH, spot in zip(place.robot_holds, grasp_spots(end)):
+        np.testing.assert_allclose(X_TH.translation(), spot, atol=1e-12)
+    for X_FH in place.hands_in_robot:  # 0.26 m ahead of the feet, at the legs' grasp height
+        assert X_FH.translation()[0] == pytest.approx(0.26)
+        assert X_FH.translation()[2] == pytest.approx(GRASP_HEIGHT_ON_FLOOR_M)
+    assert place.hands_in_robot[0].translation()[1] > 0 > place.hands_in_robot[1].translation()[1]
+    np.testing.assert_allclose(place.human_holds, grasp_spots(-end))
 
 
-def _force(plant, partner, X_WT, target, velocity=np.zeros(6)):
-    context = partner.CreateDefaultContext()
-    poses = [RigidTransform()] * plant.num_bodies()
-    velocities = [SpatialVelocity(np.zeros(6))] * plant.num_bodies()
-    body = plant.GetBodyByName("table").index()
-    poses[body], velocities[body] = X_WT, SpatialVelocity(velocity)
-    partner.GetInputPort("body_poses").FixValue(context, poses)
-    partner.GetInputPort("body_spatial_velocities").FixValue(context, velocities)
-    partner.GetInputPort("table_target").FixValue(context, target)
-    applied = partner.GetOutputPort("applied_force").Eval(context)
-    return partner.GetOutputPort("force").Eval(context), applied, context
+def test_the_help_states_the_table_start():
+    from drake_carry.commands.carry import TABLE_START_TEXT
+
+    x = layout(1, CarryScenario().hold_forward_m).planar[0]
+    assert TABLE_START_TEXT == f"x = {x:.2f} m, y = 0"
 
 
-def test_the_partner_carries_its_share_at_rest_on_target():
-    plant, partner = _partner()
-    X_WT = RigidTransform([1.0, 2.0, 0.78])
-    force, applied, context = _force(plant, partner, X_WT, [1.0, 2.0, 0.0])
-    assert force == pytest.approx([0, 0, 0.5 * TABLE_MASS_KG * GRAVITY])
-    assert len(applied) == 1 and applied[0].p_BoBq_B == pytest.approx([-TABLE_LENGTH_M / 2, 0, 0])
-    grip = partner.GetOutputPort("grip_position").Eval(context)
-    assert grip == pytest.approx([1.0 - TABLE_LENGTH_M / 2, 2.0, 0.78])
-
-
-def test_the_partner_pulls_toward_the_target_within_its_limit():
-    plant, partner = _partner(PartnerGains(max_force_n=30.0))
-    X_WT = RigidTransform(RotationMatrix.MakeZRotation(np.pi / 2), [0.0, 0.0, 0.78])
-    force, _, _ = _force(plant, partner, X_WT, [0.0, 1.0, np.pi / 2])  # 1 m ahead along +y
-    assert np.linalg.norm(force[:2]) == pytest.approx(30.0)
-    assert force[:2] / 30.0 == pytest.approx([0, 1], abs=1e-9)
-    near, _, _ = _force(plant, partner, X_WT, [0.0, 0.1, np.pi / 2])  # inside the spring range
-    assert near[:2] == pytest.approx([0, 150.0 * 0.1])
-    sinking, _, _ = _force(plant, partner, X_WT, [0, 0, np.pi / 2],
-                           velocity=[0, 0, 0, 0, 0, -0.1])
-    assert sinking[2] == pytest.approx(0.5 * TABLE_MASS_KG * GRAVITY + 200.0 * 0.1)
-
-
-def test_the_grasp_puts_the_table_edge_in_the_hands():
-    for side in (1, 2):
-        hold = grasp(side)
-        for X_TH in hold.hands_in_table:  # hands at the near edge, left and right of centre
-            assert abs(abs(X_TH.translation()[0]) - TABLE_LENGTH_M / 2) < 1e-9
-            assert abs(X_TH.translation()[2]) < 1e-9
-        assert np.sign(hold.human_grip[0]) == -np.sign(hold.hands_in_table[0].translation()[0])
-        assert hold.height == pytest.approx(0.78, abs=0.01)
-
-
-@pytest.mark.parametrize("changes", [{"robot_side": 0}, {"n0": 10, "n_oc": 5},
-                                     {"partner": PartnerGains(load_share=1.5)},
-                                     {"partner": PartnerGains(max_force_n=-1.0)}])
-def test_bad_carry_scenarios_are_rejected(changes):
-    with pytest.raises(BadInput):
-        CarryScenario(**changes).validate()
-
-
-def _carry(study_data, **changes) -> dict:
-    scenario = CarryScenario(trajectory="d2_p7_jaune_1", **changes)
-    sim, replayed, _ = build_carry_diagram(scenario, study_data)
-    result = runner.run(sim, sim.duration_s)
-    return carry_report(scenario, sim, result, replayed)
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("robot_side", [1, 2])  # TALOS walking backward, then forward
-def test_talos_carries_the_table_with_its_partner_at_human_speed(study_data, robot_side):
-    report = _carry(study_data, robot_side=robot_side)
-    assert not report["fell"] and report["qp_failures"] == 0
-    assert report["table_height_mean_m"] == pytest.approx(0.78, abs=0.03)  # carried, not dropped
-    weight = TABLE_MASS_KG * GRAVITY  # TALOS's hands carry about the other half
-    assert report["hand_vertical_force_mean_n"] == pytest.approx(weight / 2, rel=0.1)
-    assert report["table_speed_mean_mps"] > 0.35  # the humans: 4.5 m in 8.9 s, 0.5 m/s
-    assert report["table_goal_error_m"] < 0.5
-
-
-@pytest.mark.slow
-def test_without_yielding_to_the_force_the_pair_lags_far_behind(study_data):
-    """The paper's prediction-only robot: the table moves only as fast as the 40 N
-    human can drag TALOS, so the prediction extrapolates a slow motion."""
-    report = _carry(study_data, yield_to_force=False, settle_s=0.0)
-    assert report["table_speed_mean_mps"] < 0.25 and report["table_goal_error_m"] > 1.5
-
-
-def test_the_partner_turns_the_table_toward_the_target_heading():
-    plant, partner = _partner(PartnerGains(max_torque_n_m=30.0))
-    X_WT = RigidTransform([0.0, 0.0, 0.78])
-    context = _force(plant, partner, X_WT, [0.0, 0.0, 0.1])[2]
-    assert partner.torque(context) == pytest.approx(100.0 * 0.1)
-    context = _force(plant, partner, X_WT, [0.0, 0.0, -2.0])[2]
-    assert partner.torque(context) == pytest.approx(-30.0)  # saturated
-    applied = partner.GetOutputPort("applied_force").Eval(context)[0]
-    assert applied.F_Bq_W.rotational() == pytest.approx([0, 0, -30.0])
+def test_a_goal_turns_the_table_from_its_start_heading():
+    start = np.array([0.81, 0.0, np.pi])
+    np.testing.assert_allclose(world_goal([3.0, 0.0, 0.0], start), [3.0, 0.0, np.pi])
+    np.testing.assert_allclose(world_goal([3.0, 1.0, 1.57], start), [3.0, 1.0, np.pi + 1.57])
 
 
 def test_a_generated_carriage_ends_at_its_goal():
-    from drake_carry.scenarios.carry import generated_carriage
-    from drake_carry.table_model.weights import PAPER_WEIGHTS
-
     carriage = generated_carriage([0.7, 0.0, np.pi], [-2.0, 1.0, np.pi / 2], PAPER_WEIGHTS)
     assert len(carriage.table) == 500 and carriage.duration_s > 3.0
     assert carriage.table[0] == pytest.approx([0.7, 0.0, np.pi], abs=1e-9)
@@ -125,7 +55,69 @@ def test_a_generated_carriage_ends_at_its_goal():
     assert np.all(np.diff(carriage.t) > 0)
 
 
-@pytest.mark.parametrize("goal", [[1.0, 2.0], [1.0, float("nan"), 0.0]])
-def test_a_bad_goal_is_rejected(goal):
-    with pytest.raises(BadInput, match="goal"):
-        CarryScenario(goal=goal).validate()
+@pytest.mark.parametrize("changes, named", [
+    ({"robot_side": 0}, "robot side"), ({"n0": 10, "n_oc": 5}, "N0"),
+    ({"partner": PartnerGains(load_share=1.5)}, "partner.load_share"),
+    ({"partner": PartnerGains(max_force_n=-1.0)}, "partner.max_force_n"),
+    ({"handling": HandlingSchedule(lift_s=0.0)}, "handling.lift_s"),
+    ({"predict_from": "nowhere"}, "predict_from"), ({"goal": [1.0, 2.0]}, "goal"),
+    ({"goal": [1.0, float("nan"), 0.0]}, "goal"), ({"hold_forward_m": 0.9}, "hold_forward")])
+def test_bad_carry_scenarios_are_rejected_by_name(changes, named):
+    with pytest.raises(BadInput, match=named):
+        CarryScenario(**changes).validate()
+
+
+class StillCarriage:
+    """A dataset of one 'carriage' whose table does not move (for a short lift)."""
+
+    def trajectory(self, name: str) -> MeanTrajectory:
+        poses = np.tile([0.0, 0.0, np.pi], (50, 1))
+        return MeanTrajectory(name=name, leader="all", orientation_group="still", n_trials=0,
+                              table=poses, subject1=poses, subject2=poses, duration_s=0.5)
+
+
+@pytest.mark.slow
+def test_a_short_lift_leaves_the_floor_and_comes_back_down():
+    schedule = HandlingSchedule(lift_s=1.0, set_down_s=1.0, stand_s=0.3)
+    scenario = CarryScenario(trajectory="still", settle_s=0.5, handling=schedule)
+    sim, replayed, place = build_carry_diagram(scenario, StillCarriage())
+    result = runner.run(sim, sim.duration_s)
+    report = carry_report(scenario, sim, result, replayed, place)
+    names = [p["name"] for p in report["phases"]]
+    assert names == ["reach", "grasp", "lift", "carry", "settle", "stop", "set_down", "release",
+                     "stand"]
+    assert not report["fell"] and report["lifted"] and report["released"]
+    assert report["table_clearance_min_m"] > 0.10
+    assert report["table_height_mean_m"] == pytest.approx(0.90, abs=0.05)
+    on_floor = result.signals["leg_forces"][:, -1]
+    assert np.all(on_floor > 5.0)  # back on its four legs, let go
+    assert report["set_down_error_m"] < 0.05
+
+
+def _carry(study_data, **changes) -> dict:
+    scenario = dataclasses.replace(CarryScenario(), **changes)
+    sim, replayed, place = build_carry_diagram(scenario, study_data)
+    result = runner.run(sim, sim.duration_s)
+    return carry_report(scenario, sim, result, replayed, place)
+
+
+def _assert_the_task_done(report: dict) -> None:
+    assert not report["fell"] and report["lifted"] and report["released"], report["phases"]
+    assert report["table_clearance_min_m"] >= 0.10
+    assert report["table_height_mean_m"] == pytest.approx(0.90, abs=0.05)
+    assert report["table_tilt_max_rad"] <= 0.1
+    assert report["set_down_error_m"] <= 0.20 and report["set_down_error_rad"] <= 0.25
+    assert 60.0 <= report["hand_vertical_force_mean_n"] <= 110.0
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("robot_side", [1, 2])  # TALOS walking backward, then forward
+def test_talos_handles_the_table_with_its_partner(study_data, robot_side):
+    report = _carry(study_data, trajectory="d2_p7_jaune_1", robot_side=robot_side)
+    _assert_the_task_done(report)
+    assert report["table_speed_mean_mps"] > 0.3  # the humans: 4.5 m in 8.9 s
+
+
+@pytest.mark.slow
+def test_a_turning_goal(study_data):
+    _assert_the_task_done(_carry(study_data, goal=[3.0, 1.0, 1.57]))

@@ -37,7 +37,7 @@ def test_the_ports():
               for i in range(supervisor.num_input_ports())}
     assert inputs == {"hold_error": 2, "leg_forces": 4, "walking": 1, "table_pose": 3}
     assert set(outputs) == {"phase", "grip", "hold_height", "crouch", "replay_time",
-                            "stop_walking"}
+                            "hold_path", "stop_walking"}
     assert outputs["phase"] == Phase.REACH and outputs["grip"] == 0.0
 
 
@@ -57,15 +57,16 @@ def test_hands_away_from_their_holds_abort_the_task():
     assert outputs["stop_walking"] == 1.0 and not supervisor.finished(context)
 
 
-def test_the_carry_waits_for_the_table_to_arrive_then_times_out():
-    after_replay = SCHEDULE.carry_start_s() + 1.5  # the replay lasts 1 s
+def test_after_the_replay_it_settles_until_the_table_arrives_or_time_is_up():
+    after_replay = SCHEDULE.carry_start_s() + 1.1  # the replay lasts 1 s
     _, _, arrived = _run(after_replay)
     assert arrived["phase"] == Phase.STOP and arrived["stop_walking"] == 1.0
     assert arrived["replay_time"] == 1.0  # held at the replay's end
     away = GOAL + [0.5, 0.0, 0.0]
     _, _, waiting = _run(after_replay, table=away)
-    assert waiting["phase"] == Phase.CARRY
-    _, _, gave_up = _run(SCHEDULE.carry_start_s() + 3.05, table=away)
+    assert waiting["phase"] == Phase.SETTLE
+    assert waiting["hold_path"] == 1.0 and waiting["stop_walking"] == 0.0
+    _, _, gave_up = _run(SCHEDULE.carry_start_s() + 3.1, table=away)  # settle_s = 2 s
     assert gave_up["phase"] == Phase.STOP
 
 
@@ -76,6 +77,6 @@ def test_a_full_task_ends_standing_with_open_hands():
 
 
 def test_the_set_down_waits_for_the_legs():
-    _, _, outputs = _run(SCHEDULE.carry_start_s() + 1.5 + 0.5, walking=0.0,
+    _, _, outputs = _run(SCHEDULE.carry_start_s() + 1.1 + 0.5, walking=0.0,
                          legs=(40.0, 40.0, 40.0, 0.0))
     assert outputs["phase"] == Phase.SET_DOWN
