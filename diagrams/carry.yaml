@@ -18,7 +18,8 @@ goal: []
 # simulated: the predictor reads the simulated table; replay: the replayed measured one.
 predict_from: simulated
 hold_forward_m: 0.26
-load_filter_s: 0.1
+# TALOS's hands turn with the table (a partner turning it) by this much at most.
+hand_turn_max_rad: 0.5
 # The human (`--partner leading|paper|FILE.yaml` replaces this section):
 # diagrams/partners/leading.yaml.
 partner:
@@ -28,7 +29,7 @@ partner:
   max_force_n: 20.0
   height_stiffness_n_per_m: 1000.0
   height_damping_n_s_per_m: 100.0
-  load_share: 0.6
+  load_share: 0.5
 handling:
   reach_s: 1.5
   grasp_tolerance_m: 0.01
@@ -39,7 +40,7 @@ handling:
   arrive_m: 0.10
   arrive_rad: 0.10
   arrive_speed_mps: 0.05
-  crouch_m: 0.08
+  crouch_m: 0.12
   set_down_s: 1.5
   press_m: 0.01
   set_down_grip: 0.2

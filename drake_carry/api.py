@@ -9,9 +9,9 @@ from `drake_carry.api` whatever the modules behind it become (see docs/api.md).
     print(carry_report(scenario, sim, result, human_path, place))
 """
 
-from drake_carry.robot.talos import add_talos_world, build_control_plant, load_model_config
 from drake_carry.handling.phases import HandlingSchedule, Phase
 from drake_carry.partner.human import PartnerGains
+from drake_carry.robot.talos import add_talos_world, build_control_plant, load_model_config
 from drake_carry.scenarios.carry import (
     CarryScenario,
     build_carry_diagram,
@@ -39,6 +39,7 @@ from drake_carry.scenarios.wiring import REFERENCE_PORTS, Simulation, robot_walk
 from drake_carry.study.data import Dataset, MeanTrajectory
 from drake_carry.systems.force_admittance import ForceAdmittance
 from drake_carry.systems.grasp_springs import GraspSprings
+from drake_carry.systems.hand_load_model import HandLoadModel
 from drake_carry.systems.handling_references import HandlingReferences
 from drake_carry.systems.handling_supervisor import HandlingSupervisor
 from drake_carry.systems.human_partner import HumanPartner
@@ -72,6 +73,6 @@ __all__ = [
     # LeafSystems
     "TablePredictor", "PredictorStatus", "WalkingPatternGenerator", "WholeBodyController",
     "HumanPartner", "ForceAdmittance", "RobotPathAdapter", "TablePoseSensor", "TrajectoryReplay",
-    "GraspSprings", "HandlingSupervisor", "HandlingReferences", "TableLegForces",
+    "GraspSprings", "HandlingSupervisor", "HandlingReferences", "TableLegForces", "HandLoadModel",
     "SnapshotRecorder",
 ]

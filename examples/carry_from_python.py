@@ -1,5 +1,6 @@
-"""TALOS and a simulated human carry the table to a goal of your choice, from Python:
-the scenario from diagrams/carry.yaml, simulated with Drake's Simulator, with its replay.
+"""TALOS and a simulated human lift the table, carry it to a goal of your choice, set it
+down and let go, from Python: the scenario from diagrams/carry.yaml, simulated with
+Drake's Simulator (until the task is over), with its replay.
 
     python examples/carry_from_python.py [OUT_DIR]    (EXAMPLE_DURATION_S=2 for a short run)
 """
@@ -10,12 +11,14 @@ import time
 from pathlib import Path
 
 from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import EventStatus
 
 from drake_carry.api import (
     CarryScenario,
     Dataset,
     build_carry_diagram,
     carry_report,
+    draw_overlays,
     load_scenario,
     path_view,
     result_of,
@@ -24,17 +27,20 @@ from drake_carry.api import (
 )
 
 scenario = load_scenario(CarryScenario, "carry")  # the shipped defaults
-scenario.goal = [-3.0, 0.0, 3.1416]               # the table's goal (x, y, theta), world frame
-scenario.partner.max_force_n = 50.0               # the human's horizontal pull, at most (N)
-sim, human_path, _ = build_carry_diagram(scenario, Dataset(), html=True)
+scenario.goal = [-2.0, 0.0, 0.0]    # the table's centre 2 m behind TALOS's start, no turn
+scenario.partner.max_force_n = 25.0  # each of the human's hands pulls at most 25 N
+sim, human_path, place = build_carry_diagram(scenario, Dataset(), html=True)
 
 simulator = Simulator(sim.diagram)
+simulator.set_monitor(lambda context: EventStatus.ReachedTermination(sim.diagram, "done")
+                      if sim.finished(context) else EventStatus.DidNothing())
 start_recording(sim)
 began = time.perf_counter()
 simulator.AdvanceTo(float(os.environ.get("EXAMPLE_DURATION_S", sim.duration_s)))
 result = result_of(sim, simulator.get_context(), wall_s=time.perf_counter() - began)
 
 out = Path(sys.argv[1] if len(sys.argv) > 1 else "out")
+draw_overlays(sim, result)  # the human, the forces, the prediction, the footsteps
 write_replay(sim, result, out / "carry_from_python.html", path_view("table_pose"))
-for key, value in carry_report(scenario, sim, result, human_path).items():
+for key, value in carry_report(scenario, sim, result, human_path, place).items():
     print(f"{key}: {value}")

@@ -14,7 +14,8 @@ EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
 def _carry(stdout: str, out: Path) -> None:
     metrics = dict(line.split(": ", 1) for line in stdout.strip().splitlines())
-    assert metrics["fell"] == "False" and float(metrics["table_height_mean_m"]) > 0.7
+    assert metrics["fell"] == "False" and metrics["phases"].startswith("[{'name': 'reach'")
+    assert metrics["table_start"].startswith("[0.81")  # standing in front of TALOS
     assert (out / "carry_from_python.html").stat().st_size > 1_000_000
 
 

@@ -56,7 +56,7 @@ class HandlingSchedule:
     arrive_m: float = 0.10            # the table has arrived when this close to its goal
     arrive_rad: float = 0.10          # and this slow (or the scenario's settle_s after the
     arrive_speed_mps: float = 0.05    # replay's end)
-    crouch_m: float = 0.08            # the CoM lowered to reach the table on the floor
+    crouch_m: float = 0.12            # the CoM lowered to reach the table on the floor
     set_down_s: float = 1.5
     press_m: float = 0.01             # the set-down aims this far under the legs' floor height
     set_down_grip: float = 0.2        # the grips soften to this while the table settles

@@ -28,7 +28,7 @@ class PartnerGains:
     max_force_n: float = 20.0          # horizontal limit per hand (.inf: none)
     height_stiffness_n_per_m: float = 1000.0  # K_z, toward the hold height z_ref
     height_damping_n_s_per_m: float = 100.0   # mu_z
-    load_share: float = 0.6            # of the table's weight, both hands together
+    load_share: float = 0.5            # of the table's weight, both hands together
 
     def validate(self) -> "PartnerGains":
         """Raise ValueError naming the first bad gain; returns self."""

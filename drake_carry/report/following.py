@@ -58,29 +58,38 @@ def section_carry(context: ReportContext) -> Section:
     if context.quick:
         return Section("Skipped in --quick (about 25 s of simulation).", {"skipped": "quick"})
     carry = load_scenario(CarryScenario, "carry").validate()  # as `drake-carry carry` runs
-    sim, replayed, _ = build_carry_diagram(carry, context.data)
+    sim, replayed, place = build_carry_diagram(carry, context.data)
     result = runner.run(sim, sim.duration_s)
-    metrics = carry_report(carry, sim, result, replayed)
+    metrics = carry_report(carry, sim, result, replayed, place)
     figure = save_carry_plot(context.out / f"carry_{carry.trajectory}.png", carry, metrics,
                              result)
     rows = [("fell", metrics["fell"]),
+            ("phases", " > ".join(p["name"] for p in metrics["phases"])),
+            ("lifted / released", f"{metrics['lifted']} / {metrics['released']}"),
+            ("grasp spots' height while carried, mean (m)", metrics["table_height_mean_m"]),
+            ("lowest leg above the floor while carried (m)", metrics["table_clearance_min_m"]),
+            ("table tilt while carried, max (rad)", metrics["table_tilt_max_rad"]),
             ("table speed, mean (m/s)", metrics["table_speed_mean_mps"]),
             ("table behind the replay, RMSE (m)", metrics["table_lag_rmse_m"]),
-            ("table from its goal at the end (m / rad)",
-             f"{metrics['table_goal_error_m']:.2f} / {metrics['table_goal_error_rad']:.2f}"),
-            ("table height, mean (m)", metrics["table_height_mean_m"]),
+            ("set down from the goal (m / rad)",
+             f"{_number(metrics['set_down_error_m'])} / "
+             f"{_number(metrics['set_down_error_rad'])}"),
             ("TALOS's hands, vertical force mean (N)", metrics["hand_vertical_force_mean_n"]),
-            ("TALOS's hands, horizontal force mean (N)",
-             metrics["hand_horizontal_force_mean_n"]),
-            ("human's horizontal force mean (N)", metrics["human_horizontal_force_mean_n"]),
+            ("human's horizontal force mean (N)", metrics["human_force_mean_n"]),
             ("QP / predictor failures",
              f"{metrics['qp_failures']} / {metrics['predictor_failures']}"),
             ("real-time factor", metrics["realtime_factor"])]
     text = (f"`drake-carry carry --trajectory {carry.trajectory} --robot-side "
-            f"{carry.robot_side}`: the 20.7 kg table in TALOS's hands (stiff compliant grasps "
-            "with wrist force sensing) and a spring-damper human's (half the weight, at most "
-            f"{carry.partner.max_force_n:g} N of pull toward the replayed carriage); TALOS walks "
-            "where its table predictor says the table is going, led on by the pull it feels "
-            "(admittance). The paper's Gazebo robot carried the same table at 0.2 m/s at most.")
+            f"{carry.robot_side}`: the 20.7 kg table stands on the floor in front of TALOS; "
+            "TALOS and a two-handed spring-damper human grasp it, lift it to the paper's "
+            f"z_ref = {carry.handling.carry_height_m:g} m, carry it (the human leads along the "
+            f"replayed carriage with at most {carry.partner.max_force_n:g} N per hand, TALOS "
+            "walks where its table predictor says the table is going and yields to the pull "
+            "it feels), set it down and let go. No helper force; the paper's Gazebo robot "
+            "needed two fake 15 N forces to lift it and carried it at 0.2 m/s at most.")
     return Section(f"{text}\n\n{markdown_table(['metric', 'value'], rows)}\n\n"
                    f"![carry]({figure.name})", metrics)
+
+
+def _number(value: float | None) -> str:
+    return "n/a" if value is None else f"{value:.2f}"

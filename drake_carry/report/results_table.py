@@ -65,13 +65,17 @@ def results_rows(sections: dict) -> list[str]:
         f"{follow['grip_gap_rmse_m']:.2f} m RMSE, {follow['grip_gap_max_m']:.2f} m max, "
         f"{follow['grip_gap_final_m']:.2f} m at the end; best 2 s at "
         f"{follow['sustained_speed_mps']:.2f} m/s | robot limited to 0.2 m/s |",
-        f"| TALOS and a simulated human carrying the 20.7 kg table (`{carry['trajectory']}`, "
-        f"TALOS at subject {carry['robot_side']}'s end) | "
-        f"{'FELL' if carry['fell'] else 'no fall'}, {carry['hand_vertical_force_mean_n']:.0f} N "
-        f"in TALOS's hands, table at {carry['table_height_mean_m']:.2f} m and "
-        f"{carry['table_speed_mean_mps']:.2f} m/s, ending {carry['table_goal_error_m']:.2f} m / "
-        f"{carry['table_goal_error_rad']:.2f} rad from the goal; the human pulls "
-        f"{carry['human_horizontal_force_mean_n']:.0f} N on average | 0.2 m/s at most (Gazebo) |",
+        f"| TALOS and a simulated human handling the 20.7 kg table (`{carry['trajectory']}`, "
+        f"TALOS at subject {carry['robot_side']}'s end: grasp, lift, carry, set down, "
+        f"release) | {'FELL' if carry['fell'] else 'no fall'}, "
+        f"{'lifted' if carry['lifted'] else 'NOT lifted'} to {carry['table_height_mean_m']:.2f} m "
+        f"(legs {carry['table_clearance_min_m']:.2f} m above the floor, tilt "
+        f"{carry['table_tilt_max_rad']:.2f} rad), {carry['hand_vertical_force_mean_n']:.0f} N in "
+        f"TALOS's hands, carried at {carry['table_speed_mean_mps']:.2f} m/s, set down "
+        f"{carry['set_down_error_m']:.2f} m / {carry['set_down_error_rad']:.2f} rad from the goal "
+        f"and {'released' if carry['released'] else 'NOT released'}; the human pulls "
+        f"{carry['human_force_mean_n']:.0f} N on average | 0.2 m/s at most (Gazebo), lifted "
+        f"with two fake 15 N forces, 60-80 N in the robot's hands |",
     ]
     return rows
 

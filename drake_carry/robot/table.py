@@ -23,11 +23,12 @@ LEG_INSET_M = TABLE_LEG_SIDE_M  # from the top's edges to the legs' centres
 LEG_X_M = TABLE_LENGTH_M / 2 - LEG_INSET_M
 LEG_Y_M = TABLE_WIDTH_M / 2 - LEG_INSET_M
 LEG_LENGTH_M = TABLE_HEIGHT_M - TABLE_TOP_THICKNESS_M
-GRASP_BELOW_TOP_M = 0.06  # the carriers hold the legs just under the top board
+# The carriers hold the legs 5 cm under the top board. Each end carries half the table
+# (101 N); held higher, TALOS's hands sag under it (its elbows' 18 N m limit) and the
+# legs pass within 0.1 m of the floor at each step.
+GRASP_BELOW_TOP_M = 0.10
 GRASP_HEIGHT_ON_FLOOR_M = TABLE_HEIGHT_M - GRASP_BELOW_TOP_M  # of a grasp spot, table standing
-# A hand's grasp point is beside the leg's inner face: held wider, TALOS's shoulder roll
-# (22 N m) and elbow (18 N m) torque limits are reached at the carrying height.
-HAND_INSIDE_LEG_M = 0.03
+HAND_OUTSIDE_LEG_M = 0.03  # a hand's grasp point is beside the leg's outer face
 
 
 def leg_centres() -> np.ndarray:
@@ -38,8 +39,8 @@ def leg_centres() -> np.ndarray:
 def grasp_spots(end: int) -> np.ndarray:
     """(2, 3) the two grasp points (table frame) at the table's `end` (+1: the +x legs,
     -1: the -x legs), left then right as seen by a carrier standing at that end facing
-    the table: on the legs' inner faces, `GRASP_BELOW_TOP_M` under the top."""
-    lateral = LEG_Y_M - HAND_INSIDE_LEG_M
+    the table: on the legs' outer faces, `GRASP_BELOW_TOP_M` under the top."""
+    lateral = LEG_Y_M + HAND_OUTSIDE_LEG_M
     left = -end  # facing -x from the +x end, the carrier's left is the table's -y
     return np.array([[end * LEG_X_M, side * lateral, -GRASP_BELOW_TOP_M]
                      for side in (left, -left)], dtype=float)

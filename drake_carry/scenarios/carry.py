@@ -1,17 +1,17 @@
 """The carry scenario: TALOS and a simulated human handle the study's table.
 
 The table (20.7 kg, `robot.table`) stands on the floor in front of TALOS. A
-`HandlingSupervisor` runs the task: reach, grasp, lift, carry, stop, set down, release,
-stand (`handling.phases`). TALOS's hands hold the near legs through `GraspSprings`
+`HandlingSupervisor` runs the task: reach, grasp, lift, carry, settle, stop, set down,
+release, stand (`handling.phases`). TALOS's hands hold the near legs through `GraspSprings`
 (grips whose stiffness ramps up once each hand is at its hold); the `HumanPartner`
 holds the far legs with two hands and leads along a replayed human-human carriage
 (moved rigidly to start at the table), or along the OC model's path to a `goal`.
 TALOS sees the table and feels its hands:
 TablePoseSensor (or the replay) -> TablePredictor -> PredictedPathReference ->
 RobotPathAdapter -> WalkingPatternGenerator -> HandlingReferences -> WholeBodyController
-(told the low-passed wrist wrenches), and GraspSprings' wrist wrenches -> ForceAdmittance
--> the adapter's lead velocity (`yield_to_force=False` gives the paper's prediction-only
-robot).
+(told the table's weight on its hands by `HandLoadModel`), and GraspSprings' wrist
+wrenches -> ForceAdmittance -> the adapter's lead velocity (`yield_to_force=False` gives
+the paper's prediction-only robot).
 """
 
 import dataclasses
@@ -23,7 +23,6 @@ from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.plant import ExternallyAppliedSpatialForceMultiplexer, MultibodyPlant
 from pydrake.multibody.tree import ModelInstanceIndex
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
-from pydrake.systems.primitives import LinearSystem
 
 from drake_carry.errors import BadInput
 from drake_carry.handling.phases import HandlingSchedule
@@ -45,7 +44,6 @@ from drake_carry.scenarios.carry_metrics import carry_metrics
 from drake_carry.scenarios.replayed_role import ReplayedRole, add_predictor_lead, moved_rigidly
 from drake_carry.scenarios.runner import RunResult
 from drake_carry.scenarios.wiring import (
-    LOG_PERIOD,
     Simulation,
     build_simulation,
     initial_feet_and_com,
@@ -55,6 +53,7 @@ from drake_carry.scenarios.wiring import (
 from drake_carry.study.data import N_SAMPLES, Dataset, MeanTrajectory
 from drake_carry.systems.force_admittance import ForceAdmittance
 from drake_carry.systems.grasp_springs import GraspSprings
+from drake_carry.systems.hand_load_model import HandLoadModel
 from drake_carry.systems.handling_references import HandlingReferences
 from drake_carry.systems.handling_supervisor import HandlingSupervisor
 from drake_carry.systems.human_partner import HumanPartner
@@ -91,7 +90,7 @@ class CarryScenario(ReplayedRole):
     yield_to_force: bool = True   # False: TALOS follows the table's motion only (paper)
     predict_from: str = "simulated"  # or "replay": the predictor reads the measured table
     hold_forward_m: float = 0.26  # TALOS's hands ahead of its feet, holding the table
-    load_filter_s: float = 0.1    # time constant of the wrist wrenches the controller feels
+    hand_turn_max_rad: float = 0.5  # the hands turn with the table by this much at most
 
     def validate(self) -> "CarryScenario":
         super().validate()
@@ -100,10 +99,11 @@ class CarryScenario(ReplayedRole):
         if self.predict_from not in PREDICT_FROM:
             raise BadInput(f"predict_from must be one of {PREDICT_FROM}, got "
                            f"{self.predict_from!r}")
+        if not 0 <= self.hand_turn_max_rad <= 1.0:
+            raise BadInput(f"hand_turn_max_rad must be in [0, 1] rad, got "
+                           f"{self.hand_turn_max_rad}")
         if not 0.15 <= self.hold_forward_m <= 0.5:
             raise BadInput(f"hold_forward_m must be in [0.15, 0.5] m, got {self.hold_forward_m}")
-        if not (math.isfinite(self.load_filter_s) and self.load_filter_s > 0):
-            raise BadInput(f"load_filter_s must be > 0 s, got {self.load_filter_s}")
         try:
             self.partner.validate()
             self.admittance.validate()
@@ -183,14 +183,6 @@ def carriage(scenario: CarryScenario, data: Dataset, start: np.ndarray,
     return moved_rigidly(measured, measured.table[0], start)
 
 
-def low_pass(size: int, time_constant_s: float, period_s: float = LOG_PERIOD) -> LinearSystem:
-    """A discrete first-order low-pass filter: x+ = a x + (1 - a) u, y = x,
-    a = exp(-period / time constant)."""
-    a = math.exp(-period_s / time_constant_s)
-    eye = np.eye(size)
-    return LinearSystem(a * eye, (1 - a) * eye, eye, 0 * eye, period_s)
-
-
 def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = False
                         ) -> tuple[Simulation, MeanTrajectory, Layout]:
     """The carry Diagram, the carriage the human follows and the layout."""
@@ -233,7 +225,8 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
         replay = builder.AddSystem(TrajectoryReplay(replay_trajectory))
         human = builder.AddSystem(HumanPartner(plant, "table", place.human_holds,
                                                TABLE_MASS_KG, scenario.partner))
-        references = builder.AddSystem(HandlingReferences(place.hands_in_robot))
+        references = builder.AddSystem(HandlingReferences(
+            place.hands_in_robot, place.planar[2], scenario.hand_turn_max_rad))
         for system in (grasps, human):
             builder.Connect(poses, system.GetInputPort("body_poses"))
             builder.Connect(velocities, system.GetInputPort("body_spatial_velocities"))
@@ -260,14 +253,14 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
             builder.Connect(supervisor.GetOutputPort(name), references.GetInputPort(name))
         for name in ("com_reference", "hand_poses", "hand_velocities"):
             builder.Connect(references.GetOutputPort(name), controller.GetInputPort(name))
-        # The controller feels the wrist wrenches low-passed: fed back raw at 1 kHz, the
-        # grasps' stepping-shaken force made the walk unstable.
-        load = builder.AddSystem(low_pass(6 * len(attachments), scenario.load_filter_s))
-        builder.Connect(grasps.GetOutputPort("hand_wrench"), load.get_input_port())
+        load = builder.AddSystem(HandLoadModel(TABLE_MASS_KG, len(attachments)))
+        builder.Connect(leg_forces.get_output_port(), load.GetInputPort("leg_forces"))
+        builder.Connect(supervisor.GetOutputPort("grip"), load.GetInputPort("grip"))
         builder.Connect(load.get_output_port(), controller.GetInputPort("hand_wrench"))
         sensor = builder.AddSystem(TablePoseSensor(plant, "table"))
         builder.Connect(poses, sensor.get_input_port(0))
         builder.Connect(sensor.get_output_port(0), supervisor.GetInputPort("table_pose"))
+        builder.Connect(sensor.get_output_port(0), references.GetInputPort("table_pose"))
         table_pose = (sensor.get_output_port(0) if scenario.predict_from == "simulated"
                       else replay.GetOutputPort("table_pose"))
         adapter = RobotPathAdapter(tuple(robot_in_table))

@@ -2,8 +2,10 @@
 
 The hands are placed in TALOS's walking frame, which moves with the walking pattern
 generator's references (origin under the CoM reference, heading the mean of the two
-feet's yaws), so TALOS carries the table in front of itself as it walks. Their height
-and the CoM's are what `HandlingSupervisor` asks for.
+feet's yaws), so TALOS carries the table in front of itself as it walks; they turn about
+their midpoint with the table's heading in that frame (up to `max_turn_rad`), as a
+person's arms let a partner turn the table before their feet follow. Their height and
+the CoM's are what `HandlingSupervisor` asks for.
 """
 
 from __future__ import annotations
@@ -12,28 +14,39 @@ import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
+from drake_carry.geometry import wrap_angle
+
 FOOT_YAW = 3  # index of the yaw in a foot reference [x y z yaw, rates, accelerations]
 
 
 class HandlingReferences(LeafSystem):
     """Inputs `com_reference` (9: p, v, a), `left_foot_reference`, `right_foot_reference`
-    (12 each: the generator's), `hold_height` (1: m) and `crouch` (1: m). Outputs
+    (12 each: the generator's), `hold_height` (1: m), `crouch` (1: m) and `table_pose`
+    (3). Outputs
     `com_reference` (9: the input's, its height lowered by `crouch`), `hand_poses` (14:
     [x y z qw qx qy qz] of each hand frame, world) and `hand_velocities` (12: [w; v] of
     each, world: the CoM reference's horizontal velocity), the controller's inputs.
 
-    `hands_in_robot[k]` is hand k's pose in the walking frame; its height is replaced by
-    `hold_height`. The hands' references move with the CoM reference horizontally.
+    `hands_in_robot[k]` is hand k's pose in the walking frame when the table's heading is
+    `table_yaw_in_robot` in it; its height is replaced by `hold_height`. Input
+    `table_pose` (3: x, y, theta) turns the hands by the table's heading change in the
+    walking frame, clipped to +-`max_turn_rad`. The hands' references move with the CoM
+    reference horizontally.
     """
 
-    def __init__(self, hands_in_robot: list[RigidTransform]) -> None:
+    def __init__(self, hands_in_robot: list[RigidTransform], table_yaw_in_robot: float = 0.0,
+                 max_turn_rad: float = 0.5) -> None:
         super().__init__()
         self._hands = [RigidTransform(X) for X in hands_in_robot]
+        self._table_yaw, self._max_turn = float(table_yaw_in_robot), float(max_turn_rad)
+        middle = np.mean([X.translation() for X in self._hands], axis=0)
+        self._middle = np.array([middle[0], middle[1], 0.0])
         self._com = self.DeclareVectorInputPort("com_reference", 9)
         self._feet = [self.DeclareVectorInputPort(f"{side}_foot_reference", 12)
                       for side in ("left", "right")]
         self._height = self.DeclareVectorInputPort("hold_height", 1)
         self._crouch = self.DeclareVectorInputPort("crouch", 1)
+        self._table = self.DeclareVectorInputPort("table_pose", 3)
         self.DeclareVectorOutputPort("com_reference", 9, self._calc_com)
         self.DeclareVectorOutputPort("hand_poses", 7 * len(self._hands), self._calc_hands)
         self.DeclareVectorOutputPort("hand_velocities", 6 * len(self._hands),
@@ -52,12 +65,23 @@ class HandlingReferences(LeafSystem):
         com[2] -= self._crouch.Eval(context)[0]
         output.SetFromVector(com)
 
+    def hands_turn(self, context: Context, X_WF: RigidTransform) -> RigidTransform:
+        """The hands' turn about their midpoint (walking frame): the table's heading
+        change in the walking frame, clipped."""
+        frame_yaw = np.arctan2(X_WF.rotation().matrix()[1, 0], X_WF.rotation().matrix()[0, 0])
+        change = wrap_angle(self._table.Eval(context)[2] - frame_yaw - self._table_yaw)
+        turn = RotationMatrix.MakeZRotation(float(np.clip(change, -self._max_turn,
+                                                          self._max_turn)))
+        return (RigidTransform(self._middle) @ RigidTransform(turn)
+                @ RigidTransform(-self._middle))
+
     def _calc_hands(self, context: Context, output: BasicVector) -> None:
         X_WF = self.walking_frame(context)
+        turn = self.hands_turn(context, X_WF)
         height = self._height.Eval(context)[0]
         poses = []
         for X_FH in self._hands:
-            X_WH = X_WF @ X_FH
+            X_WH = X_WF @ turn @ X_FH
             p = X_WH.translation()
             q = X_WH.rotation().ToQuaternion()
             poses.extend([p[0], p[1], height, q.w(), q.x(), q.y(), q.z()])

@@ -9,8 +9,10 @@ HANDS = [RigidTransform(RollPitchYaw(0.2, -0.4, 0.2), [0.26, 0.38, 0.7]),
          RigidTransform(RollPitchYaw(0.2, 0.4, 2.9), [0.26, -0.38, 0.7])]
 
 
-def _context(system, com, yaw_left, yaw_right, height=0.9, crouch=0.05):
+def _context(system, com, yaw_left, yaw_right, height=0.9, crouch=0.05, table_yaw=None):
     context = system.CreateDefaultContext()
+    heading = (yaw_left + yaw_right) / 2 if table_yaw is None else table_yaw
+    system.GetInputPort("table_pose").FixValue(context, [0.0, 0.0, heading])
     system.GetInputPort("com_reference").FixValue(context, com)
     for side, yaw in (("left", yaw_left), ("right", yaw_right)):
         foot = np.zeros(12)
@@ -48,3 +50,23 @@ def test_the_heading_is_the_feet_mean_across_pi():
     system = HandlingReferences(HANDS)
     X_WF = system.walking_frame(_context(system, np.zeros(9), 3.1, -3.1))
     assert abs(np.cos(RollPitchYaw(X_WF.rotation()).yaw_angle())) == pytest.approx(1.0)
+
+
+def test_the_hands_turn_with_the_table_about_their_midpoint_up_to_a_limit():
+    system = HandlingReferences(HANDS, table_yaw_in_robot=np.pi, max_turn_rad=0.5)
+    straight = system.GetOutputPort("hand_poses").Eval(
+        _context(system, np.zeros(9), 0.0, 0.0, table_yaw=np.pi)).reshape(2, 7)
+    np.testing.assert_allclose(straight[:, :2], [X.translation()[:2] for X in HANDS])
+    turned = system.GetOutputPort("hand_poses").Eval(
+        _context(system, np.zeros(9), 0.0, 0.0, table_yaw=np.pi + 0.2)).reshape(2, 7)
+    middle = straight[:, :2].mean(axis=0)
+    assert turned[:, :2].mean(axis=0) == pytest.approx(middle)
+    arm = straight[0, :2] - middle
+    c, s = np.cos(0.2), np.sin(0.2)
+    assert turned[0, :2] - middle == pytest.approx([c * arm[0] - s * arm[1],
+                                                    s * arm[0] + c * arm[1]])
+    far = system.GetOutputPort("hand_poses").Eval(
+        _context(system, np.zeros(9), 0.0, 0.0, table_yaw=np.pi - 1.5)).reshape(2, 7)
+    c, s = np.cos(-0.5), np.sin(-0.5)  # clipped
+    assert far[0, :2] - middle == pytest.approx([c * arm[0] - s * arm[1],
+                                                 s * arm[0] + c * arm[1]])

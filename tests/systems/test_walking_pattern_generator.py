@@ -11,7 +11,7 @@ from drake_carry.walking.nmpc import NmpcResult
 from drake_carry.walking.planner import PlanView
 
 VECTOR_OUTPUTS = {"com_reference": 9, "left_foot_reference": 12, "right_foot_reference": 12,
-                  "contact_phase": 2, "zmp_reference": 2, "status": 2}
+                  "contact_phase": 2, "zmp_reference": 2, "status": 2, "walking": 1}
 
 
 def _diagram(config, reference, n_steps=6, com_measured=None, stop_at_path_end=False):
@@ -43,7 +43,7 @@ def test_ports_names_sizes_and_types():
     wpg = WalkingPatternGenerator(load_walking_config("fast"))
     inputs = {wpg.get_input_port(i).get_name(): wpg.get_input_port(i)
               for i in range(wpg.num_input_ports())}
-    assert set(inputs) == {"reference_path", "com_state_measured"}
+    assert set(inputs) == {"reference_path", "com_state_measured", "stop_walking"}
     assert inputs["reference_path"].get_data_type() == PortDataType.kAbstractValued
     assert inputs["com_state_measured"].get_data_type() == PortDataType.kVectorValued
     assert inputs["com_state_measured"].size() == 6
@@ -176,6 +176,37 @@ def test_stops_at_the_path_end_when_asked():
     assert list(wpg.GetOutputPort("contact_phase").Eval(context)) == [1.0, 1.0]
     com = wpg.GetOutputPort("com_reference").Eval(context)
     assert np.hypot(com[0] - 0.3, com[1]) < 0.05 and np.abs(com[3:]).max() < 0.05
+
+
+def test_it_stands_until_its_first_step_then_stops_when_asked():
+    config = load_walking_config("fast")
+    config.standing_s = 1.0
+    reference = ReferencePath.holding(np.zeros(3), 0.0, 10.0)
+    builder = DiagramBuilder()
+    wpg = builder.AddSystem(WalkingPatternGenerator(config))
+    source = builder.AddSystem(ConstantValueSource(AbstractValue.Make(reference)))
+    builder.Connect(source.get_output_port(), wpg.GetInputPort("reference_path"))
+    stop = builder.AddSystem(ConstantVectorSource([0.0]))
+    builder.Connect(stop.get_output_port(), wpg.GetInputPort("stop_walking"))
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    stop_context = stop.GetMyContextFromRoot(simulator.get_context())
+    contacts, zmp_y = [], []
+    for t in np.arange(0.05, 1.0, 0.05):  # standing: both feet down, ZMP between them
+        simulator.AdvanceTo(t)
+        context = wpg.GetMyContextFromRoot(simulator.get_context())
+        contacts.append(list(wpg.GetOutputPort("contact_phase").Eval(context)))
+        zmp_y.append(wpg.GetOutputPort("zmp_reference").Eval(context)[1])
+    assert contacts == [[1.0, 1.0]] * len(contacts) and np.abs(zmp_y).max() < 0.005
+    simulator.AdvanceTo(1.0 + config.initial_double_support_s + 0.1)  # the first step
+    context = wpg.GetMyContextFromRoot(simulator.get_context())
+    assert list(wpg.GetOutputPort("contact_phase").Eval(context)) != [1.0, 1.0]
+    assert wpg.GetOutputPort("walking").Eval(context)[0] == 1.0
+    stop.get_mutable_source_value(stop_context).set_value([1.0])
+    simulator.AdvanceTo(simulator.get_context().get_time() + 4 * config.step_duration_s)
+    context = wpg.GetMyContextFromRoot(simulator.get_context())
+    assert wpg.GetOutputPort("walking").Eval(context)[0] == 0.0
+    assert list(wpg.GetOutputPort("contact_phase").Eval(context)) == [1.0, 1.0]
 
 
 def test_evaluating_outputs_leaves_the_context_and_the_system_unchanged():

@@ -1,0 +1,34 @@
+"""`HandLoadModel`: the wrench the table's weight puts on TALOS's hands, from what the
+floor carries (the controller's feed-forward; the raw wrist forces, shaken by every
+step, made the walk unstable when fed back)."""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, Context, LeafSystem
+
+from drake_carry.geometry import GRAVITY
+
+
+class HandLoadModel(LeafSystem):
+    """Inputs `leg_forces` (4: N, the table's legs on the floor) and `grip` (1: 0..1).
+    Output `hand_wrench` (6 per hand: [torque, force] on each hand, world): TALOS's end
+    carries half of the weight the floor does not,
+
+        f_z = -grip * (m g - clip(sum legs, 0, m g)) / (2 n_hands)  on each hand,
+
+    for a table of `mass` (kg) held at both ends (its centre of mass between them)."""
+
+    def __init__(self, mass: float, n_hands: int = 2) -> None:
+        super().__init__()
+        self._weight, self._n = mass * GRAVITY, n_hands
+        self._legs = self.DeclareVectorInputPort("leg_forces", 4)
+        self._grip = self.DeclareVectorInputPort("grip", 1)
+        self.DeclareVectorOutputPort("hand_wrench", 6 * n_hands, self._calc)
+
+    def _calc(self, context: Context, output: BasicVector) -> None:
+        on_floor = float(np.clip(np.sum(self._legs.Eval(context)), 0.0, self._weight))
+        grip = float(np.clip(self._grip.Eval(context)[0], 0.0, 1.0))
+        wrench = np.zeros((self._n, 6))
+        wrench[:, 5] = -grip * (self._weight - on_floor) / (2 * self._n)
+        output.SetFromVector(wrench.ravel())

@@ -1,0 +1,30 @@
+import numpy as np
+import pytest
+
+from drake_carry.geometry import GRAVITY
+from drake_carry.systems.hand_load_model import HandLoadModel
+
+MASS = 20.7
+
+
+def _load(legs, grip):
+    model = HandLoadModel(MASS)
+    context = model.CreateDefaultContext()
+    model.GetInputPort("leg_forces").FixValue(context, np.asarray(legs, float))
+    model.GetInputPort("grip").FixValue(context, [grip])
+    return model.GetOutputPort("hand_wrench").Eval(context).reshape(2, 6)
+
+
+def test_a_lifted_table_puts_a_quarter_of_its_weight_on_each_hand():
+    wrench = _load([0, 0, 0, 0], 1.0)
+    assert wrench[:, 5] == pytest.approx([-MASS * GRAVITY / 4] * 2)
+    assert np.all(wrench[:, :5] == 0)
+
+
+def test_the_floor_and_an_open_grip_take_the_load_off():
+    standing = MASS * GRAVITY / 4
+    assert _load([standing] * 4, 1.0) == pytest.approx(np.zeros((2, 6)))
+    assert _load([2 * standing] * 4, 1.0) == pytest.approx(np.zeros((2, 6)))  # pressed down
+    half = _load([standing / 2] * 4, 0.5)
+    assert half[:, 5] == pytest.approx([-0.5 * MASS * GRAVITY / 8] * 2)
+    assert _load([0, 0, 0, 0], 0.0) == pytest.approx(np.zeros((2, 6)))
