@@ -234,7 +234,9 @@ def _reproducible(result: runner.RunResult) -> dict:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("build", [_walk, _follow, _carry], ids=["walk", "follow", "carry"])
+@pytest.mark.parametrize("build", [_walk, pytest.param(_follow, marks=pytest.mark.long),
+                                   pytest.param(_carry, marks=pytest.mark.long)],
+                         ids=["walk", "follow", "carry"])
 def test_scenario_run_twice_gives_the_same_logs(build):
     sim = build()
     # 3 s: long enough for the walk's second run to differ when the NMPC kept its warm

@@ -111,6 +111,7 @@ def _assert_the_task_done(report: dict) -> None:
 
 
 @pytest.mark.slow
+@pytest.mark.long
 @pytest.mark.parametrize("robot_side", [1, 2])  # TALOS walking backward, then forward
 def test_talos_handles_the_table_with_its_partner(study_data, robot_side):
     report = _carry(study_data, trajectory="d2_p7_jaune_1", robot_side=robot_side)
@@ -119,5 +120,6 @@ def test_talos_handles_the_table_with_its_partner(study_data, robot_side):
 
 
 @pytest.mark.slow
+@pytest.mark.long
 def test_a_turning_goal(study_data):
     _assert_the_task_done(_carry(study_data, goal=[3.0, 1.0, 1.57]))

@@ -51,6 +51,7 @@ def test_an_unknown_trajectory_is_bad_input(study_data):
 
 
 @pytest.mark.slow
+@pytest.mark.long
 def test_talos_follows_the_predicted_table_and_stays_up(study_data):
     scenario = FollowScenario(trajectory="d2_p7_jaune_1", robot_side=2, settle_s=2.0)
     sim, moved = build_follow_diagram(scenario, study_data)

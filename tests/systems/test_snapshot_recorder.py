@@ -22,6 +22,6 @@ def test_it_keeps_a_copy_of_its_input_every_period():
     simulator = Simulator(builder.Build())
     simulator.AdvanceTo(1.0)
     snapshots = recorder.snapshots(simulator.get_context())
-    assert [t for t, _ in snapshots] == [0.0, 0.25, 0.5, 0.75, 1.0]
+    assert [t for t, _ in snapshots] == [0.0, 0.25, 0.5, 0.75]  # the 1 s event is next
     assert all(value == [t] for t, value in snapshots)
     assert snapshots[0][1] is not snapshots[1][1]  # copies, not one shared object

@@ -31,7 +31,7 @@ def test_ports_match_the_walking_pattern_generator_contract(controller):
     nq, nv = controller.nq, controller.nv
     assert sizes == {"plant_state": nq + nv, "com_reference": 9, "left_foot_reference": 12,
                      "right_foot_reference": 12, "contact_phase": 2, "posture_reference": nq,
-                     "hand_wrench": 12, "hand_poses": 14}
+                     "hand_wrench": 12, "hand_poses": 14, "hand_velocities": 12}
     assert controller.GetOutputPort("actuation").size() == controller.nu == 32
     assert controller.GetOutputPort("status").size() == STATUS_SIZE
 
