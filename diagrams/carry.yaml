@@ -18,8 +18,10 @@ goal: []
 # simulated: the predictor reads the simulated table; replay: the replayed measured one.
 predict_from: simulated
 hold_forward_m: 0.26
-# TALOS's hands turn with the table (a partner turning it) by this much at most.
-hand_turn_max_rad: 0.5
+# TALOS's hands turn with the table (a partner turning it) by this much at most: 0, off
+# (at 0.5 rad TALOS fell in the set-down of d2_p7_jaune_1 and still turned the wrong way
+# on the turning goal).
+hand_turn_max_rad: 0.0
 # The human (`--partner leading|paper|FILE.yaml` replaces this section):
 # diagrams/partners/leading.yaml.
 partner:

@@ -90,7 +90,7 @@ class CarryScenario(ReplayedRole):
     yield_to_force: bool = True   # False: TALOS follows the table's motion only (paper)
     predict_from: str = "simulated"  # or "replay": the predictor reads the measured table
     hold_forward_m: float = 0.26  # TALOS's hands ahead of its feet, holding the table
-    hand_turn_max_rad: float = 0.5  # the hands turn with the table by this much at most
+    hand_turn_max_rad: float = 0.0  # the hands turn with the table by this much at most
 
     def validate(self) -> "CarryScenario":
         super().validate()

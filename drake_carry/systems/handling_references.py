@@ -77,7 +77,7 @@ class HandlingReferences(LeafSystem):
 
     def _calc_hands(self, context: Context, output: BasicVector) -> None:
         X_WF = self.walking_frame(context)
-        turn = self.hands_turn(context, X_WF)
+        turn = self.hands_turn(context, X_WF) if self._max_turn > 0 else RigidTransform()
         height = self._height.Eval(context)[0]
         poses = []
         for X_FH in self._hands:
