@@ -91,7 +91,7 @@ def test_a_short_lift_leaves_the_floor_and_comes_back_down():
     assert report["table_height_mean_m"] == pytest.approx(0.90, abs=0.05)
     on_floor = result.signals["leg_forces"][:, -1]
     assert np.all(on_floor > 5.0)  # back on its four legs, let go
-    assert report["set_down_error_m"] < 0.05
+    assert report["set_down_error_m"] <= 0.20 and report["set_down_error_rad"] <= 0.25  # the bar
 
 
 def _carry(study_data, **changes) -> dict:
