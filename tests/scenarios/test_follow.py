@@ -73,6 +73,7 @@ def test_follow_cli_rejects_n0_not_below_noc(capsys):
 
 
 @pytest.mark.slow
+@pytest.mark.long
 def test_follow_cli_writes_its_csv_and_plot(study_data, tmp_path):
     from drake_carry.cli import main
     from drake_carry.commands.follow import CSV_COLUMNS

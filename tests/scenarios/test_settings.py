@@ -78,6 +78,7 @@ def test_a_missing_scenario_file_is_bad_input(tmp_path, capsys):
 
 
 @pytest.mark.slow
+@pytest.mark.long
 def test_the_walk_yaml_sets_the_walk_of_the_command_and_of_the_report(monkeypatch, capsys,
                                                                        tmp_path, study_data):
     edit_shipped_yaml(monkeypatch, "walk", "distance_m: 2.0", "distance_m: 0.6")
