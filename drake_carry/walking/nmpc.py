@@ -205,6 +205,9 @@ class WalkingNmpc:
         last = i0 - 1 if self.gait.exists(i0 - 1) else self.gait.n_steps - 1
         previous_yaw = steps[last].yaw
         target = reference.poses([self.gait.touchdown(i0 + j) for j in range(nf)])[:, 2]
+        # The reference's headings on the feet's 2 pi branch: a path whose theta is pi + a
+        # off by 2 pi (a wrapped measurement) asks for the same turn, not a full turn back.
+        target = target + 2 * math.pi * round((previous_yaw - target[0]) / (2 * math.pi))
         anchor = np.zeros(nf)
         anchor[0] = previous_yaw
         q = 2 * (c.w_yaw * np.eye(nf) + c.w_yaw_smooth * self.yaw_diff.T @ self.yaw_diff)

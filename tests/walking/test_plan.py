@@ -85,3 +85,23 @@ def test_a_failed_qp_keeps_the_previous_plan():
         sample = planner.sample(k * config.period_s + 0.05)
         assert np.all(np.isfinite(sample.com)) and np.all(np.isfinite(sample.zmp))
     assert planner.state.failures == 40
+
+
+def test_a_heading_given_2_pi_off_asks_for_the_same_turn():
+    # A table at heading pi measured as -pi: the robot's path then comes 2 pi below the
+    # feet's branch, and must not send the feet round a full turn the other way.
+    config = load_walking_config("carry")
+    turn = standard_path("turn", 0.3, config.initial_double_support_s)
+    times = np.linspace(turn.start_time, turn.end_time, 200)
+    poses = turn.poses(times)
+    same, shifted = (ReferencePath.from_samples(times, poses - [0, 0, k * 2 * np.pi])
+                     for k in (0, 1))
+    yaws = []
+    for reference in (same, shifted):
+        planner = WalkingPlanner(config)
+        planner.update(0.0, same)  # the feet start on the path's own branch
+        for t in np.arange(1, 30) * config.period_s:  # later updates read `reference`
+            assert planner.update(float(t), reference)
+        yaws.append([step.yaw for step in planner.footsteps()])
+    assert max(yaws[0]) > 0.5  # it turns left
+    assert yaws[1] == pytest.approx(yaws[0], abs=1e-9)
