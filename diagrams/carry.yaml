@@ -32,6 +32,16 @@ partner:
   height_stiffness_n_per_m: 1000.0
   height_damping_n_s_per_m: 100.0
   load_share: 0.5
+# How TALOS yields to the wrench it feels through the table (partner/admittance.py): the
+# force a lead velocity, the torque about the human's grip a lead turn rate.
+admittance:
+  damping_n_s_per_m: 80.0
+  dead_band_n: 5.0
+  max_speed_mps: 0.4
+  time_constant_s: 0.3
+  period_s: 0.01
+  turn_radius_m: 0.25
+  max_turn_rate_rad_s: 0.3
 handling:
   reach_s: 1.5
   grasp_tolerance_m: 0.01

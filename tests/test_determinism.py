@@ -144,6 +144,10 @@ def test_force_admittance_simulated_twice_gives_the_same_lead():
     wrench = builder.AddSystem(ConstantVectorSource(  # 12 N forward on the hands, 3 N left
         np.array([0, 0, 0, 6, 1.5, -50, 0, 0, 0, 6, 1.5, -50], dtype=float)))
     builder.Connect(wrench.get_output_port(), admittance.GetInputPort("hand_wrench"))
+    for name, value in (("hand_positions", [-0.6, 0.3, 0.9, -0.6, -0.3, 0.9]),
+                        ("table_pose", [0.0, 0.0, 0.0])):
+        source = builder.AddSystem(ConstantVectorSource(np.array(value)))
+        builder.Connect(source.get_output_port(), admittance.GetInputPort(name))
     log = _logged(builder, admittance.GetOutputPort("lead_velocity"), gains.period_s)
     diagram = builder.Build()
     runs = []

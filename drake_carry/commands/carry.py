@@ -34,7 +34,8 @@ LOG_COLUMNS = ("t", "phase", "table_x", "table_y", "table_theta", "table_z", "ta
                "target_y", "target_theta",
                *(f"{who}_{hand}_f{axis}" for who in ("human", "robot")
                  for hand in ("left", "right") for axis in "xyz"),
-               *(f"leg{k}_fz" for k in range(4)), "pelvis_z", "lead_vx", "lead_vy")
+               *(f"leg{k}_fz" for k in range(4)), "pelvis_z", "lead_vx", "lead_vy",
+               "lead_wz")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -87,7 +88,7 @@ def _scenario(args: argparse.Namespace) -> CarryScenario:
 def _write_log(path: str, result: runner.RunResult) -> None:
     r, n = result.signals, len(result.t)
     robot = -r["hand_wrench"].reshape(2, 6, n)[:, 3:].reshape(6, n)  # TALOS's, on the table
-    lead = r.get("lead_velocity", np.zeros((2, n)))
+    lead = r.get("lead_velocity", np.zeros((3, n)))
     write_csv(path, LOG_COLUMNS, np.column_stack([
         result.t, r["phase"][0], r["table_pose"].T, r["table_state"][6], r["table_target"].T,
         r["human_forces"].T, robot.T, r["leg_forces"].T, result.pelvis_z, lead.T]))

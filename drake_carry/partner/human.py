@@ -56,24 +56,28 @@ def grip_goal(target: np.ndarray, p_TG: np.ndarray) -> np.ndarray:
                      y + s * p_TG[0] + c * p_TG[1]])
 
 
-def hand_force(position: np.ndarray, velocity: np.ndarray, goal_xy: np.ndarray,
-               height: float, weight_share_n: float, gains: PartnerGains) -> np.ndarray:
-    """The force (N, world, 3) one hand applies at its hold, from the hold's `position`
-    (m) and `velocity` (m/s), world 3-vectors, toward `goal_xy` (m) and `height` (m):
+def hand_forces(positions: np.ndarray, velocities: np.ndarray, goals_xy: np.ndarray,
+                height: float, weight_share_n: float, gains: PartnerGains) -> np.ndarray:
+    """The forces (N, world, (hands, 3)) the hands apply at their holds, from the holds'
+    `positions` (m) and `velocities` (m/s), (hands, 3) world, toward `goals_xy` (hands,
+    2, m) and `height` (m):
 
-        f_xy = K (goal_xy - p_xy) - mu v_xy, scaled down to `max_force_n` if longer,
-        f_z  = weight_share_n + K_z (height - p_z) - mu_z v_z.
+        f_xy,k = s (K (goal_k - p_xy,k) - mu v_xy,k),  s = min(1, max_force / max_k |.|),
+        f_z,k  = weight_share_n + K_z (height - p_z,k) - mu_z v_z,k.
 
-    With `weight_share_n` = 0 and no limit this is the paper's Eq. 6."""
+    One scale s for all hands: at the limit they keep the proportions of the pull and of
+    the couple that turns the table (a limit per hand would bend the couple toward the
+    pull). With `weight_share_n` = 0 and no limit this is the paper's Eq. 6 per hand."""
     g = gains
-    horizontal = (g.stiffness_n_per_m * (np.asarray(goal_xy) - position[:2])
-                  - g.damping_n_s_per_m * velocity[:2])
-    norm = np.linalg.norm(horizontal)
-    if norm > g.max_force_n:
-        horizontal *= g.max_force_n / norm
-    vertical = (weight_share_n + g.height_stiffness_n_per_m * (height - position[2])
-                - g.height_damping_n_s_per_m * velocity[2])
-    return np.array([*horizontal, vertical])
+    positions, velocities = np.atleast_2d(positions), np.atleast_2d(velocities)
+    horizontal = (g.stiffness_n_per_m * (np.atleast_2d(goals_xy) - positions[:, :2])
+                  - g.damping_n_s_per_m * velocities[:, :2])
+    largest = float(np.max(np.linalg.norm(horizontal, axis=1)))
+    if largest > g.max_force_n:
+        horizontal *= g.max_force_n / largest
+    vertical = (weight_share_n + g.height_stiffness_n_per_m * (height - positions[:, 2])
+                - g.height_damping_n_s_per_m * velocities[:, 2])
+    return np.column_stack([horizontal, vertical])
 
 
 def hand_goals(table_target: np.ndarray, subject_target: np.ndarray, holds: np.ndarray,

@@ -269,9 +269,13 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
         builder.Connect(supervisor.GetOutputPort("hold_path"), adapter.GetInputPort("hold"))
         logs = {}
         if scenario.yield_to_force:
-            admittance = builder.AddSystem(ForceAdmittance(len(attachments), scenario.admittance))
+            admittance = builder.AddSystem(ForceAdmittance(  # turning about the human's grip
+                len(attachments), scenario.admittance, tuple(place.human_holds[:, :2].mean(0))))
             builder.Connect(grasps.GetOutputPort("hand_wrench"),
                             admittance.GetInputPort("hand_wrench"))
+            builder.Connect(grasps.GetOutputPort("hold_positions"),
+                            admittance.GetInputPort("hand_positions"))
+            builder.Connect(sensor.get_output_port(0), admittance.GetInputPort("table_pose"))
             builder.Connect(admittance.GetOutputPort("lead_velocity"),
                             adapter.GetInputPort("lead_velocity"))
             logs["lead_velocity"] = log_port(builder, admittance.GetOutputPort("lead_velocity"))

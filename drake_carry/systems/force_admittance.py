@@ -1,36 +1,63 @@
-"""`ForceAdmittance`: TALOS yields to the force its partner puts through the table.
+"""`ForceAdmittance`: TALOS yields to the wrench its partner puts through the table.
 
-The horizontal force the table exerts on TALOS's hands (summed over both) becomes a
-lead velocity: `F / damping` beyond a dead band, saturated, and smoothed by a first-order
-lag. Added to the predicted path (`RobotPathAdapter`'s `lead_velocity` input), it makes
-the robot walk where it is pulled instead of resisting until the table's motion shows in
-the prediction: the pull is felt at once, the motion only through the predictor's window.
+The wrench the table exerts on TALOS's hands, summed about the partner's grip (the
+pivot), becomes the table's lead twist (`partner.admittance.lead_twist_target`): the
+horizontal force the pivot's velocity, the vertical torque a turn rate about it, each
+beyond a dead band and saturated. The wrench is smoothed first (a first-order lag):
+it swings with every step by more than its mean (+-20 N m about a 10 N m turn), and a
+dead band and a limit applied before the smoothing would all but cancel that mean.
+Added to the predicted table path (`RobotPathAdapter`'s `lead_velocity` input), it
+makes the robot walk and turn where it is led instead of resisting until the table's
+motion shows in the prediction: the pull is felt at once, the motion only through the
+predictor's window. A partner turning the table twists its
+end; the torque is what tells TALOS to step the other way.
 """
 
 from __future__ import annotations
 
 import numpy as np
-from pydrake.systems.framework import Context, DiscreteValues, LeafSystem
+from pydrake.systems.framework import BasicVector, Context, DiscreteValues, LeafSystem
 
-from drake_carry.partner.admittance import AdmittanceGains, lead_velocity_target
+from drake_carry.partner.admittance import AdmittanceGains, lead_twist_target, wrench_about
+from drake_carry.partner.human import grip_goal
 
 
 class ForceAdmittance(LeafSystem):
-    """Input `hand_wrench` (6 per hand: [torque, force], world, force on the hands);
-    output `lead_velocity` (2: m/s, world x y), updated every `period_s`."""
+    """Inputs `hand_wrench` (6 per hand: [torque, force], world, the force on the hands),
+    `hand_positions` (3 per hand: m, world, where those wrenches act) and `table_pose`
+    (3: x, y, theta); output `lead_velocity` (3: the table's vx, vy in m/s and omega in
+    rad/s, world) from the smoothed wrench, updated every `period_s`. `pivot` (m): the
+    table-frame (x, y) point the table turns about, e.g. the middle of the partner's
+    hands."""
 
-    def __init__(self, n_hands: int = 2, gains: AdmittanceGains = AdmittanceGains()) -> None:
+    def __init__(self, n_hands: int = 2, gains: AdmittanceGains = AdmittanceGains(),
+                 pivot: tuple[float, float] = (0.0, 0.0)) -> None:
         super().__init__()
+        self._pivot = np.asarray(pivot, dtype=float)
         self.gains = gains.validate()
         self._n_hands = n_hands
         self._blend = min(1.0, gains.period_s / gains.time_constant_s)  # per update
         self._wrench = self.DeclareVectorInputPort("hand_wrench", 6 * n_hands)
-        self._state = self.DeclareDiscreteState(2)
+        self._positions = self.DeclareVectorInputPort("hand_positions", 3 * n_hands)
+        self._table = self.DeclareVectorInputPort("table_pose", 3)
+        # The smoothed force (2, N) and torque (N m), and the pivot (2, m, world) from the
+        # table's centre at the last update.
+        self._state = self.DeclareDiscreteState(5)
         self.DeclarePeriodicDiscreteUpdateEvent(gains.period_s, 0.0, self._update)
-        self.DeclareStateOutputPort("lead_velocity", self._state)
+        self.DeclareVectorOutputPort("lead_velocity", 3, self._calc_lead,
+                                     {self.xd_ticket()})
 
     def _update(self, context: Context, state: DiscreteValues) -> None:
-        wrench = np.reshape(self._wrench.Eval(context), (self._n_hands, 6))
-        target = lead_velocity_target(wrench[:, 3:5].sum(axis=0), self.gains)
-        lead = context.get_discrete_state(self._state).get_value()
-        state.get_mutable_vector(self._state).SetFromVector(lead + self._blend * (target - lead))
+        table = self._table.Eval(context)
+        pivot_W = grip_goal(table, self._pivot)
+        force, torque = wrench_about(
+            pivot_W, np.reshape(self._positions.Eval(context), (self._n_hands, 3)),
+            np.reshape(self._wrench.Eval(context), (self._n_hands, 6)))
+        smoothed = context.get_discrete_state(self._state).get_value()[:3]
+        smoothed = smoothed + self._blend * (np.append(force, torque) - smoothed)
+        state.get_mutable_vector(self._state).SetFromVector(
+            np.concatenate([smoothed, pivot_W - table[:2]]))
+
+    def _calc_lead(self, context: Context, output: BasicVector) -> None:
+        x = context.get_discrete_state(self._state).get_value()
+        output.SetFromVector(lead_twist_target(x[:2], x[2], x[3:], self.gains))

@@ -76,12 +76,12 @@ class GraspSprings(LeafSystem):
         output.SetFromVector(np.ravel(self._grasps.Eval(context)[:, columns]))
 
     def _calc_applied(self, context: Context, output: AbstractValue) -> None:
-        grasps = self._grasps.Eval(context)
-        X_TW = self._poses.Eval(context)[self._table].inverse()
+        grasps, poses = self._grasps.Eval(context), self._poses.Eval(context)
+        X_TW = poses[self._table].inverse()
         applied = []
         for hand, row in zip(self._hands, grasps):
             p_A = row[6:9]
-            X_BW = self._poses.Eval(context)[hand.hand].inverse()
+            X_BW = poses[hand.hand].inverse()
             for body, sign, X_W in ((hand.hand, 1.0, X_BW), (self._table, -1.0, X_TW)):
                 force = ExternallyAppliedSpatialForce()
                 force.body_index = body

@@ -9,7 +9,7 @@ from pydrake.multibody.plant import ExternallyAppliedSpatialForce, MultibodyPlan
 from pydrake.systems.framework import BasicVector, Context, LeafSystem, ValueProducer
 
 from drake_carry.geometry import GRAVITY, point_motion
-from drake_carry.partner.human import PartnerGains, hand_force, hand_goals
+from drake_carry.partner.human import PartnerGains, hand_forces, hand_goals
 
 
 class HumanPartner(LeafSystem):
@@ -19,7 +19,7 @@ class HumanPartner(LeafSystem):
     Outputs `applied_force` (for the plant's applied spatial force input: one force at
     each hold `holds[k]` on the table body), `hand_forces` (3 per hand, N, world) and
     `hand_positions` (3 per hand, m, world). Each hand's force is
-    `grip * partner.human.hand_force`, carrying `load_share` of the weight of `mass`
+    `grip * partner.human.hand_forces`, carrying `load_share` of the weight of `mass`
     (kg) split evenly over the hands."""
 
     def __init__(self, plant: MultibodyPlant, table_body: str, holds: np.ndarray,
@@ -58,13 +58,11 @@ class HumanPartner(LeafSystem):
                            self._holds, self.gains)
         height = self._height.Eval(context)[0]
         grip = float(np.clip(self._grip.Eval(context)[0], 0.0, 1.0))
-        rows = []
-        for hold, goal in zip(self._holds, goals):
-            position, velocity = point_motion(X_WT, V_WT, hold)
-            force = grip * hand_force(position, velocity, goal, height, self._weight_share,
-                                      self.gains)
-            rows.append([*force, *position])
-        value.set_value(np.array(rows))
+        motion = [point_motion(X_WT, V_WT, hold) for hold in self._holds]
+        positions, velocities = (np.array([m[k] for m in motion]) for k in (0, 1))
+        forces = grip * hand_forces(positions, velocities, goals, height, self._weight_share,
+                                    self.gains)
+        value.set_value(np.hstack([forces, positions]))
 
     def _output(self, context: Context, output: BasicVector, columns: slice) -> None:
         output.SetFromVector(np.ravel(self._hands.Eval(context)[:, columns]))

@@ -14,8 +14,9 @@ from pydrake.systems.framework import LeafSystem
 
 from drake_carry.walking.reference_paths import (
     ReferencePath,
-    offset_path,
+    offset_poses,
     retime_at_speed,
+    sampled_path,
     turned_toward_travel,
 )
 
@@ -24,18 +25,19 @@ _STILL_MPS = 1e-3
 
 class RobotPathAdapter(LeafSystem):
     """Input `table_path` (a ReferencePath of table poses over time), optional
-    `table_speed` (1: m/s) and optional `lead_velocity` (2: m/s, world); output
-    `reference_path` (the robot's ReferencePath).
+    `table_speed` (1: m/s) and optional `lead_velocity` (3: the table's vx, vy in m/s
+    and omega in rad/s, world); output `reference_path` (the robot's ReferencePath).
 
     `offset` = (forward, left, yaw) of the robot's reference frame in the table frame,
     e.g. (-0.9, 0, 0) behind a table whose frame faces the walking direction. With
     `table_speed` connected, the moved path from now on is re-timed to that speed
     (below 1 mm/s the robot holds its current pose); unconnected, it keeps the table
-    path's timing. With `lead_velocity` connected, the path's positions from now on
-    move ahead by that velocity times the time from now (e.g. `ForceAdmittance`).
-    With `hold` (1) connected and above 0.5, the robot no longer follows the path: it
-    holds its current pose on it, moved by the lead velocity only (e.g. while a
-    supervisor lets the partner settle the table).
+    path's timing. With `lead_velocity` connected, the table path's poses from now on
+    move ahead by that twist times the time from now, before the offset (e.g.
+    `ForceAdmittance`): a lead turn rate turns the robot about the table's centre. With
+    `hold` (1) connected and above 0.5, the robot no longer follows the path: it holds
+    its current pose on it, moved by the lead twist only (e.g. while a supervisor lets
+    the partner settle the table).
     """
 
     def __init__(self, offset: tuple[float, float, float], turn_radius_m: float = 0.5,
@@ -51,7 +53,7 @@ class RobotPathAdapter(LeafSystem):
         model = ReferencePath.holding(np.zeros(3))
         self._table_path = self.DeclareAbstractInputPort("table_path", AbstractValue.Make(model))
         self._speed = self.DeclareVectorInputPort("table_speed", 1)
-        self._lead = self.DeclareVectorInputPort("lead_velocity", 2)
+        self._lead = self.DeclareVectorInputPort("lead_velocity", 3)
         self._hold = self.DeclareVectorInputPort("hold", 1)
         self.DeclareAbstractOutputPort("reference_path", lambda: AbstractValue.Make(model),
                                        self._calc_reference)
@@ -59,14 +61,15 @@ class RobotPathAdapter(LeafSystem):
     def robot_path(self, table_path: ReferencePath, t: float, speed: float | None,
                    lead: np.ndarray | None = None, hold: bool = False) -> ReferencePath:
         """The robot's reference from time t (see the class docstring)."""
-        times, poses = offset_path(table_path, self._offset, t_from=t)
-        poses = turned_toward_travel(times, poses, self._turn_to_travel)
+        times, table = sampled_path(table_path, t_from=t)
         if hold:
-            moved = poses[0] + (0.0 if lead is None else np.append(lead, 0.0))
-            return ReferencePath.from_samples([t, t + 1.0], np.vstack([poses[0], moved]))
+            times, table = np.array([t, t + 1.0]), table[[0, 0]]
         if lead is not None:
-            poses = poses.copy()
-            poses[:, :2] += np.outer(times - t, lead)
+            table = table + np.outer(times - t, lead)
+        poses = turned_toward_travel(times, offset_poses(table, self._offset),
+                                     self._turn_to_travel)
+        if hold:
+            return ReferencePath.from_samples(times, poses)
         if (speed is None and len(times) < 2) or (speed is not None and speed < _STILL_MPS):
             return ReferencePath.holding(poses[0], t)
         if speed is None:

@@ -104,13 +104,13 @@ def relative_pose(pose, frame_pose) -> np.ndarray:
     return np.array([c * dx + s * dy, -s * dx + c * dy, pose[2] - theta])
 
 
-def offset_path(path: ReferencePath, offset, t_from: float | None = None,
-                step_s: float = 0.05) -> tuple[np.ndarray, np.ndarray]:
-    """(times, poses (n, 3)) of `path` from `t_from` to its end, each pose moved by
-    `offset` = (forward, left, yaw) expressed in the path's own frame."""
+def sampled_path(path: ReferencePath, t_from: float | None = None,
+                 step_s: float = 0.05) -> tuple[np.ndarray, np.ndarray]:
+    """(times, poses (n, 3)) of `path` every `step_s` from `t_from` (clipped to its time
+    span) to its end."""
     t0 = path.start_time if t_from is None else min(max(t_from, path.start_time), path.end_time)
     times = np.append(np.arange(t0, path.end_time, step_s), path.end_time)
-    return times, offset_poses(np.array([path.pose(t) for t in times]), offset)
+    return times, path.poses(times)
 
 
 def offset_poses(poses: np.ndarray, offset) -> np.ndarray:

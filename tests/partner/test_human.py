@@ -1,11 +1,16 @@
 import numpy as np
 import pytest
 
-from drake_carry.partner.human import PartnerGains, grip_goal, hand_force, hand_goals
+from drake_carry.partner.human import PartnerGains, grip_goal, hand_forces, hand_goals
 from drake_carry.scenarios.settings import DIAGRAMS_PACKAGE
 from drake_carry.yaml_files import load_typed, resource_text
 
 GAINS = PartnerGains()
+
+
+def hand_force(position, velocity, goal, height, share, gains):
+    """One hand alone."""
+    return hand_forces(position, velocity, goal, height, share, gains)[0]
 HEIGHT = 0.9
 ZERO = np.zeros(3)
 HOLDS = np.array([[-0.56, 0.38, -0.06], [-0.56, -0.38, -0.06]])
@@ -56,6 +61,19 @@ def test_the_horizontal_pull_saturates_along_the_error():
     assert np.linalg.norm(far[:2]) == pytest.approx(GAINS.max_force_n)
     assert far[:2] / GAINS.max_force_n == pytest.approx([0.6, 0.8])
     assert far[2] == pytest.approx(0.0)  # the limit is horizontal only
+
+
+def test_hands_at_the_limit_keep_the_couple_that_turns_the_table():
+    # both hands 1 m behind their goals, the left one also 1 m to the right of its own:
+    # the left hand pulls sqrt(2) times as hard, and its share of the turn is kept
+    positions = np.array([[-1.0, 1.0, HEIGHT], [-1.0, -0.3, HEIGHT]])
+    goals = np.array([[0.0, 0.0], [0.0, -0.3]])
+    free = hand_forces(positions, np.zeros((2, 3)), goals, HEIGHT, 0.0,
+                       PartnerGains(max_force_n=np.inf))
+    limited = hand_forces(positions, np.zeros((2, 3)), goals, HEIGHT, 0.0, GAINS)
+    assert np.linalg.norm(limited[0, :2]) == pytest.approx(GAINS.max_force_n)
+    np.testing.assert_allclose(limited[:, :2], free[:, :2] * GAINS.max_force_n
+                               / np.linalg.norm(free[0, :2]), rtol=1e-12)
 
 
 def test_the_vertical_force_is_the_weight_share_plus_a_height_spring_damper():

@@ -5,6 +5,7 @@ import pytest
 
 from drake_carry.errors import BadInput
 from drake_carry.handling.phases import HandlingSchedule
+from drake_carry.partner.admittance import AdmittanceGains
 from drake_carry.partner.human import PartnerGains
 from drake_carry.robot.table import GRASP_HEIGHT_ON_FLOOR_M, TABLE_HEIGHT_M, grasp_spots
 from drake_carry.scenarios import runner
@@ -60,6 +61,7 @@ def test_a_generated_carriage_ends_at_its_goal():
     ({"partner": PartnerGains(load_share=1.5)}, "partner.load_share"),
     ({"partner": PartnerGains(max_force_n=-1.0)}, "partner.max_force_n"),
     ({"handling": HandlingSchedule(lift_s=0.0)}, "handling.lift_s"),
+    ({"admittance": AdmittanceGains(turn_radius_m=0.0)}, "admittance turn_radius_m"),
     ({"predict_from": "nowhere"}, "predict_from"), ({"goal": [1.0, 2.0]}, "goal"),
     ({"goal": [1.0, float("nan"), 0.0]}, "goal"), ({"hold_forward_m": 0.9}, "hold_forward")])
 def test_bad_carry_scenarios_are_rejected_by_name(changes, named):

@@ -45,12 +45,16 @@ def test_a_users_file_overrides_the_defaults_and_a_flag_overrides_the_file(tmp_p
 
 def test_a_nested_key_of_a_users_file_keeps_its_siblings(tmp_path):
     user = tmp_path / "carry.yaml"
-    user.write_text("partner:\n  max_force_n: 25.0\n")
+    user.write_text("partner:\n  max_force_n: 25.0\nadmittance:\n  turn_radius_m: 0.4\n"
+                    "handling:\n  lift_s: 2.0\n")
     from drake_carry.scenarios.carry import CarryScenario
     shipped = load_scenario(CarryScenario, "carry")
     mine = load_scenario(CarryScenario, "carry", user)
     assert mine.partner.max_force_n == 25.0 != shipped.partner.max_force_n
     assert mine.partner.stiffness_n_per_m == shipped.partner.stiffness_n_per_m
+    assert mine.admittance.turn_radius_m == 0.4 != shipped.admittance.turn_radius_m
+    assert mine.admittance.damping_n_s_per_m == shipped.admittance.damping_n_s_per_m
+    assert mine.handling.lift_s == 2.0 != shipped.handling.lift_s
     assert mine.trajectory == shipped.trajectory
 
 

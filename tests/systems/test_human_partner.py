@@ -6,7 +6,7 @@ from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 from pydrake.systems.framework import DiagramBuilder
 
 from drake_carry.geometry import GRAVITY, point_motion
-from drake_carry.partner.human import PartnerGains, hand_force, hand_goals
+from drake_carry.partner.human import PartnerGains, hand_forces, hand_goals
 from drake_carry.robot.table import TABLE_MASS_KG, add_table, grasp_spots
 from drake_carry.systems.human_partner import HumanPartner
 
@@ -62,11 +62,13 @@ def test_each_hand_applies_the_force_law_at_its_hold(setup, seed, grip):
     positions = partner.GetOutputPort("hand_positions").Eval(context).reshape(2, 3)
     applied = partner.GetOutputPort("applied_force").Eval(context)
     share = 0.5 * TABLE_MASS_KG * GRAVITY / 2
+    motion = [point_motion(X_WT, V_WT, hold) for hold in HOLDS]
+    expected = grip * hand_forces(np.array([m[0] for m in motion]),
+                                  np.array([m[1] for m in motion]), goals, HEIGHT, share,
+                                  partner.gains)
+    np.testing.assert_allclose(forces, expected, rtol=1e-12)
     for k, hold in enumerate(HOLDS):
-        position, velocity = point_motion(X_WT, V_WT, hold)
-        expected = grip * hand_force(position, velocity, goals[k], HEIGHT, share, partner.gains)
-        np.testing.assert_allclose(forces[k], expected, rtol=1e-12)
-        np.testing.assert_allclose(positions[k], position, rtol=1e-12)
+        np.testing.assert_allclose(positions[k], motion[k][0], rtol=1e-12)
         assert applied[k].body_index == body
         np.testing.assert_array_equal(applied[k].p_BoBq_B, hold)
         np.testing.assert_array_equal(applied[k].F_Bq_W.translational(), forces[k])

@@ -59,7 +59,23 @@ def test_a_lead_velocity_moves_the_path_ahead_by_the_time_from_now():
     adapter.GetInputPort("table_path").FixValue(context, table)
     plain = adapter.GetOutputPort("reference_path").Eval(context)
     assert plain.pose(3.0) == pytest.approx([0.6, 0, 0], abs=1e-9)
-    adapter.GetInputPort("lead_velocity").FixValue(context, [0.1, -0.2])
+    adapter.GetInputPort("lead_velocity").FixValue(context, [0.1, -0.2, 0.0])
     led = adapter.GetOutputPort("reference_path").Eval(context)
     assert led.pose(1.0) == pytest.approx(plain.pose(1.0), abs=1e-9)  # now: unchanged
     assert led.pose(3.0) == pytest.approx([0.6 + 0.2, -0.4, 0], abs=1e-9)  # 2 s ahead
+
+
+def test_a_lead_turn_rate_turns_the_robot_about_the_table_centre():
+    table = ReferencePath.holding([2.0, 0.0, 0.0], 0.0, 4.0)
+    adapter = RobotPathAdapter(offset=(-0.9, 0.0, 0.0))
+    context = adapter.CreateDefaultContext()
+    context.SetTime(1.0)
+    adapter.GetInputPort("table_path").FixValue(context, table)
+    adapter.GetInputPort("lead_velocity").FixValue(context, [0.0, 0.0, math.pi / 4])
+    led = adapter.GetOutputPort("reference_path").Eval(context)
+    # 2 s later the table has turned a quarter left: TALOS, 0.9 m behind it, is to its right
+    assert led.pose(3.0) == pytest.approx([2.0, -0.9, math.pi / 2], abs=1e-9)
+    adapter.GetInputPort("hold").FixValue(context, [1.0])
+    held = adapter.GetOutputPort("reference_path").Eval(context)
+    assert held.pose(1.0) == pytest.approx([1.1, 0.0, 0.0], abs=1e-9)
+    assert held.pose(2.0)[2] == pytest.approx(math.pi / 4, abs=1e-9)
