@@ -42,6 +42,7 @@ admittance:
   period_s: 0.01
   turn_radius_m: 0.25
   max_turn_rate_rad_s: 0.3
+  turn_window_s: 1.0
 handling:
   reach_s: 1.5
   grasp_tolerance_m: 0.01

@@ -32,10 +32,13 @@ class AdmittanceGains:
     period_s: float = 0.01
     turn_radius_m: float = 0.25
     max_turn_rate_rad_s: float = 0.3
+    # The torque is averaged over this window: one gait cycle (two of the carry's 0.5 s
+    # steps), over which the table's sway at every step cancels.
+    turn_window_s: float = 1.0
 
     def validate(self) -> "AdmittanceGains":
         for name in ("damping_n_s_per_m", "max_speed_mps", "time_constant_s", "period_s",
-                     "turn_radius_m"):
+                     "turn_radius_m", "turn_window_s"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"admittance {name} must be positive, got "
                                  f"{getattr(self, name)}")

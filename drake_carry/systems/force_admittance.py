@@ -3,9 +3,12 @@
 The wrench the table exerts on TALOS's hands, summed about the partner's grip (the
 pivot), becomes the table's lead twist (`partner.admittance.lead_twist_target`): the
 horizontal force the pivot's velocity, the vertical torque a turn rate about it, each
-beyond a dead band and saturated. The wrench is smoothed first (a first-order lag):
-it swings with every step by more than its mean (+-20 N m about a 10 N m turn), and a
-dead band and a limit applied before the smoothing would all but cancel that mean.
+beyond a dead band and saturated. The wrench is smoothed first: it swings with every
+step by more than its mean (+-20 N m about a 10 N m turn), and a dead band and a limit
+applied before the smoothing would all but cancel that mean. The force by a first-order
+lag; the torque by its mean over a gait cycle (`turn_window_s`): about the partner's
+grip, 1.1 m away, the table's sideways sway at TALOS's hands is a torque of +-40 N m,
+which a lag would pass on as a turn to the left and to the right at every step.
 Added to the predicted table path (`RobotPathAdapter`'s `lead_velocity` input), it
 makes the robot walk and turn where it is led instead of resisting until the table's
 motion shows in the prediction: the pull is felt at once, the motion only through the
@@ -37,12 +40,13 @@ class ForceAdmittance(LeafSystem):
         self.gains = gains.validate()
         self._n_hands = n_hands
         self._blend = min(1.0, gains.period_s / gains.time_constant_s)  # per update
+        self._window = max(1, round(gains.turn_window_s / gains.period_s))  # torque samples
         self._wrench = self.DeclareVectorInputPort("hand_wrench", 6 * n_hands)
         self._positions = self.DeclareVectorInputPort("hand_positions", 3 * n_hands)
         self._table = self.DeclareVectorInputPort("table_pose", 3)
-        # The smoothed force (2, N) and torque (N m), and the pivot (2, m, world) from the
-        # table's centre at the last update.
-        self._state = self.DeclareDiscreteState(5)
+        # The smoothed force (2, N), the pivot (2, m, world) from the table's centre at the
+        # last update, and the torques (N m) of the last window, a ring buffer.
+        self._state = self.DeclareDiscreteState(4 + self._window)
         self.DeclarePeriodicDiscreteUpdateEvent(gains.period_s, 0.0, self._update)
         self.DeclareVectorOutputPort("lead_velocity", 3, self._calc_lead,
                                      {self.xd_ticket()})
@@ -53,11 +57,13 @@ class ForceAdmittance(LeafSystem):
         force, torque = wrench_about(
             pivot_W, np.reshape(self._positions.Eval(context), (self._n_hands, 3)),
             np.reshape(self._wrench.Eval(context), (self._n_hands, 6)))
-        smoothed = context.get_discrete_state(self._state).get_value()[:3]
-        smoothed = smoothed + self._blend * (np.append(force, torque) - smoothed)
-        state.get_mutable_vector(self._state).SetFromVector(
-            np.concatenate([smoothed, pivot_W - table[:2]]))
+        x = context.get_discrete_state(self._state).get_value().copy()
+        x[:2] += self._blend * (force - x[:2])
+        x[2:4] = pivot_W - table[:2]
+        x[4 + round(context.get_time() / self.gains.period_s) % self._window] = torque
+        state.get_mutable_vector(self._state).SetFromVector(x)
 
     def _calc_lead(self, context: Context, output: BasicVector) -> None:
         x = context.get_discrete_state(self._state).get_value()
-        output.SetFromVector(lead_twist_target(x[:2], x[2], x[3:], self.gains))
+        output.SetFromVector(lead_twist_target(x[:2], float(np.mean(x[4:])), x[2:4],
+                                               self.gains))
