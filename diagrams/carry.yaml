@@ -37,10 +37,10 @@ partner:
 admittance:
   damping_n_s_per_m: 80.0
   dead_band_n: 5.0
-  max_speed_mps: 0.4
+  max_speed_mps: 0.25
   time_constant_s: 0.3
   period_s: 0.01
-  turn_radius_m: 0.25
+  turn_radius_m: 0.5
   max_turn_rate_rad_s: 0.3
   turn_window_s: 1.0
 handling:

@@ -27,10 +27,10 @@ class AdmittanceGains:
 
     damping_n_s_per_m: float = 80.0
     dead_band_n: float = 5.0
-    max_speed_mps: float = 0.4
+    max_speed_mps: float = 0.25
     time_constant_s: float = 0.3
     period_s: float = 0.01
-    turn_radius_m: float = 0.25
+    turn_radius_m: float = 0.5
     max_turn_rate_rad_s: float = 0.3
     # The torque is averaged over this window: one gait cycle (two of the carry's 0.5 s
     # steps), over which the table's sway at every step cancels.

@@ -10,8 +10,8 @@ TALOS sees the table and feels its hands:
 TablePoseSensor (or the replay) -> TablePredictor -> PredictedPathReference ->
 RobotPathAdapter -> WalkingPatternGenerator -> HandlingReferences -> WholeBodyController
 (told the table's weight on its hands by `HandLoadModel`), and GraspSprings' wrist
-wrenches -> ForceAdmittance -> the adapter's lead velocity (`yield_to_force=False` gives
-the paper's prediction-only robot).
+wrenches -> ForceAdmittance -> the adapter's lead twist, about the human's grip
+(`yield_to_force=False` gives the paper's prediction-only robot).
 """
 
 import dataclasses

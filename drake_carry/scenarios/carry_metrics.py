@@ -7,8 +7,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from pydrake.common.eigen_geometry import Quaternion
-from pydrake.math import RotationMatrix
 
 from drake_carry.geometry import wrap_angle
 from drake_carry.handling.phases import Phase
@@ -35,15 +33,12 @@ def phases(phase_log: np.ndarray, t: np.ndarray) -> list[dict]:
 def table_geometry(table_state: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """From the table's logged state (13, n: qw qx qy qz x y z, velocities): the tilt (n:
     rad, its z axis from the vertical) and the lowest leg bottom's height (n: m)."""
-    n = table_state.shape[1]
-    tilt, lowest = np.zeros(n), np.zeros(n)
+    w, x, y, z = table_state[:4] / np.linalg.norm(table_state[:4], axis=0)
+    up = np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)])
     bottoms = np.column_stack([leg_centres(),
                                np.full(4, -TABLE_TOP_THICKNESS_M - LEG_LENGTH_M)])
-    for k in range(n):
-        q = table_state[:4, k]
-        R = RotationMatrix(Quaternion(q / np.linalg.norm(q))).matrix()
-        tilt[k] = math.acos(float(np.clip(R[2, 2], -1.0, 1.0)))
-        lowest[k] = float(np.min(table_state[6, k] + bottoms @ R[2]))
+    tilt = np.arccos(np.clip(up[2], -1.0, 1.0))  # up: R's third row, R(q) per sample
+    lowest = table_state[6] + np.min(bottoms @ up, axis=0)
     return tilt, lowest
 
 

@@ -114,11 +114,12 @@ def _assert_the_task_done(report: dict) -> None:
 
 @pytest.mark.slow
 @pytest.mark.long
-@pytest.mark.parametrize("robot_side", [1, 2])  # TALOS walking backward, then forward
-def test_talos_handles_the_table_with_its_partner(study_data, robot_side):
-    report = _carry(study_data, trajectory="d2_p7_jaune_1", robot_side=robot_side)
+@pytest.mark.parametrize("robot_side", [1, 2])  # TALOS at either end
+@pytest.mark.parametrize("trajectory", ["d2_p7_jaune_1", "d2_p7_jaune_2"])  # and its return
+def test_talos_handles_the_table_with_its_partner(study_data, trajectory, robot_side):
+    report = _carry(study_data, trajectory=trajectory, robot_side=robot_side)
     _assert_the_task_done(report)
-    assert report["table_speed_mean_mps"] > 0.3  # the humans: 4.5 m in 8.9 s
+    assert report["table_speed_mean_mps"] > 0.3  # the humans: 4.5 m in 7-9 s
 
 
 @pytest.mark.slow
