@@ -85,8 +85,9 @@ def section_carry(context: ReportContext) -> Section:
             f"z_ref = {carry.handling.carry_height_m:g} m, carry it (the human leads along the "
             f"replayed carriage with at most {carry.partner.max_force_n:g} N per hand, TALOS "
             "walks where its table predictor says the table is going and yields to the pull "
-            "and the turn it feels), set it down and let go. No helper force; the paper's Gazebo robot "
-            "needed two fake 15 N forces to lift it and carried it at 0.2 m/s at most.")
+            "and the turn it feels), set it down and let go. No helper force; the paper's "
+            "Gazebo robot needed two fake 15 N forces to lift it and carried it at 0.2 m/s at "
+            "most.")
     return Section(f"{text}\n\n{markdown_table(['metric', 'value'], rows)}\n\n"
                    f"![carry]({figure.name})", metrics)
 
