@@ -1,13 +1,13 @@
 """The robot's admittance law: the table's lead twist a steady wrench on the hands asks for.
 
 Pure functions of plain numpy arrays; `systems.ForceAdmittance` sums the hand wrenches
-about a pivot (`wrench_about`), calls `lead_twist_target` and smooths the result by a
-first-order lag. The pivot is the partner's grip: the partner's pull acts through it and
-its couple (how the two hands' forces differ) is the torque about it, so that torque
-says how the partner turns the table, whatever it pulls. About the table's centre, a
-pull at the far end would read as a turn: a partner pushing the table toward a TALOS
-walking backward then buckles it (d2_p7_jaune_1, TALOS at subject 2's end: set down
-0.55 rad off its heading, against 0.07 rad about the grip).
+about a pivot (`wrench_about`), smooths them and calls `lead_twist_target`. The pivot is
+the partner's grip: the partner's pull acts through it and its couple (how the two
+hands' forces differ) is the torque about it, so that torque says how the partner turns
+the table, whatever it pulls. About the table's centre, a pull at the far end would read
+as a turn: a partner pushing the table toward a TALOS walking backward then buckles it
+(d2_p7_jaune_1, TALOS at subject 2's end: set down 0.55 rad off its heading, against
+0.06 rad about the grip).
 """
 
 import dataclasses

@@ -12,8 +12,8 @@ which a lag would pass on as a turn to the left and to the right at every step.
 Added to the predicted table path (`RobotPathAdapter`'s `lead_velocity` input), it
 makes the robot walk and turn where it is led instead of resisting until the table's
 motion shows in the prediction: the pull is felt at once, the motion only through the
-predictor's window. A partner turning the table twists its
-end; the torque is what tells TALOS to step the other way.
+predictor's window. A partner turning the table twists its end; the torque is what
+tells TALOS to step the other way.
 """
 
 from __future__ import annotations
