@@ -19,7 +19,7 @@ tells TALOS to step the other way.
 from __future__ import annotations
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, Context, DiscreteValues, LeafSystem
+from pydrake.systems.framework import Context, DiscreteValues, LeafSystem
 
 from drake_carry.partner.admittance import AdmittanceGains, lead_twist_target, wrench_about
 from drake_carry.partner.human import grip_goal
@@ -44,12 +44,12 @@ class ForceAdmittance(LeafSystem):
         self._wrench = self.DeclareVectorInputPort("hand_wrench", 6 * n_hands)
         self._positions = self.DeclareVectorInputPort("hand_positions", 3 * n_hands)
         self._table = self.DeclareVectorInputPort("table_pose", 3)
-        # The smoothed force (2, N), the pivot (2, m, world) from the table's centre at the
-        # last update, and the torques (N m) of the last window, a ring buffer.
-        self._state = self.DeclareDiscreteState(4 + self._window)
+        # The smoothed force (2, N) and the torques (N m) of the last window, a ring buffer;
+        # and the lead they ask for, computed once per update.
+        self._memory = self.DeclareDiscreteState(2 + self._window)
+        self._lead = self.DeclareDiscreteState(3)
         self.DeclarePeriodicDiscreteUpdateEvent(gains.period_s, 0.0, self._update)
-        self.DeclareVectorOutputPort("lead_velocity", 3, self._calc_lead,
-                                     {self.xd_ticket()})
+        self.DeclareStateOutputPort("lead_velocity", self._lead)
 
     def _update(self, context: Context, state: DiscreteValues) -> None:
         table = self._table.Eval(context)
@@ -57,13 +57,9 @@ class ForceAdmittance(LeafSystem):
         force, torque = wrench_about(
             pivot_W, np.reshape(self._positions.Eval(context), (self._n_hands, 3)),
             np.reshape(self._wrench.Eval(context), (self._n_hands, 6)))
-        x = context.get_discrete_state(self._state).get_value().copy()
+        x = context.get_discrete_state(self._memory).get_value().copy()
         x[:2] += self._blend * (force - x[:2])
-        x[2:4] = pivot_W - table[:2]
-        x[4 + round(context.get_time() / self.gains.period_s) % self._window] = torque
-        state.get_mutable_vector(self._state).SetFromVector(x)
-
-    def _calc_lead(self, context: Context, output: BasicVector) -> None:
-        x = context.get_discrete_state(self._state).get_value()
-        output.SetFromVector(lead_twist_target(x[:2], float(np.mean(x[4:])), x[2:4],
-                                               self.gains))
+        x[2 + round(context.get_time() / self.gains.period_s) % self._window] = torque
+        state.get_mutable_vector(self._memory).SetFromVector(x)
+        state.get_mutable_vector(self._lead).SetFromVector(lead_twist_target(
+            x[:2], float(np.mean(x[2:])), pivot_W - table[:2], self.gains))

@@ -61,9 +61,10 @@ class RobotPathAdapter(LeafSystem):
     def robot_path(self, table_path: ReferencePath, t: float, speed: float | None,
                    lead: np.ndarray | None = None, hold: bool = False) -> ReferencePath:
         """The robot's reference from time t (see the class docstring)."""
-        times, table = sampled_path(table_path, t_from=t)
-        if hold:
-            times, table = np.array([t, t + 1.0]), table[[0, 0]]
+        if hold:  # the pose now, held
+            times, table = np.array([t, t + 1.0]), np.tile(table_path.pose(t), (2, 1))
+        else:
+            times, table = sampled_path(table_path, t_from=t)
         if lead is not None:
             table = table + np.outer(times - t, lead)
         poses = turned_toward_travel(times, offset_poses(table, self._offset),
