@@ -5,6 +5,8 @@ pull_toward: subject
 stiffness_n_per_m: 1.0
 damping_n_s_per_m: 4.0
 max_force_n: .inf
+max_couple_force_n: .inf
 height_stiffness_n_per_m: 300.0
 height_damping_n_s_per_m: 50.0
+height_integral_n_per_m_s: 0.0
 load_share: 0.0

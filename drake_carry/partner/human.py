@@ -25,9 +25,13 @@ class PartnerGains:
     pull_toward: str = "table"
     stiffness_n_per_m: float = 75.0    # horizontal, K
     damping_n_s_per_m: float = 30.0    # horizontal, mu
-    max_force_n: float = 20.0          # horizontal limit per hand (.inf: none)
+    max_force_n: float = 20.0          # limit of the hands' common pull, per hand (.inf: none)
+    max_couple_force_n: float = 20.0   # limit of each hand's share of the couple (.inf: none)
     height_stiffness_n_per_m: float = 1000.0  # K_z, toward the hold height z_ref
     height_damping_n_s_per_m: float = 100.0   # mu_z
+    # K_i: each hand's height error integrated (`systems.HumanPartner`): a person holds
+    # its end at z_ref whatever it weighs, so the table stays level side to side.
+    height_integral_n_per_m_s: float = 1000.0
     load_share: float = 0.5            # of the table's weight, both hands together
 
     def validate(self) -> "PartnerGains":
@@ -36,12 +40,13 @@ class PartnerGains:
             raise ValueError(f"partner.pull_toward must be one of {PULL_TARGETS}, got "
                              f"{self.pull_toward!r}")
         for name in ("stiffness_n_per_m", "damping_n_s_per_m", "height_stiffness_n_per_m",
-                     "height_damping_n_s_per_m"):
+                     "height_damping_n_s_per_m", "height_integral_n_per_m_s"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0):
                 raise ValueError(f"partner.{name} must be a finite number >= 0, got {value}")
-        if not self.max_force_n >= 0:  # +inf allowed
-            raise ValueError(f"partner.max_force_n must be >= 0 N, got {self.max_force_n}")
+        for name in ("max_force_n", "max_couple_force_n"):
+            if not getattr(self, name) >= 0:  # +inf allowed
+                raise ValueError(f"partner.{name} must be >= 0 N, got {getattr(self, name)}")
         if not 0 <= self.load_share <= 1:
             raise ValueError(f"partner.load_share must be in [0, 1], got {self.load_share}")
         return self
@@ -56,25 +61,38 @@ def grip_goal(target: np.ndarray, p_TG: np.ndarray) -> np.ndarray:
                      y + s * p_TG[0] + c * p_TG[1]])
 
 
+def _limited(forces: np.ndarray, limit: float) -> np.ndarray:
+    """`forces` (rows) scaled by one factor so that the largest is at most `limit`."""
+    largest = float(np.max(np.linalg.norm(forces, axis=1)))
+    return forces * (limit / largest) if largest > limit else forces
+
+
 def hand_forces(positions: np.ndarray, velocities: np.ndarray, goals_xy: np.ndarray,
-                height: float, weight_share_n: float, gains: PartnerGains) -> np.ndarray:
+                height: float, weight_share_n: float | np.ndarray, gains: PartnerGains
+                ) -> np.ndarray:
     """The forces (N, world, (hands, 3)) the hands apply at their holds, from the holds'
     `positions` (m) and `velocities` (m/s), (hands, 3) world, toward `goals_xy` (hands,
-    2, m) and `height` (m):
+    2, m) and `height` (m), each hand holding up `weight_share_n` (N, one or per hand).
+    Each hand's spring-damper
 
-        f_xy,k = s (K (goal_k - p_xy,k) - mu v_xy,k),  s = min(1, max_force / max_k |.|),
-        f_z,k  = weight_share_n + K_z (height - p_z,k) - mu_z v_z,k.
+        h_k = K (goal_k - p_xy,k) - mu v_xy,k
 
-    One scale s for all hands: at the limit they keep the proportions of the pull and of
-    the couple that turns the table (a limit per hand would bend the couple toward the
-    pull). With `weight_share_n` = 0 and no limit this is the paper's Eq. 6 per hand."""
+    splits into the hands' common pull h_mean and each hand's share of the couple
+    h_k - h_mean, limited apart (a person pulls with the body and turns with the arms):
+
+        f_xy,k = lim(h_mean, max_force_n) + lim(h_k - h_mean, max_couple_force_n),
+        f_z,k  = weight_share_n + K_z (height - p_z,k) - mu_z v_z,k,
+
+    where lim scales a force (or the hands' couple shares, by one common factor) down to
+    the limit. A pull at its limit so leaves the couple that turns the table whole. With
+    `weight_share_n` = 0 and no limits this is the paper's Eq. 6 per hand."""
     g = gains
     positions, velocities = np.atleast_2d(positions), np.atleast_2d(velocities)
     horizontal = (g.stiffness_n_per_m * (np.atleast_2d(goals_xy) - positions[:, :2])
                   - g.damping_n_s_per_m * velocities[:, :2])
-    largest = float(np.max(np.linalg.norm(horizontal, axis=1)))
-    if largest > g.max_force_n:
-        horizontal *= g.max_force_n / largest
+    pull = horizontal.mean(axis=0, keepdims=True)
+    horizontal = (_limited(pull, g.max_force_n)
+                  + _limited(horizontal - pull, g.max_couple_force_n))
     vertical = (weight_share_n + g.height_stiffness_n_per_m * (height - positions[:, 2])
                 - g.height_damping_n_s_per_m * velocities[:, 2])
     return np.column_stack([horizontal, vertical])

@@ -6,10 +6,19 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.multibody.math import SpatialForce, SpatialVelocity
 from pydrake.multibody.plant import ExternallyAppliedSpatialForce, MultibodyPlant
-from pydrake.systems.framework import BasicVector, Context, LeafSystem, ValueProducer
+from pydrake.systems.framework import (
+    BasicVector,
+    Context,
+    DiscreteValues,
+    LeafSystem,
+    ValueProducer,
+)
 
 from drake_carry.geometry import GRAVITY, point_motion
 from drake_carry.partner.human import PartnerGains, hand_forces, hand_goals
+
+HELD_PERIOD_S = 0.01  # the held loads' update period
+HELD_FADE_S = 0.2     # their time constant of fading while the grip is not closed
 
 
 class HumanPartner(LeafSystem):
@@ -38,11 +47,18 @@ class HumanPartner(LeafSystem):
         self._subject_target = self.DeclareVectorInputPort("subject_target", 3)
         self._height = self.DeclareVectorInputPort("hold_height", 1)
         self._grip = self.DeclareVectorInputPort("grip", 1)
-        # Per hand [force (3), position (3)], computed once per input change.
+        # What each hand holds up beyond its share (N): K_i times its height error
+        # integrated while the grip is closed (at most the table's weight per hand),
+        # fading while it is not.
+        self._held = self.DeclareDiscreteState(n)
+        self._held_limit = mass * GRAVITY / n
+        if gains.height_integral_n_per_m_s > 0:
+            self.DeclarePeriodicDiscreteUpdateEvent(HELD_PERIOD_S, 0.0, self._update_held)
+        # Per hand [force (3), position (3)], computed once per input or state change.
         self._hands = self.DeclareCacheEntry(
             "hand forces and positions", ValueProducer(
                 allocate=lambda: AbstractValue.Make(np.zeros((n, 6))), calc=self._calc_hands),
-            {self.all_input_ports_ticket()})
+            {self.all_input_ports_ticket(), self.xd_ticket()})
         self.DeclareAbstractOutputPort(
             "applied_force", lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
             self._calc_applied)
@@ -50,6 +66,16 @@ class HumanPartner(LeafSystem):
                                      lambda c, o: self._output(c, o, slice(0, 3)))
         self.DeclareVectorOutputPort("hand_positions", 3 * n,
                                      lambda c, o: self._output(c, o, slice(3, 6)))
+
+    def _update_held(self, context: Context, state: DiscreteValues) -> None:
+        held = state.get_mutable_vector(self._held)
+        if self._grip.Eval(context)[0] < 1.0:  # letting go or not holding yet: it fades
+            held.SetFromVector(held.value() * (1.0 - HELD_PERIOD_S / HELD_FADE_S))
+            return
+        error = self._height.Eval(context)[0] - self._hands.Eval(context)[:, 5]
+        held.SetFromVector(np.clip(
+            held.value() + HELD_PERIOD_S * self.gains.height_integral_n_per_m_s * error,
+            -self._held_limit, self._held_limit))
 
     def _calc_hands(self, context: Context, value: AbstractValue) -> None:
         X_WT = self._poses.Eval(context)[self._body]
@@ -60,8 +86,8 @@ class HumanPartner(LeafSystem):
         grip = float(np.clip(self._grip.Eval(context)[0], 0.0, 1.0))
         motion = [point_motion(X_WT, V_WT, hold) for hold in self._holds]
         positions, velocities = (np.array([m[k] for m in motion]) for k in (0, 1))
-        forces = grip * hand_forces(positions, velocities, goals, height, self._weight_share,
-                                    self.gains)
+        held = self._weight_share + context.get_discrete_state(self._held).value()
+        forces = grip * hand_forces(positions, velocities, goals, height, held, self.gains)
         value.set_value(np.hstack([forces, positions]))
 
     def _output(self, context: Context, output: BasicVector, columns: slice) -> None:

@@ -28,21 +28,20 @@ def test_the_grip_goal_is_the_point_on_the_target_pose():
 
 
 @pytest.mark.parametrize("seed", range(3))
-def test_the_paper_preset_is_eq_6(seed):
+def test_the_paper_preset_is_eq_6_at_each_hand(seed):
     """F_x = -K (x - x_S) - mu v_x, F_y likewise, F_z = -K_z (z - z_ref) - mu_z v_z, with
-    K = 1, mu = 4, K_z = 300, mu_z = 50 and no weight term or limit."""
+    K = 1, mu = 4, K_z = 300, mu_z = 50 and no weight term or limit, at both hands."""
     paper = _preset("paper")
     rng = np.random.default_rng(seed)
-    position, velocity = rng.normal(size=3), rng.normal(size=3)
+    positions, velocities = rng.normal(size=(2, 3)), rng.normal(size=(2, 3))
     subject = rng.normal(size=3)
-    goal, = hand_goals(np.zeros(3), subject, HOLDS[:1], paper)
-    force = hand_force(position, velocity, goal, HEIGHT, 0.0, paper)
-    expected = [-1.0 * (position[0] - subject[0]) - 4.0 * velocity[0],
-                -1.0 * (position[1] - subject[1]) - 4.0 * velocity[1],
-                -300.0 * (position[2] - HEIGHT) - 50.0 * velocity[2]]
-    assert force == pytest.approx(expected, rel=1e-12)
-    far = hand_force(position + [100.0, 0, 0], velocity, goal, HEIGHT, 0.0, paper)
-    assert far[0] == pytest.approx(expected[0] - 100.0)  # no limit
+    goals = hand_goals(np.zeros(3), subject, HOLDS, paper)
+    forces = hand_forces(positions, velocities, goals, HEIGHT, 0.0, paper)
+    expected = np.column_stack([-1.0 * (positions[:, :2] - subject[:2]) - 4.0 * velocities[:, :2],
+                                -300.0 * (positions[:, 2] - HEIGHT) - 50.0 * velocities[:, 2]])
+    np.testing.assert_allclose(forces, expected, rtol=1e-12)
+    far = hand_forces(positions + [100.0, 0, 0], velocities, goals, HEIGHT, 0.0, paper)
+    np.testing.assert_allclose(far[:, 0], expected[:, 0] - 100.0)  # no limit
 
 
 def test_the_leading_hands_pull_toward_their_holds_on_the_target():
@@ -63,17 +62,26 @@ def test_the_horizontal_pull_saturates_along_the_error():
     assert far[2] == pytest.approx(0.0)  # the limit is horizontal only
 
 
-def test_hands_at_the_limit_keep_the_couple_that_turns_the_table():
+def test_a_pull_at_its_limit_leaves_the_couple_that_turns_the_table_whole():
     # both hands 1 m behind their goals, the left one also 1 m to the right of its own:
-    # the left hand pulls sqrt(2) times as hard, and its share of the turn is kept
+    # the common pull (75 N forward, 37.5 N left) is cut to 20 N, the couple (37.5 N
+    # left and right) to 20 N per hand, each along itself
     positions = np.array([[-1.0, 1.0, HEIGHT], [-1.0, -0.3, HEIGHT]])
     goals = np.array([[0.0, 0.0], [0.0, -0.3]])
     free = hand_forces(positions, np.zeros((2, 3)), goals, HEIGHT, 0.0,
-                       PartnerGains(max_force_n=np.inf))
+                       PartnerGains(max_force_n=np.inf, max_couple_force_n=np.inf))
+    pull, couple = free[:, :2].mean(axis=0), free[:, :2] - free[:, :2].mean(axis=0)
+    assert couple[0] == pytest.approx([0.0, -37.5])
     limited = hand_forces(positions, np.zeros((2, 3)), goals, HEIGHT, 0.0, GAINS)
-    assert np.linalg.norm(limited[0, :2]) == pytest.approx(GAINS.max_force_n)
-    np.testing.assert_allclose(limited[:, :2], free[:, :2] * GAINS.max_force_n
-                               / np.linalg.norm(free[0, :2]), rtol=1e-12)
+    expected = (pull * GAINS.max_force_n / np.linalg.norm(pull)
+                + couple * GAINS.max_couple_force_n / 37.5)
+    np.testing.assert_allclose(limited[:, :2], expected, rtol=1e-12)
+    # the couple's torque about the hands' middle is the limited couple's, whatever the pull
+    middle = positions[:, :2].mean(axis=0)
+    arms = positions[:, :2] - middle
+    torque = np.sum(arms[:, 0] * limited[:, 1] - arms[:, 1] * limited[:, 0])
+    assert torque == pytest.approx(np.sum(arms[:, 0] * couple[:, 1] - arms[:, 1] * couple[:, 0])
+                                   * GAINS.max_couple_force_n / 37.5)
 
 
 def test_the_vertical_force_is_the_weight_share_plus_a_height_spring_damper():
@@ -90,7 +98,7 @@ def test_the_shipped_presets_load_and_the_leading_one_is_the_default():
 
 @pytest.mark.parametrize("field, value", [
     ("pull_toward", "nowhere"), ("stiffness_n_per_m", -1.0), ("damping_n_s_per_m", np.nan),
-    ("max_force_n", -5.0), ("load_share", 1.5)])
+    ("max_force_n", -5.0), ("max_couple_force_n", np.nan), ("load_share", 1.5)])
 def test_bad_gains_are_named(field, value):
     with pytest.raises(ValueError, match=f"partner.{field}"):
         PartnerGains(**{field: value}).validate()

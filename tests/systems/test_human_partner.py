@@ -3,6 +3,7 @@ import pytest
 from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.multibody.math import SpatialVelocity
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
+from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
 from drake_carry.geometry import GRAVITY, point_motion
@@ -94,3 +95,26 @@ def test_the_two_hands_turn_the_table_by_a_couple(setup):
     assert forces[0, 0] == pytest.approx(-forces[1, 0], rel=0.2) and abs(forces[0, 0]) > 1.0
     torque = sum(p[0] * f[1] - p[1] * f[0] for p, f in zip(positions, forces))
     assert torque > 1.0  # turns it toward +0.1 rad
+
+
+def test_each_hand_holds_its_height_by_integral_action_and_lets_go_of_it(setup):
+    """A hand 2 cm under z_ref holds up K_i x 0.02 m more each second (the table rolled:
+    the other hand, 2 cm over, less), and what it holds fades once the grip opens."""
+    plant, _ = setup
+    gains = PartnerGains(height_integral_n_per_m_s=1000.0)
+    partner = HumanPartner(plant, "table", HOLDS, TABLE_MASS_KG, gains)
+    lateral = HOLDS[0, 1] - HOLDS[1, 1]
+    X_WT = RigidTransform(RollPitchYaw(-0.04 / lateral, 0, 0), [0.0, 0.0, HEIGHT - HOLDS[0, 2]])
+    context, _ = _context(plant, partner, X_WT, SpatialVelocity(np.zeros(6)),
+                          np.zeros(3), np.zeros(3), 1.0)
+    forces = partner.GetOutputPort("hand_forces")
+    heights = partner.GetOutputPort("hand_positions").Eval(context).reshape(2, 3)[:, 2]
+    assert heights - HEIGHT == pytest.approx([-0.02, 0.02], abs=1e-3)
+    at_first = forces.Eval(context).reshape(2, 3)[:, 2]
+    simulator = Simulator(partner, context)
+    simulator.AdvanceTo(0.5)
+    held = forces.Eval(context).reshape(2, 3)[:, 2] - at_first
+    np.testing.assert_allclose(held, 1000.0 * (HEIGHT - heights) * 0.5, rtol=0.05)
+    partner.GetInputPort("grip").FixValue(context, [0.99])
+    simulator.AdvanceTo(1.5)  # five fading time constants
+    assert np.all(np.abs(context.get_discrete_state(0).value()) < 0.01 * np.abs(held))
