@@ -50,6 +50,10 @@ class ForceAdmittance(LeafSystem):
         self._lead = self.DeclareDiscreteState(3)
         self.DeclarePeriodicDiscreteUpdateEvent(gains.period_s, 0.0, self._update)
         self.DeclareStateOutputPort("lead_velocity", self._lead)
+        self.DeclareVectorOutputPort(
+            "smoothed_force", 2,
+            lambda c, o: o.SetFromVector(c.get_discrete_state(self._memory).value()[:2]),
+            {self.discrete_state_ticket(self._memory)})
 
     def _update(self, context: Context, state: DiscreteValues) -> None:
         table = self._table.Eval(context)

@@ -1,6 +1,6 @@
-"""`HandLoadModel`: the wrench the table's weight puts on TALOS's hands, from what the
-floor carries (the controller's feed-forward; the raw wrist forces, shaken by every
-step, made the walk unstable when fed back)."""
+"""`HandLoadModel`: the wrench the table puts on TALOS's hands, its weight from what the
+floor carries and the partner's pull smoothed (the controller's feed-forward; the raw
+wrist forces, shaken by every step, made the walk unstable when fed back)."""
 
 from __future__ import annotations
 
@@ -11,19 +11,24 @@ from drake_carry.geometry import GRAVITY
 
 
 class HandLoadModel(LeafSystem):
-    """Inputs `leg_forces` (4: N, the table's legs on the floor) and `grip` (1: 0..1).
-    Output `hand_wrench` (6 per hand: [torque, force] on each hand, world): TALOS's end
-    carries half of the weight the floor does not,
+    """Inputs `leg_forces` (4: N, the table's legs on the floor), `grip` (1: 0..1) and
+    optional `pull` (2: N, world, the horizontal force on TALOS's hands, smoothed: e.g.
+    `ForceAdmittance`'s). Output `hand_wrench` (6 per hand: [torque, force] on each
+    hand, world): TALOS's end carries half of the weight the floor does not, and the
+    hands share the pull,
 
-        f_z = -grip * (m g - clip(sum legs, 0, m g)) / (2 n_hands)  on each hand,
+        f_z = -grip * (m g - clip(sum legs, 0, m g)) / (2 n_hands),  f_xy = pull / n_hands
 
-    for a table of `mass` (kg) held at both ends (its centre of mass between them)."""
+    on each hand, for a table of `mass` (kg) held at both ends (its centre of mass
+    between them). Without the pull the controller would see it only as a disturbance:
+    a partner leading at 40 N made TALOS fall on d2_p7_jaune_2."""
 
     def __init__(self, mass: float, n_hands: int = 2) -> None:
         super().__init__()
         self._weight, self._n = mass * GRAVITY, n_hands
         self._legs = self.DeclareVectorInputPort("leg_forces", 4)
         self._grip = self.DeclareVectorInputPort("grip", 1)
+        self._pull = self.DeclareVectorInputPort("pull", 2)
         self.DeclareVectorOutputPort("hand_wrench", 6 * n_hands, self._calc)
 
     def _calc(self, context: Context, output: BasicVector) -> None:
@@ -31,4 +36,6 @@ class HandLoadModel(LeafSystem):
         grip = float(np.clip(self._grip.Eval(context)[0], 0.0, 1.0))
         wrench = np.zeros((self._n, 6))
         wrench[:, 5] = -grip * (self._weight - on_floor) / (2 * self._n)
+        if self._pull.HasValue(context):
+            wrench[:, 3:5] = self._pull.Eval(context) / self._n
         output.SetFromVector(wrench.ravel())

@@ -34,6 +34,9 @@ def test_the_lead_velocity_follows_the_summed_horizontal_hand_force_with_a_lag()
     assert 0.15 < early[0] < 0.25 and early[1:] == pytest.approx([0.0, 0.0])  # 1 - 1/e
     simulator.AdvanceTo(10 * GAINS.time_constant_s)
     assert lead.Eval(context) == pytest.approx([0.3, 0.0, 0.0], abs=1e-3)
+    # the smoothed pull itself, for the controller's feed-forward
+    assert system.GetOutputPort("smoothed_force").Eval(context) == pytest.approx([20.0, 0.0],
+                                                                                  abs=1e-2)
     system.GetInputPort("hand_wrench").FixValue(context, _wrench([0, 10, 0], [0, -10, 0]))
     simulator.AdvanceTo(20 * GAINS.time_constant_s)  # the hands squeezed together: no lead
     assert lead.Eval(context) == pytest.approx([0.0, 0.0, 0.0], abs=1e-3)

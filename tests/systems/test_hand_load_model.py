@@ -7,11 +7,13 @@ from drake_carry.systems.hand_load_model import HandLoadModel
 MASS = 20.7
 
 
-def _load(legs, grip):
+def _load(legs, grip, pull=None):
     model = HandLoadModel(MASS)
     context = model.CreateDefaultContext()
     model.GetInputPort("leg_forces").FixValue(context, np.asarray(legs, float))
     model.GetInputPort("grip").FixValue(context, [grip])
+    if pull is not None:
+        model.GetInputPort("pull").FixValue(context, pull)
     return model.GetOutputPort("hand_wrench").Eval(context).reshape(2, 6)
 
 
@@ -28,3 +30,10 @@ def test_the_floor_and_an_open_grip_take_the_load_off():
     half = _load([standing / 2] * 4, 0.5)
     assert half[:, 5] == pytest.approx([-0.5 * MASS * GRAVITY / 8] * 2)
     assert _load([0, 0, 0, 0], 0.0) == pytest.approx(np.zeros((2, 6)))
+
+
+def test_a_partners_pull_is_shared_by_the_hands_on_top_of_the_weight():
+    wrench = _load([0, 0, 0, 0], 1.0, pull=[30.0, -10.0])
+    np.testing.assert_allclose(wrench[:, 3:5], [[15.0, -5.0]] * 2)
+    assert wrench[:, 5] == pytest.approx([-MASS * GRAVITY / 4] * 2)
+    assert np.all(wrench[:, :3] == 0)
