@@ -9,8 +9,9 @@ on the legs just under the top), metres above the floor; times in seconds.
               within `grasp_tolerance_m` of their holds
     lift      both partners raise the table to `carry_height_m`, the CoM back up
     carry     the human leads along the replayed carriage (its clock starts here)
-    settle    the replay is over: TALOS no longer follows the prediction, only the pull
-              it feels, until the human has brought the table to rest at its goal
+    settle    the replay is over: TALOS stops following the prediction (over
+              `settle_blend_s`), then follows only the pull it feels, until the human has
+              brought the table to rest at its goal
     stop      TALOS closes its feet
     set_down  both partners lower the table, the grips softening (`set_down_grip`) so it
               settles, until all four legs carry `leg_load_n`
@@ -56,6 +57,7 @@ class HandlingSchedule:
     arrive_m: float = 0.10            # the table has arrived when this close to its goal
     arrive_rad: float = 0.10          # and this slow (or the scenario's settle_s after the
     arrive_speed_mps: float = 0.05    # replay's end)
+    settle_blend_s: float = 1.0       # from following the prediction to the pull only
     crouch_m: float = 0.12            # the CoM lowered to reach the table on the floor
     set_down_s: float = 1.5
     press_m: float = 0.01             # the set-down aims this far under the legs' floor height
@@ -71,7 +73,8 @@ class HandlingSchedule:
             if not (math.isfinite(value) and value >= 0):
                 raise ValueError(f"handling.{field.name} must be a finite number >= 0, "
                                  f"got {value}")
-        for name in ("reach_s", "grip_s", "lift_s", "set_down_s", "release_s"):
+        for name in ("reach_s", "grip_s", "lift_s", "settle_blend_s", "set_down_s",
+                     "release_s"):
             if getattr(self, name) <= 0:
                 raise ValueError(f"handling.{name} must be > 0 s, got {getattr(self, name)}")
         return self
@@ -135,6 +138,7 @@ class Setpoints:
     grip: float            # 0 open .. 1 closed
     hold_height_m: float   # of the grasp spots
     crouch_m: float        # how far the CoM is lowered
+    hold_path: float = 0.0  # 0 follow the predicted path .. 1 only the pull felt
 
 
 def setpoints(phase: Phase, elapsed_s: float, schedule: HandlingSchedule,
@@ -157,15 +161,20 @@ def setpoints(phase: Phase, elapsed_s: float, schedule: HandlingSchedule,
     if phase == Phase.LIFT:
         return Setpoints(1.0, ramp(floor_height_m, carry, h.lift_s),
                          ramp(h.crouch_m, 0.0, h.lift_s))
-    if phase in (Phase.CARRY, Phase.SETTLE, Phase.STOP):
+    if phase == Phase.CARRY:
         return Setpoints(1.0, carry, 0.0)
+    if phase == Phase.SETTLE:
+        return Setpoints(1.0, carry, 0.0, ramp(0.0, 1.0, h.settle_blend_s))
+    if phase == Phase.STOP:
+        return Setpoints(1.0, carry, 0.0, 1.0)
     if phase == Phase.SET_DOWN:  # the grips soften over its second half
         soften = smooth_step(2.0 * elapsed_s / h.set_down_s - 1.0)
         return Setpoints(1.0 - (1.0 - h.set_down_grip) * soften,
-                         ramp(carry, pressed, h.set_down_s), ramp(0.0, h.crouch_m, h.set_down_s))
+                         ramp(carry, pressed, h.set_down_s), ramp(0.0, h.crouch_m, h.set_down_s),
+                         1.0)
     if phase == Phase.RELEASE:
-        return Setpoints(ramp(h.set_down_grip, 0.0, h.release_s), pressed, h.crouch_m)
+        return Setpoints(ramp(h.set_down_grip, 0.0, h.release_s), pressed, h.crouch_m, 1.0)
     if phase == Phase.STAND:
         return Setpoints(0.0, ramp(pressed, start_height_m, h.stand_s),
-                         ramp(h.crouch_m, 0.0, h.stand_s))
-    return Setpoints(0.0, start_height_m, 0.0)  # aborted
+                         ramp(h.crouch_m, 0.0, h.stand_s), 1.0)
+    return Setpoints(0.0, start_height_m, 0.0, 1.0)  # aborted

@@ -33,7 +33,8 @@ class HandlingSupervisor(LeafSystem):
     Outputs (1 each): `phase`
     (a `Phase` number), `grip` (0..1), `hold_height` (m, the grasp spots' target),
     `crouch` (m, the CoM lowered by), `replay_time` (s since the carry started, 0 before),
-    `hold_path` (1 from the `settle` phase on: follow the felt pull only) and
+    `hold_path` (0 .. 1: from following the predicted path to the felt pull only, over
+    the `settle` phase's first `settle_blend_s`) and
     `stop_walking` (1 from the `stop` phase on).
 
     Discrete state [phase, the time it started, the table's last x, y], updated every
@@ -112,12 +113,10 @@ class HandlingSupervisor(LeafSystem):
             value = float(phase)
         elif name == "replay_time":
             value = self._carry_clock(context)
-        elif name == "hold_path":
-            value = float(Phase.SETTLE <= phase)
         elif name == "stop_walking":
             value = float(Phase.STOP <= phase)
         else:
             point = setpoints(phase, elapsed, self.schedule, *self._heights)
             value = {"grip": point.grip, "hold_height": point.hold_height_m,
-                     "crouch": point.crouch_m}[name]
+                     "crouch": point.crouch_m, "hold_path": point.hold_path}[name]
         output.SetFromVector([value])

@@ -12,8 +12,10 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
+from drake_carry.geometry import wrap_angle
 from drake_carry.walking.reference_paths import (
     ReferencePath,
+    led_poses,
     offset_poses,
     retime_at_speed,
     sampled_path,
@@ -21,6 +23,7 @@ from drake_carry.walking.reference_paths import (
 )
 
 _STILL_MPS = 1e-3
+BLEND_SAMPLES = 41  # of the reference while it blends from following to holding
 
 
 class RobotPathAdapter(LeafSystem):
@@ -34,17 +37,20 @@ class RobotPathAdapter(LeafSystem):
     (below 1 mm/s the robot holds its current pose); unconnected, it keeps the table
     path's timing. With `lead_velocity` connected, the table path's poses from now on
     move ahead by that twist times the time from now, before the offset (e.g.
-    `ForceAdmittance`): a lead turn rate turns the robot about the table's centre. With
-    `hold` (1) connected and above 0.5, the robot no longer follows the path: it holds
-    its current pose on it, moved by the lead twist only (e.g. while a supervisor lets
-    the partner settle the table).
+    `ForceAdmittance`): a lead turn rate turns the robot about the table's centre, and
+    at `full_lead_turn_rad_s` it replaces the path's own turn (`led_poses`). With `hold`
+    (1: 0..1) connected, the reference blends pose by pose from following the path (0)
+    to holding the current pose on it, moved by the lead twist only (1) (e.g. while a
+    supervisor lets the partner settle the table).
     """
 
     def __init__(self, offset: tuple[float, float, float], turn_radius_m: float = 0.5,
-                 turn_to_travel_rad: float = 0.0):
+                 turn_to_travel_rad: float = 0.0, full_lead_turn_rad_s: float = math.inf):
         """`turn_to_travel_rad` > 0 turns the robot's heading toward its direction of
-        travel by up to that much (see `turned_toward_travel`)."""
+        travel by up to that much (see `turned_toward_travel`); a lead turning the table
+        at `full_lead_turn_rad_s` overrides the table path's own turn (see `led_poses`)."""
         super().__init__()
+        self._full_lead_turn = float(full_lead_turn_rad_s)
         self._turn_to_travel = float(turn_to_travel_rad)
         if len(offset) != 3 or not all(math.isfinite(v) for v in offset):
             raise ValueError(f"offset must be 3 finite numbers, got {offset}")
@@ -59,28 +65,48 @@ class RobotPathAdapter(LeafSystem):
                                        self._calc_reference)
 
     def robot_path(self, table_path: ReferencePath, t: float, speed: float | None,
-                   lead: np.ndarray | None = None, hold: bool = False) -> ReferencePath:
+                   lead: np.ndarray | None = None, hold: float = 0.0) -> ReferencePath:
         """The robot's reference from time t (see the class docstring)."""
-        if hold:  # the pose now, held
-            times, table = np.array([t, t + 1.0]), np.tile(table_path.pose(t), (2, 1))
-        else:
-            times, table = sampled_path(table_path, t_from=t)
+        hold = float(np.clip(hold, 0.0, 1.0))
+        if hold == 1.0:
+            return self._held(table_path, t, lead)
+        following = self._following(table_path, t, speed, lead)
+        if hold == 0.0:
+            return following
+        times = np.linspace(t, max(following.end_time, t + 1.0), BLEND_SAMPLES)
+        poses = following.poses(times)
+        towards = self._held(table_path, t, lead).poses(times) - poses
+        towards[:, 2] = wrap_angle(towards[:, 2])
+        return ReferencePath.from_samples(times, poses + hold * towards)
+
+    def _held(self, table_path: ReferencePath, t: float, lead: np.ndarray | None
+              ) -> ReferencePath:
+        """The table's pose at t held, moved by the lead twist, offset to the robot."""
+        times, table = np.array([t, t + 1.0]), np.tile(table_path.pose(t), (2, 1))
         if lead is not None:
             table = table + np.outer(times - t, lead)
-        poses = turned_toward_travel(times, offset_poses(table, self._offset),
-                                     self._turn_to_travel)
-        if hold:
-            return ReferencePath.from_samples(times, poses)
+        return ReferencePath.from_samples(times, self._robot_poses(times, table))
+
+    def _following(self, table_path: ReferencePath, t: float, speed: float | None,
+                   lead: np.ndarray | None) -> ReferencePath:
+        """The table path from t, led by the lead twist, offset and re-timed."""
+        times, table = sampled_path(table_path, t_from=t)
+        if lead is not None:
+            table = led_poses(times - t, table, lead, self._full_lead_turn)
+        poses = self._robot_poses(times, table)
         if (speed is None and len(times) < 2) or (speed is not None and speed < _STILL_MPS):
             return ReferencePath.holding(poses[0], t)
         if speed is None:
             return ReferencePath.from_samples(times, poses)
         return retime_at_speed((times, poses), speed, t, self._turn_radius)
 
+    def _robot_poses(self, times: np.ndarray, table: np.ndarray) -> np.ndarray:
+        return turned_toward_travel(times, offset_poses(table, self._offset), self._turn_to_travel)
+
     def _calc_reference(self, context, output: AbstractValue) -> None:
         speed = float(self._speed.Eval(context)[0]) if self._speed.HasValue(context) else None
         lead = self._lead.Eval(context) if self._lead.HasValue(context) else None
-        hold = self._hold.HasValue(context) and self._hold.Eval(context)[0] > 0.5
+        hold = float(self._hold.Eval(context)[0]) if self._hold.HasValue(context) else 0.0
         path = self.robot_path(self._table_path.Eval(context), context.get_time(), speed, lead,
                                hold)
         output.set_value(path)

@@ -113,6 +113,19 @@ def sampled_path(path: ReferencePath, t_from: float | None = None,
     return times, path.poses(times)
 
 
+def led_poses(elapsed: np.ndarray, poses: np.ndarray, lead: np.ndarray,
+              full_turn_rate_rad_s: float) -> np.ndarray:
+    """Table `poses` (n, 3) `elapsed` (n: s) from now, led by a partner's twist `lead`
+    (vx, vy in m/s, omega in rad/s): the twist times the elapsed time added, and the
+    poses' own turn from the first scaled by 1 - min(1, |omega| / `full_turn_rate_rad_s`):
+    a partner turning the table at the full rate overrides the turn the poses foresaw."""
+    led = np.array(poses, dtype=float)
+    overridden = (min(1.0, abs(float(lead[2])) / full_turn_rate_rad_s)
+                  if full_turn_rate_rad_s > 0 else 0.0)
+    led[:, 2] = led[0, 2] + (1.0 - overridden) * (led[:, 2] - led[0, 2])
+    return led + np.outer(elapsed, lead)
+
+
 def offset_poses(poses: np.ndarray, offset) -> np.ndarray:
     """Poses (n, 3) each moved by `offset` = (forward, left, yaw) in its own frame."""
     poses = np.asarray(poses, dtype=float)

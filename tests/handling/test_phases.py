@@ -81,6 +81,9 @@ def test_what_each_phase_asks_for():
     carry = setpoints(Phase.CARRY, 2.0, SCHEDULE, START, FLOOR)
     assert (carry.grip, carry.hold_height_m, carry.crouch_m) == (1.0, SCHEDULE.carry_height_m,
                                                                  0.0)
+    assert carry.hold_path == 0.0  # TALOS follows the prediction, then the pull only
+    settling = setpoints(Phase.SETTLE, SCHEDULE.settle_blend_s / 2, SCHEDULE, START, FLOOR)
+    assert settling.hold_path == pytest.approx(0.5)
     down = setpoints(Phase.SET_DOWN, SCHEDULE.set_down_s, SCHEDULE, START, FLOOR)
     assert down.hold_height_m == pytest.approx(FLOOR - SCHEDULE.press_m)
     stood = setpoints(Phase.STAND, SCHEDULE.stand_s, SCHEDULE, START, FLOOR)

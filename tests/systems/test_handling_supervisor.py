@@ -63,9 +63,11 @@ def test_after_the_replay_it_settles_until_the_table_arrives_or_time_is_up():
     assert arrived["phase"] == Phase.STOP and arrived["stop_walking"] == 1.0
     assert arrived["replay_time"] == 1.0  # held at the replay's end
     away = GOAL + [0.5, 0.0, 0.0]
-    _, _, waiting = _run(after_replay, table=away)
-    assert waiting["phase"] == Phase.SETTLE
-    assert waiting["hold_path"] == 1.0 and waiting["stop_walking"] == 0.0
+    _, _, waiting = _run(after_replay, table=away)  # 0.1 s into the settling: blending
+    assert waiting["phase"] == Phase.SETTLE and waiting["stop_walking"] == 0.0
+    assert 0.0 < waiting["hold_path"] < 0.1
+    _, _, holding = _run(after_replay + SCHEDULE.settle_blend_s, table=away)
+    assert holding["phase"] == Phase.SETTLE and holding["hold_path"] == 1.0
     _, _, gave_up = _run(SCHEDULE.carry_start_s() + 3.1, table=away)  # settle_s = 2 s
     assert gave_up["phase"] == Phase.STOP
 

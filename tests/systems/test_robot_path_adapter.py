@@ -79,3 +79,19 @@ def test_a_lead_turn_rate_turns_the_robot_about_the_table_centre():
     held = adapter.GetOutputPort("reference_path").Eval(context)
     assert held.pose(1.0) == pytest.approx([1.1, 0.0, 0.0], abs=1e-9)
     assert held.pose(2.0)[2] == pytest.approx(math.pi / 4, abs=1e-9)
+
+
+def test_holding_blends_in_from_following_the_path():
+    table = ReferencePath.from_samples([0, 4], [[0, 0, 0], [2, 0, 0]])  # 0.5 m/s ahead
+    adapter = RobotPathAdapter(offset=(-0.9, 0.0, 0.0))
+    context = adapter.CreateDefaultContext()
+    context.SetTime(1.0)
+    adapter.GetInputPort("table_path").FixValue(context, table)
+    reference = adapter.GetOutputPort("reference_path")
+    poses = {}
+    for hold in (0.0, 0.5, 1.0):
+        adapter.GetInputPort("hold").FixValue(context, [hold])
+        poses[hold] = reference.Eval(context).pose(3.0)
+    assert poses[0.0] == pytest.approx([1.5 - 0.9, 0, 0], abs=1e-9)  # on along the path
+    assert poses[1.0] == pytest.approx([0.5 - 0.9, 0, 0], abs=1e-9)  # where it is now
+    assert poses[0.5] == pytest.approx([1.0 - 0.9, 0, 0], abs=1e-6)  # half way

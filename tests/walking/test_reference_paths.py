@@ -5,7 +5,12 @@ import pytest
 
 from drake_carry.errors import BadInput
 from drake_carry.walking import ReferencePath, path_from_csv, standard_path
-from drake_carry.walking.reference_paths import planar_transform, relative_pose, retime_at_speed
+from drake_carry.walking.reference_paths import (
+    led_poses,
+    planar_transform,
+    relative_pose,
+    retime_at_speed,
+)
 
 
 def test_standard_paths_have_their_length_and_speed():
@@ -53,8 +58,18 @@ def test_retiming_travels_the_same_poses_at_the_given_speed():
     assert fast.pose(5.0) == pytest.approx([1.0, 0, 0], abs=1e-6)
 
 
-
-
+def test_a_partners_full_turn_overrides_the_turn_the_path_foresaw():
+    elapsed = np.array([0.0, 1.0, 2.0])
+    poses = np.array([[0.0, 0.0, 1.0], [0.5, 0.0, 0.8], [1.0, 0.0, 0.6]])  # turning right
+    ahead = led_poses(elapsed, poses, np.array([0.1, 0.0, 0.0]), 0.3)
+    np.testing.assert_allclose(ahead, poses + [[0, 0, 0], [0.1, 0, 0], [0.2, 0, 0]])
+    half = led_poses(elapsed, poses, np.array([0.0, 0.0, 0.15]), 0.3)  # left at half rate
+    np.testing.assert_allclose(half[:, 2], [1.0, 1.0 - 0.1 + 0.15, 1.0 - 0.2 + 0.3])
+    full = led_poses(elapsed, poses, np.array([0.0, 0.0, -0.3]), 0.3)
+    np.testing.assert_allclose(full[:, 2], [1.0, 0.7, 0.4])
+    np.testing.assert_allclose(full[:, :2], poses[:, :2])
+    never = led_poses(elapsed, poses, np.array([0.0, 0.0, 0.0]), 0.0)  # no lead turn at all
+    np.testing.assert_allclose(never, poses)
 
 
 def test_turned_toward_travel_limits_and_scales_the_turn():
