@@ -10,7 +10,7 @@ weights: paper
 walking_config: carry
 # After the replay, the carry goes on until the table is within handling.arrive_m and
 # arrive_rad of its goal, for at most settle_s.
-settle_s: 4.0
+settle_s: 8.0
 # A goal [x, y, dtheta]: the table's centre at (x, y) in the world frame (TALOS starts at
 # the origin facing +x) and its heading turned by dtheta; it replaces the replay by the
 # OC model's path there.
@@ -29,8 +29,10 @@ partner:
   stiffness_n_per_m: 75.0
   damping_n_s_per_m: 30.0
   max_force_n: 20.0
+  max_couple_force_n: 20.0
   height_stiffness_n_per_m: 1000.0
   height_damping_n_s_per_m: 100.0
+  height_integral_n_per_m_s: 1000.0
   load_share: 0.5
 # How TALOS yields to the wrench it feels through the table (partner/admittance.py): the
 # force a lead velocity, the torque about the human's grip a lead turn rate.
@@ -53,6 +55,7 @@ handling:
   arrive_m: 0.10
   arrive_rad: 0.10
   arrive_speed_mps: 0.05
+  settle_blend_s: 1.0
   crouch_m: 0.12
   set_down_s: 1.5
   press_m: 0.01

@@ -24,13 +24,15 @@ from drake_carry.scenarios.carry import (
     draw_overlays,
     save_carry_plot,
 )
+from drake_carry.scenarios.carry_metrics import table_up
 from drake_carry.scenarios.settings import DIAGRAMS_PACKAGE
 from drake_carry.yaml_files import load_typed, resource_text, user_text
 
 PARTNER_PRESETS = ("leading", "paper")
 # The table's centre at the start (world frame), as `scenarios.carry.layout` places it.
 TABLE_START_TEXT = "x = 0.81 m, y = 0"
-LOG_COLUMNS = ("t", "phase", "table_x", "table_y", "table_theta", "table_z", "target_x",
+LOG_COLUMNS = ("t", "phase", "table_x", "table_y", "table_theta", "table_z", "table_pitch",
+               "table_roll", "target_x",
                "target_y", "target_theta",
                *(f"{who}_{hand}_f{axis}" for who in ("human", "robot")
                  for hand in ("left", "right") for axis in "xyz"),
@@ -90,7 +92,8 @@ def _write_log(path: str, result: runner.RunResult) -> None:
     robot = -r["hand_wrench"].reshape(2, 6, n)[:, 3:].reshape(6, n)  # TALOS's, on the table
     lead = r.get("lead_velocity", np.zeros((3, n)))
     write_csv(path, LOG_COLUMNS, np.column_stack([
-        result.t, r["phase"][0], r["table_pose"].T, r["table_state"][6], r["table_target"].T,
+        result.t, r["phase"][0], r["table_pose"].T, r["table_state"][6],
+        np.arcsin(np.clip(table_up(r["table_state"])[:2].T, -1.0, 1.0)), r["table_target"].T,
         r["human_forces"].T, robot.T, r["leg_forces"].T, result.pelvis_z, lead.T]))
 
 

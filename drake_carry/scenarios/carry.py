@@ -10,8 +10,9 @@ TALOS sees the table and feels its hands:
 TablePoseSensor (or the replay) -> TablePredictor -> PredictedPathReference ->
 RobotPathAdapter -> WalkingPatternGenerator -> HandlingReferences -> WholeBodyController
 (told the table's weight on its hands by `HandLoadModel`), and GraspSprings' wrist
-wrenches -> ForceAdmittance -> the adapter's lead twist, about the human's grip
-(`yield_to_force=False` gives the paper's prediction-only robot).
+wrenches -> ForceAdmittance -> the adapter's lead twist, about the human's grip, and the
+smoothed pull -> `HandLoadModel` (`yield_to_force=False` gives the paper's
+prediction-only robot: no lead twist, the pull still fed forward).
 """
 
 import dataclasses
@@ -263,19 +264,20 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
         builder.Connect(sensor.get_output_port(0), references.GetInputPort("table_pose"))
         table_pose = (sensor.get_output_port(0) if scenario.predict_from == "simulated"
                       else replay.GetOutputPort("table_pose"))
-        adapter = RobotPathAdapter(tuple(robot_in_table))
+        adapter = RobotPathAdapter(  # the human's full turn overrides the predicted one
+            tuple(robot_in_table), full_lead_turn_rad_s=scenario.admittance.max_turn_rate_rad_s)
         predictor = add_predictor_lead(builder, table_pose, generator,
                                        TablePredictor(settings, weights, place.planar), adapter)
         builder.Connect(supervisor.GetOutputPort("hold_path"), adapter.GetInputPort("hold"))
         logs = {}
+        admittance = builder.AddSystem(ForceAdmittance(  # turning about the human's grip
+            len(attachments), scenario.admittance, tuple(place.human_holds[:, :2].mean(0))))
+        builder.Connect(grasps.GetOutputPort("hand_wrench"), admittance.GetInputPort("hand_wrench"))
+        builder.Connect(grasps.GetOutputPort("hold_positions"),
+                        admittance.GetInputPort("hand_positions"))
+        builder.Connect(sensor.get_output_port(0), admittance.GetInputPort("table_pose"))
+        builder.Connect(admittance.GetOutputPort("smoothed_force"), load.GetInputPort("pull"))
         if scenario.yield_to_force:
-            admittance = builder.AddSystem(ForceAdmittance(  # turning about the human's grip
-                len(attachments), scenario.admittance, tuple(place.human_holds[:, :2].mean(0))))
-            builder.Connect(grasps.GetOutputPort("hand_wrench"),
-                            admittance.GetInputPort("hand_wrench"))
-            builder.Connect(grasps.GetOutputPort("hold_positions"),
-                            admittance.GetInputPort("hand_positions"))
-            builder.Connect(sensor.get_output_port(0), admittance.GetInputPort("table_pose"))
             builder.Connect(admittance.GetOutputPort("lead_velocity"),
                             adapter.GetInputPort("lead_velocity"))
             logs["lead_velocity"] = log_port(builder, admittance.GetOutputPort("lead_velocity"))

@@ -30,14 +30,21 @@ def phases(phase_log: np.ndarray, t: np.ndarray) -> list[dict]:
             for a, b in zip(starts, ends)]
 
 
-def table_geometry(table_state: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """From the table's logged state (13, n: qw qx qy qz x y z, velocities): the tilt (n:
-    rad, its z axis from the vertical) and the lowest leg bottom's height (n: m)."""
+def table_up(table_state: np.ndarray) -> np.ndarray:
+    """(3, n) the vertical in the table's frame, from its logged state (13, n: qw qx qy qz
+    x y z, velocities): R's third row, R(q) per sample. asin of its x (y) component is
+    how far the table's x (y) axis rises (rad): its pitch (roll)."""
     w, x, y, z = table_state[:4] / np.linalg.norm(table_state[:4], axis=0)
-    up = np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)])
+    return np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)])
+
+
+def table_geometry(table_state: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """From the table's logged state (13, n): the tilt (n: rad, its z axis from the
+    vertical) and the lowest leg bottom's height (n: m)."""
+    up = table_up(table_state)
     bottoms = np.column_stack([leg_centres(),
                                np.full(4, -TABLE_TOP_THICKNESS_M - LEG_LENGTH_M)])
-    tilt = np.arccos(np.clip(up[2], -1.0, 1.0))  # up: R's third row, R(q) per sample
+    tilt = np.arccos(np.clip(up[2], -1.0, 1.0))
     lowest = table_state[6] + np.min(bottoms @ up, axis=0)
     return tilt, lowest
 
