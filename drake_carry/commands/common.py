@@ -6,6 +6,7 @@ import argparse
 from typing import Any, TypeVar
 
 from drake_carry.study.data import Dataset
+from drake_carry.sweep.engine import SCHEDULER_VARIABLE, Engine, engine_for
 from drake_carry.table_model.weights import CostWeights, load_weights
 
 S = TypeVar("S")
@@ -22,6 +23,21 @@ def add_weights_argument(parser: argparse.ArgumentParser) -> None:
                         help="'paper' (Eq. 5, the default), 'fitted' or 'fitted-timed' "
                              "(the shipped IOC fits) or a JSON file "
                              "{\"alpha\": [5], \"beta\": [4]}")
+
+
+def add_engine_arguments(parser: argparse.ArgumentParser, what: str) -> None:
+    """`--workers` and `--scheduler`: where the command's independent `what` run."""
+    parser.add_argument("--workers", type=int, default=None,
+                        help=f"local processes for the {what} (default: all cores; 1: in "
+                             "this process)")
+    parser.add_argument("--scheduler", metavar="tcp://HOST:PORT", default=None,
+                        help=f"run the {what} on this Dask scheduler's workers instead "
+                             f"(default: ${SCHEDULER_VARIABLE} if set)")
+
+
+def engine(args: argparse.Namespace) -> Engine:
+    """The engine `--workers` and `--scheduler` ask for (a context manager)."""
+    return engine_for(args.workers, args.scheduler)
 
 
 def dataset(args: argparse.Namespace) -> Dataset:

@@ -1,6 +1,7 @@
 """`drake-carry ioc`: fit the table OC model's cost weights to the measured mean paths.
 
-    drake-carry ioc [--data D] [--out LOG.csv [--resume]] [--workers N] [--seed S]
+    drake-carry ioc [--data D] [--out LOG.csv [--resume]] [--workers N]
+                    [--scheduler tcp://HOST:PORT] [--seed S]
                     [--criterion paper|timed] [--model extended|paper]
                     [--method nelder-mead|powell]
                     [--max-evals N] [--init paper|fitted|FILE] [--cv]
@@ -25,7 +26,7 @@ import argparse
 import time
 from pathlib import Path
 
-from drake_carry.commands.common import add_data_argument, dataset
+from drake_carry.commands.common import add_data_argument, add_engine_arguments, dataset, engine
 from drake_carry.errors import BadInput, CommandFailed
 from drake_carry.report.ioc_fit import write_fit_report
 from drake_carry.table_model.generation import GeneratorSettings
@@ -38,7 +39,7 @@ from drake_carry.table_model.ioc import (
     fit,
     run_config,
 )
-from drake_carry.table_model.ioc_evaluation import InnerSolver, default_workers
+from drake_carry.table_model.ioc_evaluation import InnerSolver
 from drake_carry.table_model.ioc_log import EvaluationLog
 from drake_carry.table_model.ioc_summary import (
     comparison_means,
@@ -52,8 +53,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_data_argument(parser)
     parser.add_argument("--out", help="CSV log of every evaluation (appended, resumable)")
     parser.add_argument("--resume", action="store_true", help="continue the --out log")
-    parser.add_argument("--workers", type=int, default=default_workers(),
-                        help="processes for the inner solves (default: all cores)")
+    add_engine_arguments(parser, "inner solves (and, with --cv, the folds' searches)")
     parser.add_argument("--seed", type=int, default=0, help="rotates the initial simplex")
     parser.add_argument("--criterion", choices=CRITERIA, default="paper",
                         help="paper: d_xy + d_theta; timed: + d_xy_time + duration error")
@@ -82,8 +82,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _settings(args: argparse.Namespace) -> IocSettings:
-    if args.workers < 1:
-        raise BadInput("--workers must be at least 1")
     if args.n_intervals < 2:
         raise BadInput("--n-intervals must be at least 2")
     return IocSettings(criterion=args.criterion, model=args.model, method=args.method,
@@ -139,8 +137,8 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
     trajectories = dataset(args).trajectories()
     config = run_config(settings, trajectories)
     progress = not args.quiet
-    with EvaluationLog(args.out, config, args.resume) as log, \
-            InnerSolver(settings.generator, args.workers) as solver:
+    with engine(args) as runs, EvaluationLog(args.out, config, args.resume) as log:
+        solver = InnerSolver(settings.generator, runs)
         result = fit(trajectories, settings, solver, log, args.max_evals, progress=progress)
         fitted = solver.solve(result.weights, trajectories)
         paper = solver.solve(PAPER_WEIGHTS, trajectories)
@@ -153,7 +151,7 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
                     "inner_solves": solver.solves,
                     "inner_iterations": result.inner_iterations,
                     "failures": result.failures + sum(f.fit.failures for f in folds),
-                    "workers": args.workers, "paper": comparison_means(paper),
+                    "workers": solver.engine.workers, "paper": comparison_means(paper),
                     "rows": comparison_rows(paper, fitted)}
     if folds:
         report["cv"] = cross_validation_summary(folds)

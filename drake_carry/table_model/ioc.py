@@ -39,7 +39,9 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import threading
 import time
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
@@ -167,13 +169,18 @@ class _BudgetSpent(Exception):
     """Stops the outer search when the evaluation budget is used up."""
 
 
+class _Stopped(Exception):
+    """Stops a fold's search when another fold has failed or the run was interrupted."""
+
+
 class _Objective:
     """The criterion as a function of the free log-weights; logs and replays evaluations."""
 
     def __init__(self, fold: str, trajectories: list[MeanTrajectory], settings: IocSettings,
-                 solver: InnerSolver, log: EvaluationLog, budget: int, progress: bool) -> None:
+                 solver: InnerSolver, log: EvaluationLog, budget: int, progress: bool,
+                 position: int, stop: threading.Event | None) -> None:
         self.fold, self.trajectories, self.settings = fold, trajectories, settings
-        self.solver, self.log, self.budget = solver, log, budget
+        self.solver, self.log, self.budget, self.stop = solver, log, budget, stop
         self.replay = log.previous(fold)
         self.start = start_vector(settings)
         self.searched = searched_indices(settings)
@@ -182,7 +189,7 @@ class _Objective:
         self.best_point: np.ndarray | None = None  # the best evaluation's log-weights
         self.warm: list[TableTrajectory | None] = [None] * len(trajectories)
         self.bar = tqdm(total=budget, desc=f"ioc {fold}", unit="eval", disable=not progress,
-                        initial=0, dynamic_ncols=True)
+                        initial=0, dynamic_ncols=True, position=position)
 
     def weights(self, x: np.ndarray) -> CostWeights:
         vector = self.start.copy()
@@ -192,6 +199,8 @@ class _Objective:
     def __call__(self, x: np.ndarray) -> float:
         if self.count >= self.budget:
             raise _BudgetSpent
+        if self.stop is not None and self.stop.is_set():
+            raise _Stopped
         weights = self.weights(x)
         if self.count < len(self.replay):
             value = self._replayed(self.replay[self.count], weights)
@@ -278,11 +287,13 @@ def _search(objective: _Objective, settings: IocSettings) -> None:
 
 def fit(trajectories: list[MeanTrajectory], settings: IocSettings, solver: InnerSolver,
         log: EvaluationLog, max_evaluations: int, fold: str = FULL_FOLD,
-        progress: bool = False) -> Fit:
+        progress: bool = False, position: int = 0, stop: threading.Event | None = None
+        ) -> Fit:
     """Search the weights minimising the criterion on `trajectories`.
 
     Evaluations already in `log` for `fold` are replayed (checked, not recomputed); the
-    search stops after `max_evaluations` in all, or when it converges.
+    search stops after `max_evaluations` in all, or when it converges (or, once `stop`
+    is set, at its next evaluation). `position`: the progress bar's line.
     """
     if not trajectories:
         raise BadInput(f"fold {fold}: no trajectories to fit")
@@ -290,7 +301,7 @@ def fit(trajectories: list[MeanTrajectory], settings: IocSettings, solver: Inner
         raise BadInput("--max-evals must be at least 1")
     began = time.perf_counter()
     objective = _Objective(fold, trajectories, settings, solver, log, max_evaluations,
-                           progress)
+                           progress, position, stop)
     try:
         _search(objective, settings)
     finally:
@@ -316,15 +327,32 @@ class FoldResult:
 def cross_validate(trajectories: list[MeanTrajectory], settings: IocSettings,
                    solver: InnerSolver, log: EvaluationLog, max_evaluations: int,
                    progress: bool = False) -> list[FoldResult]:
-    """For each goal (both directions together): fit on the others, score the goal."""
+    """For each goal (both directions together): fit on the others, score the goal.
+
+    On an engine of several workers the folds' searches run at once (one thread each,
+    their inner solves sharing the engine): each search is deterministic, so the folds
+    come out as if run one after another. The first to fail (or Ctrl-C) stops the others.
+    """
     goals = sorted({m.goal for m in trajectories})
     if len(goals) < 2:
         raise BadInput("--cv needs trajectories to at least two goals")
-    results = []
-    for goal in goals:
+    stop = threading.Event()
+
+    def fold(position: int, goal: str) -> FoldResult:
         kept = [m for m in trajectories if m.goal != goal]
         left_out = [m for m in trajectories if m.goal == goal]
         result = fit(kept, settings, solver, log, max_evaluations, fold=goal,
-                     progress=progress)
-        results.append(FoldResult(goal, result, solver.solve(result.weights, left_out)))
-    return results
+                     progress=progress, position=position, stop=stop)
+        return FoldResult(goal, result, solver.solve(result.weights, left_out))
+
+    if solver.engine.workers == 1:
+        return [fold(0, goal) for goal in goals]
+    executor = ThreadPoolExecutor(len(goals), thread_name_prefix="ioc-fold")
+    try:
+        futures = [executor.submit(fold, position, goal) for position, goal in enumerate(goals)]
+        return [future.result() for future in futures]
+    except BaseException:
+        stop.set()
+        raise
+    finally:
+        executor.shutdown(wait=False, cancel_futures=True)

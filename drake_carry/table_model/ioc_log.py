@@ -13,6 +13,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import threading
 from dataclasses import dataclass
 from pathlib import Path
 from typing import IO
@@ -125,6 +126,7 @@ class EvaluationLog:
         self.path = Path(path) if path is not None else None
         self.rows: list[LoggedEvaluation] = []
         self._stream: IO | None = None
+        self._lock = threading.Lock()  # folds may append from several threads
         if self.path is None:
             if resume:
                 raise BadInput("--resume needs --out (the evaluation log to continue)")
@@ -147,14 +149,16 @@ class EvaluationLog:
 
     def append(self, row: LoggedEvaluation) -> None:
         """One complete line per write, line-buffered: an interrupt never splits a row."""
-        self.rows.append(row)
-        if self._stream is not None:
-            self._stream.write(row.line())
+        with self._lock:
+            self.rows.append(row)
+            if self._stream is not None:
+                self._stream.write(row.line())
 
     def close(self) -> None:
-        if self._stream is not None:
-            self._stream.close()
-            self._stream = None
+        with self._lock:
+            if self._stream is not None:
+                self._stream.close()
+                self._stream = None
 
     def __enter__(self) -> "EvaluationLog":
         return self

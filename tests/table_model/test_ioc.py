@@ -13,6 +13,7 @@ import pytest
 from drake_carry.errors import BadInput
 from drake_carry.study.data import Dataset
 from drake_carry.study.distances import resample_by_time
+from drake_carry.sweep.engine import PoolEngine
 from drake_carry.table_model.comparison import compare_one
 from drake_carry.table_model.generation import GeneratorSettings, TrajectoryGenerator
 from drake_carry.table_model.ioc import (
@@ -66,8 +67,7 @@ def trajectories(synthetic):
 
 @pytest.fixture(scope="module")
 def solver():
-    with InnerSolver(COARSE) as inner:
-        yield inner
+    return InnerSolver(COARSE)
 
 
 def _fit(solver, trajectories, settings, evaluations, log_path=None, resume=False):
@@ -110,8 +110,8 @@ def test_ioc_recovers_weights_that_reproduce_synthetic_trajectories(solver, traj
 def test_fit_is_deterministic_given_the_seed_whatever_the_workers(solver, trajectories):
     settings = IocSettings(generator=COARSE, seed=3)
     _, one = _fit(solver, trajectories, settings, 6)
-    with InnerSolver(COARSE, workers=2) as two_workers:
-        _, two = _fit(two_workers, trajectories, settings, 6)
+    with PoolEngine(2) as pool:
+        _, two = _fit(InnerSolver(COARSE, pool), trajectories, settings, 6)
     assert [r.weights for r in one] == [r.weights for r in two]
     assert [r.criterion for r in one] == [r.criterion for r in two]
     _, other_seed = _fit(solver, trajectories, dataclasses.replace(settings, seed=4), 6)
@@ -188,8 +188,7 @@ def test_cli_refuses_to_overwrite_a_log_without_resume(synthetic, logged):
 
 def test_failed_inner_solves_are_penalised_and_counted(trajectories):
     hopeless = dataclasses.replace(COARSE, solver=SolverSettings(max_iterations=1))
-    with InnerSolver(hopeless) as failing:
-        result, rows = _fit(failing, trajectories, IocSettings(generator=hopeless), 2)
+    result, rows = _fit(InnerSolver(hopeless), trajectories, IocSettings(generator=hopeless), 2)
     assert result.failures == 2 * len(trajectories)
     assert rows[0].criterion == FAILURE_PENALTY * len(trajectories)
 
