@@ -3,16 +3,6 @@
 from __future__ import annotations
 
 import argparse
-from types import ModuleType
-
-
-def command_report(command: ModuleType, argv: list[str]) -> dict:
-    """The JSON report of `command` (a `drake_carry.commands` module) run with `argv`."""
-    parser = argparse.ArgumentParser()
-    command.add_arguments(parser)
-    report, _ = command.run(parser.parse_args(argv))
-    return report
-
 
 DEFAULT_TRAJECTORIES = ("d2_p7_jaune_1", "d1_p4_gris_1", "d1_p6_jaune_2", "d3_p7_gris_2")
 

@@ -9,6 +9,7 @@ from `drake_carry.api` whatever the modules behind it become (see docs/api.md).
     print(carry_report(scenario, sim, result, human_path, place))
 """
 
+from drake_carry.commands.runs import run_spec
 from drake_carry.handling.phases import HandlingSchedule, Phase
 from drake_carry.partner.human import PartnerGains
 from drake_carry.robot.talos import add_talos_world, build_control_plant, load_model_config
@@ -24,6 +25,7 @@ from drake_carry.scenarios.follow import (
     follow_report,
     follow_traces,
 )
+from drake_carry.scenarios.grid import Grid, load_grid
 from drake_carry.scenarios.runner import (
     RunResult,
     path_view,
@@ -37,6 +39,9 @@ from drake_carry.scenarios.stand import StandScenario, build_stand_diagram
 from drake_carry.scenarios.walk import WalkScenario, build_walk_diagram, walk_report
 from drake_carry.scenarios.wiring import REFERENCE_PORTS, Simulation, robot_walking_config
 from drake_carry.study.data import Dataset, MeanTrajectory
+from drake_carry.sweep.engine import DaskEngine, PoolEngine, SerialEngine, engine_for
+from drake_carry.sweep.rows import RunSpec
+from drake_carry.sweep.sweep import SweepResult, run_sweep
 from drake_carry.systems.force_admittance import ForceAdmittance
 from drake_carry.systems.grasp_springs import GraspSprings
 from drake_carry.systems.hand_load_model import HandLoadModel
@@ -67,6 +72,9 @@ __all__ = [
     "draw_overlays", "PartnerGains", "HandlingSchedule", "Phase",
     # running and replays
     "run", "start_recording", "result_of", "write_replay", "path_view", "RunResult",
+    # sweeps
+    "engine_for", "SerialEngine", "PoolEngine", "DaskEngine", "RunSpec", "run_sweep",
+    "SweepResult", "load_grid", "Grid", "run_spec",
     # TALOS and walking references
     "add_talos_world", "build_control_plant", "load_model_config", "robot_walking_config",
     "REFERENCE_PORTS", "ReferencePath", "standard_path",

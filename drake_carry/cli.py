@@ -31,6 +31,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
                          "led by the predictor."),
     "carry": ("carry", "TALOS and a simulated human carrying the table (physical), "
                        "led by the predictor."),
+    "sweep": ("sweep", "Run a grid of scenario settings (local cores or a Dask cluster), "
+                       "resumable, summarised."),
 }
 
 

@@ -3,8 +3,11 @@
 from __future__ import annotations
 
 import argparse
-from typing import Any, TypeVar
+from typing import Any, Sequence, TypeVar
 
+import yaml  # a dependency of drake
+
+from drake_carry.errors import BadInput
 from drake_carry.study.data import Dataset
 from drake_carry.sweep.engine import SCHEDULER_VARIABLE, Engine, engine_for
 from drake_carry.table_model.weights import CostWeights, load_weights
@@ -53,19 +56,37 @@ def add_scenario_arguments(parser: argparse.ArgumentParser, scenario_file: str) 
     scenario command defaults to None: unset, it keeps the scenario file's value."""
     parser.add_argument("--scenario", metavar="FILE.yaml",
                         help=f"settings over diagrams/{scenario_file}.yaml (any of its keys)")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="one setting over the files, by its dotted name, its value in "
+                             "YAML (--set partner.max_force_n=30; repeatable)")
     parser.add_argument("--html", help="write a self-contained Meshcat replay here")
     parser.add_argument("--quiet", action="store_true",
                         help="no progress bar (it shows on a terminal only, on stderr)")
 
 
+def parse_settings(items: Sequence[str]) -> dict[str, Any]:
+    """`--set KEY=VALUE` items as {dotted name: value parsed as YAML}."""
+    settings = {}
+    for item in items:
+        name, equals, text = item.partition("=")
+        if not equals or not name:
+            raise BadInput(f"--set {item}: expected KEY=VALUE (partner.max_force_n=30)")
+        try:
+            settings[name] = yaml.safe_load(text)
+        except yaml.YAMLError:
+            raise BadInput(f"--set {item}: the value is not YAML") from None
+    return settings
+
+
 def scenario_from(args: argparse.Namespace, schema: type[S], scenario_file: str,
                   overrides: dict[str, Any]) -> S:
-    """diagrams/<scenario_file>.yaml, then `--scenario`'s file, then the flags that were
-    given: `overrides` maps a dotted field name (`partner.max_force_n`) to a flag's value,
-    None when unset."""
-    from drake_carry.scenarios.settings import load_scenario
+    """diagrams/<scenario_file>.yaml, then `--scenario`'s file, then `--set`, then the
+    flags that were given: `overrides` maps a dotted field name (`partner.max_force_n`)
+    to a flag's value, None when unset."""
+    from drake_carry.scenarios.settings import load_scenario, with_overrides
 
-    scenario = load_scenario(schema, scenario_file, args.scenario)
+    scenario = with_overrides(load_scenario(schema, scenario_file, args.scenario),
+                              parse_settings(args.set), "--set")
     for name, value in overrides.items():
         if value is not None:
             *parents, field = name.split(".")

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import functools
 import os
+from dataclasses import dataclass
 from typing import Any, Callable, Sequence
 
 from tqdm import tqdm
@@ -19,6 +20,15 @@ from drake_carry.sweep.engine import Engine
 from drake_carry.sweep.rows import ERROR, KEY, RUN, VERSION, RowFile, RunSpec, flatten
 
 RunFunction = Callable[[RunSpec], dict]
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """One row per spec, in spec order, and how many of them this call computed (the
+    others were in the file already)."""
+
+    rows: list[dict[str, Any]]
+    computed: int
 
 
 def _guarded(function: RunFunction, spec: RunSpec) -> tuple[dict, str, str]:
@@ -42,7 +52,7 @@ def result_row(spec: RunSpec, metrics: dict, error: str, version: str) -> dict[s
 
 def run_sweep(function: RunFunction, specs: Sequence[RunSpec], engine: Engine,
               out: str | os.PathLike | None = None, progress: bool = False,
-              description: str = "sweep") -> list[dict[str, Any]]:
+              description: str = "sweep") -> SweepResult:
     """One row per spec, in spec order; with `out`, the rows are appended to that CSV as
     they arrive and specs whose key is already there are not run again. `progress`: a
     bar of runs done / total with the time left, on stderr."""
@@ -66,4 +76,4 @@ def run_sweep(function: RunFunction, specs: Sequence[RunSpec], engine: Engine,
         bar.close()
         if file is not None:
             file.close()
-    return rows
+    return SweepResult(rows, len(todo))
