@@ -5,7 +5,14 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from drake_carry.commands.common import add_data_argument, add_weights_argument, dataset, weights
+from drake_carry.commands.common import (
+    add_data_argument,
+    add_engine_arguments,
+    add_weights_argument,
+    dataset,
+    engine,
+    weights,
+)
 from drake_carry.errors import BadInput
 from drake_carry.scenarios.prediction_assessment import (
     PAPER_TABLE_I,
@@ -24,6 +31,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--plots", help="folder for one Fig. 7-style PNG per trajectory")
     parser.add_argument("--table", action="store_true",
                         help="also run the paper's three rows; print them as a markdown table")
+    add_engine_arguments(parser, "trajectories' replays")
 
 
 def validate_sizes(n0: int, n_oc: int) -> None:
@@ -53,12 +61,13 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
     validate_sizes(args.n0, args.noc)
     trajectories = dataset(args).trajectories()
     cost_weights = weights(args)
-    report, scores, records = assess(trajectories, args.n0, args.noc, cost_weights)
+    with engine(args) as runs:
+        report, scores, records = assess(trajectories, args.n0, args.noc, cost_weights, runs)
+        rows = [dict(report) if (n0, n_oc) == (args.n0, args.noc)
+                else assess(trajectories, n0, n_oc, cost_weights, runs)[0]
+                for n0, n_oc in (PAPER_TABLE_I if args.table else ())]
     text = format_summary(report)
     if args.table:
-        rows = [dict(report) if (n0, n_oc) == (args.n0, args.noc)
-                else assess(trajectories, n0, n_oc, cost_weights)[0]
-                for n0, n_oc in PAPER_TABLE_I]
         report["table"] = rows
         text += "\n\n" + table_i_markdown(rows)
     report["weights"] = cost_weights.as_dict()

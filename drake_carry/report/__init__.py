@@ -24,6 +24,7 @@ from drake_carry.report.prediction import section_prediction_figure, section_tab
 from drake_carry.report.study import section_analysis
 from drake_carry.report.walking import section_walk, section_walk_plan
 from drake_carry.study.data import Dataset
+from drake_carry.sweep.engine import Engine, SerialEngine
 
 __all__ = ["SECTIONS", "ReportContext", "Section", "markdown_table", "write_report"]
 
@@ -41,10 +42,11 @@ SECTIONS: list[tuple[str, Callable[[ReportContext], Section]]] = [
 
 
 def write_report(data: Dataset, out: Path, quick: bool = False,
-                 extra_weights: Sequence[str] = ()) -> dict:
-    """Compute every section and write `out/report.md`; returns the headline numbers."""
+                 extra_weights: Sequence[str] = (), engine: Engine | None = None) -> dict:
+    """Compute every section and write `out/report.md`; returns the headline numbers. The
+    sections' loops over trajectories run on `engine` (default: in this process)."""
     out.mkdir(parents=True, exist_ok=True)
-    context = ReportContext(data, out, quick, tuple(extra_weights))
+    context = ReportContext(data, out, quick, tuple(extra_weights), engine or SerialEngine())
     began = time.perf_counter()
     sections, seconds = {}, {}
     for title, build in tqdm(SECTIONS, desc="report", unit="section"):

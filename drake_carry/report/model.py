@@ -7,8 +7,8 @@ from pathlib import Path
 
 from drake_carry.errors import BadInput
 from drake_carry.report.page import ReportContext, Section, markdown_table, plus_minus
-from drake_carry.table_model.comparison import Comparison, compare_one, summarise
-from drake_carry.table_model.generation import TrajectoryGenerator
+from drake_carry.table_model.comparison import Comparison, summarise
+from drake_carry.table_model.ioc_evaluation import InnerSolver
 from drake_carry.table_model.weights import (
     FITTED_RESOURCES,
     WEIGHT_NAMES,
@@ -92,11 +92,9 @@ def section_model(context: ReportContext) -> Section:
     if context.quick:
         trajectories = trajectories[:2]
     sets = weight_sets(context)
-    comparisons = {}
-    for label, weights in sets.items():
-        if isinstance(weights, CostWeights):
-            generator = TrajectoryGenerator(weights)
-            comparisons[label] = [compare_one(generator, measured) for measured in trajectories]
+    solver = InnerSolver(engine=context.engine)
+    comparisons = {label: solver.solve(weights, trajectories)
+                   for label, weights in sets.items() if isinstance(weights, CostWeights)}
     summaries = {label: summarise(runs) for label, runs in comparisons.items()}
     header = ["weights", "d_xy (m)", "d_theta (rad)", "d_xy_time (m)",
               "duration error (OC / human - 1)", "all solved"]

@@ -9,6 +9,7 @@ from typing import Sequence
 import numpy as np
 
 from drake_carry.study.data import Dataset
+from drake_carry.sweep.engine import Engine, SerialEngine
 
 
 @dataclass
@@ -21,13 +22,15 @@ class Section:
 
 @dataclass(frozen=True)
 class ReportContext:
-    """What every section may read: the data, where figures go, the reduced mode and
-    extra weight files to compare beside the paper's and the shipped fits."""
+    """What every section may read: the data, where figures go, the reduced mode, extra
+    weight files to compare beside the paper's and the shipped fits, and the engine the
+    sections' independent runs go to."""
 
     data: Dataset
     out: Path
     quick: bool
     extra_weights: tuple[str, ...] = ()
+    engine: Engine = field(default_factory=SerialEngine)
 
 
 def markdown_table(header: Sequence[str], rows: Sequence[Sequence]) -> str:

@@ -26,7 +26,8 @@ def section_table_i(context: ReportContext) -> Section:
     sizes = list(PAPER_TABLE_I)
     if context.quick:
         trajectories, sizes = trajectories[:1], [FIGURE_SIZES]
-    rows = [assess(trajectories, n0, n_oc, PAPER_WEIGHTS)[0] for n0, n_oc in sizes]
+    rows = [assess(trajectories, n0, n_oc, PAPER_WEIGHTS, context.engine)[0]
+            for n0, n_oc in sizes]
     text = (f"One prediction per sample (T_OC = the sample spacing) on {len(trajectories)} "
             "measured mean paths, with the paper's weights (Eq. 5); d_xy and d_theta the "
             "authors' way (overlap along the travel), d_xy_span over the prediction's time "
@@ -53,7 +54,7 @@ def section_prediction_figure(context: ReportContext) -> Section:
     trajectories = context.data.trajectories()
     trajectory = trajectories[0] if context.quick else most_curved(trajectories)
     n0, n_oc = FIGURE_SIZES
-    _, scores, records = assess([trajectory], n0, n_oc, PAPER_WEIGHTS)
+    _, scores, records = assess([trajectory], n0, n_oc, PAPER_WEIGHTS, context.engine)
     if not scores:
         return Section(f"Unavailable: no scored prediction on {trajectory.name}.",
                        {"unavailable": "no scored prediction"})

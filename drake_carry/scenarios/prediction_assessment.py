@@ -28,6 +28,7 @@ from pydrake.systems.framework import DiagramBuilder
 
 from drake_carry.study.data import MeanTrajectory
 from drake_carry.study.distances import d_theta, d_xy, d_xy_time, travel_overlap
+from drake_carry.sweep.engine import Engine, SerialEngine
 from drake_carry.systems.prediction_recorder import PredictionRecord, PredictionRecorder
 from drake_carry.systems.table_predictor import PredictorStatus, TablePredictor
 from drake_carry.systems.trajectory_replay import TrajectoryReplay
@@ -124,13 +125,21 @@ def score(record: PredictionRecord, trajectory: MeanTrajectory) -> PredictionSco
         d_pred=record.path.d_pred, solve_ms=float(record.status[2]))
 
 
-def assess(trajectories: list[MeanTrajectory], n0: int, n_oc: int, weights: CostWeights
+def _recorded(task: tuple[MeanTrajectory, int, int, CostWeights]) -> list[PredictionRecord]:
+    trajectory, n0, n_oc, weights = task
+    return record_predictions(trajectory, settings_for(trajectory, n0, n_oc), weights)
+
+
+def assess(trajectories: list[MeanTrajectory], n0: int, n_oc: int, weights: CostWeights,
+           engine: Engine | None = None
            ) -> tuple[dict, list[PredictionScore], dict[str, list[PredictionRecord]]]:
-    """Table I on `trajectories`: the summary, every score and every trajectory's records."""
+    """Table I on `trajectories`: the summary, every score and every trajectory's records.
+    The trajectories' replays run on `engine` (default: in this process)."""
     scores, records, failures = [], {}, 0
-    for trajectory in trajectories:
-        records[trajectory.name] = record_predictions(
-            trajectory, settings_for(trajectory, n0, n_oc), weights)
+    recorded = (engine or SerialEngine()).map(
+        _recorded, [(trajectory, n0, n_oc, weights) for trajectory in trajectories])
+    for trajectory, trajectory_records in zip(trajectories, recorded):
+        records[trajectory.name] = trajectory_records
         failures += int(max((r.status[1] for r in records[trajectory.name]), default=0))
         scores += [s for s in (score(r, trajectory)
                                for r in fresh_predictions(records[trajectory.name])) if s]
