@@ -38,7 +38,7 @@ def _guarded(function: RunFunction, spec: RunSpec) -> tuple[dict, str, str]:
     try:
         return flatten(function(spec)), "", __version__
     except Exception as error:  # a failed run is a row, not a lost sweep
-        return {}, f"{type(error).__name__}: {error}", __version__
+        return {}, f"{type(error).__name__}: {' '.join(str(error).splitlines())}", __version__
 
 
 def result_row(spec: RunSpec, metrics: dict, error: str, version: str) -> dict[str, Any]:

@@ -1,6 +1,7 @@
 """IOC on synthetic data made by the OC model itself from known weights (coarse grid)."""
 
 import dataclasses
+import json
 import signal
 import subprocess
 import sys
@@ -259,3 +260,27 @@ def test_the_shipped_fits_beat_the_paper_weights_on_the_study_data(study_data, s
         return sum(c.d_xy + c.d_theta for c in comparisons) / len(comparisons)
 
     assert criterion(load_weights(spec)) < criterion(PAPER_WEIGHTS) - 0.005
+
+
+@pytest.mark.slow
+def test_cross_validation_on_a_dask_cluster_reproduces_the_in_process_numbers(synthetic,
+                                                                                capsys):
+    distributed = pytest.importorskip("distributed")
+    from drake_carry.cli import main
+
+    args = ["ioc", "--data", str(synthetic), "--n-intervals", "12", "--max-evals", "5",
+            "--cv", "--quiet", "--json"]
+
+    def report(*where: str) -> dict:
+        assert main([*args, *where]) == 0
+        return json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+
+    serial = report("--workers", "1")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        remote = report("--scheduler", cluster.scheduler_address)
+    assert remote["workers"] == 2 and serial["workers"] == 1
+    assert len(serial["cv"]["folds"]) == 3
+    assert remote["cv"] == serial["cv"]  # every fold's weights and distances, bit for bit
+    for key in ("criterion_value", "alpha", "beta", "gamma", "rows", "paper", "inner_solves"):
+        assert remote.get(key) == serial.get(key), key

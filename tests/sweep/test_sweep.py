@@ -1,0 +1,49 @@
+"""run_sweep: rows in spec order, failed runs as rows, resume without recomputing."""
+
+import pytest
+
+from drake_carry.sweep.engine import SerialEngine
+from drake_carry.sweep.rows import RowFile, RunSpec
+from drake_carry.sweep.sweep import run_sweep
+from tests.sweep.workload import counted
+
+
+def specs(folder, xs, **extra):
+    return [RunSpec("counted", {"x": x, "folder": str(folder), **extra}) for x in xs]
+
+
+def calls(folder) -> int:
+    return len(list(folder.glob("call_*")))
+
+
+def test_rows_hold_the_settings_the_metrics_and_the_errors_in_spec_order(tmp_path):
+    result = run_sweep(counted, specs(tmp_path, [3, -1, 1]), SerialEngine())
+    assert result.computed == 3
+    first, failed, last = result.rows
+    assert first["x"] == 3 and first["square"] == 9 and first["nested.half"] == 1.5
+    assert first["fell"] is True and first["error"] == "" and first["run"] == "counted"
+    assert failed["error"] == "ValueError: negative x -1 second line"
+    assert "square" not in failed and last["square"] == 1
+    assert first["version"] and first["key"] == specs(tmp_path, [3])[0].key
+
+
+def test_a_rerun_skips_the_finished_runs(tmp_path):
+    out = tmp_path / "runs.csv"
+    run_sweep(counted, specs(tmp_path, [1, 2]), SerialEngine(), out)
+    assert calls(tmp_path) == 2
+    result = run_sweep(counted, specs(tmp_path, [1, 2, 3]), SerialEngine(), out)
+    assert calls(tmp_path) == 3 and result.computed == 1
+    assert [row["square"] for row in result.rows] == [1, 4, 9]
+    assert len(RowFile(out).rows) == 3
+
+
+def test_an_interrupted_sweep_resumes_where_it_stopped(tmp_path):
+    out = tmp_path / "runs.csv"
+    with pytest.raises(KeyboardInterrupt):  # Ctrl-C during the third run
+        run_sweep(counted, specs(tmp_path, [1, 2, 3, 4], stop=3), SerialEngine(), out)
+    assert calls(tmp_path) == 2 and len(RowFile(out).rows) == 2
+    result = run_sweep(counted, specs(tmp_path, [1, 2, 3, 4], stop=None), SerialEngine(), out)
+    # the settings changed (stop), so these are other runs: all four again
+    assert result.computed == 4
+    resumed = run_sweep(counted, specs(tmp_path, [1, 2, 3, 4], stop=None), SerialEngine(), out)
+    assert resumed.computed == 0 and calls(tmp_path) == 6
