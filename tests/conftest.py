@@ -3,6 +3,10 @@
 from __future__ import annotations
 
 import json
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -96,3 +100,20 @@ def synthetic_trajectory(n: int = 120, duration: float = 2.38) -> MeanTrajectory
     return MeanTrajectory(name="d1_p4_gris_1", leader="all", orientation_group="0",
                           n_trials=1, table=poses, subject1=poses + [0, 0.9, 0],
                           subject2=poses - [0, 0.9, 0], duration_s=duration)
+
+
+def interrupted_cli(args: list[str], log: Path, lines: int, timeout_s: float = 60) -> int:
+    """Run `drake-carry ARGS` until its output file `log` holds `lines` lines, then press
+    Ctrl-C (SIGINT); its exit status (130 when it stopped cleanly)."""
+    # As from a terminal: a background job (e.g. CI under nohup) inherits SIGINT ignored.
+    process = subprocess.Popen([sys.executable, "-m", "drake_carry.cli", *args],
+                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline and (not log.exists()
+                                           or len(log.read_text().splitlines()) < lines):
+        time.sleep(0.2)
+    process.send_signal(signal.SIGINT)
+    status = process.wait(timeout_s)
+    assert status == 130, process.stderr.read()
+    return status

@@ -2,14 +2,13 @@
 without redoing its finished runs, and writes its summary."""
 
 import json
-import signal
 import subprocess
 import sys
-import time
 
 import pytest
 
 from drake_carry.cli import main
+from tests.conftest import interrupted_cli
 
 # Three stands of 1 simulated second, pushed from 0.5 s (a few seconds each).
 STANDS = ("scenario: stand\ngrid:\n  duration_s: [1.0]\n  push_start_s: [0.5]\n"
@@ -35,30 +34,21 @@ def test_a_bad_grid_exits_2_naming_the_key_and_writes_nothing(tmp_path, capsys, 
     assert not (tmp_path / "out").exists()
 
 
-def sweep(grid, out, *extra: str, preexec_fn=None) -> subprocess.Popen:
-    return subprocess.Popen([sys.executable, "-m", "drake_carry.cli", "sweep", str(grid),
-                             "--out", str(out), "--workers", "1", "--json", *extra],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            preexec_fn=preexec_fn)
+def sweep(grid, out) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "drake_carry.cli", "sweep", str(grid),
+                           "--out", str(out), "--workers", "1", "--json", "--quiet"],
+                          capture_output=True, text=True, timeout=300)
 
 
 @pytest.mark.slow
 def test_a_sweep_resumes_after_ctrl_c_and_writes_its_summary(tmp_path):
     grid, out = grid_file(tmp_path, STANDS), tmp_path / "runs.csv"
-    # As from a terminal: a background job inherits SIGINT ignored.
-    process = sweep(grid, out, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and (not out.exists()
-                                           or len(out.read_text().splitlines()) < 2):
-        time.sleep(0.2)
-    process.send_signal(signal.SIGINT)
-    assert process.wait(60) == 130, process.stderr.read()
+    interrupted_cli(["sweep", str(grid), "--out", str(out), "--workers", "1"], out, 2, 120)
     done = len(out.read_text().splitlines()) - 1
     assert 1 <= done < 3
-    resumed = sweep(grid, out, "--quiet")
-    stdout, stderr = resumed.communicate(timeout=300)
-    assert resumed.returncode == 0, stderr
-    report = json.loads(stdout.strip().splitlines()[-1])
+    resumed = sweep(grid, out)
+    assert resumed.returncode == 0, resumed.stderr
+    report = json.loads(resumed.stdout.strip().splitlines()[-1])
     assert report["runs"] == 3 and report["computed"] == 3 - done and report["failed"] == 0
     assert len(out.read_text().splitlines()) == 4
     summary = (tmp_path / "runs.md").read_text()

@@ -2,10 +2,8 @@
 
 import dataclasses
 import json
-import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -32,7 +30,7 @@ from drake_carry.table_model.ioc_evaluation import InnerSolver
 from drake_carry.table_model.ioc_log import COLUMNS, EvaluationLog, read_log
 from drake_carry.table_model.sqp import SolverSettings
 from drake_carry.table_model.weights import PAPER_WEIGHTS, CostWeights, load_weights
-from tests.conftest import write_durations, write_mean_file
+from tests.conftest import interrupted_cli, write_durations, write_mean_file
 
 COARSE = GeneratorSettings(n_intervals=12)
 # The paper's weights but a 5x dearer turn rate: paths 0.06-0.11 m from the paper's.
@@ -232,16 +230,7 @@ def test_ctrl_c_leaves_a_resumable_log(synthetic, tmp_path):
     log = tmp_path / "log.csv"
     args = ["--data", str(synthetic), "--n-intervals", "12", "--out", str(log), "--quiet",
             "--workers", "2"]
-    # As from a terminal: a background job (e.g. CI under nohup) inherits SIGINT ignored.
-    process = subprocess.Popen([sys.executable, "-m", "drake_carry.cli", "ioc", *args,
-                                "--max-evals", "200"], stderr=subprocess.PIPE, text=True,
-                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
-    deadline = time.monotonic() + 60
-    while time.monotonic() < deadline and (not log.exists()
-                                           or len(log.read_text().splitlines()) < 5):
-        time.sleep(0.2)
-    process.send_signal(signal.SIGINT)
-    assert process.wait(30) == 130, process.stderr.read()
+    interrupted_cli(["ioc", *args, "--max-evals", "200"], log, 5)
     lines = log.read_text().splitlines()
     result = run_cli(*args, "--resume", "--max-evals", str(len(lines) - 2 + 2), "--json")
     assert result.returncode == 0, result.stderr
