@@ -45,8 +45,9 @@ def grouping(table: pd.DataFrame, axes: Sequence[str]) -> list[str]:
 @dataclass(frozen=True)
 class SweepTable:
     """A sweep's groups: the Markdown table, the axes grouping the runs, each group's
-    label, and the means and standard deviations of the metrics that vary between runs
-    (at most `FIGURE_METRICS`, the figure's)."""
+    label (its values of them), and the figure's panels: the falls (if the runs report
+    `fell`) and the means and standard deviations of the metrics that vary between runs
+    (at most `FIGURE_METRICS`)."""
 
     markdown: str
     by: list[str]
@@ -66,13 +67,18 @@ def summarise_sweep(rows: Sequence[dict[str, Any]], axes: Sequence[str]) -> Swee
     fell = table["fell"].eq(True) if "fell" in table else pd.Series(False, index=table.index)
     header = [*by, "runs", "failed", "falls", *(f"{name} (mean)" for name in metrics)]
     shown = [name for name, column in metrics.items() if column.nunique() > 1][:FIGURE_METRICS]
-    result = SweepTable("", by, [], {name: [] for name in shown}, {name: [] for name in shown})
+    panels = (["falls"] if "fell" in table else []) + shown
+    result = SweepTable("", by, [], {name: [] for name in panels},
+                        {name: [] for name in panels})
     lines = []
-    for values, group in table.groupby(by, sort=False, dropna=False).groups.items():
-        values = values if isinstance(values, tuple) else (values,)
-        result.labels.append(", ".join(f"{a}={v}" for a, v in zip(by, values)))
+    for values, frame in table.groupby(by, sort=False, dropna=False):
+        group = frame.index
+        result.labels.append(", ".join(str(v) for v in values))
         lines.append([*values, len(group), int(failed[group].sum()), int(fell[group].sum()),
                       *(float(column[group].mean()) for column in metrics.values())])
+        if "falls" in panels:
+            result.means["falls"].append(float(fell[group].sum()))
+            result.spreads["falls"].append(0.0)
         for name in shown:
             result.means[name].append(float(metrics[name][group].mean()))
             result.spreads[name].append(float(np.nan_to_num(metrics[name][group].std())))
@@ -91,6 +97,6 @@ def write_sweep_summary(rows: Sequence[dict[str, Any]], axes: Sequence[str], sce
     summary = out.with_suffix(".md")
     with atomic_write(summary) as stream:
         stream.write(text)
-    figure = plot_sweep(out.with_suffix(".png"), f"{scenario}: {len(rows)} runs", table.labels,
-                        table.means, table.spreads)
+    figure = plot_sweep(out.with_suffix(".png"), f"{scenario}: {len(rows)} runs",
+                        ", ".join(table.by), table.labels, table.means, table.spreads)
     return {"summary": str(summary), "figure": str(figure), "table": table.markdown}

@@ -15,11 +15,12 @@ import numpy as np  # noqa: E402
 from drake_carry.files import save_figure  # noqa: E402
 
 
-def plot_sweep(path: str | os.PathLike, title: str, groups: Sequence[str],
+def plot_sweep(path: str | os.PathLike, title: str, axes_label: str, groups: Sequence[str],
                means: Mapping[str, Sequence[float]], spreads: Mapping[str, Sequence[float]]
                ) -> Path:
     """Bars of each metric's mean per group (its standard deviation as error bars), one
-    panel per metric, saved as a PNG at `path`."""
+    panel per metric, the groups labelled by their values of `axes_label`; a PNG at
+    `path`."""
     count = max(len(means), 1)
     columns = min(count, 3)
     rows = int(np.ceil(count / columns))
@@ -29,6 +30,7 @@ def plot_sweep(path: str | os.PathLike, title: str, groups: Sequence[str],
         ax.bar(x, values, yerr=spreads[name], color="tab:blue", alpha=0.8, capsize=3)
         ax.set_title(name, fontsize=9)
         ax.set_xticks(x, groups, rotation=45, ha="right", fontsize=7)
+        ax.set_xlabel(axes_label, fontsize=8)
         ax.grid(axis="y", alpha=0.3)
     for ax in list(axes.flat)[len(means):]:
         ax.axis("off")
