@@ -8,9 +8,8 @@ import importlib
 import json
 from types import ModuleType
 
+from drake_carry.scenarios.grid import SCENARIOS
 from drake_carry.sweep.rows import RunSpec
-
-SCENARIO_COMMANDS = ("stand", "walk", "follow", "carry")
 
 
 def command_report(command: ModuleType, argv: list[str]) -> dict:
@@ -24,7 +23,7 @@ def command_report(command: ModuleType, argv: list[str]) -> dict:
 def run_spec(spec: RunSpec, data: str | None = None) -> dict:
     """`drake-carry <spec.name> --quiet --set KEY=VALUE ...` (one `--set` per override;
     `--data` if given and the command reads data): its report."""
-    if spec.name not in SCENARIO_COMMANDS:
+    if spec.name not in SCENARIOS:
         raise ValueError(f"not a scenario command: {spec.name}")
     command = importlib.import_module(f"drake_carry.commands.{spec.name}")
     argv = ["--quiet", *(f"--set={name}={json.dumps(value)}"
