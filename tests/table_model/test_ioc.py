@@ -1,10 +1,9 @@
 """IOC on synthetic data made by the OC model itself from known weights (coarse grid)."""
 
 import dataclasses
-import signal
+import json
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -13,6 +12,7 @@ import pytest
 from drake_carry.errors import BadInput
 from drake_carry.study.data import Dataset
 from drake_carry.study.distances import resample_by_time
+from drake_carry.sweep.engine import PoolEngine
 from drake_carry.table_model.comparison import compare_one
 from drake_carry.table_model.generation import GeneratorSettings, TrajectoryGenerator
 from drake_carry.table_model.ioc import (
@@ -30,7 +30,7 @@ from drake_carry.table_model.ioc_evaluation import InnerSolver
 from drake_carry.table_model.ioc_log import COLUMNS, EvaluationLog, read_log
 from drake_carry.table_model.sqp import SolverSettings
 from drake_carry.table_model.weights import PAPER_WEIGHTS, CostWeights, load_weights
-from tests.conftest import write_durations, write_mean_file
+from tests.conftest import interrupted_cli, write_durations, write_mean_file
 
 COARSE = GeneratorSettings(n_intervals=12)
 # The paper's weights but a 5x dearer turn rate: paths 0.06-0.11 m from the paper's.
@@ -66,8 +66,7 @@ def trajectories(synthetic):
 
 @pytest.fixture(scope="module")
 def solver():
-    with InnerSolver(COARSE) as inner:
-        yield inner
+    return InnerSolver(COARSE)
 
 
 def _fit(solver, trajectories, settings, evaluations, log_path=None, resume=False):
@@ -110,8 +109,8 @@ def test_ioc_recovers_weights_that_reproduce_synthetic_trajectories(solver, traj
 def test_fit_is_deterministic_given_the_seed_whatever_the_workers(solver, trajectories):
     settings = IocSettings(generator=COARSE, seed=3)
     _, one = _fit(solver, trajectories, settings, 6)
-    with InnerSolver(COARSE, workers=2) as two_workers:
-        _, two = _fit(two_workers, trajectories, settings, 6)
+    with PoolEngine(2) as pool:
+        _, two = _fit(InnerSolver(COARSE, pool), trajectories, settings, 6)
     assert [r.weights for r in one] == [r.weights for r in two]
     assert [r.criterion for r in one] == [r.criterion for r in two]
     _, other_seed = _fit(solver, trajectories, dataclasses.replace(settings, seed=4), 6)
@@ -188,8 +187,7 @@ def test_cli_refuses_to_overwrite_a_log_without_resume(synthetic, logged):
 
 def test_failed_inner_solves_are_penalised_and_counted(trajectories):
     hopeless = dataclasses.replace(COARSE, solver=SolverSettings(max_iterations=1))
-    with InnerSolver(hopeless) as failing:
-        result, rows = _fit(failing, trajectories, IocSettings(generator=hopeless), 2)
+    result, rows = _fit(InnerSolver(hopeless), trajectories, IocSettings(generator=hopeless), 2)
     assert result.failures == 2 * len(trajectories)
     assert rows[0].criterion == FAILURE_PENALTY * len(trajectories)
 
@@ -232,16 +230,7 @@ def test_ctrl_c_leaves_a_resumable_log(synthetic, tmp_path):
     log = tmp_path / "log.csv"
     args = ["--data", str(synthetic), "--n-intervals", "12", "--out", str(log), "--quiet",
             "--workers", "2"]
-    # As from a terminal: a background job (e.g. CI under nohup) inherits SIGINT ignored.
-    process = subprocess.Popen([sys.executable, "-m", "drake_carry.cli", "ioc", *args,
-                                "--max-evals", "200"], stderr=subprocess.PIPE, text=True,
-                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
-    deadline = time.monotonic() + 60
-    while time.monotonic() < deadline and (not log.exists()
-                                           or len(log.read_text().splitlines()) < 5):
-        time.sleep(0.2)
-    process.send_signal(signal.SIGINT)
-    assert process.wait(30) == 130, process.stderr.read()
+    interrupted_cli(["ioc", *args, "--max-evals", "200"], log, 5)
     lines = log.read_text().splitlines()
     result = run_cli(*args, "--resume", "--max-evals", str(len(lines) - 2 + 2), "--json")
     assert result.returncode == 0, result.stderr
@@ -260,3 +249,27 @@ def test_the_shipped_fits_beat_the_paper_weights_on_the_study_data(study_data, s
         return sum(c.d_xy + c.d_theta for c in comparisons) / len(comparisons)
 
     assert criterion(load_weights(spec)) < criterion(PAPER_WEIGHTS) - 0.005
+
+
+@pytest.mark.slow
+def test_cross_validation_on_a_dask_cluster_reproduces_the_in_process_numbers(synthetic,
+                                                                                capsys):
+    distributed = pytest.importorskip("distributed")
+    from drake_carry.cli import main
+
+    args = ["ioc", "--data", str(synthetic), "--n-intervals", "12", "--max-evals", "5",
+            "--cv", "--quiet", "--json"]
+
+    def report(*where: str) -> dict:
+        assert main([*args, *where]) == 0
+        return json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+
+    serial = report("--workers", "1")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        remote = report("--scheduler", cluster.scheduler_address)
+    assert remote["workers"] == 2 and serial["workers"] == 1
+    assert len(serial["cv"]["folds"]) == 3
+    assert remote["cv"] == serial["cv"]  # every fold's weights and distances, bit for bit
+    for key in ("criterion_value", "alpha", "beta", "gamma", "rows", "paper", "inner_solves"):
+        assert remote.get(key) == serial.get(key), key
