@@ -18,6 +18,10 @@ goal: []
 # simulated: the predictor reads the simulated table; replay: the replayed measured one.
 predict_from: simulated
 hold_forward_m: 0.26
+# TALOS's reference path at most this fast (m/s; its carry gait reaches 0.6 m/s): a human
+# dragging the table faster sent it after the table at 1.2 m/s, and it fell
+# (d1_p6_jaune_2, subject 1's end).
+max_walk_speed_mps: 0.55
 # TALOS's hands turn with the table (a partner turning it) by this much at most: 0, off
 # (at 0.5 rad TALOS fell in the set-down of d2_p7_jaune_1 and still turned the wrong way
 # on the turning goal).

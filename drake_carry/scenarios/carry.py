@@ -92,6 +92,7 @@ class CarryScenario(ReplayedRole):
     predict_from: str = "simulated"  # or "replay": the predictor reads the measured table
     hold_forward_m: float = 0.26  # TALOS's hands ahead of its feet, holding the table
     hand_turn_max_rad: float = 0.0  # the hands turn with the table by this much at most
+    max_walk_speed_mps: float = 0.55  # TALOS's reference at most this fast
 
     def validate(self) -> "CarryScenario":
         super().validate()
@@ -103,6 +104,9 @@ class CarryScenario(ReplayedRole):
         if not 0 <= self.hand_turn_max_rad <= 1.0:
             raise BadInput(f"hand_turn_max_rad must be in [0, 1] rad, got "
                            f"{self.hand_turn_max_rad}")
+        if not (math.isfinite(self.max_walk_speed_mps) and self.max_walk_speed_mps > 0):
+            raise BadInput(f"max_walk_speed_mps must be a finite speed > 0 m/s, got "
+                           f"{self.max_walk_speed_mps}")
         if not 0.15 <= self.hold_forward_m <= 0.5:
             raise BadInput(f"hold_forward_m must be in [0.15, 0.5] m, got {self.hold_forward_m}")
         try:
@@ -265,7 +269,8 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
         table_pose = (sensor.get_output_port(0) if scenario.predict_from == "simulated"
                       else replay.GetOutputPort("table_pose"))
         adapter = RobotPathAdapter(  # the human's full turn overrides the predicted one
-            tuple(robot_in_table), full_lead_turn_rad_s=scenario.admittance.max_turn_rate_rad_s)
+            tuple(robot_in_table), full_lead_turn_rad_s=scenario.admittance.max_turn_rate_rad_s,
+            max_speed_mps=scenario.max_walk_speed_mps)
         predictor = add_predictor_lead(builder, table_pose, generator,
                                        TablePredictor(settings, weights, place.planar), adapter)
         builder.Connect(supervisor.GetOutputPort("hold_path"), adapter.GetInputPort("hold"))

@@ -26,6 +26,12 @@ _STILL_MPS = 1e-3
 BLEND_SAMPLES = 41  # of the reference while it blends from following to holding
 
 
+def _mean_speed(times: np.ndarray, poses: np.ndarray) -> float:
+    """The (x, y) path's length over its duration (m/s)."""
+    return float(np.linalg.norm(np.diff(poses[:, :2], axis=0), axis=1).sum()
+                 / (times[-1] - times[0]))
+
+
 class RobotPathAdapter(LeafSystem):
     """Input `table_path` (a ReferencePath of table poses over time), optional
     `table_speed` (1: m/s) and optional `lead_velocity` (3: the table's vx, vy in m/s
@@ -45,11 +51,17 @@ class RobotPathAdapter(LeafSystem):
     """
 
     def __init__(self, offset: tuple[float, float, float], turn_radius_m: float = 0.5,
-                 turn_to_travel_rad: float = 0.0, full_lead_turn_rad_s: float = math.inf):
+                 turn_to_travel_rad: float = 0.0, full_lead_turn_rad_s: float = math.inf,
+                 max_speed_mps: float = math.inf):
         """`turn_to_travel_rad` > 0 turns the robot's heading toward its direction of
         travel by up to that much (see `turned_toward_travel`); a lead turning the table
-        at `full_lead_turn_rad_s` overrides the table path's own turn (see `led_poses`)."""
+        at `full_lead_turn_rad_s` overrides the table path's own turn (see `led_poses`);
+        the reference never travels faster than `max_speed_mps` (its mean speed over the
+        path, re-timed to that speed when the path asks for more)."""
         super().__init__()
+        if not max_speed_mps > 0:
+            raise ValueError(f"max_speed_mps must be > 0, got {max_speed_mps}")
+        self._max_speed = float(max_speed_mps)
         self._full_lead_turn = float(full_lead_turn_rad_s)
         self._turn_to_travel = float(turn_to_travel_rad)
         if len(offset) != 3 or not all(math.isfinite(v) for v in offset):
@@ -97,8 +109,11 @@ class RobotPathAdapter(LeafSystem):
         if (speed is None and len(times) < 2) or (speed is not None and speed < _STILL_MPS):
             return ReferencePath.holding(poses[0], t)
         if speed is None:
-            return ReferencePath.from_samples(times, poses)
-        return retime_at_speed((times, poses), speed, t, self._turn_radius)
+            if _mean_speed(times, poses) <= self._max_speed:
+                return ReferencePath.from_samples(times, poses)
+            speed = self._max_speed
+        return retime_at_speed((times, poses), min(speed, self._max_speed), t,
+                               self._turn_radius)
 
     def _robot_poses(self, times: np.ndarray, table: np.ndarray) -> np.ndarray:
         return turned_toward_travel(times, offset_poses(table, self._offset), self._turn_to_travel)

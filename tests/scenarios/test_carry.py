@@ -63,7 +63,8 @@ def test_a_generated_carriage_ends_at_its_goal():
     ({"handling": HandlingSchedule(lift_s=0.0)}, "handling.lift_s"),
     ({"admittance": AdmittanceGains(turn_radius_m=0.0)}, "admittance turn_radius_m"),
     ({"predict_from": "nowhere"}, "predict_from"), ({"goal": [1.0, 2.0]}, "goal"),
-    ({"goal": [1.0, float("nan"), 0.0]}, "goal"), ({"hold_forward_m": 0.9}, "hold_forward")])
+    ({"goal": [1.0, float("nan"), 0.0]}, "goal"), ({"hold_forward_m": 0.9}, "hold_forward"),
+    ({"max_walk_speed_mps": 0.0}, "max_walk_speed_mps")])
 def test_bad_carry_scenarios_are_rejected_by_name(changes, named):
     with pytest.raises(BadInput, match=named):
         CarryScenario(**changes).validate()

@@ -95,3 +95,19 @@ def test_holding_blends_in_from_following_the_path():
     assert poses[0.0] == pytest.approx([1.5 - 0.9, 0, 0], abs=1e-9)  # on along the path
     assert poses[1.0] == pytest.approx([0.5 - 0.9, 0, 0], abs=1e-9)  # where it is now
     assert poses[0.5] == pytest.approx([1.0 - 0.9, 0, 0], abs=1e-6)  # half way
+
+
+def test_the_reference_never_travels_faster_than_the_robot_may_walk():
+    table = ReferencePath.from_samples([0, 2], [[0, 0, 0], [2, 0, 0]])  # 1 m/s
+    references = {}
+    for cap in (math.inf, 0.5):
+        adapter = RobotPathAdapter(offset=(-0.9, 0.0, 0.0), max_speed_mps=cap)
+        context = adapter.CreateDefaultContext()
+        adapter.GetInputPort("table_path").FixValue(context, table)
+        references[cap] = adapter.GetOutputPort("reference_path").Eval(context)
+    assert references[math.inf].end_time == pytest.approx(2.0)  # the path's own timing
+    capped = references[0.5]
+    assert capped.end_time == pytest.approx(4.0)  # the same 2 m at 0.5 m/s
+    assert capped.pose(2.0) == pytest.approx([1.0 - 0.9, 0, 0], abs=1e-6)
+    with pytest.raises(ValueError, match="max_speed_mps"):
+        RobotPathAdapter(offset=(-0.9, 0.0, 0.0), max_speed_mps=0.0)
