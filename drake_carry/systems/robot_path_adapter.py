@@ -96,7 +96,7 @@ class RobotPathAdapter(LeafSystem):
         """The table's pose at t held, moved by the lead twist, offset to the robot."""
         times, table = np.array([t, t + 1.0]), np.tile(table_path.pose(t), (2, 1))
         if lead is not None:
-            table = table + np.outer(times - t, lead)
+            table = led_poses(times - t, table, lead, self._full_lead_turn)
         return ReferencePath.from_samples(times, self._robot_poses(times, table))
 
     def _following(self, table_path: ReferencePath, t: float, speed: float | None,
