@@ -9,19 +9,28 @@ n_oc: 150
 weights: paper
 walking_config: carry
 # After the replay, the carry goes on until the table is within handling.arrive_m and
-# arrive_rad of its goal, for at most settle_s.
-settle_s: 8.0
+# arrive_rad of its goal, for at most settle_s (the human leads it there at the
+# admittance's 0.25 m/s: in 8 s the turning carriages at subject 1's end stopped 0.3-0.4 m
+# short).
+settle_s: 12.0
 # A goal [x, y, dtheta]: the table's centre at (x, y) in the world frame (TALOS starts at
 # the origin facing +x) and its heading turned by dtheta; it replaces the replay by the
 # OC model's path there.
 goal: []
 # simulated: the predictor reads the simulated table; replay: the replayed measured one.
 predict_from: simulated
+# > 0: the carriage played uniformly slower, its table never faster than this (m/s; the
+# paper's simulation: 0.2); 0: at the humans' own pace.
+replay_max_speed_mps: 0.0
 hold_forward_m: 0.26
 # TALOS's reference path at most this fast (m/s; its carry gait reaches 0.6 m/s): a human
 # dragging the table faster sent it after the table at 1.2 m/s, and it fell
 # (d1_p6_jaune_2, subject 1's end).
 max_walk_speed_mps: 0.55
+# A turn the human leads and TALOS has not made yet is kept, up to this far ahead of the
+# table's measured heading (rad; 0: each update restarts from the measured heading, and
+# TALOS at subject 1's end hardly turned d1_p4_gris_1 while led at the full turn rate).
+max_heading_ahead_rad: 0.3
 # TALOS's hands turn with the table (a partner turning it) by this much at most: 0, off
 # (at 0.5 rad TALOS fell in the set-down of d2_p7_jaune_1 and still turned the wrong way
 # on the turning goal).

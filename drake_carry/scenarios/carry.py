@@ -42,7 +42,12 @@ from drake_carry.robot.table import (
 )
 from drake_carry.robot.talos import build_control_plant, load_model_config
 from drake_carry.scenarios.carry_metrics import carry_metrics
-from drake_carry.scenarios.replayed_role import ReplayedRole, add_predictor_lead, moved_rigidly
+from drake_carry.scenarios.replayed_role import (
+    ReplayedRole,
+    add_predictor_lead,
+    moved_rigidly,
+    slowed_to,
+)
 from drake_carry.scenarios.runner import RunResult
 from drake_carry.scenarios.wiring import (
     Simulation,
@@ -93,6 +98,8 @@ class CarryScenario(ReplayedRole):
     hold_forward_m: float = 0.26  # TALOS's hands ahead of its feet, holding the table
     hand_turn_max_rad: float = 0.0  # the hands turn with the table by this much at most
     max_walk_speed_mps: float = 0.55  # TALOS's reference at most this fast
+    max_heading_ahead_rad: float = 0.3  # the led reference's heading kept this far ahead
+    replay_max_speed_mps: float = 0.0  # > 0: the carriage slowed to this peak table speed
 
     def validate(self) -> "CarryScenario":
         super().validate()
@@ -107,6 +114,12 @@ class CarryScenario(ReplayedRole):
         if not (math.isfinite(self.max_walk_speed_mps) and self.max_walk_speed_mps > 0):
             raise BadInput(f"max_walk_speed_mps must be a finite speed > 0 m/s, got "
                            f"{self.max_walk_speed_mps}")
+        if not 0 <= self.max_heading_ahead_rad <= 1.0:
+            raise BadInput(f"max_heading_ahead_rad must be in [0, 1] rad, got "
+                           f"{self.max_heading_ahead_rad}")
+        if not (math.isfinite(self.replay_max_speed_mps) and self.replay_max_speed_mps >= 0):
+            raise BadInput(f"replay_max_speed_mps must be a finite speed >= 0 m/s (0: the "
+                           f"humans' own pace), got {self.replay_max_speed_mps}")
         if not 0.15 <= self.hold_forward_m <= 0.5:
             raise BadInput(f"hold_forward_m must be in [0.15, 0.5] m, got {self.hold_forward_m}")
         try:
@@ -181,11 +194,14 @@ def generated_carriage(start, goal, weights: CostWeights,
 
 def carriage(scenario: CarryScenario, data: Dataset, start: np.ndarray,
              weights: CostWeights) -> MeanTrajectory:
-    """The carriage the human leads along, starting at the table's `start` pose."""
+    """The carriage the human leads along, starting at the table's `start` pose, slowed
+    to the scenario's replay_max_speed_mps."""
     if scenario.goal:
-        return generated_carriage(start, world_goal(scenario.goal, start), weights)
-    measured = data.trajectory(scenario.trajectory)
-    return moved_rigidly(measured, measured.table[0], start)
+        led = generated_carriage(start, world_goal(scenario.goal, start), weights)
+    else:
+        measured = data.trajectory(scenario.trajectory)
+        led = moved_rigidly(measured, measured.table[0], start)
+    return slowed_to(led, scenario.replay_max_speed_mps) if scenario.replay_max_speed_mps else led
 
 
 def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = False
@@ -268,15 +284,18 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
         builder.Connect(sensor.get_output_port(0), references.GetInputPort("table_pose"))
         table_pose = (sensor.get_output_port(0) if scenario.predict_from == "simulated"
                       else replay.GetOutputPort("table_pose"))
+        human_grip = tuple(place.human_holds[:, :2].mean(0))  # where the lead turns about
         adapter = RobotPathAdapter(  # the human's full turn overrides the predicted one
             tuple(robot_in_table), full_lead_turn_rad_s=scenario.admittance.max_turn_rate_rad_s,
-            max_speed_mps=scenario.max_walk_speed_mps)
+            max_speed_mps=scenario.max_walk_speed_mps,
+            max_heading_ahead_rad=scenario.max_heading_ahead_rad, pivot=human_grip,
+            period_s=config.period_s)
         predictor = add_predictor_lead(builder, table_pose, generator,
                                        TablePredictor(settings, weights, place.planar), adapter)
         builder.Connect(supervisor.GetOutputPort("hold_path"), adapter.GetInputPort("hold"))
         logs = {}
         admittance = builder.AddSystem(ForceAdmittance(  # turning about the human's grip
-            len(attachments), scenario.admittance, tuple(place.human_holds[:, :2].mean(0))))
+            len(attachments), scenario.admittance, human_grip))
         builder.Connect(grasps.GetOutputPort("hand_wrench"), admittance.GetInputPort("hand_wrench"))
         builder.Connect(grasps.GetOutputPort("hold_positions"),
                         admittance.GetInputPort("hand_positions"))

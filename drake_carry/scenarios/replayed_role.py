@@ -66,6 +66,17 @@ def moved_rigidly(trajectory: MeanTrajectory, anchor, target) -> MeanTrajectory:
                                subject2=move(trajectory.subject2))
 
 
+def slowed_to(trajectory: MeanTrajectory, max_speed_mps: float) -> MeanTrajectory:
+    """The trajectory played uniformly slower so that its table's peak speed is at most
+    `max_speed_mps` (m/s; the paper's simulation played the carriages at 0.2 m/s at
+    most); unchanged if it is already that slow."""
+    velocity = np.gradient(trajectory.table[:, :2], trajectory.t, axis=0)
+    peak = float(np.linalg.norm(velocity, axis=1).max())
+    if peak <= max_speed_mps:
+        return trajectory
+    return dataclasses.replace(trajectory, duration_s=trajectory.duration_s * peak / max_speed_mps)
+
+
 def moved_to_robot(trajectory: MeanTrajectory, side: int, stance) -> MeanTrajectory:
     """The trajectory moved rigidly so that subject `side` starts at `stance` (x, y, yaw)."""
     return moved_rigidly(trajectory, getattr(trajectory, f"subject{side}")[0], stance)

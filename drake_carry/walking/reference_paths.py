@@ -126,6 +126,23 @@ def led_poses(elapsed: np.ndarray, poses: np.ndarray, lead: np.ndarray,
     return led + np.outer(elapsed, lead)
 
 
+def turned_about(poses: np.ndarray, pivot, angle: float) -> np.ndarray:
+    """Table poses (n, 3) turned by `angle` (rad) about the point `pivot` (x, y, m) of
+    the table's own frame: heading + angle, centre = p - R(heading + angle) pivot with
+    p = centre + R(heading) pivot, the pivot's unmoved world position."""
+    poses = np.asarray(poses, dtype=float)
+    px, py = pivot
+
+    def pivot_offset(headings):
+        c, s = np.cos(headings), np.sin(headings)
+        return np.stack([c * px - s * py, s * px + c * py], 1)
+
+    turned = poses.copy()
+    turned[:, 2] += angle
+    turned[:, :2] += pivot_offset(poses[:, 2]) - pivot_offset(turned[:, 2])
+    return turned
+
+
 def offset_poses(poses: np.ndarray, offset) -> np.ndarray:
     """Poses (n, 3) each moved by `offset` = (forward, left, yaw) in its own frame."""
     poses = np.asarray(poses, dtype=float)

@@ -64,7 +64,9 @@ def test_a_generated_carriage_ends_at_its_goal():
     ({"admittance": AdmittanceGains(turn_radius_m=0.0)}, "admittance turn_radius_m"),
     ({"predict_from": "nowhere"}, "predict_from"), ({"goal": [1.0, 2.0]}, "goal"),
     ({"goal": [1.0, float("nan"), 0.0]}, "goal"), ({"hold_forward_m": 0.9}, "hold_forward"),
-    ({"max_walk_speed_mps": 0.0}, "max_walk_speed_mps")])
+    ({"max_walk_speed_mps": 0.0}, "max_walk_speed_mps"),
+    ({"max_heading_ahead_rad": -0.1}, "max_heading_ahead_rad"),
+    ({"replay_max_speed_mps": float("nan")}, "replay_max_speed_mps")])
 def test_bad_carry_scenarios_are_rejected_by_name(changes, named):
     with pytest.raises(BadInput, match=named):
         CarryScenario(**changes).validate()
@@ -127,3 +129,10 @@ def test_talos_handles_the_table_with_its_partner(study_data, trajectory, robot_
 @pytest.mark.long
 def test_a_turning_goal(study_data):
     _assert_the_task_done(_carry(study_data, goal=[3.0, 1.0, 1.57]))
+
+
+@pytest.mark.slow
+@pytest.mark.long
+def test_a_turning_carriage_at_subject_1s_end(study_data):
+    # the humans turn the table a quarter turn while carrying it sideways to TALOS
+    _assert_the_task_done(_carry(study_data, trajectory="d1_p4_gris_1", robot_side=1))

@@ -11,7 +11,7 @@ from drake_carry.scenarios.follow import (
     follow_report,
     follow_traces,
 )
-from drake_carry.scenarios.replayed_role import grip_offset, moved_to_robot
+from drake_carry.scenarios.replayed_role import grip_offset, moved_to_robot, slowed_to
 from tests.conftest import assert_drawn_figure
 
 
@@ -31,6 +31,16 @@ def test_the_moved_trajectory_starts_the_subject_at_the_stance(study_data):
         assert path_length(moved.table) == pytest.approx(path_length(measured.table))
     forward, _, yaw = grip_offset(measured, 1)
     assert forward > 0.5 and abs(abs(yaw) - math.pi) < 0.5  # in front, facing the table
+
+
+def test_a_slowed_carriage_never_moves_the_table_faster_than_asked(study_data):
+    measured = study_data.trajectory("d1_p4_gris_1")
+    slowed = slowed_to(measured, 0.2)
+    speed = np.linalg.norm(np.gradient(slowed.table[:, :2], slowed.t, axis=0), axis=1)
+    assert speed.max() == pytest.approx(0.2)
+    assert slowed.duration_s > 3 * measured.duration_s  # the humans peak near 0.8 m/s
+    assert slowed.table == pytest.approx(measured.table)  # the same path
+    assert slowed_to(measured, 5.0) is measured
 
 
 

@@ -1,5 +1,7 @@
 import math
 
+import numpy as np
+
 import pytest
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import DiagramBuilder
@@ -111,3 +113,46 @@ def test_the_reference_never_travels_faster_than_the_robot_may_walk():
     assert capped.pose(2.0) == pytest.approx([1.0 - 0.9, 0, 0], abs=1e-6)
     with pytest.raises(ValueError, match="max_speed_mps"):
         RobotPathAdapter(offset=(-0.9, 0.0, 0.0), max_speed_mps=0.0)
+
+
+def _heading_now_after(seconds: float, max_ahead: float) -> tuple[float, ReferencePath]:
+    """The reference's heading now, a lead turning a table that does not turn at 0.3
+    rad/s for `seconds`."""
+    from pydrake.systems.analysis import Simulator
+
+    table = ReferencePath.holding([2.0, 0.0, 0.0], 0.0, 10.0)
+    builder = DiagramBuilder()
+    adapter = builder.AddSystem(RobotPathAdapter(
+        offset=(-0.9, 0.0, 0.0), full_lead_turn_rad_s=0.3, max_heading_ahead_rad=max_ahead,
+        pivot=(1.0, 0.0), period_s=0.1))
+    source = builder.AddSystem(ConstantValueSource(AbstractValue.Make(table)))
+    lead = builder.AddSystem(ConstantVectorSource([0.0, 0.0, 0.3]))
+    builder.Connect(source.get_output_port(), adapter.GetInputPort("table_path"))
+    builder.Connect(lead.get_output_port(), adapter.GetInputPort("lead_velocity"))
+    simulator = Simulator(builder.Build())
+    simulator.AdvanceTo(seconds)
+    context = adapter.GetMyContextFromRoot(simulator.get_context())
+    reference = adapter.GetOutputPort("reference_path").Eval(context)
+    return reference.pose(seconds)[2], reference
+
+
+def test_a_led_turn_the_robot_has_not_made_is_kept_up_to_its_limit():
+    assert _heading_now_after(0.45, 0.0)[0] == pytest.approx(0.0, abs=1e-9)  # restarts
+    kept, _ = _heading_now_after(0.45, 0.5)
+    assert kept == pytest.approx(0.3 * 0.45, abs=1e-6)  # all the lead turn since t = 0
+    limited, reference = _heading_now_after(2.0, 0.2)
+    assert limited == pytest.approx(0.2, abs=1e-9)
+    # turned about the human's grip, 1 m ahead of the centre: it stays where it was
+    robot = reference.pose(2.0)
+    grip = robot[:2] + 1.9 * np.array([math.cos(robot[2]), math.sin(robot[2])])
+    assert grip == pytest.approx([3.0, 0.0], abs=1e-9)
+    # the limit shrinks with the lead's turn rate; turning back (or stopping) keeps none
+    adapter = RobotPathAdapter(offset=(-0.9, 0.0, 0.0), full_lead_turn_rad_s=0.3,
+                               max_heading_ahead_rad=0.2)  # 0.1 at half the full rate
+    table = ReferencePath.holding([2.0, 0.0, 0.0], 0.0, 10.0)
+    last = ReferencePath.holding([1.1, 0.0, 0.2], 0.0, 10.0)
+    for omega, now in ((0.3, 0.2), (0.15, 0.1), (0.0, 0.0), (-0.3, 0.0)):
+        path = adapter.robot_path(table, 1.0, None, np.array([0.0, 0.0, omega]), 0.0, last)
+        assert path.pose(1.0)[2] == pytest.approx(now, abs=1e-9)
+    with pytest.raises(ValueError, match="max_heading_ahead_rad"):
+        RobotPathAdapter(offset=(-0.9, 0.0, 0.0), max_heading_ahead_rad=-0.1)

@@ -94,3 +94,12 @@ def test_relative_pose_inverts_planar_transform():
     assert back == pytest.approx(poses)
     assert planar_transform([[1.0, 0.0, 0.0]], (0, 0, math.pi / 2))[0] == pytest.approx(
         [0, 1, math.pi / 2])
+
+
+def test_turned_about_keeps_the_pivot_where_it_was():
+    from drake_carry.walking.reference_paths import turned_about
+
+    turned = turned_about(np.array([[0.0, 0.0, 0.0], [1.0, 0.0, math.pi]]), (1.0, 0.0),
+                          math.pi / 2)
+    assert turned[0] == pytest.approx([1.0, -1.0, math.pi / 2], abs=1e-12)
+    assert turned[1] == pytest.approx([0.0, 1.0, 3 * math.pi / 2], abs=1e-12)  # pivot (0, 0)
