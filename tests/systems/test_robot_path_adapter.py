@@ -1,7 +1,6 @@
 import math
 
 import numpy as np
-
 import pytest
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import DiagramBuilder
