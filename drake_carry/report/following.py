@@ -69,7 +69,8 @@ def section_carry(context: ReportContext) -> Section:
             ("grasp spots' height while carried, mean (m)", metrics["table_height_mean_m"]),
             ("lowest leg above the floor while carried (m)", metrics["table_clearance_min_m"]),
             ("table tilt while carried, max (rad)", metrics["table_tilt_max_rad"]),
-            ("table speed, mean (m/s)", metrics["table_speed_mean_mps"]),
+            ("table speed while carried, mean (m/s)", metrics["table_speed_mean_mps"]),
+            ("the humans' speed on the replay, mean (m/s)", metrics["replay_speed_mean_mps"]),
             ("table behind the replay, RMSE (m)", metrics["table_lag_rmse_m"]),
             ("set down from the goal (m / rad)",
              f"{_number(metrics['set_down_error_m'])} / "

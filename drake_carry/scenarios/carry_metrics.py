@@ -49,6 +49,16 @@ def table_geometry(table_state: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return tilt, lowest
 
 
+def carried_speed(table_xy: np.ndarray, carrying: np.ndarray, period_s: float) -> float:
+    """The table's mean speed over the carry phase (m/s): its displacement from the
+    phase's first to its last sample of `table_xy` (2, n) over the phase's duration
+    (`carrying` (n) samples of `period_s`); 0 without a carry phase."""
+    carried = table_xy[:, carrying]
+    if carried.shape[1] == 0:
+        return 0.0
+    return float(np.linalg.norm(carried[:, -1] - carried[:, 0]) / (carried.shape[1] * period_s))
+
+
 def carry_metrics(sim: Simulation, result: RunResult, replayed: MeanTrajectory,
                   force_limit_n: float) -> dict:
     """The task, table, effort and walking metrics of a carry run (see the module)."""
@@ -72,8 +82,6 @@ def carry_metrics(sim: Simulation, result: RunResult, replayed: MeanTrajectory,
     power = np.abs(np.sum(human_forces * hand_velocity, axis=1)).sum(axis=0)
     heights = np.concatenate([human_hands[:, 2], robot_holds[:, 2]])  # (4, n)
     lag = np.linalg.norm(table[:2] - target[:2], axis=0)
-    carry_time = float(carrying.sum() * LOG_PERIOD)
-    travel = float(np.linalg.norm(table[:2, -1] - table[:2, 0]))
     near_goal = np.flatnonzero(carrying & (np.linalg.norm(table[:2] - goal[:2, None], axis=0)
                                            <= ARRIVED_M))
     carry_start = float(t[carrying][0]) if carry.any() else math.nan
@@ -105,7 +113,7 @@ def carry_metrics(sim: Simulation, result: RunResult, replayed: MeanTrajectory,
         "human_hands_height_mean_m": _mean(human_hands[:, 2].mean(axis=0), carry),
         "table_lag_rmse_m": (float(np.sqrt(np.mean(lag[carry] ** 2))) if carry.any()
                              else None),
-        "table_speed_mean_mps": travel / carry_time if carry_time > 0 else 0.0,
+        "table_speed_mean_mps": carried_speed(table[:2], carrying, LOG_PERIOD),
         "replay_speed_mean_mps": float(np.linalg.norm(replayed.table[-1, :2]
                                                       - replayed.table[0, :2])
                                        / replayed.duration_s),
