@@ -145,7 +145,7 @@ class RobotPathAdapter(LeafSystem):
         led = led_poses(times - t, table, lead, self._full_lead_turn)
         if last is None or self._max_ahead == 0:
             return led
-        now = self._robot_poses(times[:1], led[:1])[0, 2]
+        now = led[0, 2] + self._offset[2]  # the robot's heading the path gives now
         ahead = wrap_angle(last.pose(t)[2] - now) * np.sign(lead[2])  # in the lead's sense
         share = min(1.0, abs(float(lead[2])) / self._full_lead_turn)
         kept = float(np.clip(ahead, 0.0, self._max_ahead * share)) * np.sign(lead[2])

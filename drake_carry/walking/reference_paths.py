@@ -128,19 +128,10 @@ def led_poses(elapsed: np.ndarray, poses: np.ndarray, lead: np.ndarray,
 
 def turned_about(poses: np.ndarray, pivot, angle: float) -> np.ndarray:
     """Table poses (n, 3) turned by `angle` (rad) about the point `pivot` (x, y, m) of
-    the table's own frame: heading + angle, centre = p - R(heading + angle) pivot with
-    p = centre + R(heading) pivot, the pivot's unmoved world position."""
-    poses = np.asarray(poses, dtype=float)
+    the table's own frame: the pivot stays where it is, p = centre + R(heading) pivot,
+    and the centre moves to p - R(heading + angle) pivot."""
     px, py = pivot
-
-    def pivot_offset(headings):
-        c, s = np.cos(headings), np.sin(headings)
-        return np.stack([c * px - s * py, s * px + c * py], 1)
-
-    turned = poses.copy()
-    turned[:, 2] += angle
-    turned[:, :2] += pivot_offset(poses[:, 2]) - pivot_offset(turned[:, 2])
-    return turned
+    return offset_poses(offset_poses(poses, (px, py, angle)), (-px, -py, 0.0))
 
 
 def offset_poses(poses: np.ndarray, offset) -> np.ndarray:
