@@ -26,10 +26,11 @@ from cli_runs import print_row, sweep_parser, sweep_rows, trajectory_names
 
 from drake_carry.sweep.rows import RunSpec
 
-COLUMNS = ("trajectory", "side", "yields", "fell", "lifted", "released", "clearance_m",
+COLUMNS = ("trajectory", "side", "lead", "fell", "lifted", "released", "clearance_m",
            "tilt_rad", "speed_mps", "set_down_m", "set_down_rad", "lag_rmse_m", "hands_fz_n",
            "human_f_n", "qp_fail", "rtf")
 QUICK_GOAL = [1.5, 0.0, 0.0]  # --quick: the table carried 1.5 m straight ahead
+BOTH_LEADS = ("predictor", "prediction-only")  # as shipped, and the paper's robot
 TIMINGS = ("realtime_factor", "_ms", "wall")  # row keys holding these differ run to run
 
 
@@ -40,13 +41,11 @@ def _number(value, form: str) -> str:
 def carry_specs(args) -> list[RunSpec]:
     """The carries the arguments ask for."""
     if args.quick:
-        return [RunSpec("carry", {"goal": QUICK_GOAL, "robot_side": side,
-                                  **({} if yields else {"yield_to_force": False})})
-                for side in (1, 2) for yields in (True, False)]
-    modes = (True,) if args.all else (True, False)
-    return [RunSpec("carry", {"trajectory": name, "robot_side": side,
-                              **({} if yields else {"yield_to_force": False})})
-            for name in trajectory_names(args) for side in (1, 2) for yields in modes]
+        return [RunSpec("carry", {"goal": QUICK_GOAL, "robot_side": side, "lead": lead})
+                for side in (1, 2) for lead in BOTH_LEADS]
+    leads = BOTH_LEADS[:1] if args.all else BOTH_LEADS
+    return [RunSpec("carry", {"trajectory": name, "robot_side": side, "lead": lead})
+            for name in trajectory_names(args) for side in (1, 2) for lead in leads]
 
 
 def print_table(specs: list[RunSpec], rows: list[dict]) -> None:
@@ -54,11 +53,11 @@ def print_table(specs: list[RunSpec], rows: list[dict]) -> None:
     for spec, r in zip(specs, rows):
         name = spec.overrides.get("trajectory", f"goal {spec.overrides.get('goal')}")
         side = spec.overrides["robot_side"]
-        yields = spec.overrides.get("yield_to_force", True)
+        lead = spec.overrides["lead"]
         if r["error"]:
-            print_row((name, side, yields, f"error: {r['error']}"))
+            print_row((name, side, lead, f"error: {r['error']}"))
             continue
-        print_row((name, side, yields, r["fell"], r["lifted"], r["released"],
+        print_row((name, side, lead, r["fell"], r["lifted"], r["released"],
                    _number(r["table_clearance_min_m"], ".2f"),
                    _number(r["table_tilt_max_rad"], ".3f"),
                    f"{r['table_speed_mean_mps']:.2f}",

@@ -17,6 +17,11 @@ settle_s: 12.0
 # the origin facing +x) and its heading turned by dtheta; it replaces the replay by the
 # OC model's path there.
 goal: []
+# What TALOS walks toward: predictor (its prediction of the table's path, moved by the
+# lead twist the force it feels asks for), reactive (the measured table moved by that
+# twist only: no prediction), prediction-only (the paper's robot: the prediction, not
+# the force) or oracle (the replayed carriage's own future, yielding: an upper bound).
+lead: predictor
 # simulated: the predictor reads the simulated table; replay: the replayed measured one.
 predict_from: simulated
 # > 0: the carriage played uniformly slower, its table never faster than this (m/s; the

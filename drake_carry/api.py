@@ -47,7 +47,9 @@ from drake_carry.systems.grasp_springs import GraspSprings
 from drake_carry.systems.hand_load_model import HandLoadModel
 from drake_carry.systems.handling_references import HandlingReferences
 from drake_carry.systems.handling_supervisor import HandlingSupervisor
+from drake_carry.systems.held_pose_path import HeldPosePath
 from drake_carry.systems.human_partner import HumanPartner
+from drake_carry.systems.replay_future_path import ReplayFuturePath
 from drake_carry.systems.robot_path_adapter import RobotPathAdapter
 from drake_carry.systems.snapshot_recorder import SnapshotRecorder
 from drake_carry.systems.table_leg_forces import TableLegForces
@@ -82,5 +84,5 @@ __all__ = [
     "TablePredictor", "PredictorStatus", "WalkingPatternGenerator", "WholeBodyController",
     "HumanPartner", "ForceAdmittance", "RobotPathAdapter", "TablePoseSensor", "TrajectoryReplay",
     "GraspSprings", "HandlingSupervisor", "HandlingReferences", "TableLegForces", "HandLoadModel",
-    "SnapshotRecorder",
+    "SnapshotRecorder", "HeldPosePath", "ReplayFuturePath",
 ]

@@ -25,10 +25,12 @@ def documented_ports() -> dict[str, tuple[set[str], set[str]]]:
 
 def built_systems(study_data) -> dict:
     """One instance of every LeafSystem, from the Diagrams that use them."""
-    carry, _, _ = build_carry_diagram(CarryScenario(), study_data)
+    carries = [build_carry_diagram(CarryScenario(lead=lead), study_data)[0]
+               for lead in ("predictor", "reactive", "oracle")]
     stand = build_stand_diagram(StandScenario(duration_s=3.0, push_force_n=10.0),
                                 foot_forces=True)
-    systems = {type(s).__name__: s for sim in (carry, stand) for s in sim.diagram.GetSystems()}
+    systems = {type(s).__name__: s for sim in (*carries, stand)
+               for s in sim.diagram.GetSystems()}
     systems["PredictionRecorder"] = PredictionRecorder(0.1)
     return systems
 
@@ -47,7 +49,7 @@ def test_every_listed_name_is_in_the_api():
 def test_the_leafsystem_table_lists_every_port(study_data):
     systems = built_systems(study_data)
     documented = documented_ports()
-    assert len(documented) == 19
+    assert len(documented) == 21
     for name, (inputs, outputs) in documented.items():
         assert name in systems, f"{name} is documented but no Diagram here builds it"
         assert ports(systems[name]) == (inputs, outputs), name

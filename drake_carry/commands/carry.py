@@ -17,6 +17,7 @@ from drake_carry.files import write_csv
 from drake_carry.partner.human import PartnerGains
 from drake_carry.scenarios import runner
 from drake_carry.scenarios.carry import (
+    LEADS,
     PREDICT_FROM,
     CarryScenario,
     build_carry_diagram,
@@ -58,9 +59,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "in the paper's simulation, the replayed measured one")
     parser.add_argument("--human-force", type=float,
                         help="each human hand's horizontal force limit, N (default 20)")
-    parser.add_argument("--no-yield", action="store_true",
-                        help="TALOS ignores the force it feels and follows the table's "
-                             "motion only, as the paper's robot (default: it yields to it)")
+    parser.add_argument("--lead", choices=LEADS,
+                        help="what TALOS walks toward: 'predictor' (the default: its "
+                             "prediction of the table's path, yielding to the force it "
+                             "feels), 'reactive' (only where it is pulled), "
+                             "'prediction-only' (the paper's robot: the prediction, not "
+                             "the force) or 'oracle' (the replayed carriage's own future, "
+                             "yielding: an upper bound, not a usable mode)")
     parser.add_argument("--log", help=f"write {', '.join(LOG_COLUMNS)} at 1 kHz here")
     parser.add_argument("--plots", help="write carry.png (table path, human force, phases) "
                                         "here")
@@ -77,7 +82,7 @@ def partner_gains(name_or_path: str) -> PartnerGains:
 def _scenario(args: argparse.Namespace) -> CarryScenario:
     scenario = replayed_role(args, CarryScenario, "carry", {
         "goal": None if args.goal is None else list(args.goal),
-        "yield_to_force": False if args.no_yield else None,
+        "lead": args.lead,
         "predict_from": args.predict_from,
     })
     if args.partner is not None:
@@ -118,7 +123,7 @@ def _summary(scenario: CarryScenario, report: dict) -> str:
 
     phases = " > ".join(p["name"] for p in report["phases"])
     return (f"carry {report['trajectory']}, TALOS at subject {scenario.robot_side}'s end, "
-            f"{scenario.partner.pull_toward}-led human: {phases}; "
+            f"{scenario.partner.pull_toward}-led human, {scenario.lead} lead: {phases}; "
             f"{'FELL' if report['fell'] else 'stayed up'}; "
             f"lifted {report['lifted']} (clearance {number('table_clearance_min_m', '.2f')} m, "
             f"height {number('table_height_mean_m', '.2f')} m, tilt "
@@ -127,7 +132,8 @@ def _summary(scenario: CarryScenario, report: dict) -> str:
             f"{number('set_down_error_m', '.2f')} m / {number('set_down_error_rad', '.2f')} rad "
             f"from its goal, released {report['released']}; TALOS's hands carried "
             f"{number('hand_vertical_force_mean_n', '.0f')} N, the human pulled "
-            f"{number('human_force_mean_n', '.0f')} N; {report['qp_failures']} QP and "
+            f"{number('human_force_mean_n', '.0f')} N ({number('human_work_per_m_j', '.0f')} "
+            f"J per metre of table travel); {report['qp_failures']} QP and "
             f"{report['predictor_failures']} predictor failures; real-time factor "
             f"{report['realtime_factor']:.2f}")
 

@@ -21,6 +21,7 @@ from drake_carry.report.following import section_carry, section_follow
 from drake_carry.report.model import section_model, section_weights
 from drake_carry.report.page import ReportContext, Section, markdown_table
 from drake_carry.report.prediction import section_prediction_figure, section_table_i
+from drake_carry.report.proactivity import section_proactivity
 from drake_carry.report.study import section_analysis
 from drake_carry.report.walking import section_walk, section_walk_plan
 from drake_carry.study.data import Dataset
@@ -38,6 +39,7 @@ SECTIONS: list[tuple[str, Callable[[ReportContext], Section]]] = [
     ("Dynamic walk of the simulated TALOS", section_walk),
     ("TALOS following a replayed carriage", section_follow),
     ("TALOS carrying the table with a simulated human", section_carry),
+    ("Pro-activity: four lead strategies, the human's effort", section_proactivity),
 ]
 
 

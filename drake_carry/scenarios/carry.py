@@ -11,8 +11,9 @@ TablePoseSensor (or the replay) -> TablePredictor -> PredictedPathReference ->
 RobotPathAdapter -> WalkingPatternGenerator -> HandlingReferences -> WholeBodyController
 (told the table's weight on its hands by `HandLoadModel`), and GraspSprings' wrist
 wrenches -> ForceAdmittance -> the adapter's lead twist, about the human's grip, and the
-smoothed pull -> `HandLoadModel` (`yield_to_force=False` gives the paper's
-prediction-only robot: no lead twist, the pull still fed forward).
+smoothed pull -> `HandLoadModel`. `lead` (LEADS) swaps what the adapter follows:
+prediction-only (the paper's robot: no lead twist, the pull still fed forward), reactive
+(HeldPosePath: the measured table, no prediction), oracle (ReplayFuturePath).
 """
 
 import dataclasses
@@ -44,6 +45,7 @@ from drake_carry.robot.talos import build_control_plant, load_model_config
 from drake_carry.scenarios.carry_metrics import carry_metrics
 from drake_carry.scenarios.replayed_role import (
     ReplayedRole,
+    add_path_lead,
     add_predictor_lead,
     moved_rigidly,
     slowed_to,
@@ -62,7 +64,9 @@ from drake_carry.systems.grasp_springs import GraspSprings
 from drake_carry.systems.hand_load_model import HandLoadModel
 from drake_carry.systems.handling_references import HandlingReferences
 from drake_carry.systems.handling_supervisor import HandlingSupervisor
+from drake_carry.systems.held_pose_path import HeldPosePath
 from drake_carry.systems.human_partner import HumanPartner
+from drake_carry.systems.replay_future_path import ReplayFuturePath
 from drake_carry.systems.robot_path_adapter import RobotPathAdapter
 from drake_carry.systems.snapshot_recorder import SnapshotRecorder
 from drake_carry.systems.table_leg_forces import TableLegForces
@@ -79,6 +83,12 @@ from drake_carry.walking.reference_paths import relative_pose
 REPLAY_SAMPLES = N_SAMPLES  # as the dataset's time-normalised trajectories
 SNAPSHOT_PERIOD_S = 0.25  # predictions and footstep plans kept for the replay
 PREDICT_FROM = ("simulated", "replay")
+# What TALOS's reference path follows: its predictor's path moved by the lead twist the
+# felt force asks for (predictor); the measured table moved by that twist only (reactive);
+# the predictor's path alone (prediction-only, the paper's robot); the replayed
+# carriage's own future moved by the twist (oracle: anticipation's upper bound).
+LEADS = ("predictor", "reactive", "prediction-only", "oracle")
+PREDICTING = ("predictor", "prediction-only")
 
 
 @dataclasses.dataclass
@@ -93,7 +103,7 @@ class CarryScenario(ReplayedRole):
     grasp: GraspCompliance = dataclasses.field(default_factory=GraspCompliance)
     admittance: AdmittanceGains = dataclasses.field(default_factory=AdmittanceGains)
     handling: HandlingSchedule = dataclasses.field(default_factory=HandlingSchedule)
-    yield_to_force: bool = True   # False: TALOS follows the table's motion only (paper)
+    lead: str = "predictor"  # what TALOS walks toward: one of LEADS
     predict_from: str = "simulated"  # or "replay": the predictor reads the measured table
     hold_forward_m: float = 0.26  # TALOS's hands ahead of its feet, holding the table
     hand_turn_max_rad: float = 0.0  # the hands turn with the table by this much at most
@@ -105,6 +115,8 @@ class CarryScenario(ReplayedRole):
         super().validate()
         if self.goal and (len(self.goal) != 3 or not all(math.isfinite(v) for v in self.goal)):
             raise BadInput(f"the goal must be 3 finite numbers (x, y, theta), got {self.goal}")
+        if self.lead not in LEADS:
+            raise BadInput(f"lead must be one of {LEADS}, got {self.lead!r}")
         if self.predict_from not in PREDICT_FROM:
             raise BadInput(f"predict_from must be one of {PREDICT_FROM}, got "
                            f"{self.predict_from!r}")
@@ -290,10 +302,27 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
             max_speed_mps=scenario.max_walk_speed_mps,
             max_heading_ahead_rad=scenario.max_heading_ahead_rad, pivot=human_grip,
             period_s=config.period_s)
-        predictor = add_predictor_lead(builder, table_pose, generator,
-                                       TablePredictor(settings, weights, place.planar), adapter)
-        builder.Connect(supervisor.GetOutputPort("hold_path"), adapter.GetInputPort("hold"))
         logs = {}
+        if scenario.lead in PREDICTING:
+            predictor = add_predictor_lead(builder, table_pose, generator,
+                                           TablePredictor(settings, weights, place.planar),
+                                           adapter)
+            logs["predictor_status"] = log_port(builder, predictor.GetOutputPort("status"))
+            made["predictions"] = builder.AddSystem(
+                SnapshotRecorder(AbstractValue.Make(empty_path()), SNAPSHOT_PERIOD_S))
+            builder.Connect(predictor.GetOutputPort("predicted_path"),
+                            made["predictions"].get_input_port())
+        elif scenario.lead == "reactive":
+            held = builder.AddSystem(HeldPosePath(config.horizon * config.period_s))
+            builder.Connect(table_pose, held.GetInputPort("table_pose"))
+            add_path_lead(builder, held.GetOutputPort("table_path"), generator, adapter)
+        else:  # the oracle
+            future = builder.AddSystem(ReplayFuturePath(replay_trajectory,
+                                                        settings.n_future * settings.step))
+            builder.Connect(supervisor.GetOutputPort("replay_time"),
+                            future.GetInputPort("replay_time"))
+            add_path_lead(builder, future.GetOutputPort("table_path"), generator, adapter)
+        builder.Connect(supervisor.GetOutputPort("hold_path"), adapter.GetInputPort("hold"))
         admittance = builder.AddSystem(ForceAdmittance(  # turning about the human's grip
             len(attachments), scenario.admittance, human_grip))
         builder.Connect(grasps.GetOutputPort("hand_wrench"), admittance.GetInputPort("hand_wrench"))
@@ -301,17 +330,13 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
                         admittance.GetInputPort("hand_positions"))
         builder.Connect(sensor.get_output_port(0), admittance.GetInputPort("table_pose"))
         builder.Connect(admittance.GetOutputPort("smoothed_force"), load.GetInputPort("pull"))
-        if scenario.yield_to_force:
+        if scenario.lead != "prediction-only":
             builder.Connect(admittance.GetOutputPort("lead_velocity"),
                             adapter.GetInputPort("lead_velocity"))
             logs["lead_velocity"] = log_port(builder, admittance.GetOutputPort("lead_velocity"))
-        for name, port, model in (
-                ("predictions", predictor.GetOutputPort("predicted_path"),
-                 AbstractValue.Make(empty_path())),
-                ("footsteps", generator.GetOutputPort("footsteps"), AbstractValue.Make([]))):
-            recorder = builder.AddSystem(SnapshotRecorder(model, SNAPSHOT_PERIOD_S))
-            builder.Connect(port, recorder.get_input_port())
-            made[name] = recorder
+        made["footsteps"] = builder.AddSystem(SnapshotRecorder(AbstractValue.Make([]),
+                                                               SNAPSHOT_PERIOD_S))
+        builder.Connect(generator.GetOutputPort("footsteps"), made["footsteps"].get_input_port())
         logged = {"hand_wrench": grasps.GetOutputPort("hand_wrench"),
                   "robot_holds": grasps.GetOutputPort("hold_positions"),
                   "table_pose": sensor.get_output_port(0),
@@ -322,8 +347,7 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
                   "phase": supervisor.GetOutputPort("phase"),
                   "table_state": plant.get_state_output_port(
                       plant.GetModelInstanceByName("table")),
-                  "com_reference": references.GetOutputPort("com_reference"),
-                  "predictor_status": predictor.GetOutputPort("status")}
+                  "com_reference": references.GetOutputPort("com_reference")}
         return {**logs, **{name: log_port(builder, port) for name, port in logged.items()}}
 
     config = robot_walking_config(scenario.walking_config)
@@ -340,7 +364,7 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
 
     sim = build_simulation(generator, duration, config.double_support_s, html, False,
                            feed, finished=finished, add_models=add_models)
-    sim.snapshots = {name: made[name] for name in ("predictions", "footsteps")}
+    sim.snapshots = {name: made[name] for name in ("predictions", "footsteps") if name in made}
     return sim, replay_trajectory, place
 
 
@@ -349,7 +373,7 @@ def draw_overlays(sim: Simulation, result: RunResult) -> None:
     planned footsteps, into the run's replay recording (`viz.carry_overlays`)."""
     r = result.signals
     on_table = -r["hand_wrench"].reshape(2, 6, -1)[:, 3:].reshape(6, -1)
-    predictions = [(t, path.poses) for t, path in result.snapshots["predictions"]
+    predictions = [(t, path.poses) for t, path in result.snapshots.get("predictions", [])
                    if len(path.poses)]
     footsteps = [(t, np.array([[f.x, f.y, f.yaw] for f in steps]))
                  for t, steps in result.snapshots["footsteps"] if steps]
@@ -363,8 +387,7 @@ def carry_report(scenario: CarryScenario, sim: Simulation, result: RunResult,
                  replayed: MeanTrajectory, place: Layout) -> dict:
     """The DESIGN's `carry` keys (`carry_metrics`), with the run's settings and where the
     table started and was to go."""
-    lead = "predictor" if scenario.yield_to_force else "prediction-only"
-    return {"robot_side": scenario.robot_side, "lead": lead,
+    return {"robot_side": scenario.robot_side, "lead": scenario.lead,
             "predict_from": scenario.predict_from, "partner": scenario.partner.pull_toward,
             "table_start": place.planar.tolist(), "table_goal": replayed.table[-1].tolist(),
             "faults": [],

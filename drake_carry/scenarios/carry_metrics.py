@@ -18,6 +18,7 @@ from drake_carry.study.data import MeanTrajectory
 
 AT_LIMIT = 0.98  # a hand's horizontal force this close to its limit is "at the limit"
 ARRIVED_M = 0.2  # the table this close to its goal has arrived
+TRAVEL_SAMPLE_S = 0.1  # the table's travel measured between its poses this far apart
 
 
 def phases(phase_log: np.ndarray, t: np.ndarray) -> list[dict]:
@@ -59,6 +60,19 @@ def carried_speed(table_xy: np.ndarray, carrying: np.ndarray, period_s: float) -
     return float(np.linalg.norm(carried[:, -1] - carried[:, 0]) / (carried.shape[1] * period_s))
 
 
+def travelled(table_xy: np.ndarray, carrying: np.ndarray, period_s: float) -> float:
+    """The length of the table's path over the carry phase (m): the sum of |dp| between
+    its (x, y) poses `table_xy` (2, n) every TRAVEL_SAMPLE_S, and the last carried one
+    (`carrying` (n) samples of `period_s`; the steps' sway at the 1 kHz log would add
+    millimetres of back and forth)."""
+    carried = table_xy[:, carrying]
+    if carried.shape[1] < 2:
+        return 0.0
+    every = max(1, round(TRAVEL_SAMPLE_S / period_s))
+    picked = np.unique(np.append(np.arange(0, carried.shape[1], every), carried.shape[1] - 1))
+    return float(np.linalg.norm(np.diff(carried[:, picked], axis=1), axis=0).sum())
+
+
 def carry_metrics(sim: Simulation, result: RunResult, replayed: MeanTrajectory,
                   force_limit_n: float) -> dict:
     """The task, table, effort and walking metrics of a carry run (see the module)."""
@@ -85,6 +99,8 @@ def carry_metrics(sim: Simulation, result: RunResult, replayed: MeanTrajectory,
     near_goal = np.flatnonzero(carrying & (np.linalg.norm(table[:2] - goal[:2, None], axis=0)
                                            <= ARRIVED_M))
     carry_start = float(t[carrying][0]) if carry.any() else math.nan
+    work = float(power[carry].sum() * LOG_PERIOD)
+    travel = travelled(table[:2], carrying, LOG_PERIOD)
     return {
         "trajectory": replayed.name,
         **walk_metrics.walking_metrics(sim, result, walk_metrics.kinematics(result.state)),
@@ -106,7 +122,9 @@ def carry_metrics(sim: Simulation, result: RunResult, replayed: MeanTrajectory,
         "human_force_mean_n": _mean(human_horizontal, carry),
         "human_force_p95_n": (float(np.percentile(human_horizontal[carry], 95)) if carry.any()
                               else None),
-        "human_work_j": float(power[carry].sum() * LOG_PERIOD),
+        "human_work_j": work,
+        "human_work_per_m_j": work / travel if travel > 0 else None,
+        "table_travel_m": travel,
         "human_force_limit_fraction": (
             float(np.mean(per_hand[:, carry] >= AT_LIMIT * force_limit_n))
             if carry.any() and math.isfinite(force_limit_n) else 0.0),
@@ -118,7 +136,8 @@ def carry_metrics(sim: Simulation, result: RunResult, replayed: MeanTrajectory,
                                                       - replayed.table[0, :2])
                                        / replayed.duration_s),
         "time_to_goal_s": (float(t[near_goal[0]] - carry_start) if len(near_goal) else None),
-        "predictor_failures": int(r["predictor_status"][1, -1]),
+        "predictor_failures": (int(r["predictor_status"][1, -1]) if "predictor_status" in r
+                               else 0),
     }
 
 

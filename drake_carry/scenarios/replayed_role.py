@@ -82,17 +82,24 @@ def moved_to_robot(trajectory: MeanTrajectory, side: int, stance) -> MeanTraject
     return moved_rigidly(trajectory, getattr(trajectory, f"subject{side}")[0], stance)
 
 
+def add_path_lead(builder: DiagramBuilder, table_path_port, generator: LeafSystem,
+                  adapter: RobotPathAdapter) -> None:
+    """Wire a table path (a `ReferencePath` output port) -> `adapter` (added to
+    `builder`) -> the generator's `reference_path`."""
+    builder.AddSystem(adapter)
+    builder.Connect(table_path_port, adapter.GetInputPort("table_path"))
+    builder.Connect(adapter.GetOutputPort("reference_path"),
+                    generator.GetInputPort("reference_path"))
+
+
 def add_predictor_lead(builder: DiagramBuilder, table_pose_port, generator: LeafSystem,
                        predictor: TablePredictor, adapter: RobotPathAdapter) -> TablePredictor:
     """Wire table poses -> `predictor` -> PredictedPathReference -> `adapter` -> the
     generator's `reference_path`; returns the predictor (added to `builder`)."""
     builder.AddSystem(predictor)
     to_reference = builder.AddSystem(PredictedPathReference(predictor.n_points))
-    builder.AddSystem(adapter)
     builder.Connect(table_pose_port, predictor.GetInputPort("table_pose"))
     builder.Connect(predictor.GetOutputPort("predicted_path"),
                     to_reference.GetInputPort("predicted_path"))
-    builder.Connect(to_reference.GetOutputPort("table_path"), adapter.GetInputPort("table_path"))
-    builder.Connect(adapter.GetOutputPort("reference_path"),
-                    generator.GetInputPort("reference_path"))
+    add_path_lead(builder, to_reference.GetOutputPort("table_path"), generator, adapter)
     return predictor

@@ -37,3 +37,26 @@ def plot_sweep(path: str | os.PathLike, title: str, axes_label: str, groups: Seq
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     return save_figure(fig, path)
+
+
+def plot_distributions(path: str | os.PathLike, title: str, groups: Sequence[str],
+                       values: Mapping[str, Sequence[Sequence[float]]]) -> Path:
+    """One panel per metric of `values` (its name -> one sequence of run values per
+    group): a box per group (median, quartiles, whiskers to 1.5 IQR) with every run as a
+    dot; a PNG at `path`."""
+    count = max(len(values), 1)
+    fig, axes = plt.subplots(1, count, figsize=(4.2 * count, 3.4), squeeze=False)
+    for ax, (name, per_group) in zip(axes.flat, values.items()):
+        shown = [np.asarray([v for v in runs if v is not None and np.isfinite(v)], dtype=float)
+                 for runs in per_group]
+        ax.boxplot(shown, showfliers=False)
+        for k, runs in enumerate(shown, start=1):
+            ax.plot(np.full(len(runs), k) + np.linspace(-0.12, 0.12, len(runs)), runs, ".",
+                    color="tab:blue", alpha=0.6, markersize=4)
+        ax.set_xticks(np.arange(1, len(groups) + 1), groups, rotation=30, ha="right",
+                      fontsize=8)
+        ax.set_title(name, fontsize=9)
+        ax.grid(axis="y", alpha=0.3)
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return save_figure(fig, path)

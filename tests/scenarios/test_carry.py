@@ -66,7 +66,8 @@ def test_a_generated_carriage_ends_at_its_goal():
     ({"goal": [1.0, float("nan"), 0.0]}, "goal"), ({"hold_forward_m": 0.9}, "hold_forward"),
     ({"max_walk_speed_mps": 0.0}, "max_walk_speed_mps"),
     ({"max_heading_ahead_rad": -0.1}, "max_heading_ahead_rad"),
-    ({"replay_max_speed_mps": float("nan")}, "replay_max_speed_mps")])
+    ({"replay_max_speed_mps": float("nan")}, "replay_max_speed_mps"),
+    ({"lead": "telepathy"}, "lead")])
 def test_bad_carry_scenarios_are_rejected_by_name(changes, named):
     with pytest.raises(BadInput, match=named):
         CarryScenario(**changes).validate()
@@ -113,6 +114,16 @@ def _assert_the_task_done(report: dict) -> None:
     assert report["table_tilt_max_rad"] <= 0.1
     assert report["set_down_error_m"] <= 0.20 and report["set_down_error_rad"] <= 0.25
     assert 60.0 <= report["hand_vertical_force_mean_n"] <= 110.0
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("lead", ["reactive", "oracle"])
+def test_the_baseline_leads_carry_a_short_goal(study_data, lead):
+    report = _carry(study_data, goal=[2.0, 0.0, 0.0], lead=lead)
+    _assert_the_task_done(report)
+    assert report["lead"] == lead and report["predictor_failures"] == 0
+    assert report["table_travel_m"] > 0.9  # from x = 0.81 m to 2 m
+    assert report["human_work_per_m_j"] > 0
 
 
 @pytest.mark.slow
