@@ -203,6 +203,10 @@ class Dataset:
         """`embedded`, or the folder as it was given."""
         return self.source.label
 
+    def __reduce__(self):
+        """Pickled as where it reads from (a sweep's worker processes open their own)."""
+        return Dataset, (None if self.label == EMBEDDED else self.label,)
+
     @cached_property
     def durations(self) -> pd.DataFrame:
         return read_durations(self.source)

@@ -107,9 +107,11 @@ def relative_pose(pose, frame_pose) -> np.ndarray:
 def sampled_path(path: ReferencePath, t_from: float | None = None,
                  step_s: float = 0.05) -> tuple[np.ndarray, np.ndarray]:
     """(times, poses (n, 3)) of `path` every `step_s` from `t_from` (clipped to its time
-    span) to its end."""
+    span) to its end, strictly increasing (a sample that rounding puts at the end is
+    the end)."""
     t0 = path.start_time if t_from is None else min(max(t_from, path.start_time), path.end_time)
-    times = np.append(np.arange(t0, path.end_time, step_s), path.end_time)
+    times = np.arange(t0, path.end_time, step_s)
+    times = np.append(times[path.end_time - times > 1e-9], path.end_time)
     return times, path.poses(times)
 
 

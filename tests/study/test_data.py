@@ -1,4 +1,5 @@
 import json
+import pickle
 import zipfile
 from importlib import resources
 
@@ -134,3 +135,11 @@ def test_missing_duration_is_bad_input(synthetic_folder):
     (synthetic_folder / "time_and_vel_sub1_2_leader.json").unlink()
     with pytest.raises(BadInput, match="no duration for 'd1_p4_gris_1'"):
         Dataset(synthetic_folder).trajectories()
+
+
+def test_a_dataset_pickles_as_where_it_reads_from(study_data, synthetic_folder):
+    for data in (study_data, Dataset(synthetic_folder)):
+        copy = pickle.loads(pickle.dumps(data))
+        assert copy.label == data.label and copy.names() == data.names()
+        np.testing.assert_array_equal(copy.trajectory(data.names()[0]).table,
+                                      data.trajectory(data.names()[0]).table)

@@ -10,6 +10,7 @@ from drake_carry.walking.reference_paths import (
     planar_transform,
     relative_pose,
     retime_at_speed,
+    sampled_path,
 )
 
 
@@ -103,3 +104,10 @@ def test_turned_about_keeps_the_pivot_where_it_was():
                           math.pi / 2)
     assert turned[0] == pytest.approx([1.0, -1.0, math.pi / 2], abs=1e-12)
     assert turned[1] == pytest.approx([0.0, 1.0, 3 * math.pi / 2], abs=1e-12)  # pivot (0, 0)
+
+
+def test_samples_stay_strictly_increasing_when_the_span_is_a_multiple_of_the_step():
+    path = ReferencePath.holding([1.0, 0.0, 0.0], t=0.47, duration_s=1.6)  # 32 x 0.05 s
+    times, poses = sampled_path(path, t_from=0.47)  # arange gives 2.07 before the end, 2.07
+    assert np.all(np.diff(times) > 0) and times[-1] == path.end_time
+    assert len(times) == 33 and poses.shape == (33, 3)
