@@ -17,7 +17,8 @@ from drake_carry.scenarios.wiring import LOG_PERIOD, Simulation
 from drake_carry.study.data import MeanTrajectory
 
 AT_LIMIT = 0.98  # a hand's horizontal force this close to its limit is "at the limit"
-ARRIVED_M = 0.2  # the table this close to its goal has arrived
+ARRIVED_M = 0.2  # the table this close to its goal has arrived (time_to_goal_s: from the
+# carry's start, through the settle that follows the replay)
 TRAVEL_SAMPLE_S = 0.1  # the table's travel measured between its poses this far apart
 
 
@@ -96,8 +97,9 @@ def carry_metrics(sim: Simulation, result: RunResult, replayed: MeanTrajectory,
     power = np.abs(np.sum(human_forces * hand_velocity, axis=1)).sum(axis=0)
     heights = np.concatenate([human_hands[:, 2], robot_holds[:, 2]])  # (4, n)
     lag = np.linalg.norm(table[:2] - target[:2], axis=0)
-    near_goal = np.flatnonzero(carrying & (np.linalg.norm(table[:2] - goal[:2, None], axis=0)
-                                           <= ARRIVED_M))
+    led = carrying | (phase == Phase.SETTLE)  # the human leads the table until it stops
+    near_goal = np.flatnonzero(led & (np.linalg.norm(table[:2] - goal[:2, None], axis=0)
+                                      <= ARRIVED_M))
     carry_start = float(t[carrying][0]) if carry.any() else math.nan
     work = float(power[carry].sum() * LOG_PERIOD)
     travel = travelled(table[:2], carrying, LOG_PERIOD)
