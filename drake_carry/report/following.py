@@ -5,12 +5,7 @@ from __future__ import annotations
 
 from drake_carry.report.page import ReportContext, Section, markdown_table
 from drake_carry.scenarios import runner
-from drake_carry.scenarios.carry import (
-    CarryScenario,
-    build_carry_diagram,
-    carry_report,
-    save_carry_plot,
-)
+from drake_carry.scenarios.carry import CarryScenario, run_carry, save_carry_plot
 from drake_carry.scenarios.follow import (
     FollowScenario,
     build_follow_diagram,
@@ -58,9 +53,7 @@ def section_carry(context: ReportContext) -> Section:
     if context.quick:
         return Section("Skipped in --quick (about 25 s of simulation).", {"skipped": "quick"})
     carry = load_scenario(CarryScenario, "carry").validate()  # as `drake-carry carry` runs
-    sim, replayed, place = build_carry_diagram(carry, context.data)
-    result = runner.run(sim, sim.duration_s)
-    metrics = carry_report(carry, sim, result, replayed, place)
+    metrics, result = run_carry(carry, context.data)
     figure = save_carry_plot(context.out / f"carry_{carry.trajectory}.png", carry, metrics,
                              result)
     rows = [("fell", metrics["fell"]),

@@ -14,8 +14,7 @@ import statistics
 from typing import Any, Sequence
 
 from drake_carry.report.page import ReportContext, Section, markdown_table
-from drake_carry.scenarios import runner
-from drake_carry.scenarios.carry import LEADS, CarryScenario, build_carry_diagram, carry_report
+from drake_carry.scenarios.carry import LEADS, CarryScenario, run_carry
 from drake_carry.scenarios.settings import load_scenario
 from drake_carry.study.data import Dataset
 from drake_carry.sweep.engine import Engine
@@ -52,8 +51,7 @@ def carry_run(spec: RunSpec, data: Dataset) -> dict:
     """The report of the carry `spec` asks for: the shipped `carry.yaml` with the spec's
     top-level overrides, as `drake-carry carry --set KEY=VALUE` runs it."""
     scenario = dataclasses.replace(load_scenario(CarryScenario, "carry"), **spec.overrides)
-    sim, replayed, place = build_carry_diagram(scenario.validate(), data)
-    return carry_report(scenario, sim, runner.run(sim, sim.duration_s), replayed, place)
+    return run_carry(scenario.validate(), data)[0]
 
 
 def proactivity_rows(specs: Sequence[RunSpec], data: Dataset, engine: Engine, out,

@@ -50,7 +50,7 @@ from drake_carry.scenarios.replayed_role import (
     moved_rigidly,
     slowed_to,
 )
-from drake_carry.scenarios.runner import RunResult
+from drake_carry.scenarios.runner import RunResult, run
 from drake_carry.scenarios.wiring import (
     Simulation,
     build_simulation,
@@ -392,6 +392,13 @@ def carry_report(scenario: CarryScenario, sim: Simulation, result: RunResult,
             "table_start": place.planar.tolist(), "table_goal": replayed.table[-1].tolist(),
             "faults": [],
             **carry_metrics(sim, result, replayed, scenario.partner.max_force_n)}
+
+
+def run_carry(scenario: CarryScenario, data: Dataset) -> tuple[dict, RunResult]:
+    """The carry simulated headless to its end: its report (`carry_report`) and logs."""
+    sim, replayed, place = build_carry_diagram(scenario, data)
+    result = run(sim, sim.duration_s)
+    return carry_report(scenario, sim, result, replayed, place), result
 
 
 def save_carry_plot(path, scenario: CarryScenario, report: dict, result: RunResult):

@@ -35,15 +35,15 @@ class ReplayFuturePath(LeafSystem):
         """The path at simulation time `now_s` with the replay's clock at `replay_s`."""
         tau = float(np.clip(replay_s, self._t[0], self._t[-1]))
         if tau <= self._t[0] or tau >= self._t[-1]:
-            return ReferencePath.holding(self._pose_at(tau), now_s, self._horizon)
+            return ReferencePath.holding(self._poses_at(np.array([tau]))[0], now_s,
+                                         self._horizon)
         ahead = self._t[(self._t > tau) & (self._t < tau + self._horizon)]
-        taus = np.concatenate([[tau], ahead, [min(tau + self._horizon, self._t[-1])]])
-        taus = np.unique(taus)
-        return ReferencePath.from_samples(now_s + taus - tau,
-                                          np.array([self._pose_at(s) for s in taus]))
+        taus = np.unique([tau, *ahead, min(tau + self._horizon, self._t[-1])])
+        return ReferencePath.from_samples(now_s + taus - tau, self._poses_at(taus))
 
-    def _pose_at(self, tau: float) -> np.ndarray:
-        return np.array([np.interp(tau, self._t, self._poses[:, k]) for k in range(3)])
+    def _poses_at(self, taus: np.ndarray) -> np.ndarray:
+        """(n, 3) the replayed table's poses at `taus`, linearly interpolated."""
+        return np.column_stack([np.interp(taus, self._t, self._poses[:, k]) for k in range(3)])
 
     def _calc(self, context, output: AbstractValue) -> None:
         output.set_value(self.future(context.get_time(), float(self._clock.Eval(context)[0])))

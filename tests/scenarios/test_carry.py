@@ -15,6 +15,7 @@ from drake_carry.scenarios.carry import (
     carry_report,
     generated_carriage,
     layout,
+    run_carry,
     world_goal,
 )
 from drake_carry.study.data import MeanTrajectory
@@ -101,10 +102,7 @@ def test_a_short_lift_leaves_the_floor_and_comes_back_down():
 
 
 def _carry(study_data, **changes) -> dict:
-    scenario = dataclasses.replace(CarryScenario(), **changes)
-    sim, replayed, place = build_carry_diagram(scenario, study_data)
-    result = runner.run(sim, sim.duration_s)
-    return carry_report(scenario, sim, result, replayed, place)
+    return run_carry(dataclasses.replace(CarryScenario(), **changes), study_data)[0]
 
 
 def _assert_the_task_done(report: dict) -> None:
