@@ -314,7 +314,7 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
                             made["predictions"].get_input_port())
         elif scenario.lead == "reactive":
             held = builder.AddSystem(HeldPosePath(config.horizon * config.period_s))
-            builder.Connect(table_pose, held.GetInputPort("table_pose"))
+            builder.Connect(sensor.get_output_port(0), held.GetInputPort("table_pose"))
             add_path_lead(builder, held.GetOutputPort("table_path"), generator, adapter)
         else:  # the oracle
             future = builder.AddSystem(ReplayFuturePath(replay_trajectory,
