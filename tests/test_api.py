@@ -25,8 +25,8 @@ def documented_ports() -> dict[str, tuple[set[str], set[str]]]:
 
 def built_systems(study_data) -> dict:
     """One instance of every LeafSystem, from the Diagrams that use them."""
-    carries = [build_carry_diagram(CarryScenario(lead=lead), study_data)[0]
-               for lead in ("predictor", "reactive", "oracle")]
+    carries = [build_carry_diagram(CarryScenario(lead=lead, walk_with_load=lead == "oracle"),
+                                   study_data)[0] for lead in ("predictor", "reactive", "oracle")]
     stand = build_stand_diagram(StandScenario(duration_s=3.0, push_force_n=10.0),
                                 foot_forces=True)
     systems = {type(s).__name__: s for sim in (*carries, stand)

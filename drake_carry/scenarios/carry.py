@@ -41,7 +41,7 @@ from drake_carry.robot.table import (
     grasp_spots,
     leg_geometries,
 )
-from drake_carry.robot.talos import build_control_plant, load_model_config
+from drake_carry.robot.talos import build_control_plant, load_model_config, talos_mass
 from drake_carry.scenarios.carry_metrics import carry_metrics
 from drake_carry.scenarios.replayed_role import (
     ReplayedRole,
@@ -108,6 +108,7 @@ class CarryScenario(ReplayedRole):
     hold_forward_m: float = 0.26  # TALOS's hands ahead of its feet, holding the table
     hand_turn_max_rad: float = 0.0  # the hands turn with the table by this much at most
     max_walk_speed_mps: float = 0.55  # TALOS's reference at most this fast
+    walk_with_load: bool = False  # the walking plan leans against the load on the hands
     max_heading_ahead_rad: float = 0.3  # the led reference's heading kept this far ahead
     replay_max_speed_mps: float = 0.0  # > 0: the carriage slowed to this peak table speed
 
@@ -286,10 +287,18 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
             builder.Connect(supervisor.GetOutputPort(name), references.GetInputPort(name))
         for name in ("com_reference", "hand_poses", "hand_velocities"):
             builder.Connect(references.GetOutputPort(name), controller.GetInputPort(name))
-        load = builder.AddSystem(HandLoadModel(TABLE_MASS_KG, len(attachments)))
+        load = builder.AddSystem(HandLoadModel(
+            TABLE_MASS_KG, len(attachments),
+            talos_mass() if scenario.walk_with_load else None))
         builder.Connect(leg_forces.get_output_port(), load.GetInputPort("leg_forces"))
         builder.Connect(supervisor.GetOutputPort("grip"), load.GetInputPort("grip"))
-        builder.Connect(load.get_output_port(), controller.GetInputPort("hand_wrench"))
+        builder.Connect(load.GetOutputPort("hand_wrench"), controller.GetInputPort("hand_wrench"))
+        if scenario.walk_with_load:  # the NMPC plans the ZMP the load moves
+            builder.Connect(grasps.GetOutputPort("hold_positions"),
+                            load.GetInputPort("hand_positions"))
+            builder.Connect(generator.GetOutputPort("com_reference"),
+                            load.GetInputPort("com_reference"))
+            builder.Connect(load.GetOutputPort("zmp_shift"), generator.GetInputPort("zmp_shift"))
         sensor = builder.AddSystem(TablePoseSensor(plant, "table"))
         builder.Connect(poses, sensor.get_input_port(0))
         builder.Connect(sensor.get_output_port(0), supervisor.GetInputPort("table_pose"))
@@ -348,6 +357,8 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
                   "table_state": plant.get_state_output_port(
                       plant.GetModelInstanceByName("table")),
                   "com_reference": references.GetOutputPort("com_reference")}
+        if scenario.walk_with_load:
+            logged["zmp_shift"] = load.GetOutputPort("zmp_shift")
         return {**logs, **{name: log_port(builder, port) for name, port in logged.items()}}
 
     config = robot_walking_config(scenario.walking_config)

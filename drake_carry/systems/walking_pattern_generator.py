@@ -58,6 +58,9 @@ class WalkingPatternGenerator(LeafSystem):
 
     Input `stop_walking` (1) is optional: above 0.5 at an update, the step after the
     current one becomes the last (it closes the feet) and the robot then stands.
+    Input `zmp_shift` (2, m, world) is optional: a known load's move of the ZMP (e.g.
+    `HandLoadModel`'s, `walking.load`), read at each update; the plan keeps the LIPM's
+    ZMP plus it inside the feet, so the CoM leans against the load.
 
     `n_steps=None` keeps stepping (in place once the reference stops); an integer
     makes that many steps and then stands in double support. `stop_at_path_end` stops
@@ -77,6 +80,7 @@ class WalkingPatternGenerator(LeafSystem):
             "reference_path", AbstractValue.Make(model_path))
         self._com_measured = self.DeclareVectorInputPort("com_state_measured", 6)
         self._stop = self.DeclareVectorInputPort("stop_walking", 1)
+        self._zmp_shift = self.DeclareVectorInputPort("zmp_shift", 2)
         self._state = self.DeclareAbstractState(
             AbstractValue.Make(PlanState(self._config.horizon, n_steps)))
         self._times = self.DeclareAbstractState(AbstractValue.Make(NmpcTimes()))
@@ -125,7 +129,8 @@ class WalkingPatternGenerator(LeafSystem):
         if self._com_measured.HasValue(context):
             value = self._com_measured.Eval(context)
             measured = np.array([value[0:2], value[3:5]])
-        result = planner.advance(context.get_time(), reference, measured)
+        shift = self._zmp_shift.Eval(context) if self._zmp_shift.HasValue(context) else None
+        result = planner.advance(context.get_time(), reference, measured, shift)
         if self._stop_at_path_end:
             planner.stop_when_arrived(context.get_time(), reference)
         if (planner.state.n_steps is None and self._stop.HasValue(context)

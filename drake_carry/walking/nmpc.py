@@ -172,9 +172,13 @@ class WalkingNmpc:
 
     def solve(self, t0: float, com_state: np.ndarray, steps: dict[int, Footstep],
               reference: ReferencePath,
-              warm_start: tuple[int, np.ndarray] | None = None) -> NmpcResult:
+              warm_start: tuple[int, np.ndarray] | None = None,
+              zmp_shift: np.ndarray | None = None) -> NmpcResult:
         """Plan from time t0 and CoM state (3, 2) = (c, c_dot, c_ddot) x (x, y), given
         the footsteps known so far (at least every step before the first free one).
+        `zmp_shift` (2, m): a known load's move of the ZMP over the horizon
+        (`walking.load`): the LIPM's ZMP plus it is kept in the support polygon and
+        tracked to the feet (None: no load).
         `warm_start`: the previous successful iteration's `NmpcResult.warm_start` (None:
         start from the nominal footsteps and zero jerks). Nothing of the call is kept
         (the programs are a workspace that every solve re-sets in full): the result
@@ -186,8 +190,9 @@ class WalkingNmpc:
         if not ok:
             return NmpcResult(False, np.zeros((self.n, 2)), i0, [], time.perf_counter() - start,
                               time.process_time() - start_cpu)
+        shift = np.zeros(2) if zmp_shift is None else np.asarray(zmp_shift, dtype=float)
         solution, ok = self._solve_positions(t0, i0, exists, yaws, com_state, steps, reference,
-                                             warm_start)
+                                             warm_start, shift)
         footsteps = []
         if ok:
             fx = solution[self.n:self.nv_axis]
@@ -222,7 +227,8 @@ class WalkingNmpc:
         result = self._solve(self.yaw_prog)
         return result.GetSolution(self.yaw_vars), result.is_success()
 
-    def _solve_positions(self, t0, i0, exists, yaws, com_state, steps, reference, warm_start):
+    def _solve_positions(self, t0, i0, exists, yaws, com_state, steps, reference, warm_start,
+                         shift):
         c, n, nf, nva = self.config, self.n, self.nf, self.nv_axis
         gait = self.gait
 
@@ -269,8 +275,8 @@ class WalkingNmpc:
         nx, ny = normals[..., 0, None], normals[..., 1, None]
         zu, cf = self.zmp_u[:, None, :], centre_coef[:, None, :]
         a_zmp = np.concatenate([nx * zu, -nx * cf, ny * zu, -ny * cf], axis=2)[keep]
-        free_x = self.zmp_x @ x0x - centre_const[:, 0]
-        free_y = self.zmp_x @ x0y - centre_const[:, 1]
+        free_x = self.zmp_x @ x0x + shift[0] - centre_const[:, 0]
+        free_y = self.zmp_x @ x0y + shift[1] - centre_const[:, 1]
         ub_zmp = (offsets - normals[..., 0] * free_x[:, None]
                   - normals[..., 1] * free_y[:, None])[keep]
 
@@ -316,7 +322,8 @@ class WalkingNmpc:
         blocks = [
             (c.w_velocity, np.hstack([self.vel_u, zero_f]), ref_v, self.vel_x),
             (c.w_position, np.hstack([self.pos_u, zero_f]), ref, self.pos_x),
-            (c.w_zmp, np.hstack([self.zmp_u[s], -centre_coef[s]]), centre_const[s], self.zmp_x[s]),
+            (c.w_zmp, np.hstack([self.zmp_u[s], -centre_coef[s]]), centre_const[s] - shift,
+             self.zmp_x[s]),
             (c.w_jerk, np.hstack([np.eye(n), zero_f]), np.zeros((n, 2)), np.zeros((n, 3))),
             (c.w_footstep, np.hstack([np.zeros((nf, n)), np.diag(exists.astype(float))]),
              nominal, np.zeros((nf, 3))),

@@ -207,9 +207,11 @@ class WalkingPlanner(PlanView):
         return result.ok
 
     def advance(self, t: float, reference: ReferencePath,
-                com_measured: np.ndarray | None = None) -> NmpcResult:
+                com_measured: np.ndarray | None = None,
+                zmp_shift: np.ndarray | None = None) -> NmpcResult:
         """`update`, keeping nothing but the new `state`: returns the NMPC's result (its
-        timings included)."""
+        timings included). `zmp_shift`: a known load's move of the ZMP (2, m; see
+        `WalkingNmpc.solve`)."""
         if self.state.t_update is None:
             self._initialise(t, reference)
         else:
@@ -219,7 +221,7 @@ class WalkingPlanner(PlanView):
         swing_state = {i: self.state.swings[i](t) for i in self._swinging_steps(t)
                        if i in self.state.swings}
         result = self.nmpc.solve(t, self.state.com_state, self.state.steps, reference,
-                                 self.state.warm_start)
+                                 self.state.warm_start, zmp_shift)
         self.state.last_ok = result.ok
         elapsed = (0 if self.state.t_update is None
                    else round((t - self.state.t_update) / self.config.period_s))

@@ -83,6 +83,19 @@ class StillCarriage:
                               table=poses, subject1=poses, subject2=poses, duration_s=0.5)
 
 
+def test_walking_with_the_load_feeds_the_generator_the_zmp_shift_of_the_hands_load():
+    sim, _, _ = build_carry_diagram(CarryScenario(trajectory="still", walk_with_load=True),
+                                    StillCarriage())
+    context = sim.diagram.CreateDefaultContext()
+    port = sim.generator.GetInputPort("zmp_shift")
+    assert port.HasValue(sim.generator.GetMyContextFromRoot(context))
+    # Before the grasp nothing is held: no shift.
+    assert port.Eval(sim.generator.GetMyContextFromRoot(context)) == pytest.approx([0.0, 0.0])
+    unloaded, _, _ = build_carry_diagram(CarryScenario(trajectory="still"), StillCarriage())
+    assert not unloaded.generator.GetInputPort("zmp_shift").HasValue(
+        unloaded.generator.GetMyContextFromRoot(unloaded.diagram.CreateDefaultContext()))
+
+
 @pytest.mark.slow
 def test_a_short_lift_leaves_the_floor_and_comes_back_down():
     schedule = HandlingSchedule(lift_s=1.0, set_down_s=1.0, stand_s=0.3)

@@ -37,3 +37,18 @@ def test_a_partners_pull_is_shared_by_the_hands_on_top_of_the_weight():
     np.testing.assert_allclose(wrench[:, 3:5], [[15.0, -5.0]] * 2)
     assert wrench[:, 5] == pytest.approx([-MASS * GRAVITY / 4] * 2)
     assert np.all(wrench[:, :3] == 0)
+
+
+def test_with_the_robots_mass_it_gives_the_zmp_shift_of_that_load():
+    model = HandLoadModel(MASS, robot_mass=95.0)
+    context = model.CreateDefaultContext()
+    model.GetInputPort("leg_forces").FixValue(context, np.zeros(4))
+    model.GetInputPort("grip").FixValue(context, [1.0])
+    model.GetInputPort("hand_positions").FixValue(context, [0.5, 0.2, 0.9, 0.5, -0.2, 0.9])
+    com = np.zeros(9)
+    com[:3] = [0.1, 0.0, 0.87]
+    model.GetInputPort("com_reference").FixValue(context, com)
+    load = MASS * GRAVITY / 2  # TALOS's end of a lifted table, 0.4 m ahead of its CoM
+    shift = model.GetOutputPort("zmp_shift").Eval(context)
+    np.testing.assert_allclose(shift, [load * 0.4 / (95.0 * GRAVITY + load), 0.0], atol=1e-12)
+    assert HandLoadModel(MASS).num_output_ports() == 1  # without the mass: the wrench only

@@ -14,11 +14,15 @@ VECTOR_OUTPUTS = {"com_reference": 9, "left_foot_reference": 12, "right_foot_ref
                   "contact_phase": 2, "zmp_reference": 2, "status": 2, "walking": 1}
 
 
-def _diagram(config, reference, n_steps=6, com_measured=None, stop_at_path_end=False):
+def _diagram(config, reference, n_steps=6, com_measured=None, stop_at_path_end=False,
+             zmp_shift=None):
     builder = DiagramBuilder()
     wpg = builder.AddSystem(WalkingPatternGenerator(config, n_steps, stop_at_path_end))
     source = builder.AddSystem(ConstantValueSource(AbstractValue.Make(reference)))
     builder.Connect(source.get_output_port(), wpg.GetInputPort("reference_path"))
+    if zmp_shift is not None:
+        shift = builder.AddSystem(ConstantVectorSource(zmp_shift))
+        builder.Connect(shift.get_output_port(), wpg.GetInputPort("zmp_shift"))
     if com_measured is not None:
         measured = builder.AddSystem(ConstantVectorSource(com_measured))
         builder.Connect(measured.get_output_port(), wpg.GetInputPort("com_state_measured"))
@@ -43,7 +47,8 @@ def test_ports_names_sizes_and_types():
     wpg = WalkingPatternGenerator(load_walking_config("fast"))
     inputs = {wpg.get_input_port(i).get_name(): wpg.get_input_port(i)
               for i in range(wpg.num_input_ports())}
-    assert set(inputs) == {"reference_path", "com_state_measured", "stop_walking"}
+    assert set(inputs) == {"reference_path", "com_state_measured", "stop_walking", "zmp_shift"}
+    assert inputs["zmp_shift"].size() == 2
     assert inputs["reference_path"].get_data_type() == PortDataType.kAbstractValued
     assert inputs["com_state_measured"].get_data_type() == PortDataType.kVectorValued
     assert inputs["com_state_measured"].size() == 6
@@ -221,3 +226,18 @@ def test_evaluating_outputs_leaves_the_context_and_the_system_unchanged():
     for a, b in zip(before, after):
         np.testing.assert_array_equal(a, b)
     assert len(wpg.nmpc_times(context)) == 16 and len(wpg.nmpc_times(other_context)) == 4
+
+
+def test_a_load_that_moves_the_zmp_forward_leans_the_standing_com_back():
+    """Standing with a load whose moment moves the ZMP 4 cm forward, the plan keeps the
+    real ZMP (the LIPM's plus the shift) between the feet: its CoM settles 4 cm back."""
+    config = load_walking_config("fast")
+    still = ReferencePath.holding(np.zeros(3))
+    coms = {}
+    for shift in ((0.0, 0.0), (0.04, 0.0)):
+        diagram, wpg = _diagram(config, still, n_steps=0, zmp_shift=np.array(shift))
+        simulator = Simulator(diagram)
+        simulator.AdvanceTo(3.0)
+        context = wpg.GetMyContextFromRoot(simulator.get_context())
+        coms[shift] = wpg.GetOutputPort("com_reference").Eval(context)[:2]
+    assert coms[(0.04, 0.0)] - coms[(0.0, 0.0)] == pytest.approx([-0.04, 0.0], abs=3e-3)
