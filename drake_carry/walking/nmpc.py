@@ -190,9 +190,9 @@ class WalkingNmpc:
         if not ok:
             return NmpcResult(False, np.zeros((self.n, 2)), i0, [], time.perf_counter() - start,
                               time.process_time() - start_cpu)
-        shift = np.zeros(2) if zmp_shift is None else np.asarray(zmp_shift, dtype=float)
+        load_shift = np.zeros(2) if zmp_shift is None else np.asarray(zmp_shift, dtype=float)
         solution, ok = self._solve_positions(t0, i0, exists, yaws, com_state, steps, reference,
-                                             warm_start, shift)
+                                             warm_start, load_shift)
         footsteps = []
         if ok:
             fx = solution[self.n:self.nv_axis]
@@ -228,7 +228,7 @@ class WalkingNmpc:
         return result.GetSolution(self.yaw_vars), result.is_success()
 
     def _solve_positions(self, t0, i0, exists, yaws, com_state, steps, reference, warm_start,
-                         shift):
+                         load_shift):
         c, n, nf, nva = self.config, self.n, self.nf, self.nv_axis
         gait = self.gait
 
@@ -275,8 +275,8 @@ class WalkingNmpc:
         nx, ny = normals[..., 0, None], normals[..., 1, None]
         zu, cf = self.zmp_u[:, None, :], centre_coef[:, None, :]
         a_zmp = np.concatenate([nx * zu, -nx * cf, ny * zu, -ny * cf], axis=2)[keep]
-        free_x = self.zmp_x @ x0x + shift[0] - centre_const[:, 0]
-        free_y = self.zmp_x @ x0y + shift[1] - centre_const[:, 1]
+        free_x = self.zmp_x @ x0x + load_shift[0] - centre_const[:, 0]
+        free_y = self.zmp_x @ x0y + load_shift[1] - centre_const[:, 1]
         ub_zmp = (offsets - normals[..., 0] * free_x[:, None]
                   - normals[..., 1] * free_y[:, None])[keep]
 
@@ -322,7 +322,7 @@ class WalkingNmpc:
         blocks = [
             (c.w_velocity, np.hstack([self.vel_u, zero_f]), ref_v, self.vel_x),
             (c.w_position, np.hstack([self.pos_u, zero_f]), ref, self.pos_x),
-            (c.w_zmp, np.hstack([self.zmp_u[s], -centre_coef[s]]), centre_const[s] - shift,
+            (c.w_zmp, np.hstack([self.zmp_u[s], -centre_coef[s]]), centre_const[s] - load_shift,
              self.zmp_x[s]),
             (c.w_jerk, np.hstack([np.eye(n), zero_f]), np.zeros((n, 2)), np.zeros((n, 3))),
             (c.w_footstep, np.hstack([np.zeros((nf, n)), np.diag(exists.astype(float))]),

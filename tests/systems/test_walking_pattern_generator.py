@@ -228,16 +228,22 @@ def test_evaluating_outputs_leaves_the_context_and_the_system_unchanged():
     assert len(wpg.nmpc_times(context)) == 16 and len(wpg.nmpc_times(other_context)) == 4
 
 
-def test_a_load_that_moves_the_zmp_forward_leans_the_standing_com_back():
-    """Standing with a load whose moment moves the ZMP 4 cm forward, the plan keeps the
-    real ZMP (the LIPM's plus the shift) between the feet: its CoM settles 4 cm back."""
+@pytest.mark.parametrize("n_steps, at_s", [(0, 3.0), (6, 2.3)])
+def test_a_load_that_moves_the_zmp_forward_leans_the_com_back(n_steps, at_s):
+    """With a load whose moment moves the ZMP 4 cm forward, the plan keeps the real ZMP
+    (the LIPM's plus the shift) over the feet, standing or walking: its CoM is 4 cm back."""
     config = load_walking_config("fast")
-    still = ReferencePath.holding(np.zeros(3))
+    path = ReferencePath.holding(np.zeros(3)) if n_steps == 0 else _straight(config)
     coms = {}
     for shift in ((0.0, 0.0), (0.04, 0.0)):
-        diagram, wpg = _diagram(config, still, n_steps=0, zmp_shift=np.array(shift))
+        diagram, wpg = _diagram(config, path, n_steps=n_steps, zmp_shift=np.array(shift))
         simulator = Simulator(diagram)
-        simulator.AdvanceTo(3.0)
+        simulator.AdvanceTo(at_s)
         context = wpg.GetMyContextFromRoot(simulator.get_context())
         coms[shift] = wpg.GetOutputPort("com_reference").Eval(context)[:2]
-    assert coms[(0.04, 0.0)] - coms[(0.0, 0.0)] == pytest.approx([-0.04, 0.0], abs=3e-3)
+    lean = coms[(0.04, 0.0)] - coms[(0.0, 0.0)]
+    if n_steps == 0:
+        assert lean == pytest.approx([-0.04, 0.0], abs=3e-3)
+    else:  # walking, the CoM also tracks its path: at least half of it
+        assert -0.045 < lean[0] < -0.02 and abs(lean[1]) < 3e-3
+
