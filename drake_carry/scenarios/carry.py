@@ -357,8 +357,6 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
                   "table_state": plant.get_state_output_port(
                       plant.GetModelInstanceByName("table")),
                   "com_reference": references.GetOutputPort("com_reference")}
-        if scenario.walk_with_load:
-            logged["zmp_shift"] = load.GetOutputPort("zmp_shift")
         return {**logs, **{name: log_port(builder, port) for name, port in logged.items()}}
 
     config = robot_walking_config(scenario.walking_config)
