@@ -15,9 +15,9 @@ class TorqueLimit:
 
     def constraint(self, model: RobotModel, contact_map: np.ndarray, h: np.ndarray):
         """(A, lower, upper) with lower <= A [vdot; f] <= upper; `h` as in `M vdot + h`."""
-        Bt = model.B.T
-        A = np.hstack([Bt @ model.M, -Bt @ contact_map])
-        offset = Bt @ h
+        rows = model.actuator_rows  # B^T
+        A = np.hstack([model.M[rows], -contact_map[rows]])
+        offset = h[rows]
         return A, -self.effort - offset, self.effort - offset
 
 

@@ -20,9 +20,13 @@ class RobotModel:
         self.context = plant.CreateDefaultContext()
         self.world = plant.world_frame()
         self.nq, self.nv = plant.num_positions(), plant.num_velocities()
-        self.B = plant.MakeActuationMatrix()
-        self.actuated = np.flatnonzero(self.B.any(axis=1))
-        self.unactuated = np.flatnonzero(~self.B.any(axis=1))
+        B = plant.MakeActuationMatrix()
+        if not (np.isin(B, (0.0, 1.0)).all() and (B.sum(axis=0) == 1).all()
+                and (B.sum(axis=1) <= 1).all()):
+            raise ValueError("the controller needs each actuator to drive one joint with gain 1")
+        # u[j] drives v[actuator_rows[j]]: B^T y is y[actuator_rows], with no product.
+        self.actuator_rows = B.argmax(axis=0)
+        self.unactuated = np.flatnonzero(~B.any(axis=1))
         self.damping = np.zeros(self.nv)
         joint_q, joint_v = [], []
         for i in plant.GetJointIndices():
@@ -41,10 +45,13 @@ class RobotModel:
         self.v = np.zeros(self.nv)
         self.M = np.eye(self.nv)
         self.h = np.zeros(self.nv)
+        self._poses, self._jacobians = {}, {}  # by frame (object), at the current state
 
     def update(self, q: np.ndarray, v: np.ndarray) -> None:
         """Set the state and recompute the mass matrix and the generalized forces `h`."""
         self.q, self.v = q, v
+        self._poses.clear()
+        self._jacobians.clear()
         self.plant.SetPositionsAndVelocities(self.context, np.concatenate([q, v]))
         self.M = self.plant.CalcMassMatrix(self.context)
         self.h = (
@@ -54,18 +61,26 @@ class RobotModel:
         )
 
     def frame_pose(self, frame: Frame):
-        """X_WF at the current state."""
-        return frame.CalcPoseInWorld(self.context)
+        """X_WF at the current state (computed once per `update`)."""
+        pose = self._poses.get(frame)
+        if pose is None:
+            pose = self._poses[frame] = frame.CalcPoseInWorld(self.context)
+        return pose
 
     def frame_jacobian(self, frame: Frame) -> tuple[np.ndarray, np.ndarray]:
-        """Spatial Jacobian (6, nv) rows [w; v] of F's origin in world, and its bias Jdot v."""
-        J = self.plant.CalcJacobianSpatialVelocity(
-            self.context, _WRT, frame, np.zeros(3), self.world, self.world
-        )
-        bias = self.plant.CalcBiasSpatialAcceleration(
-            self.context, _WRT, frame, np.zeros(3), self.world, self.world
-        )
-        return J, np.concatenate([bias.rotational(), bias.translational()])
+        """Spatial Jacobian (6, nv) rows [w; v] of F's origin in world, and its bias Jdot v
+        (computed once per `update`; do not modify them)."""
+        cached = self._jacobians.get(frame)
+        if cached is None:
+            J = self.plant.CalcJacobianSpatialVelocity(
+                self.context, _WRT, frame, np.zeros(3), self.world, self.world
+            )
+            bias = self.plant.CalcBiasSpatialAcceleration(
+                self.context, _WRT, frame, np.zeros(3), self.world, self.world
+            )
+            cached = self._jacobians[frame] = (
+                J, np.concatenate([bias.rotational(), bias.translational()]))
+        return cached
 
     def com(self) -> tuple[np.ndarray, np.ndarray]:
         """CoM position and velocity in world."""

@@ -122,5 +122,5 @@ class WholeBodyQP:
         x[keep], _, exitflag, _ = daqp.solve(H, c, A, up, lo, sense)
         ok = exitflag > 0 and bool(np.isfinite(x.sum()))
         vdot, forces = x[:nv], x[nv:].reshape(len(self.contacts), 4, 3)
-        torques = m.B.T @ (m.M @ vdot + h - contact_map @ x[nv:]) if ok else None
+        torques = (m.M @ vdot + h - contact_map @ x[nv:])[m.actuator_rows] if ok else None
         return QpSolution(ok, torques, vdot, forces, int(exitflag))

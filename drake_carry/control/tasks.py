@@ -31,8 +31,11 @@ class Objective:
 class Task:
     """A task: error, Jacobian with bias, desired acceleration, objective."""
 
+    constant_jacobian = False  # True: J never changes, so neither does w J'J (kept)
+
     def __init__(self, gains: TaskGains):
         self.gains = gains
+        self._hessian = (None, None)  # (weight, w J'J) of a constant Jacobian
 
     def compute_error(self, model: RobotModel) -> np.ndarray:
         """Reference minus current (position-level)."""
@@ -64,7 +67,11 @@ class Task:
         J, bias = self.compute_jacobian(model)
         target = self.desired_acceleration(model) - bias
         w = self.gains.weight
-        return Objective(H=w * J.T @ J, c=-w * J.T @ target)
+        if not self.constant_jacobian:
+            return Objective(H=w * J.T @ J, c=-w * J.T @ target)
+        if self._hessian[0] != w:
+            self._hessian = (w, w * J.T @ J)
+        return Objective(H=self._hessian[1], c=-w * J.T @ target)
 
 
 class ComTask(Task):
@@ -74,6 +81,8 @@ class ComTask(Task):
     the contact forces, `a_com = (S f + f_ext) / m + g` with S summing the corner forces,
     so the task is posed on the forces (Drake's CoM bias acceleration costs about 0.3 ms).
     """
+
+    constant_jacobian = True
 
     def __init__(self, gains: TaskGains, mass: float, num_forces: int):
         super().__init__(gains)
@@ -160,6 +169,8 @@ class FrameTask(Task):
 
 class PostureTask(Task):
     """Joint positions (all one-dof joints) towards a reference posture."""
+
+    constant_jacobian = True
 
     def __init__(self, model: RobotModel, q_reference: np.ndarray, gains: TaskGains):
         super().__init__(gains)

@@ -41,10 +41,11 @@ class GraspSprings(LeafSystem):
         self._velocities = self.DeclareAbstractInputPort(
             "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()]))
         self._grip = self.DeclareVectorInputPort("grip", 1)
-        # Per hand: [torque, force, p_A, p_C, |p_C - p_A|] (13), once per input change.
+        # Per hand: [torque, force, p_A, p_C, |p_C - p_A|, p_A in the hand's body frame and
+        # in the table's] (19), once per input change.
         self._grasps = self.DeclareCacheEntry(
             "grasp wrenches", ValueProducer(
-                allocate=lambda: AbstractValue.Make(np.zeros((n, 13))), calc=self._calc_grasps),
+                allocate=lambda: AbstractValue.Make(np.zeros((n, 19))), calc=self._calc_grasps),
             {self.all_input_ports_ticket()})
         self.DeclareAbstractOutputPort(
             "applied_force", lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
@@ -59,6 +60,7 @@ class GraspSprings(LeafSystem):
         poses, velocities = self._poses.Eval(context), self._velocities.Eval(context)
         grip = float(np.clip(self._grip.Eval(context)[0], 0.0, 1.0))
         X_WT, V_WT = poses[self._table], velocities[self._table]
+        X_TW = X_WT.inverse()
         rows = []
         for hand in self._hands:
             X_WB, V_WB = poses[hand.hand], velocities[hand.hand]
@@ -69,23 +71,21 @@ class GraspSprings(LeafSystem):
                                   p_C, v_C, V_WT.rotational(),
                                   X_WT.rotation() @ hand.X_TH.rotation(),
                                   self._compliance, grip)
-            rows.append([*wrench, *p_A, *p_C, np.linalg.norm(p_C - p_A)])
+            rows.append([*wrench, *p_A, *p_C, np.linalg.norm(p_C - p_A),
+                         *(X_WB.inverse() @ p_A), *(X_TW @ p_A)])
         value.set_value(np.array(rows))
 
     def _output(self, context: Context, output: BasicVector, columns) -> None:
         output.SetFromVector(np.ravel(self._grasps.Eval(context)[:, columns]))
 
     def _calc_applied(self, context: Context, output: AbstractValue) -> None:
-        grasps, poses = self._grasps.Eval(context), self._poses.Eval(context)
-        X_TW = poses[self._table].inverse()
         applied = []
-        for hand, row in zip(self._hands, grasps):
-            p_A = row[6:9]
-            X_BW = poses[hand.hand].inverse()
-            for body, sign, X_W in ((hand.hand, 1.0, X_BW), (self._table, -1.0, X_TW)):
+        for hand, row in zip(self._hands, self._grasps.Eval(context)):
+            for body, sign, p_Bq in ((hand.hand, 1.0, row[13:16]),
+                                     (self._table, -1.0, row[16:19])):
                 force = ExternallyAppliedSpatialForce()
                 force.body_index = body
-                force.p_BoBq_B = X_W @ p_A
+                force.p_BoBq_B = p_Bq
                 force.F_Bq_W = SpatialForce(sign * row[:3], sign * row[3:6])
                 applied.append(force)
         output.set_value(applied)

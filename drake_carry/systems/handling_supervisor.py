@@ -11,7 +11,13 @@ step is due (its gait is a fixed timeline).
 from __future__ import annotations
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, Context, DiscreteValues, LeafSystem
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import (
+    Context,
+    DiscreteValues,
+    LeafSystem,
+    ValueProducer,
+)
 
 from drake_carry.geometry import wrap_angle
 from drake_carry.handling.phases import (
@@ -58,9 +64,15 @@ class HandlingSupervisor(LeafSystem):
         # [phase, the time it started, the table's x, y at the last update]
         self._state = self.DeclareDiscreteState(np.array([float(Phase.REACH), 0.0, 0.0, 0.0]))
         self.DeclarePeriodicDiscreteUpdateEvent(UPDATE_PERIOD_S, 0.0, self._update)
-        for name in OUTPUTS:
-            self.DeclareVectorOutputPort(name, 1, lambda c, o, n=name: self._output(c, o, n),
-                                         {self.xd_ticket(), self.time_ticket()})
+        # All the outputs at once (`OUTPUTS`' order), once per time or state change.
+        self._outputs = self.DeclareCacheEntry(
+            "outputs", ValueProducer(allocate=lambda: AbstractValue.Make(np.zeros(len(OUTPUTS))),
+                                     calc=self._calc_outputs),
+            {self.xd_ticket(), self.time_ticket()})
+        for k, name in enumerate(OUTPUTS):
+            self.DeclareVectorOutputPort(
+                name, 1, lambda c, o, k=k: o.SetAtIndex(0, self._outputs.Eval(c)[k]),
+                {self._outputs.ticket()})
 
     def phase(self, context: Context) -> tuple[Phase, float]:
         """The phase and how long it has lasted (s), in this system's `context`."""
@@ -107,16 +119,9 @@ class HandlingSupervisor(LeafSystem):
         value[2:] = self._table.Eval(context)[:2]
         state.get_mutable_vector(self._state).SetFromVector(value)
 
-    def _output(self, context: Context, output: BasicVector, name: str) -> None:
+    def _calc_outputs(self, context: Context, value: AbstractValue) -> None:
         phase, elapsed = self.phase(context)
-        if name == "phase":
-            value = float(phase)
-        elif name == "replay_time":
-            value = self._carry_clock(context)
-        elif name == "stop_walking":
-            value = float(Phase.STOP <= phase)
-        else:
-            point = setpoints(phase, elapsed, self.schedule, *self._heights)
-            value = {"grip": point.grip, "hold_height": point.hold_height_m,
-                     "crouch": point.crouch_m, "hold_path": point.hold_path}[name]
-        output.SetFromVector([value])
+        point = setpoints(phase, elapsed, self.schedule, *self._heights)
+        value.set_value(np.array([float(phase), point.grip, point.hold_height_m,
+                                  point.crouch_m, self._carry_clock(context), point.hold_path,
+                                  float(Phase.STOP <= phase)]))

@@ -15,7 +15,8 @@ class TableLegForces(LeafSystem):
         super().__init__()
         self._legs = {leg: k for k, leg in enumerate(legs)}
         self.DeclareAbstractInputPort("contact_results", AbstractValue.Make(ContactResults()))
-        self.DeclareVectorOutputPort("leg_forces", len(legs), self._calc)
+        self.DeclareVectorOutputPort("leg_forces", len(legs), self._calc,
+                                     {self.all_input_ports_ticket()})
 
     def _calc(self, context: Context, output: BasicVector) -> None:
         results = self.get_input_port().Eval(context)
