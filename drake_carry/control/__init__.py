@@ -2,7 +2,7 @@
 
 - `model.RobotModel`: M, h (Coriolis, gravity, joint damping), Jacobians at one state.
 - `tasks`: `ComTask` (on the contact forces), `FrameTask` (pose or orientation),
-  `PostureTask`; each gives its QP objective `(H, c)`.
+  `PostureTask`; each gives its weighted residual rows, `least_squares` their `(H, c)`.
 - `contacts.FootContact`: four corner forces per sole, friction pyramids, rigid contact.
 - `limits`: `TorqueLimit`, `JointAccelerationLimit` (with joint position limits).
 - `qp.WholeBodyQP.solve`: assembles and solves one tick with daqp.

@@ -1,9 +1,10 @@
 """Tasks of the whole-body QP.
 
 Each task asks `J vdot + Jdot v` to equal a desired acceleration
-`a* = a_ref + kd (v_ref - v) + kp e`; its QP objective is the weighted least-squares
-`w |J vdot - (a* - Jdot v)|^2`, as `(H, c)` over the generalized accelerations, or
-over the contact forces for the CoM task (see `ComTask`).
+`a* = a_ref + kd (v_ref - v) + kp e`: its `Residual` rows `J x - (a* - Jdot v)`, with a
+weight per row, over the generalized accelerations, or over the contact forces for the
+CoM task (see `ComTask`). The QP's cost is the weighted least squares of all the tasks'
+rows at once (`least_squares`).
 """
 
 import dataclasses
@@ -20,22 +21,28 @@ GRAVITY_W = np.array([0.0, 0.0, -GRAVITY])  # m/s^2, world frame
 
 
 @dataclasses.dataclass(frozen=True)
-class Objective:
-    """Quadratic objective `0.5 x' H x + c' x` over the generalized accelerations."""
+class Residual:
+    """Rows `J x - target` of a task, weighted by `weights` (one per row) in the cost."""
 
-    H: np.ndarray
-    c: np.ndarray
+    J: np.ndarray  # (m, n)
+    target: np.ndarray  # (m,)
+    weights: np.ndarray  # (m,)
     over_forces: bool = False  # True: x is the stacked contact forces, not vdot
 
 
-class Task:
-    """A task: error, Jacobian with bias, desired acceleration, objective."""
+def least_squares(residuals: list[Residual]) -> tuple[np.ndarray, np.ndarray]:
+    """(H, c) of `0.5 x' H x + c' x = sum_rows w |J x - target|^2` (the factor 2 folded
+    in), from one product of the stacked rows: H = J' W J, c = -J' W target."""
+    J = np.vstack([r.J for r in residuals])
+    WJ = np.concatenate([r.weights for r in residuals])[:, None] * J
+    return J.T @ WJ, -WJ.T @ np.concatenate([r.target for r in residuals])
 
-    constant_jacobian = False  # True: J never changes, so neither does w J'J (kept)
+
+class Task:
+    """A task: error, Jacobian with bias, desired acceleration, residual rows."""
 
     def __init__(self, gains: TaskGains):
         self.gains = gains
-        self._hessian = (None, None)  # (weight, w J'J) of a constant Jacobian
 
     def compute_error(self, model: RobotModel) -> np.ndarray:
         """Reference minus current (position-level)."""
@@ -62,16 +69,15 @@ class Task:
             + g.kp * self.compute_error(model)
         )
 
-    def objective(self, model: RobotModel) -> Objective:
-        """Weighted least-squares objective of the task (factor 2 folded into H, c)."""
+    def row_weights(self, rows: int) -> np.ndarray:
+        """The cost weight of each of the task's `rows`."""
+        return np.full(rows, self.gains.weight)
+
+    def residual(self, model: RobotModel) -> Residual:
+        """The task's rows at the model's state: J x - (a* - Jdot v)."""
         J, bias = self.compute_jacobian(model)
         target = self.desired_acceleration(model) - bias
-        w = self.gains.weight
-        if not self.constant_jacobian:
-            return Objective(H=w * J.T @ J, c=-w * J.T @ target)
-        if self._hessian[0] != w:
-            self._hessian = (w, w * J.T @ J)
-        return Objective(H=self._hessian[1], c=-w * J.T @ target)
+        return Residual(J, target, self.row_weights(len(target)))
 
 
 class ComTask(Task):
@@ -81,8 +87,6 @@ class ComTask(Task):
     the contact forces, `a_com = (S f + f_ext) / m + g` with S summing the corner forces,
     so the task is posed on the forces (Drake's CoM bias acceleration costs about 0.3 ms).
     """
-
-    constant_jacobian = True
 
     def __init__(self, gains: TaskGains, mass: float, num_forces: int):
         super().__init__(gains)
@@ -110,9 +114,8 @@ class ComTask(Task):
     def reference_acceleration(self):
         return self.reference[6:]
 
-    def objective(self, model: RobotModel) -> Objective:
-        base = super().objective(model)
-        return Objective(base.H, base.c, over_forces=True)
+    def residual(self, model: RobotModel) -> Residual:
+        return dataclasses.replace(super().residual(model), over_forces=True)
 
 
 class FrameTask(Task):
@@ -154,23 +157,16 @@ class FrameTask(Task):
     def reference_acceleration(self):
         return self.acceleration[self.rows]
 
-    def objective(self, model: RobotModel) -> Objective:
-        """The weighted least squares with the rotation rows weighted by
-        `gains.rotation_weight` (when set) instead of `gains.weight`."""
-        g = self.gains
-        if g.rotation_weight is None or g.rotation_weight == g.weight:
-            return super().objective(model)
-        J, bias = self.compute_jacobian(model)
-        target = self.desired_acceleration(model) - bias
-        w = np.full(len(target), g.weight)
-        w[:3] = g.rotation_weight  # rows are [rotation; translation]
-        return Objective(H=J.T @ (w[:, None] * J), c=-J.T @ (w * target))
+    def row_weights(self, rows: int) -> np.ndarray:
+        """`gains.weight`, but `gains.rotation_weight` (when set) on the rotation rows."""
+        weights = super().row_weights(rows)
+        if self.gains.rotation_weight is not None:
+            weights[:3] = self.gains.rotation_weight  # rows are [rotation; translation]
+        return weights
 
 
 class PostureTask(Task):
     """Joint positions (all one-dof joints) towards a reference posture."""
-
-    constant_jacobian = True
 
     def __init__(self, model: RobotModel, q_reference: np.ndarray, gains: TaskGains):
         super().__init__(gains)

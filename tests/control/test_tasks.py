@@ -5,7 +5,7 @@ from pydrake.math import RigidTransform, RollPitchYaw
 from drake_carry.control.config import TaskGains
 from drake_carry.control.contacts import FootContact
 from drake_carry.control.model import RobotModel
-from drake_carry.control.tasks import FrameTask, PostureTask
+from drake_carry.control.tasks import FrameTask, PostureTask, least_squares
 from drake_carry.robot import talos
 
 EPS = 1e-6
@@ -80,8 +80,8 @@ def test_posture_objective_pulls_joints_towards_the_reference(model):
     model.update(q, np.zeros(model.nv))
     reference = model.plant.GetPositions(model.plant.CreateDefaultContext())
     task = PostureTask(model, reference, TaskGains(weight=1.0, kp=10.0, kd=0.0))
-    objective = task.objective(model)
+    H, c = least_squares([task.residual(model)])
     # Unconstrained minimiser on the joints: vdot = kp (q_ref - q).
     joints = model.joint_v
-    vdot = np.linalg.solve(objective.H[np.ix_(joints, joints)], -objective.c[joints])
+    vdot = np.linalg.solve(H[np.ix_(joints, joints)], -c[joints])
     np.testing.assert_allclose(vdot, 10.0 * (reference - q)[model.joint_q], atol=1e-9)
