@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
-from pydrake.math import RigidTransform
+from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.math import SpatialVelocity
 
 GRAVITY = 9.81  # m/s^2, downward along the world z axis
@@ -27,6 +29,23 @@ def cross3(a, b) -> np.ndarray:
     a0, a1, a2 = a
     b0, b1, b2 = b
     return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
+
+
+def rotation_error(R_WA: np.ndarray, R_WC: np.ndarray) -> np.ndarray:
+    """The rotation vector (rad, world) turning frame A onto frame C, angle * axis of
+    R = R_WC R_WA^T (3x3 arrays): with s = (R32 - R23, R13 - R31, R21 - R12) = 2 sin(angle)
+    axis, angle = atan2(|s| / 2, (trace R - 1) / 2). Within 0.14 rad of a half turn,
+    where s no longer gives the axis, Drake's angle-axis of R."""
+    R = R_WC @ R_WA.T
+    cos = 0.5 * (R[0, 0] + R[1, 1] + R[2, 2] - 1.0)
+    if cos < -0.99:
+        angle_axis = RotationMatrix(R).ToAngleAxis()
+        return angle_axis.angle() * angle_axis.axis()
+    s = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+    norm = math.sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2])
+    if norm < 1e-12:  # no rotation: angle * axis = s / 2 to first order
+        return 0.5 * s
+    return (math.atan2(0.5 * norm, cos) / norm) * s
 
 
 def point_motion(X_WB: RigidTransform, V_WB: SpatialVelocity, p_BQ: np.ndarray

@@ -15,7 +15,7 @@ from pydrake.multibody.tree import Frame
 
 from drake_carry.control.config import TaskGains
 from drake_carry.control.model import RobotModel
-from drake_carry.geometry import GRAVITY
+from drake_carry.geometry import GRAVITY, rotation_error
 
 GRAVITY_W = np.array([0.0, 0.0, -GRAVITY])  # m/s^2, world frame
 
@@ -143,10 +143,8 @@ class FrameTask(Task):
         return self._J, bias[self.rows]
 
     def compute_error(self, model):
-        R_err = self.pose.rotation() @ self._X.rotation().inverse()
-        angle_axis = R_err.ToAngleAxis()
         error = np.concatenate(
-            [angle_axis.angle() * angle_axis.axis(),
+            [rotation_error(self._X.rotation().matrix(), self.pose.rotation().matrix()),
              self.pose.translation() - self._X.translation()]
         )
         return error[self.rows]

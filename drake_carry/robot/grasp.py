@@ -6,30 +6,23 @@ evaluates the plant's poses and velocities and applies what they return.
 """
 
 import numpy as np
-from pydrake.math import RotationMatrix
 
+from drake_carry.geometry import rotation_error
 from drake_carry.robot.table import GraspCompliance
 
 
-def rotation_error(R_WA: RotationMatrix, R_WC: RotationMatrix) -> np.ndarray:
-    """The rotation vector (rad, world) turning frame A onto frame C: angle * axis of
-    R_WC R_WA^T."""
-    angle_axis = (R_WC @ R_WA.inverse()).ToAngleAxis()
-    return angle_axis.angle() * angle_axis.axis()
-
-
-def grasp_wrench(p_A: np.ndarray, v_A: np.ndarray, w_A: np.ndarray, R_WA: RotationMatrix,
-                 p_C: np.ndarray, v_C: np.ndarray, w_C: np.ndarray, R_WC: RotationMatrix,
+def grasp_wrench(p_A: np.ndarray, v_A: np.ndarray, w_A: np.ndarray, R_WA: np.ndarray,
+                 p_C: np.ndarray, v_C: np.ndarray, w_C: np.ndarray, R_WC: np.ndarray,
                  compliance: GraspCompliance, grip: float) -> np.ndarray:
     """[torque (3), force (3)] (N m, N; world) on the hand frame A from its hold C on the
     table, from the frames' origins' positions `p` (m) and velocities `v` (m/s), their
-    bodies' angular velocities `w` (rad/s) and orientations `R`:
+    bodies' angular velocities `w` (rad/s) and orientations `R` (3x3):
 
         f = grip (k (p_C - p_A) + d (v_C - v_A)),
         tau = grip (k_r rotation_error(R_WA, R_WC) + d_r (w_C - w_A)),
 
-    `grip` in [0, 1] (0: open hand, 1: a linear bushing of `compliance`'s gains).
-    The table feels the opposite wrench at the same point."""
+    (`geometry.rotation_error`), `grip` in [0, 1] (0: open hand, 1: a linear bushing of
+    `compliance`'s gains). The table feels the opposite wrench at the same point."""
     c = compliance
     force = (c.force_stiffness_n_per_m * (p_C - p_A)
              + c.force_damping_n_s_per_m * (v_C - v_A))

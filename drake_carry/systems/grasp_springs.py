@@ -67,9 +67,9 @@ class GraspSprings(LeafSystem):
             p_A, v_A = point_motion(X_WB, V_WB, hand.X_BH.translation())
             p_C, v_C = point_motion(X_WT, V_WT, hand.X_TH.translation())
             wrench = grasp_wrench(p_A, v_A, V_WB.rotational(),
-                                  X_WB.rotation() @ hand.X_BH.rotation(),
+                                  X_WB.rotation().matrix() @ hand.X_BH.rotation().matrix(),
                                   p_C, v_C, V_WT.rotational(),
-                                  X_WT.rotation() @ hand.X_TH.rotation(),
+                                  X_WT.rotation().matrix() @ hand.X_TH.rotation().matrix(),
                                   self._compliance, grip)
             rows.append([*wrench, *p_A, *p_C, np.linalg.norm(p_C - p_A),
                          *(X_WB.inverse() @ p_A), *(X_TW @ p_A)])

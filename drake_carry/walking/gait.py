@@ -11,6 +11,7 @@ between the feet and the robot stands.
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
 
@@ -56,7 +57,17 @@ class Gait:
 
     def step_index(self, t: float) -> int:
         """The step whose cycle (single then double support) contains t; -1 before."""
-        return int(self._step_indices(np.array([t]))[0])
+        if t < self.start - _EPS:
+            return -1
+        return int(math.floor((t - self.start) / self.config.step_duration_s + _EPS))
+
+    def swing_step(self, t: float) -> int | None:
+        """The step whose foot is in the air at t (`phase(t).swing_step`, without the
+        blend), or None."""
+        i = self.step_index(t)
+        if i < 0 or (self.n_steps is not None and i >= self.n_steps):
+            return None
+        return i if t - self.liftoff(i) < self.config.single_support_s - _EPS else None
 
     def _step_indices(self, times: np.ndarray) -> np.ndarray:
         cycles = np.floor((times - self.start) / self.config.step_duration_s + _EPS)

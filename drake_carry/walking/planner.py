@@ -122,7 +122,7 @@ class PlanView:
         com[:, :2], com[0, 2] = state, h
         zmp = state[0] - h / GRAVITY * state[2]
         feet, contact = {}, {}
-        swing_step = self.gait.phase(t).swing_step
+        swing_step = self.gait.swing_step(t)
         for side in SIDES:
             j = self._current_step(side, t)
             in_air = swing_step == j

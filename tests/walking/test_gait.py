@@ -1,3 +1,4 @@
+import numpy as np
 import pytest
 
 from drake_carry.walking.config import WalkingConfig
@@ -27,3 +28,12 @@ def test_sides_alternate_from_the_first_swing():
     assert [gait.side(i) for i in (-2, -1, 0, 1, 2)] == ["right", "left", "right", "left", "right"]
     assert gait.touchdown(1) == pytest.approx(0.8 + 0.8 + 0.6)
     assert gait.exists(10**6)
+
+
+@pytest.mark.parametrize("n_steps", [None, 3])
+def test_swing_step_and_step_index_agree_with_the_phases(n_steps):
+    gait = Gait(CONFIG, n_steps=n_steps)
+    for k in range(6000):  # 1 ms ticks over 6 s, the cycles' edges included
+        t = k * 1e-3
+        assert gait.swing_step(t) == gait.phase(t).swing_step
+        assert gait.step_index(t) == int(gait._step_indices(np.array([t]))[0])
