@@ -52,7 +52,8 @@ class WalkingConfig:
     w_footstep: float = 10.0
     w_yaw: float = 1.0
     w_yaw_smooth: float = 0.1
-    solver: str = "osqp"  # osqp (warm-started, Clarabel when it fails) or clarabel
+    # daqp (dense active set) or osqp (warm-started), Clarabel when it fails; or clarabel
+    solver: str = "osqp"
 
     def validate(self) -> "WalkingConfig":
         """Raise `BadInput` for settings the generator cannot run with."""
@@ -72,8 +73,9 @@ class WalkingConfig:
         if self.first_swing not in ("left", "right"):
             raise BadInput(f"walking config: first_swing must be left or right, "
                            f"got {self.first_swing!r}")
-        if self.solver not in ("osqp", "clarabel"):
-            raise BadInput(f"walking config: solver must be osqp or clarabel, got {self.solver!r}")
+        if self.solver not in ("daqp", "osqp", "clarabel"):
+            raise BadInput(f"walking config: solver must be daqp, osqp or clarabel, got "
+                           f"{self.solver!r}")
         if self.zmp_checks_per_period < 1:
             raise BadInput("walking config: zmp_checks_per_period must be >= 1")
         return self

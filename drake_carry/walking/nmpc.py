@@ -34,6 +34,7 @@ import os
 import sys
 import time
 
+import daqp
 import numpy as np
 from pydrake.solvers import ClarabelSolver, MathematicalProgram, OsqpSolver, SolverOptions
 
@@ -45,6 +46,7 @@ from drake_carry.walking.lipm import Preview
 from drake_carry.walking.reference_paths import ReferencePath
 
 _INF = math.inf
+_DAQP_EQUALITY = 5  # daqp's sense flag of a row (or bound) held at equality
 _REACH_FLAG_TOL = 1e-3
 _REACH_INSET_M = 2e-4  # OSQP's tolerance is 1e-4: keep the box's faces strict
 _DEVNULL_FD = os.open(os.devnull, os.O_WRONLY)
@@ -155,7 +157,7 @@ class WalkingNmpc:
         self.pin = self.prog.AddBoundingBoxConstraint(-_INF, _INF, self.vars).evaluator()
 
         self.fallback = ClarabelSolver()
-        self.solver = OsqpSolver() if self.config.solver == "osqp" else self.fallback
+        self.solver = OsqpSolver()
         self.options = SolverOptions()
         for name, value in (("eps_abs", 1e-4), ("eps_rel", 1e-4), ("polishing", 1),
                             ("max_iter", 4000), ("verbose", 0)):
@@ -217,15 +219,12 @@ class WalkingNmpc:
         anchor[0] = previous_yaw
         q = 2 * (c.w_yaw * np.eye(nf) + c.w_yaw_smooth * self.yaw_diff.T @ self.yaw_diff)
         b = -2 * (c.w_yaw * target + c.w_yaw_smooth * self.yaw_diff.T @ anchor)
-        self.yaw_cost.UpdateCoefficients(q, b)
         limit = np.where(exists, c.max_step_yaw_rad, _INF)
-        self.yaw_limit.set_bounds(anchor - limit, anchor + limit)
         fixed = self._fixed_slots(i0, lambda step: step.yaw, previous_yaw, exists)
-        self.yaw_pin.set_bounds(np.where(np.isnan(fixed), -_INF, fixed),
-                                np.where(np.isnan(fixed), _INF, fixed))
-        self.yaw_prog.SetInitialGuess(self.yaw_vars, target)
-        result = self._solve(self.yaw_prog)
-        return result.GetSolution(self.yaw_vars), result.is_success()
+        qp = _Qp(q, b, self.yaw_diff, anchor - limit, anchor + limit,
+                 np.where(np.isnan(fixed), -_INF, fixed), np.where(np.isnan(fixed), _INF, fixed))
+        return self._solve(qp, (self.yaw_prog, self.yaw_vars, self.yaw_cost, self.yaw_limit,
+                                self.yaw_pin), lambda: target)
 
     def _solve_positions(self, t0, i0, exists, yaws, com_state, steps, reference, warm_start,
                          load_shift):
@@ -302,10 +301,9 @@ class WalkingNmpc:
                 lb_reach[row] = low + shift + _REACH_INSET_M
                 ub_reach[row] = high + shift - _REACH_INSET_M
         used = np.repeat(exists, 2)
-        self.constraint.UpdateCoefficients(
-            np.vstack([a_zmp, a_reach[used]]),
-            np.concatenate([np.full(len(ub_zmp), -_INF), lb_reach[used]]),
-            np.concatenate([ub_zmp, ub_reach[used]]))
+        a_rows = np.vstack([a_zmp, a_reach[used]])
+        lb_rows = np.concatenate([np.full(len(ub_zmp), -_INF), lb_reach[used]])
+        ub_rows = np.concatenate([ub_zmp, ub_reach[used]])
 
         # Cost: the same rows on (U, F) for both axes, different targets.
         sample_t = t0 + (np.arange(n) + 1) * c.period_s
@@ -334,19 +332,20 @@ class WalkingNmpc:
             q_axis += 2 * weight * rows.T @ rows
             for axis, x0 in enumerate((x0x, x0y)):
                 b_axes[axis] -= 2 * weight * rows.T @ (target[:, axis] - state_rows @ x0)
-        q = np.kron(np.eye(2), q_axis) + 1e-9 * np.eye(2 * nva)
-        self.cost.UpdateCoefficients(q, b_axes.reshape(-1))
+        q = 1e-9 * np.eye(2 * nva)
+        q[:nva, :nva] += q_axis  # the same on both axes
+        q[nva:, nva:] += q_axis
 
         free_u = np.full(n, np.nan)
         pin = np.concatenate([free_u, self._fixed_slots(i0, lambda f: f.x, 0.0, exists),
                               free_u, self._fixed_slots(i0, lambda f: f.y, 0.0, exists)])
         free = np.isnan(pin)
-        self.pin.set_bounds(np.where(free, -_INF, pin), np.where(free, _INF, pin))
-        self.prog.SetInitialGuess(self.vars, self._warm_start(i0, nominal, warm_start))
-        result = self._solve(self.prog)
-        solution = result.GetSolution(self.vars)
-        ok = result.is_success() and bool(np.all(np.isfinite(solution)))
-        return solution, ok
+        qp = _Qp(q, b_axes.reshape(-1), a_rows, lb_rows, ub_rows,
+                 np.where(free, -_INF, pin), np.where(free, _INF, pin))
+        solution, ok = self._solve(
+            qp, (self.prog, self.vars, self.cost, self.constraint, self.pin),
+            lambda: self._warm_start(i0, nominal, warm_start))
+        return solution, ok and bool(np.all(np.isfinite(solution)))
 
     def _fixed_slots(self, i0, value, unused, exists) -> np.ndarray:
         """Per slot: the pinned value (fixed footsteps; `unused` for steps that do not
@@ -354,13 +353,27 @@ class WalkingNmpc:
         return np.array([value(self.fixed[i0 + j]) if (i0 + j) in self.fixed
                          else (np.nan if exists[j] else unused) for j in range(self.nf)])
 
-    def _solve(self, prog: MathematicalProgram):
-        """OSQP, warm-started from the program's initial guess; Clarabel if it fails."""
-        with _silenced_stdout():
-            result = self.solver.Solve(prog, None, self.options)
-        if not result.is_success() and self.solver is not self.fallback:
-            result = self.fallback.Solve(prog, None, None)
-        return result
+    def _solve(self, qp: "_Qp", program: tuple, initial_guess) -> tuple[np.ndarray, bool]:
+        """`qp`'s solution and whether it was found: with `config.solver` (daqp on the
+        dense data, `_Qp.solve_dense`; or OSQP on `program` = (prog, variables, cost,
+        constraint, bounding box), warm-started from `initial_guess()`), then Clarabel on
+        `program` if that fails."""
+        if self.config.solver == "daqp":
+            solution, ok = qp.solve_dense()
+            if ok:
+                return solution, True
+        prog, variables, cost, constraint, box = program
+        cost.UpdateCoefficients(qp.Q, qp.b)
+        constraint.UpdateCoefficients(qp.A, qp.lower, qp.upper)
+        box.set_bounds(qp.x_lower, qp.x_upper)
+        if self.config.solver == "osqp":
+            prog.SetInitialGuess(variables, initial_guess())
+            with _silenced_stdout():
+                result = self.solver.Solve(prog, None, self.options)
+            if result.is_success():
+                return result.GetSolution(variables), True
+        result = self.fallback.Solve(prog, None, None)
+        return result.GetSolution(variables), result.is_success()
 
     def _warm_start(self, i0: int, nominal: np.ndarray,
                     warm_start: tuple[int, np.ndarray] | None) -> np.ndarray:
@@ -392,3 +405,25 @@ class WalkingNmpc:
             at_limit = max(limits) > -_REACH_FLAG_TOL
             flagged.append(dataclasses.replace(step, at_reach_limit=bool(at_limit)))
         return flagged
+
+
+
+@dataclasses.dataclass(frozen=True)
+class _Qp:
+    """min 0.5 x'Qx + b'x subject to lower <= A x <= upper and x_lower <= x <= x_upper."""
+
+    Q: np.ndarray
+    b: np.ndarray
+    A: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+    x_lower: np.ndarray
+    x_upper: np.ndarray
+
+    def solve_dense(self) -> tuple[np.ndarray, bool]:
+        """daqp (a dense active-set solver), equal bounds held as equalities."""
+        lower = np.concatenate([self.x_lower, self.lower])
+        upper = np.concatenate([self.x_upper, self.upper])
+        sense = np.where(lower == upper, _DAQP_EQUALITY, 0).astype(np.int32)
+        x, _, exitflag, _ = daqp.solve(self.Q, self.b, self.A, upper, lower, sense)
+        return np.asarray(x), exitflag > 0

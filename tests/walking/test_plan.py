@@ -23,13 +23,27 @@ def _check_bars(report):
     assert report["qp_failures"] == 0
 
 
-def test_straight_walk_at_0_4_meets_the_bars():
+@pytest.mark.parametrize("solver", ["osqp", "daqp"])
+def test_straight_walk_at_0_4_meets_the_bars(solver):
     config = load_walking_config("fast")
+    config.solver = solver
     plan = plan_walk(standard_path("straight", 0.4, config.initial_double_support_s), config)
     report = summary(plan)
     _check_bars(report)
     assert report["mean_speed_mps"] == pytest.approx(0.4, rel=0.10)
     assert np.all(np.isfinite(plan.com)) and np.all(np.isfinite(plan.zmp))
+
+
+def test_daqp_plans_the_footsteps_osqp_does_to_its_tolerance():
+    steps = {}
+    for solver in ("osqp", "daqp"):
+        config = load_walking_config("carry")
+        config.solver = solver
+        plan = plan_walk(standard_path("turn", 0.5, config.initial_double_support_s), config)
+        _check_bars(summary(plan))
+        steps[solver] = np.array([[f.x, f.y, f.yaw] for f in plan.footsteps])
+    assert steps["osqp"].shape == steps["daqp"].shape
+    assert np.abs(steps["osqp"] - steps["daqp"]).max() < 0.005  # m, rad
 
 
 @pytest.mark.slow
