@@ -36,13 +36,18 @@ class GraspSprings(LeafSystem):
         super().__init__()
         self._table, self._hands, self._compliance = table, hands, compliance
         n = len(hands)
+        # Per hand: the hand frame's origin and orientation on its body, its hold's on the table.
+        self._p_BH = [hand.X_BH.translation() for hand in hands]
+        self._R_BH = [hand.X_BH.rotation().matrix() for hand in hands]
+        self._p_TH = [hand.X_TH.translation() for hand in hands]
+        self._R_TH = [hand.X_TH.rotation().matrix() for hand in hands]
         self._poses = self.DeclareAbstractInputPort("body_poses",
                                                     AbstractValue.Make([RigidTransform()]))
         self._velocities = self.DeclareAbstractInputPort(
             "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()]))
         self._grip = self.DeclareVectorInputPort("grip", 1)
-        # Per hand: [torque, force, p_A, p_C, |p_C - p_A|, p_A in the hand's body frame and
-        # in the table's] (19), once per input change.
+        # Per hand: [torque, force, p_A, p_C, |p_C - p_A|, p_A in the hand's body frame (its
+        # frame's origin) and in the table's] (19), once per input change.
         self._grasps = self.DeclareCacheEntry(
             "grasp wrenches", ValueProducer(
                 allocate=lambda: AbstractValue.Make(np.zeros((n, 19))), calc=self._calc_grasps),
@@ -58,22 +63,22 @@ class GraspSprings(LeafSystem):
 
     def _calc_grasps(self, context: Context, value: AbstractValue) -> None:
         poses, velocities = self._poses.Eval(context), self._velocities.Eval(context)
-        grip = float(np.clip(self._grip.Eval(context)[0], 0.0, 1.0))
+        grip = min(max(self._grip.Eval(context)[0], 0.0), 1.0)
         X_WT, V_WT = poses[self._table], velocities[self._table]
-        X_TW = X_WT.inverse()
-        rows = []
-        for hand in self._hands:
+        R_WT, p_WT = X_WT.rotation().matrix(), X_WT.translation()
+        rows = np.empty((len(self._hands), 19))
+        for k, hand in enumerate(self._hands):
             X_WB, V_WB = poses[hand.hand], velocities[hand.hand]
-            p_A, v_A = point_motion(X_WB, V_WB, hand.X_BH.translation())
-            p_C, v_C = point_motion(X_WT, V_WT, hand.X_TH.translation())
-            wrench = grasp_wrench(p_A, v_A, V_WB.rotational(),
-                                  X_WB.rotation().matrix() @ hand.X_BH.rotation().matrix(),
-                                  p_C, v_C, V_WT.rotational(),
-                                  X_WT.rotation().matrix() @ hand.X_TH.rotation().matrix(),
-                                  self._compliance, grip)
-            rows.append([*wrench, *p_A, *p_C, np.linalg.norm(p_C - p_A),
-                         *(X_WB.inverse() @ p_A), *(X_TW @ p_A)])
-        value.set_value(np.array(rows))
+            p_A, v_A = point_motion(X_WB, V_WB, self._p_BH[k])
+            p_C, v_C = point_motion(X_WT, V_WT, self._p_TH[k])
+            rows[k, :6] = grasp_wrench(p_A, v_A, V_WB.rotational(),
+                                       X_WB.rotation().matrix() @ self._R_BH[k],
+                                       p_C, v_C, V_WT.rotational(), R_WT @ self._R_TH[k],
+                                       self._compliance, grip)
+            rows[k, 6:9], rows[k, 9:12] = p_A, p_C
+            rows[k, 12] = np.linalg.norm(p_C - p_A)
+            rows[k, 13:16], rows[k, 16:19] = self._p_BH[k], R_WT.T @ (p_A - p_WT)
+        value.set_value(rows)
 
     def _output(self, context: Context, output: BasicVector, columns) -> None:
         output.SetFromVector(np.ravel(self._grasps.Eval(context)[:, columns]))
