@@ -1,6 +1,6 @@
 """Benchmark: where a simulated second goes, system by system, and the real-time factor.
 
-    .venv/bin/python benchmarks/bench_realtime.py [--quick] [--untimed]
+    .venv/bin/python benchmarks/bench_realtime.py [--quick] [--untimed] [--baseline REV]
 
 For `stand` (3 s), `walk --speed 0.4` (2 m), `follow` and `carry` (their defaults), one
 run with every LeafSystem's Python callbacks timed (`scenarios.callback_timing`): each
@@ -8,16 +8,24 @@ system's exclusive wall time per simulated second (ms/s) and its calls per simul
 second; `C++ (plant step, Drake systems, framework)` is the run's wall time that no
 Python callback took. `--untimed` also runs each scenario without the switch first (the
 baseline: what the timing itself costs, in the real-time factor). `--quick`: stand and
-walk only.
+walk only. `--baseline REV`: instead, each scenario untimed by the command line of this
+checkout and of the git revision REV (a temporary worktree), one after the other, with
+the ratio of their real-time factors.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
 
 from drake_carry.commands import carry, follow, stand, walk
 from drake_carry.scenarios.callback_timing import CallbackTimes, timed_callbacks
 
+REPOSITORY = Path(__file__).resolve().parents[1]
 CASES = (  # name, command module, its arguments
     ("stand", stand, ["--duration", "3"]),
     ("walk --speed 0.4", walk, ["--path", "straight", "--speed", "0.4", "--distance", "2"]),
@@ -45,14 +53,48 @@ def split_table(times: CallbackTimes, duration_s: float, wall_s: float) -> list[
     return [*rows, (CPP, 1e3 * rest / duration_s, None, 100 * rest / wall_s)]
 
 
+def cli_realtime_factor(checkout: Path, command: str, argv: list[str]) -> float:
+    """The real-time factor `drake-carry COMMAND ARGV --json` reports, run from `checkout`
+    (its own package first on the path)."""
+    run = subprocess.run([sys.executable, "-m", "drake_carry.cli", command, *argv, "--json",
+                          "--quiet"], cwd=checkout, capture_output=True, text=True, check=True)
+    return json.loads(run.stdout.strip().splitlines()[-1])["realtime_factor"]
+
+
+def compare_with(revision: str, cases) -> None:
+    """Each case untimed here and at `revision`, as a Markdown table."""
+    print(f"| scenario | real-time factor at `{revision}` | here | ratio |")
+    print("|---|---|---|---|")
+    with tempfile.TemporaryDirectory() as folder:
+        baseline = Path(folder) / "baseline"
+        subprocess.run(["git", "worktree", "add", "--detach", str(baseline), revision],
+                       cwd=REPOSITORY, capture_output=True, check=True)
+        try:
+            for name, command, argv in cases:
+                name_of = command.__name__.rsplit(".", 1)[-1]
+                before = cli_realtime_factor(baseline, name_of, argv)
+                after = cli_realtime_factor(REPOSITORY, name_of, argv)
+                print(f"| `{name}` | {before:.3f} | {after:.3f} | {after / before:.2f} |",
+                      flush=True)
+        finally:
+            subprocess.run(["git", "worktree", "remove", "--force", str(baseline)],
+                           cwd=REPOSITORY, capture_output=True, check=False)
+
+
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="stand and walk only")
     parser.add_argument("--untimed", action="store_true",
                         help="also each run without the timing switch (its cost)")
+    parser.add_argument("--baseline", metavar="REV",
+                        help="compare untimed real-time factors with this git revision")
     args = parser.parse_args(argv)
+    cases = CASES[:2] if args.quick else CASES
+    if args.baseline:
+        compare_with(args.baseline, cases)
+        return
     summary = []
-    for name, command, case_argv in CASES[:2] if args.quick else CASES:
+    for name, command, case_argv in cases:
         untimed = run_case(command, case_argv)["realtime_factor"] if args.untimed else None
         with timed_callbacks() as times:
             report = run_case(command, case_argv)
