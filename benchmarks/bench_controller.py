@@ -71,6 +71,9 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--walk-seconds", type=float, default=4.0,
                         help="simulated seconds of walk to time")
     args = parser.parse_args(argv)
+    if not args.walk_seconds > 0.01:
+        parser.error(f"--walk-seconds must be more than 0.01 s (ten ticks), got "
+                     f"{args.walk_seconds}")
     model = talos.load_model_config()
     core = WholeBodyController(talos.build_control_plant(model), model, load_controller_config())
     rows = []

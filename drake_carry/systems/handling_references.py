@@ -47,10 +47,15 @@ class HandlingReferences(LeafSystem):
         self._height = self.DeclareVectorInputPort("hold_height", 1)
         self._crouch = self.DeclareVectorInputPort("crouch", 1)
         self._table = self.DeclareVectorInputPort("table_pose", 3)
-        self.DeclareVectorOutputPort("com_reference", 9, self._calc_com)
-        self.DeclareVectorOutputPort("hand_poses", 7 * len(self._hands), self._calc_hands)
+        # Each output depends only on the inputs it reads (not on the table's pose, which
+        # changes with every plant step, for the CoM and the velocities).
+        com = self._com.ticket()
+        self.DeclareVectorOutputPort("com_reference", 9, self._calc_com,
+                                     {com, self._crouch.ticket()})
+        self.DeclareVectorOutputPort("hand_poses", 7 * len(self._hands), self._calc_hands,
+                                     {self.all_input_ports_ticket()})
         self.DeclareVectorOutputPort("hand_velocities", 6 * len(self._hands),
-                                     self._calc_hand_velocities)
+                                     self._calc_hand_velocities, {com})
 
     def walking_frame(self, context: Context) -> RigidTransform:
         """The walking frame: on the floor under the CoM reference, facing the feet's mean
