@@ -115,7 +115,7 @@ class WholeBodyQP:
         for k in stance:
             self.contacts[k].update(m)
         # J_c^T: corner forces to generalized forces, (nv, nf).
-        contact_map = (np.vstack([self.contacts[k].corner_jacobian for k in stance]).T
+        contact_map = (np.hstack([self.contacts[k].generalized_force_matrix() for k in stance])
                        if stance else np.zeros((nv, 0)))
         base = m.unactuated  # Newton-Euler of the floating base: no actuation
         equalities = [(np.hstack([m.M[base], -contact_map[base]]), -h[base])]
