@@ -55,9 +55,13 @@ def split_table(times: CallbackTimes, duration_s: float, wall_s: float) -> list[
 
 def cli_realtime_factor(checkout: Path, command: str, argv: list[str]) -> float:
     """The real-time factor `drake-carry COMMAND ARGV --json` reports, run from `checkout`
-    (its own package first on the path)."""
-    run = subprocess.run([sys.executable, "-m", "drake_carry.cli", command, *argv, "--json",
-                          "--quiet"], cwd=checkout, capture_output=True, text=True, check=True)
+    (its own package first on the path; no `--quiet`, which older revisions lack, and no
+    progress bar without a terminal)."""
+    run = subprocess.run([sys.executable, "-m", "drake_carry.cli", command, *argv, "--json"],
+                         cwd=checkout, capture_output=True, text=True)
+    if run.returncode != 0:
+        raise SystemExit(f"`drake-carry {command} {' '.join(argv)}` failed in {checkout}:\n"
+                         f"{run.stderr.strip()[-2000:]}")
     return json.loads(run.stdout.strip().splitlines()[-1])["realtime_factor"]
 
 
