@@ -46,11 +46,11 @@ class GraspSprings(LeafSystem):
         self._velocities = self.DeclareAbstractInputPort(
             "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()]))
         self._grip = self.DeclareVectorInputPort("grip", 1)
-        # Per hand: [torque, force, p_A, p_C, |p_C - p_A|, p_A in the hand's body frame (its
-        # frame's origin) and in the table's] (19), once per input change.
+        # Per hand: [torque, force, p_A, p_C, |p_C - p_A|, p_A in the table's frame] (16),
+        # once per input change.
         self._grasps = self.DeclareCacheEntry(
             "grasp wrenches", ValueProducer(
-                allocate=lambda: AbstractValue.Make(np.zeros((n, 19))), calc=self._calc_grasps),
+                allocate=lambda: AbstractValue.Make(np.zeros((n, 16))), calc=self._calc_grasps),
             {self.all_input_ports_ticket()})
         self.DeclareAbstractOutputPort(
             "applied_force", lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
@@ -66,7 +66,7 @@ class GraspSprings(LeafSystem):
         grip = min(max(self._grip.Eval(context)[0], 0.0), 1.0)
         X_WT, V_WT = poses[self._table], velocities[self._table]
         R_WT, p_WT = X_WT.rotation().matrix(), X_WT.translation()
-        rows = np.empty((len(self._hands), 19))
+        rows = np.empty((len(self._hands), 16))
         for k, hand in enumerate(self._hands):
             X_WB, V_WB = poses[hand.hand], velocities[hand.hand]
             p_A, v_A = point_motion(X_WB, V_WB, self._p_BH[k])
@@ -77,7 +77,7 @@ class GraspSprings(LeafSystem):
                                        self._compliance, grip)
             rows[k, 6:9], rows[k, 9:12] = p_A, p_C
             rows[k, 12] = np.linalg.norm(p_C - p_A)
-            rows[k, 13:16], rows[k, 16:19] = self._p_BH[k], R_WT.T @ (p_A - p_WT)
+            rows[k, 13:16] = R_WT.T @ (p_A - p_WT)
         value.set_value(rows)
 
     def _output(self, context: Context, output: BasicVector, columns) -> None:
@@ -85,9 +85,9 @@ class GraspSprings(LeafSystem):
 
     def _calc_applied(self, context: Context, output: AbstractValue) -> None:
         applied = []
-        for hand, row in zip(self._hands, self._grasps.Eval(context)):
-            for body, sign, p_Bq in ((hand.hand, 1.0, row[13:16]),
-                                     (self._table, -1.0, row[16:19])):
+        for hand, p_BH, row in zip(self._hands, self._p_BH, self._grasps.Eval(context)):
+            # At the hand frame's origin: on the hand, and the table's point there.
+            for body, sign, p_Bq in ((hand.hand, 1.0, p_BH), (self._table, -1.0, row[13:16])):
                 force = ExternallyAppliedSpatialForce()
                 force.body_index = body
                 force.p_BoBq_B = p_Bq

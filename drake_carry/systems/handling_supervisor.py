@@ -84,9 +84,8 @@ class HandlingSupervisor(LeafSystem):
         phase, elapsed = self.phase(context)
         return phase in (Phase.STAND, Phase.ABORTED) and elapsed >= self.schedule.stand_s
 
-    def _carry_clock(self, context: Context) -> float:
-        """Seconds since the carry started (0 before it)."""
-        phase, elapsed = self.phase(context)
+    def _carry_clock(self, phase: Phase, elapsed: float) -> float:
+        """Seconds since the carry started (0 before it), `elapsed` into `phase`."""
         if phase < Phase.CARRY or phase == Phase.ABORTED:
             return 0.0
         if phase == Phase.CARRY:
@@ -122,6 +121,6 @@ class HandlingSupervisor(LeafSystem):
     def _calc_outputs(self, context: Context, value: AbstractValue) -> None:
         phase, elapsed = self.phase(context)
         point = setpoints(phase, elapsed, self.schedule, *self._heights)
-        value.set_value(np.array([float(phase), point.grip, point.hold_height_m,
-                                  point.crouch_m, self._carry_clock(context), point.hold_path,
+        value.set_value(np.array([float(phase), point.grip, point.hold_height_m, point.crouch_m,
+                                  self._carry_clock(phase, elapsed), point.hold_path,
                                   float(Phase.STOP <= phase)]))
