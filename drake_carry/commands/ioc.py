@@ -4,7 +4,8 @@
                     [--scheduler tcp://HOST:PORT] [--seed S]
                     [--criterion paper|timed] [--model extended|paper]
                     [--method nelder-mead|powell]
-                    [--max-evals N] [--init paper|fitted|FILE] [--cv]
+                    [--max-evals N] [--init paper|fitted|FILE] [--prior LAMBDA] [--cv]
+                    [--nested-cv MODEL:LAMBDA,... [--inner-folds K]]
                     [--weights-out W.json] [--report DIR] [--json]
 
 Every outer evaluation is appended to the `--out` CSV as it completes; after an
@@ -12,6 +13,12 @@ interruption (Ctrl-C included) the same command with `--resume` replays the logg
 evaluations, checking them against the run's config and seed, and continues. The fitted
 weights are printed beside the paper's Eq. 5, with per-trajectory distances under
 both, and saved with `--weights-out` in the format every `--weights FILE` accepts.
+
+`--nested-cv` fits by a recipe chosen among candidates (`ioc_nested.py`): each
+candidate is these settings with its own model and prior; the one whose K-fold
+cross-validation by goal (`--inner-folds`) scores best is fitted on all the data (the
+weights printed and saved), and leave-one-goal-out around that whole choice reports the
+procedure's error on goals it has not seen.
 
 Weights shipped with the package: `--weights paper` (Eq. 5) stays the default of
 every command; `--weights fitted` selects this command's fit (extended model, the
@@ -23,6 +30,7 @@ matches the speed profile and duration.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import time
 from pathlib import Path
 
@@ -41,10 +49,12 @@ from drake_carry.table_model.ioc import (
 )
 from drake_carry.table_model.ioc_evaluation import InnerSolver
 from drake_carry.table_model.ioc_log import EvaluationLog
+from drake_carry.table_model.ioc_nested import candidate_name, nested_cross_validate
 from drake_carry.table_model.ioc_summary import (
     comparison_means,
     comparison_rows,
     cross_validation_summary,
+    nested_summary,
 )
 from drake_carry.table_model.weights import PAPER_WEIGHTS, WEIGHT_NAMES, CostWeights, load_weights
 
@@ -74,8 +84,18 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="start inner solves from the previous evaluation's solutions")
     parser.add_argument("--n-intervals", type=int, default=GeneratorSettings.n_intervals,
                         help="OC discretisation (keep the default for weights to ship)")
+    parser.add_argument("--prior", type=float, default=IocSettings.prior,
+                        help="strength of the pull towards the start weights in log space "
+                             "(0: none)")
     parser.add_argument("--cv", action="store_true",
                         help="also leave-one-goal-out cross-validation")
+    parser.add_argument("--nested-cv", metavar="MODEL:LAMBDA,...",
+                        help="fit the candidate recipe (model and prior) that wins an inner "
+                             "cross-validation, and estimate that choice's error by "
+                             "leave-one-goal-out around it")
+    parser.add_argument("--inner-folds", type=int, default=3,
+                        help="--nested-cv: goal folds of the inner cross-validation "
+                             "(0: one goal each)")
     parser.add_argument("--weights-out", help="write the fitted weights JSON here")
     parser.add_argument("--report", help="folder for report.txt and one PNG per trajectory")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -87,9 +107,25 @@ def _settings(args: argparse.Namespace) -> IocSettings:
     return IocSettings(criterion=args.criterion, model=args.model, method=args.method,
                        seed=args.seed,
                        initial_weights=load_weights(args.init), initial_step=args.step,
-                       restart_every=args.restart_every,
+                       restart_every=args.restart_every, prior=args.prior,
                        warm_start=args.warm_start,
                        generator=GeneratorSettings(n_intervals=args.n_intervals))
+
+
+def parse_candidates(spec: str, base: IocSettings) -> list[IocSettings]:
+    """`MODEL:LAMBDA,...` as settings: `base` with each model and prior."""
+    candidates = []
+    for item in spec.split(","):
+        model, _, prior = item.strip().partition(":")
+        if model not in MODELS:
+            raise BadInput(f"--nested-cv: '{item}': the model must be one of "
+                           f"{', '.join(MODELS)}")
+        try:
+            strength = float(prior) if prior else 0.0
+        except ValueError:
+            raise BadInput(f"--nested-cv: '{item}': the prior must be a number") from None
+        candidates.append(dataclasses.replace(base, model=model, prior=strength))
+    return candidates
 
 
 def format_report(report: dict, fitted: CostWeights) -> str:
@@ -128,7 +164,30 @@ def format_report(report: dict, fitted: CostWeights) -> str:
         lines.append(f"{'mean':<16}{cv['d_xy_mean']:>10.3f}{cv['d_theta_mean']:>15.3f}"
                      f"{cv['d_xy_time_mean']:>15.3f}"
                      f"{100 * cv['duration_abs_error_mean']:>15.1f}")
+    if "nested_cv" in report:
+        lines += ["", *format_nested(report["nested_cv"])]
     return "\n".join(lines)
+
+
+def format_nested(nested: dict) -> list[str]:
+    """The outer folds (the recipe chosen without each goal, its error there), their
+    means and spreads, and the recipe chosen on all the data."""
+    lines = [f"{'left-out goal':<16}{'chosen recipe':<24}{'d_xy (m)':>10}{'d_theta (rad)':>15}"
+             f"{'d_xy_time (m)':>15}{'|T error| (%)':>15}"]
+    for fold in nested["folds"]:
+        lines.append(f"{fold['goal']:<16}{fold['chosen']:<24}{fold['d_xy_mean']:>10.3f}"
+                     f"{fold['d_theta_mean']:>15.3f}{fold['d_xy_time_mean']:>15.3f}"
+                     f"{100 * fold['duration_abs_error_mean']:>15.1f}")
+    for stat in ("mean", "std"):
+        lines.append(f"{stat:<40}" + "".join(
+            f"{nested[f'{key}_{stat}'] * (100 if key == 'duration_abs_error' else 1):>{width}.3f}"
+            for key, width in (("d_xy", 10), ("d_theta", 15), ("d_xy_time", 15),
+                               ("duration_abs_error", 15))))
+    choice = nested["selection"]
+    lines.append("recipe chosen on all the data: " + choice["chosen"] + " (inner CV error per "
+                 "trajectory: " + ", ".join(f"{name} {error:.4f}" for name, error
+                                            in choice["errors"].items()) + ")")
+    return lines
 
 
 def run(args: argparse.Namespace) -> tuple[dict, str]:
@@ -137,9 +196,22 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
     trajectories = dataset(args).trajectories()
     config = run_config(settings, trajectories)
     progress = not args.quiet
+    candidates = parse_candidates(args.nested_cv, settings) if args.nested_cv else []
+    if candidates and args.cv:
+        raise BadInput("--cv and --nested-cv are two cross-validations: ask for one")
+    if candidates:
+        config["nested"] = {"candidates": [candidate_name(c) for c in candidates],
+                            "inner_folds": args.inner_folds}
+    nested = None
     with engine(args) as runs, EvaluationLog(args.out, config, args.resume) as log:
         solver = InnerSolver(settings.generator, runs)
-        result = fit(trajectories, settings, solver, log, args.max_evals, progress=progress)
+        if candidates:
+            outer, selection = nested_cross_validate(trajectories, candidates, solver, log,
+                                                     args.max_evals, args.inner_folds)
+            nested, result = nested_summary(outer, selection), selection.fit
+        else:
+            result = fit(trajectories, settings, solver, log, args.max_evals,
+                         progress=progress)
         fitted = solver.solve(result.weights, trajectories)
         paper = solver.solve(PAPER_WEIGHTS, trajectories)
         folds = (cross_validate(trajectories, settings, solver, log, args.max_evals, progress)
@@ -155,6 +227,8 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
                     "rows": comparison_rows(paper, fitted)}
     if folds:
         report["cv"] = cross_validation_summary(folds)
+    if nested is not None:
+        report["nested_cv"] = nested
     report["wall_s"] = time.perf_counter() - began
     text = format_report(report, result.weights)
     if args.weights_out:

@@ -7,6 +7,12 @@ cost is
     sum_k (h / dt_ref) [a0 + a4 psi_k^2 + dt_ref^2 (a1 u_vf,k^2 + a2 u_vo,k^2 + a3 u_om,k^2)]
     + phi_t(X_N),
 
+plus the extension's running terms (`running_linear_map`) and its jerk term
+g4 dt_ref^3 sum_k |U[k] - U[k-1]|^2 / h (U[-1] = 0), that is, at h = dt_ref, g4 times
+the squared control increments per node: the integral of the squared jerk scaled like
+the control terms. It makes the table leave rest smoothly (the acceleration starts
+at zero) while leaving the final deceleration free.
+
 that is, at h = dt_ref = 0.1 s, the per-node sum of the authors' Crocoddyl models with
 the control terms expressed as velocity increments per node (u dt_ref)^2. Read as a
 plain integral the Eq. 5 weights give ~30 s trajectories; this reading gives human-like
@@ -32,7 +38,7 @@ from drake_carry.table_model.sqp import (
     SolveResult,
     SolverSettings,
 )
-from drake_carry.table_model.weights import PAPER_WEIGHTS, CostWeights
+from drake_carry.table_model.weights import JERK_INDEX, PAPER_WEIGHTS, CostWeights
 
 DT_REF = 0.1
 PSI_EPSILON = 1e-4  # m^2: floor of the squared goal distance in the bearing gradient
@@ -102,7 +108,7 @@ def running_linear_map(weights: CostWeights, dt_ref: float) -> tuple[np.ndarray,
     controls = np.eye(CONTROL_SIZE, INTERVAL_SIZE, STATE_SIZE)
     rows = [controls * control_scale(weights, dt_ref)[:, None]]
     goal_rows = [False] * CONTROL_SIZE
-    for index, (weight, columns) in enumerate(zip(weights.gamma, EXTENSION_COLUMNS)):
+    for index, (weight, columns) in enumerate(zip(weights.gamma[:JERK_INDEX], EXTENSION_COLUMNS)):
         if weight > 0:
             block = np.zeros((len(columns), INTERVAL_SIZE))
             block[np.arange(len(columns)), columns] = np.sqrt(weight)
@@ -125,7 +131,8 @@ class GenerationProblem:
     """The least-squares form of the generation OC problem for one start and goal.
 
     Per interval the running residuals are sqrt(h / dt_ref) times: the linear ones
-    (`running_linear_map`), then sqrt(a4) psi.
+    (`running_linear_map`), then sqrt(a4) psi; then the terminal residuals; then, with
+    the jerk term on, sqrt(g4 dt_ref^3 / h) (U[k] - U[k-1]) per interval.
     """
 
     def __init__(self, settings: GeneratorSettings, weights: CostWeights) -> None:
@@ -144,10 +151,19 @@ class GenerationProblem:
         running_rows = np.arange(per_interval * n).reshape(n, per_interval)
         running_cols = np.concatenate([layout.state_cols[:-1], layout.control_cols,
                                        np.full((n, 1), layout.step_col)], axis=1)
-        n_residuals = per_interval * n + STATE_SIZE
-        self._running = BlockPattern(running_rows, running_cols, (n_residuals, layout.size))
+        jerk_weight = weights.gamma[JERK_INDEX]
+        self._jerk_scale = np.sqrt(jerk_weight * settings.dt_ref ** 3)
+        jerk_first = per_interval * n + STATE_SIZE
+        n_residuals = jerk_first + (CONTROL_SIZE * n if jerk_weight > 0 else 0)
+        shape = (n_residuals, layout.size)
+        self._running = BlockPattern(running_rows, running_cols, shape)
         self._terminal = BlockPattern(per_interval * n + np.arange(STATE_SIZE)[None, :],
-                                      layout.state_cols[-1:], (n_residuals, layout.size))
+                                      layout.state_cols[-1:], shape)
+        jerk_rows = jerk_first + np.arange(CONTROL_SIZE * n).reshape(n, CONTROL_SIZE)
+        # Residual k over (U[k], h), and from the second on over U[k-1].
+        self._jerk_current = BlockPattern(jerk_rows, np.concatenate(
+            [layout.control_cols, np.full((n, 1), layout.step_col)], axis=1), shape)
+        self._jerk_previous = BlockPattern(jerk_rows[1:], layout.control_cols[:-1], shape)
         self._linear = np.zeros(layout.size)
         self._linear[layout.step_col] = a[0] * n / settings.dt_ref
 
@@ -177,11 +193,29 @@ class GenerationProblem:
         terminal = self._terminal_scale * offset
         jacobian = self._running.matrix(blocks) + self._terminal.matrix(
             np.diag(self._terminal_scale)[None])
-        return np.concatenate([running.ravel(), terminal]), jacobian
+        residuals = [running.ravel(), terminal]
+        if self._jerk_scale > 0:
+            jerk = self._jerk_residuals(controls, h)
+            gain = self._jerk_scale / np.sqrt(h) * np.eye(CONTROL_SIZE)
+            current = np.concatenate([np.broadcast_to(gain, (n, CONTROL_SIZE, CONTROL_SIZE)),
+                                      -jerk[:, :, None] / (2.0 * h)], axis=2)
+            jacobian = (jacobian + self._jerk_current.matrix(current)
+                        + self._jerk_previous.matrix(np.broadcast_to(-gain, (n - 1,) + gain.shape)))
+            residuals.append(jerk.ravel())
+        return np.concatenate(residuals), jacobian
+
+    def _jerk_residuals(self, controls: np.ndarray, h: float) -> np.ndarray:
+        """sqrt(g4 dt_ref^3 / h) (U[k] - U[k-1]) with U[-1] = 0, (N, 3)."""
+        increments = np.diff(controls, axis=0, prepend=np.zeros((1, CONTROL_SIZE)))
+        return self._jerk_scale / np.sqrt(h) * increments
 
     def residual_curvature(self, z: np.ndarray) -> np.ndarray:
         """The linear residuals sqrt(h / dt_ref) w(X, U) curve in (X, U, h) jointly; psi's
-        curvature is left to Gauss-Newton (its weight is tiny)."""
+        curvature is left to Gauss-Newton (its weight is tiny).
+
+        A jerk residual r_k = s (U[k] - U[k-1]) / sqrt(h) curves in (U, h) only:
+        2 r_k d2r_k/dU[k]dh = -s r_k h^-1.5 (and the opposite for U[k-1]) and
+        2 r_k d2r_k/dh2 = 1.5 r_k^2 / h^2, so every entry sits in interval k's block."""
         states, controls, h = self.layout.split(z)
         dt_ref = self.settings.dt_ref
         inner = self._linear_residuals(states, controls)
@@ -189,6 +223,13 @@ class GenerationProblem:
         cross = inner @ self._linear_map / dt_ref
         blocks[:, :-1, -1] = blocks[:, -1, :-1] = cross
         blocks[:, -1, -1] = -np.sum(inner ** 2, axis=1) / (2.0 * h * dt_ref)
+        if self._jerk_scale > 0:
+            jerk = self._jerk_residuals(controls, h)
+            following = np.vstack([jerk[1:], np.zeros((1, CONTROL_SIZE))])
+            control_h = self._jerk_scale * h ** -1.5 * (following - jerk)
+            blocks[:, STATE_SIZE:-1, -1] += control_h
+            blocks[:, -1, STATE_SIZE:-1] += control_h
+            blocks[:, -1, -1] += 1.5 * np.sum(jerk ** 2, axis=1) / h ** 2
         return blocks
 
     def linear_gradient(self) -> np.ndarray:

@@ -10,9 +10,10 @@ Criterion, summed over trajectories (`comparison.py` and `metrics.py` score them
 A failed inner solve scores `FAILURE_PENALTY` instead, and is counted.
 
 Models. `paper` searches the paper's nine weights (alpha, beta); `extended` (the
-default) also the four running terms beyond the paper (gamma: distance to the goal,
-v_f^2, v_o^2, omega^2; see `weights.CostWeights`), each started at `EXTENSION_START`
-when the start weights have it off.
+default) also four running terms beyond the paper (gamma: distance to the goal,
+v_f^2, v_o^2, omega^2; see `weights.CostWeights`); `jerk` also the jerk term. A
+searched gamma term is started at `EXTENSION_START` when the start weights have it off;
+the others keep their start values.
 
 Parametrisation. The discrete cost (see `generation.py`) is linear in the weights
 jointly: a0 multiplies the duration, the others scale squared residuals, and neither
@@ -21,6 +22,12 @@ by c > 0 scales the cost by c and leaves every optimal trajectory unchanged (che
 a test), so one weight is redundant: a1 stays at its start value and the search runs
 over the natural logarithms of the others (positive, scale-free, bounded to
 [1e-9, 1e4]). Weights that the criterion cannot see (e.g. a4 ~ 1e-7) simply stay put.
+
+Prior. With `prior` = lambda > 0 the search minimises the criterion plus
+lambda n_traj mean_i (ln w_i - ln w0_i)^2 over the searched weights, w0 the start
+point: the weights stay near the start unless the data pulls them away, by an amount
+that does not depend on how many trajectories a fold holds. The log and the reports
+keep the criterion alone.
 
 Inner solves start cold by default, exactly as `drake-carry compare` solves. Warm
 starts (`warm_start=True`: per trajectory, from the previous evaluation's solution)
@@ -36,6 +43,7 @@ evaluation starts cold).
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import math
@@ -43,6 +51,7 @@ import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass, field
+from typing import Callable, Sequence, TypeVar
 
 import numpy as np
 import scipy.optimize
@@ -58,12 +67,15 @@ from drake_carry.table_model.weights import PAPER_WEIGHTS, CostWeights
 
 CRITERIA = ("paper", "timed")
 METHODS = ("nelder-mead", "powell")
-MODELS = ("paper", "extended")      # extended: also searches the gamma terms
+# Per model, the gamma terms its search moves (by index in CostWeights.gamma).
+MODEL_TERMS = {"paper": (), "extended": (0, 1, 2, 3), "jerk": (0, 1, 2, 3, 4)}
+MODELS = tuple(MODEL_TERMS)
 EXTENSION_START = 1e-3               # a gamma weight's start when the start point has it off
 SCALE_INDEX = 1                      # a1, fixed: it sets the scale of the cost
 LOG_BOUNDS = (math.log(1e-9), math.log(1e4))
 FAILURE_PENALTY = 10.0               # per failed inner solve (typical scores: 0.1-0.5)
 FULL_FOLD = "all"
+T = TypeVar("T")
 
 
 @dataclass(frozen=True)
@@ -77,6 +89,7 @@ class IocSettings:
     initial_weights: CostWeights = PAPER_WEIGHTS
     initial_step: float = 1.0        # natural-log size of the initial simplex / directions
     restart_every: int = 150         # Nelder-Mead: evaluations per run before a restart
+    prior: float = 0.0               # lambda: pull towards the start weights, in log space
     warm_start: bool = False
     generator: GeneratorSettings = field(default_factory=GeneratorSettings)
 
@@ -94,6 +107,8 @@ class IocSettings:
             raise BadInput("the initial step must be positive")
         if self.restart_every < 0:
             raise BadInput("the restart interval must be non-negative (0: no restarts)")
+        if not (math.isfinite(self.prior) and self.prior >= 0):
+            raise BadInput(f"the prior's strength must be a finite number >= 0, got {self.prior}")
 
 
 def weight_vector(weights: CostWeights) -> np.ndarray:
@@ -106,22 +121,23 @@ def vector_weights(vector: np.ndarray) -> CostWeights:
     return CostWeights(tuple(values[:5]), tuple(values[5:9]), tuple(values[9:]))
 
 
+GAMMA_FIRST = 9  # where gamma starts in the weight vector
+
+
 def start_vector(settings: IocSettings) -> np.ndarray:
-    """The search's start point: the initial weights, with every gamma term the
-    extended model searches turned on at `EXTENSION_START` if it was off."""
+    """The search's start point: the initial weights, with every gamma term the model
+    searches turned on at `EXTENSION_START` if it was off."""
     vector = weight_vector(settings.initial_weights)
-    if settings.model == "extended":
-        gamma = vector[9:]
-        gamma[gamma == 0.0] = EXTENSION_START
+    searched = GAMMA_FIRST + np.array(MODEL_TERMS[settings.model], dtype=int)
+    vector[searched] = np.where(vector[searched] == 0.0, EXTENSION_START, vector[searched])
     return vector
 
 
 def searched_indices(settings: IocSettings) -> np.ndarray:
-    """Indices of the weight vector the search moves: all but a1 (the scale), and the
-    gamma terms only in the extended model."""
-    size = len(weight_vector(settings.initial_weights))
-    count = size if settings.model == "extended" else size - len(settings.initial_weights.gamma)
-    return np.delete(np.arange(count), SCALE_INDEX)
+    """Indices of the weight vector the search moves: alpha and beta but a1 (the
+    scale), then the model's gamma terms."""
+    paper = np.delete(np.arange(GAMMA_FIRST), SCALE_INDEX)
+    return np.concatenate([paper, GAMMA_FIRST + np.array(MODEL_TERMS[settings.model], dtype=int)])
 
 
 def score(comparison: Comparison, criterion: str) -> float:
@@ -157,7 +173,7 @@ class Fit:
 
     fold: str
     weights: CostWeights
-    criterion: float
+    criterion: float          # what the search minimised: the criterion, plus the prior's term
     evaluations: int          # all evaluations of the fold, resumed ones included
     new_evaluations: int      # those computed by this run
     failures: int             # failed inner solves in this run's evaluations
@@ -184,6 +200,7 @@ class _Objective:
         self.replay = log.previous(fold)
         self.start = start_vector(settings)
         self.searched = searched_indices(settings)
+        self.prior_centre = np.clip(np.log(self.start[self.searched]), *LOG_BOUNDS)
         self.count = self.failures = self.iterations = 0
         self.best: tuple[float, CostWeights] | None = None
         self.best_point: np.ndarray | None = None  # the best evaluation's log-weights
@@ -206,6 +223,7 @@ class _Objective:
             value = self._replayed(self.replay[self.count], weights)
         else:
             value = self._evaluated(weights)
+        value += self.penalty(x)
         if self.best is None or value < self.best[0]:
             self.best = (value, weights)
             self.best_point = np.clip(x, *LOG_BOUNDS)
@@ -213,6 +231,13 @@ class _Objective:
         self.bar.update(1)
         self.bar.set_postfix(best=f"{self.best[0]:.4f}")
         return value
+
+    def penalty(self, x: np.ndarray) -> float:
+        """The prior's term: lambda n_traj mean (ln w - ln w0)^2 (zero without a prior)."""
+        if self.settings.prior == 0.0:
+            return 0.0
+        offset = np.clip(x, *LOG_BOUNDS) - self.prior_centre
+        return self.settings.prior * len(self.trajectories) * float(np.mean(offset ** 2))
 
     def _replayed(self, row: LoggedEvaluation, weights: CostWeights) -> float:
         if row.weights != tuple(weight_vector(weights)):
@@ -317,42 +342,66 @@ def fit(trajectories: list[MeanTrajectory], settings: IocSettings, solver: Inner
 
 @dataclass(frozen=True)
 class FoldResult:
-    """Leave-one-goal-out: the fit without `goal` and its comparisons on `goal`."""
+    """A cross-validation fold: the fit without the goals of `goal` (their names joined
+    by '+') and its comparisons on them."""
 
     goal: str
     fit: Fit
     left_out: list[Comparison]
 
 
-def cross_validate(trajectories: list[MeanTrajectory], settings: IocSettings,
-                   solver: InnerSolver, log: EvaluationLog, max_evaluations: int,
-                   progress: bool = False) -> list[FoldResult]:
-    """For each goal (both directions together): fit on the others, score the goal.
-
-    On an engine of several workers the folds' searches run at once (one thread each,
-    their inner solves sharing the engine): each search is deterministic, so the folds
-    come out as if run one after another. The first to fail (or Ctrl-C) stops the others.
-    """
-    goals = sorted({m.goal for m in trajectories})
+def goal_folds(goals: Sequence[str], n_folds: int = 0) -> list[tuple[str, ...]]:
+    """The held-out goal sets of a K-fold cross-validation by goal: the sorted goals
+    dealt in turn to `n_folds` sets; 0 (or at least as many folds as goals): one goal
+    each, leave-one-goal-out."""
+    goals = sorted(set(goals))
     if len(goals) < 2:
-        raise BadInput("--cv needs trajectories to at least two goals")
-    stop = threading.Event()
+        raise BadInput("cross-validation needs trajectories to at least two goals")
+    if n_folds < 0 or n_folds == 1:
+        raise BadInput(f"cross-validation needs 0 (one goal a fold) or at least 2 folds, "
+                       f"got {n_folds}")
+    count = len(goals) if n_folds == 0 else min(n_folds, len(goals))
+    return [tuple(goals[i::count]) for i in range(count)]
 
-    def fold(position: int, goal: str) -> FoldResult:
-        kept = [m for m in trajectories if m.goal != goal]
-        left_out = [m for m in trajectories if m.goal == goal]
-        result = fit(kept, settings, solver, log, max_evaluations, fold=goal,
-                     progress=progress, position=position, stop=stop)
-        return FoldResult(goal, result, solver.solve(result.weights, left_out))
 
-    if solver.engine.workers == 1:
-        return [fold(0, goal) for goal in goals]
-    executor = ThreadPoolExecutor(len(goals), thread_name_prefix="ioc-fold")
+def run_together(jobs: list[Callable[[], T]], parallel: bool,
+                 stop: threading.Event) -> list[T]:
+    """The jobs' results in order: one thread each when `parallel` (their inner solves
+    share the engine), else one after another. The first to fail (or Ctrl-C) sets
+    `stop`, which stops the others at their next evaluation."""
+    if not parallel:
+        return [job() for job in jobs]
+    executor = ThreadPoolExecutor(len(jobs), thread_name_prefix="ioc-fold")
     try:
-        futures = [executor.submit(fold, position, goal) for position, goal in enumerate(goals)]
+        futures = [executor.submit(job) for job in jobs]
         return [future.result() for future in futures]
     except BaseException:
         stop.set()
         raise
     finally:
         executor.shutdown(wait=False, cancel_futures=True)
+
+
+def cross_validate(trajectories: list[MeanTrajectory], settings: IocSettings,
+                   solver: InnerSolver, log: EvaluationLog, max_evaluations: int,
+                   progress: bool = False, n_folds: int = 0, prefix: str = "",
+                   stop: threading.Event | None = None) -> list[FoldResult]:
+    """For each fold's goals (both directions together): fit on the others, score them.
+
+    `n_folds`: see `goal_folds`; a fold's name in the log is `prefix` then its goals.
+    On an engine of several workers the folds' searches run at once: each search is
+    deterministic, so the folds come out as if run one after another.
+    """
+    folds = goal_folds([m.goal for m in trajectories], n_folds)
+    stop = stop if stop is not None else threading.Event()
+
+    def fold(position: int, goals: tuple[str, ...]) -> FoldResult:
+        kept = [m for m in trajectories if m.goal not in goals]
+        left_out = [m for m in trajectories if m.goal in goals]
+        name = "+".join(goals)
+        result = fit(kept, settings, solver, log, max_evaluations, fold=prefix + name,
+                     progress=progress, position=position, stop=stop)
+        return FoldResult(name, result, solver.solve(result.weights, left_out))
+
+    jobs = [functools.partial(fold, position, goals) for position, goals in enumerate(folds)]
+    return run_together(jobs, solver.engine.workers > 1, stop)

@@ -1,5 +1,5 @@
 """Summaries of an IOC run: the fitted and the paper's weights compared on every
-trajectory, and the cross-validation folds."""
+trajectory, and the cross-validation folds, plain and nested."""
 
 from __future__ import annotations
 
@@ -7,6 +7,7 @@ import numpy as np
 
 from drake_carry.table_model.comparison import Comparison, summarise
 from drake_carry.table_model.ioc import FoldResult
+from drake_carry.table_model.ioc_nested import NestedFold, Selection, candidate_name
 
 
 def comparison_means(comparisons: list[Comparison]) -> dict:
@@ -50,3 +51,28 @@ def cross_validation_summary(folds: list[FoldResult]) -> dict:
     rows = [fold_row(f) for f in folds]
     keys = ("d_xy_mean", "d_theta_mean", "d_xy_time_mean", "duration_abs_error_mean")
     return {"folds": rows, **{key: float(np.mean([r[key] for r in rows])) for key in keys}}
+
+
+def selection_summary(selection: Selection) -> dict:
+    """The candidates' inner cross-validation errors and the one chosen."""
+    return {"errors": {candidate_name(c): e for c, e in zip(selection.candidates,
+                                                            selection.errors)},
+            "chosen": selection.chosen_name}
+
+
+NESTED_KEYS = ("d_xy", "d_theta", "d_xy_time", "duration_abs_error")
+
+
+def nested_summary(folds: list[NestedFold], selection: Selection) -> dict:
+    """Per outer fold the recipe chosen without its goal and its means on that goal; the
+    means and standard deviations over the goals; the choice made on all the data."""
+    rows = [{"goal": f.goal, "chosen": f.selection.chosen_name,
+             "inner_errors": selection_summary(f.selection)["errors"],
+             **f.selection.fit.weights.as_dict(), **comparison_means(f.left_out)}
+            for f in folds]
+    summary: dict = {"folds": rows, "selection": selection_summary(selection)}
+    for key in NESTED_KEYS:
+        values = np.array([r[f"{key}_mean"] for r in rows])
+        summary[f"{key}_mean"] = float(values.mean())
+        summary[f"{key}_std"] = float(values.std())
+    return summary

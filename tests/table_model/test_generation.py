@@ -76,7 +76,7 @@ def test_a_larger_time_weight_makes_it_faster():
 
 
 EXTENDED = CostWeights((*PAPER_WEIGHTS.alpha[:4], 0.0), PAPER_WEIGHTS.beta,
-                       (0.3, 0.2, 0.5, 0.1))  # a4 = 0: every running term's curvature exact
+                       (0.3, 0.2, 0.5, 0.1, 0.4))  # a4 = 0: every running term's curvature exact
 
 
 def _interval_curvature_matrix(problem: GenerationProblem, z: np.ndarray) -> np.ndarray:
@@ -124,7 +124,7 @@ def test_the_distance_to_goal_term_makes_the_table_start_faster(generator):
     """The paper's rest-to-rest profile is nearly symmetric in time; charging the distance
     to the goal along the way moves the table earlier, as the humans do."""
     eager = TrajectoryGenerator(CostWeights(PAPER_WEIGHTS.alpha, PAPER_WEIGHTS.beta,
-                                            (0.02, 0.0, 0.0, 0.0)))
+                                            (0.02, 0.0, 0.0, 0.0, 0.0)))
     plain = generator.generate((0, 0, 0), (3, 0, 0))
     early = eager.generate((0, 0, 0), (3, 0, 0))
     assert plain.success and early.success
@@ -152,6 +152,11 @@ def test_weights_files(tmp_path):
     path.write_text('{"alpha": [1, 2, 3, 4, 5], "beta": [1, 2, 3, 4], "gamma": [1, -2, 3, 4]}')
     with pytest.raises(BadInput, match="non-negative"):
         load_weights(str(path))
+    path.write_text('{"alpha": [1, 2, 3, 4, 5], "beta": [1, 2, 3, 4], "gamma": [1, 2, 3, 4]}')
+    assert load_weights(str(path)).gamma == (1, 2, 3, 4, 0)  # written before the jerk term
+    path.write_text('{"alpha": [1, 2, 3, 4, 5], "beta": [1, 2, 3, 4], "gamma": [1, 2]}')
+    with pytest.raises(BadInput, match="5 gamma"):
+        load_weights(str(path))
     path.write_text('{"alpha": [1, 2, 3, 4, 5], "beta": [1, 2, 3, 4], "gamma": 3}')
     with pytest.raises(BadInput, match="'gamma' is not a list"):
         load_weights(str(path))
@@ -160,3 +165,17 @@ def test_weights_files(tmp_path):
         load_weights(str(path))
     with pytest.raises(BadInput, match="neither"):
         load_weights(str(tmp_path / "missing.json"))
+
+
+def test_the_jerk_term_makes_the_table_leave_rest_smoothly(generator):
+    """Without it the acceleration jumps at the start; with it the first acceleration
+    is small and the table still reaches the goal."""
+    plain = generator.generate((0, 0, 0), (3, 1, 0.5))
+    jerk = CostWeights(PAPER_WEIGHTS.alpha, PAPER_WEIGHTS.beta, (0.0, 0.0, 0.0, 0.0, 100.0))
+    smooth = TrajectoryGenerator(jerk).generate((0, 0, 0), (3, 1, 0.5))
+    assert plain.success and smooth.success
+    first, sizes = np.linalg.norm(smooth.controls[0]), np.linalg.norm(smooth.controls, axis=1)
+    assert first < 0.4 * np.linalg.norm(plain.controls[0]) and first < 0.5 * sizes.max()
+    jumps = np.linalg.norm(plain.controls, axis=1)
+    assert jumps[0] > 0.9 * jumps.max()  # the plain one starts near its largest acceleration
+    assert np.hypot(*(smooth.final_pose[:2] - (3, 1))) < 0.05

@@ -10,11 +10,9 @@ import numpy as np
 import pytest
 
 from drake_carry.errors import BadInput
-from drake_carry.study.data import Dataset
-from drake_carry.study.distances import resample_by_time
 from drake_carry.sweep.engine import PoolEngine
 from drake_carry.table_model.comparison import compare_one
-from drake_carry.table_model.generation import GeneratorSettings, TrajectoryGenerator
+from drake_carry.table_model.generation import TrajectoryGenerator
 from drake_carry.table_model.ioc import (
     EXTENSION_START,
     FAILURE_PENALTY,
@@ -30,43 +28,13 @@ from drake_carry.table_model.ioc_evaluation import InnerSolver
 from drake_carry.table_model.ioc_log import COLUMNS, EvaluationLog, read_log
 from drake_carry.table_model.sqp import SolverSettings
 from drake_carry.table_model.weights import PAPER_WEIGHTS, CostWeights, load_weights
-from tests.conftest import interrupted_cli, write_durations, write_mean_file
-
-COARSE = GeneratorSettings(n_intervals=12)
-# The paper's weights but a 5x dearer turn rate: paths 0.06-0.11 m from the paper's.
-TRUE_WEIGHTS = CostWeights((3.01e-3, 6.03, 5.99, 0.43, 1e-7), PAPER_WEIGHTS.beta)
-GOALS = {"d1_p1_syn_1": (3.0, 1.5, 1.2), "d1_p2_syn_1": (2.0, -2.0, -1.5),
-         "d1_p3_syn_1": (-1.0, 3.0, 2.5)}
+from tests.conftest import interrupted_cli
+from tests.table_model.conftest import COARSE, GOALS
 
 
 def run_cli(*args: str) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, "-m", "drake_carry.cli", "ioc", *args],
                           capture_output=True, text=True)
-
-
-@pytest.fixture(scope="module")
-def synthetic(tmp_path_factory) -> Path:
-    """Three mean files holding OC trajectories made with TRUE_WEIGHTS, and durations."""
-    folder = tmp_path_factory.mktemp("synthetic_ioc")
-    generator = TrajectoryGenerator(TRUE_WEIGHTS, COARSE)
-    durations = {}
-    for name, goal in GOALS.items():
-        trajectory = generator.generate((0.0, 0.0, 0.0), goal)
-        assert trajectory.success
-        write_mean_file(folder, name, resample_by_time(trajectory.poses))
-        durations[name] = trajectory.duration_s
-    write_durations(folder, durations)
-    return folder
-
-
-@pytest.fixture(scope="module")
-def trajectories(synthetic):
-    return Dataset(synthetic).trajectories()
-
-
-@pytest.fixture(scope="module")
-def solver():
-    return InnerSolver(COARSE)
 
 
 def _fit(solver, trajectories, settings, evaluations, log_path=None, resume=False):
@@ -210,9 +178,12 @@ def test_the_extended_model_also_searches_the_terms_beyond_the_paper():
     paper = IocSettings(model="paper")
     extended = IocSettings(model="extended")
     assert list(searched_indices(paper)) == [0, 2, 3, 4, 5, 6, 7, 8]
+    jerk = IocSettings(model="jerk")
     assert list(searched_indices(extended)) == [0, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12]
-    assert list(start_vector(paper)[9:]) == [0.0] * 4
-    assert list(start_vector(extended)[9:]) == [EXTENSION_START] * 4
+    assert list(searched_indices(jerk)) == [0, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13]
+    assert list(start_vector(paper)[9:]) == [0.0] * 5
+    assert list(start_vector(extended)[9:]) == [EXTENSION_START] * 4 + [0.0]
+    assert list(start_vector(jerk)[9:]) == [EXTENSION_START] * 5
     assert list(start_vector(extended)[:9]) == list(weight_vector(PAPER_WEIGHTS)[:9])
     with pytest.raises(BadInput, match="extended model"):
         IocSettings(model="paper", initial_weights=load_weights("fitted"))
