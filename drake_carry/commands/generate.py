@@ -10,7 +10,7 @@ from drake_carry.commands.common import add_weights_argument, weights
 from drake_carry.errors import CommandFailed
 from drake_carry.files import atomic_write
 from drake_carry.geometry import wrap_angle
-from drake_carry.table_model.generation import TrajectoryGenerator, validate_pose
+from drake_carry.table_model.generation import TRIPS, TrajectoryGenerator, validate_pose
 
 CSV_COLUMNS = ("t", "x", "y", "theta", "v_f", "v_o", "omega")
 
@@ -19,13 +19,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--start", nargs=3, type=float, required=True, metavar=("X", "Y", "TH"))
     parser.add_argument("--goal", nargs=3, type=float, required=True, metavar=("X", "Y", "TH"))
     add_weights_argument(parser)
+    parser.add_argument("--trip", choices=TRIPS, default="forward",
+                        help="forward: to a goal; return: back to where the carriage began "
+                             "(quicker with weights that price it, gamma g5)")
     parser.add_argument("--csv", help="write t, x, y, theta, v_f, v_o, omega per node")
 
 
 def run(args: argparse.Namespace) -> tuple[dict, str]:
     start = validate_pose(args.start, "--start")
     goal = validate_pose(args.goal, "--goal")
-    trajectory = TrajectoryGenerator(weights(args)).generate(start, goal)
+    trajectory = TrajectoryGenerator(weights(args)).generate(start, goal, trip=args.trip)
     final = trajectory.final_pose
     report = {
         "success": trajectory.success, "t_final": trajectory.duration_s,

@@ -41,7 +41,8 @@ class Comparison:
 def compare_one(generator: TrajectoryGenerator, measured: MeanTrajectory,
                 warm_start: TableTrajectory | None = None) -> Comparison:
     """Generate between the measured end poses (optionally from `warm_start`) and score."""
-    generated = generator.generate(measured.table[0], measured.table[-1], warm_start)
+    generated = generator.generate(measured.table[0], measured.table[-1], warm_start,
+                                   trip=measured.direction)
     distances = path_distances(measured.table, generated.poses)
     return Comparison(measured, generated, distances.d_xy, distances.d_theta,
                       distances.d_xy_time)

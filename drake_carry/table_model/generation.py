@@ -11,7 +11,9 @@ plus the extension's running terms (`running_linear_map`) and its jerk term
 g4 dt_ref^3 sum_k |U[k] - U[k-1]|^2 / h (U[-1] = 0), that is, at h = dt_ref, g4 times
 the squared control increments per node: the integral of the squared jerk scaled like
 the control terms. It makes the table leave rest smoothly (the acceleration starts
-at zero) while leaving the final deceleration free.
+at zero) while leaving the final deceleration free. On a `return` trip (carrying the
+table back to where the carriage began) time costs a0 + g5 instead of a0: the study's
+return paths take 0.76-0.88 times as long as the forward ones to the same goal.
 
 that is, at h = dt_ref = 0.1 s, the per-node sum of the authors' Crocoddyl models with
 the control terms expressed as velocity increments per node (u dt_ref)^2. Read as a
@@ -38,12 +40,18 @@ from drake_carry.table_model.sqp import (
     SolveResult,
     SolverSettings,
 )
-from drake_carry.table_model.weights import JERK_INDEX, PAPER_WEIGHTS, CostWeights
+from drake_carry.table_model.weights import (
+    JERK_INDEX,
+    PAPER_WEIGHTS,
+    RETURN_TIME_INDEX,
+    CostWeights,
+)
 
 DT_REF = 0.1
 PSI_EPSILON = 1e-4  # m^2: floor of the squared goal distance in the bearing gradient
 GUESS_SPEED = 0.5   # m/s, for the initial guess's duration
 GUESS_TURN_RATE = 0.6  # rad/s
+TRIPS = ("forward", "return")  # to a goal, or back to where the carriage began
 
 
 @dataclass(frozen=True)
@@ -164,8 +172,16 @@ class GenerationProblem:
         self._jerk_current = BlockPattern(jerk_rows, np.concatenate(
             [layout.control_cols, np.full((n, 1), layout.step_col)], axis=1), shape)
         self._jerk_previous = BlockPattern(jerk_rows[1:], layout.control_cols[:-1], shape)
+        self._time_weights = {"forward": a[0], "return": a[0] + weights.gamma[RETURN_TIME_INDEX]}
         self._linear = np.zeros(layout.size)
-        self._linear[layout.step_col] = a[0] * n / settings.dt_ref
+        self.set_trip("forward")
+
+    def set_trip(self, trip: str) -> None:
+        """Price time as on a `forward` or a `return` trip (see `TRIPS`)."""
+        if trip not in TRIPS:
+            raise BadInput(f"the trip must be one of {', '.join(TRIPS)}, got {trip!r}")
+        n, dt_ref = self.layout.n_intervals, self.settings.dt_ref
+        self._linear[self.layout.step_col] = self._time_weights[trip] * n / dt_ref
 
     def _linear_residuals(self, states: np.ndarray, controls: np.ndarray) -> np.ndarray:
         """A (X[k], U[k]) - A_goal per interval, (N, m), before the sqrt(h / dt_ref) scale."""
@@ -286,10 +302,13 @@ class TrajectoryGenerator:
         self.problem = GenerationProblem(settings, weights)
         self.solver = NewtonShooting(self.problem, settings.solver)
 
-    def generate(self, start, goal, warm_start: TableTrajectory | None = None) -> TableTrajectory:
-        """The optimal trajectory from `start` (x, y, theta; at rest) towards `goal`."""
+    def generate(self, start, goal, warm_start: TableTrajectory | None = None,
+                 trip: str = "forward") -> TableTrajectory:
+        """The optimal trajectory from `start` (x, y, theta; at rest) towards `goal`, on
+        a `forward` or a `return` trip (`TRIPS`)."""
         start = validate_pose(start, "start")
         goal = validate_pose(goal, "goal")
+        self.problem.set_trip(trip)
         began = time.perf_counter()
         n = self.settings.n_intervals
         self.problem.start = np.concatenate([start, np.zeros(3)])

@@ -11,7 +11,8 @@ A failed inner solve scores `FAILURE_PENALTY` instead, and is counted.
 
 Models. `paper` searches the paper's nine weights (alpha, beta); `extended` (the
 default) also four running terms beyond the paper (gamma: distance to the goal,
-v_f^2, v_o^2, omega^2; see `weights.CostWeights`); `jerk` also the jerk term. A
+v_f^2, v_o^2, omega^2; see `weights.CostWeights`); `jerk` also the jerk term, `trip`
+the extended terms and the return trip's time weight instead, `full` all of them. A
 searched gamma term is started at `EXTENSION_START` when the start weights have it off;
 the others keep their start values.
 
@@ -68,9 +69,13 @@ from drake_carry.table_model.weights import PAPER_WEIGHTS, CostWeights
 CRITERIA = ("paper", "timed")
 METHODS = ("nelder-mead", "powell")
 # Per model, the gamma terms its search moves (by index in CostWeights.gamma).
-MODEL_TERMS = {"paper": (), "extended": (0, 1, 2, 3), "jerk": (0, 1, 2, 3, 4)}
+MODEL_TERMS = {"paper": (), "extended": (0, 1, 2, 3), "jerk": (0, 1, 2, 3, 4),
+               "trip": (0, 1, 2, 3, 5), "full": (0, 1, 2, 3, 4, 5)}
 MODELS = tuple(MODEL_TERMS)
-EXTENSION_START = 1e-3               # a gamma weight's start when the start point has it off
+# Each gamma weight's start when the start point has it off: where it begins to matter.
+# g0-g3 and g5 at 1e-3; the jerk at 10 (its effect on the shared paths grows from ~1e-3 m
+# of d_xy at 10 to ~0.03 m at 1000).
+EXTENSION_START = (1e-3, 1e-3, 1e-3, 1e-3, 10.0, 1e-3)
 SCALE_INDEX = 1                      # a1, fixed: it sets the scale of the cost
 LOG_BOUNDS = (math.log(1e-9), math.log(1e4))
 FAILURE_PENALTY = 10.0               # per failed inner solve (typical scores: 0.1-0.5)
@@ -129,7 +134,8 @@ def start_vector(settings: IocSettings) -> np.ndarray:
     searches turned on at `EXTENSION_START` if it was off."""
     vector = weight_vector(settings.initial_weights)
     searched = GAMMA_FIRST + np.array(MODEL_TERMS[settings.model], dtype=int)
-    vector[searched] = np.where(vector[searched] == 0.0, EXTENSION_START, vector[searched])
+    starts = np.array(EXTENSION_START)[searched - GAMMA_FIRST]
+    vector[searched] = np.where(vector[searched] == 0.0, starts, vector[searched])
     return vector
 
 

@@ -18,12 +18,15 @@ PAPER_BETA = (9.98, 7.99, 14.99, 0.42)
 FITTED_RESOURCES = {"fitted": "fitted_weights.json", "fitted-timed": "fitted_timed_weights.json"}
 
 
-NO_EXTENSION = (0.0, 0.0, 0.0, 0.0, 0.0)
-JERK_INDEX = 4  # in gamma; weight files written before the jerk term hold 4 gamma values
+NO_EXTENSION = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+JERK_INDEX = 4         # in gamma
+RETURN_TIME_INDEX = 5  # in gamma
+FIRST_GAMMA_SIZE = 4   # weight files written before the jerk and return terms hold 4 values
 # Every weight in the order alpha, beta, gamma, as reports name them.
 WEIGHT_NAMES = ("a0 time", "a1 u_vf^2", "a2 u_vo^2", "a3 u_omega^2", "a4 psi^2",
                 "b0 position", "b1 heading", "b2 speed", "b3 turn rate",
-                "g0 goal dist^2", "g1 v_f^2", "g2 v_o^2", "g3 omega^2", "g4 jerk^2")
+                "g0 goal dist^2", "g1 v_f^2", "g2 v_o^2", "g3 omega^2", "g4 jerk^2",
+                "g5 return time")
 
 
 @dataclass(frozen=True)
@@ -32,16 +35,17 @@ class CostWeights:
     beta = (b0 position, b1 heading, b2 linear speed, b3 angular speed) at the end;
     gamma = running terms beyond the paper, zero in its model:
     (g0 squared distance to the goal, g1 v_f^2, g2 v_o^2, g3 omega^2, g4 jerk^2: the
-    squared rate of change of the three controls, from zero at the start)."""
+    squared rate of change of the three controls, from zero at the start; g5: time's
+    extra price on a return trip, a0 + g5 instead of a0)."""
 
     alpha: tuple[float, float, float, float, float]
     beta: tuple[float, float, float, float]
-    gamma: tuple[float, float, float, float, float] = NO_EXTENSION
+    gamma: tuple[float, float, float, float, float, float] = NO_EXTENSION
 
     def __post_init__(self) -> None:
-        if len(self.alpha) != 5 or len(self.beta) != 4 or len(self.gamma) != 5:
-            raise BadInput(f"weights need 5 alpha, 4 beta and 5 gamma values, got "
-                           f"{len(self.alpha)}, {len(self.beta)} and {len(self.gamma)}")
+        if len(self.alpha) != 5 or len(self.beta) != 4 or len(self.gamma) != len(NO_EXTENSION):
+            raise BadInput(f"weights need 5 alpha, 4 beta and {len(NO_EXTENSION)} gamma values, "
+                           f"got {len(self.alpha)}, {len(self.beta)} and {len(self.gamma)}")
         values = self.values
         if not all(isinstance(v, (int, float)) and math.isfinite(v) and v >= 0 for v in values):
             raise BadInput(f"weights must be finite non-negative numbers, got {values}")
@@ -74,9 +78,9 @@ PAPER_WEIGHTS = CostWeights(PAPER_ALPHA, PAPER_BETA)
 
 
 def weights_from_json(text: str, source: str) -> CostWeights:
-    """Parse `{"alpha": [5 floats], "beta": [4 floats]}`, optionally with `"gamma": [5
-    floats]` (the terms beyond the paper; 4 floats: no jerk term); `source` names the
-    text in errors."""
+    """Parse `{"alpha": [5 floats], "beta": [4 floats]}`, optionally with `"gamma": [6
+    floats]` (the terms beyond the paper; from 4 floats on, the terms left out are off:
+    older files); `source` names the text in errors."""
     try:
         content = json.loads(text)
     except json.JSONDecodeError as error:
@@ -94,8 +98,8 @@ def weights_from_json(text: str, source: str) -> CostWeights:
         gamma = tuple(float(v) for v in content.get("gamma", NO_EXTENSION))
     except (TypeError, ValueError):
         raise BadInput(f"{source}: 'alpha', 'beta' and 'gamma' must hold numbers") from None
-    if len(gamma) == JERK_INDEX:
-        gamma = (*gamma, 0.0)
+    if FIRST_GAMMA_SIZE <= len(gamma) < len(NO_EXTENSION):
+        gamma = (*gamma, *NO_EXTENSION[len(gamma):])
     return CostWeights(alpha, beta, gamma)
 
 

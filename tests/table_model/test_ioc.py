@@ -181,9 +181,13 @@ def test_the_extended_model_also_searches_the_terms_beyond_the_paper():
     jerk = IocSettings(model="jerk")
     assert list(searched_indices(extended)) == [0, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12]
     assert list(searched_indices(jerk)) == [0, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13]
-    assert list(start_vector(paper)[9:]) == [0.0] * 5
-    assert list(start_vector(extended)[9:]) == [EXTENSION_START] * 4 + [0.0]
-    assert list(start_vector(jerk)[9:]) == [EXTENSION_START] * 5
+    trip = IocSettings(model="trip")
+    assert list(searched_indices(trip)) == [0, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 14]
+    assert list(start_vector(paper)[9:]) == [0.0] * 6
+    starts = list(EXTENSION_START)
+    assert list(start_vector(extended)[9:]) == starts[:4] + [0.0, 0.0]
+    assert list(start_vector(jerk)[9:]) == starts[:5] + [0.0]
+    assert list(start_vector(trip)[9:]) == starts[:4] + [0.0, starts[5]]
     assert list(start_vector(extended)[:9]) == list(weight_vector(PAPER_WEIGHTS)[:9])
     with pytest.raises(BadInput, match="extended model"):
         IocSettings(model="paper", initial_weights=load_weights("fitted"))
