@@ -94,9 +94,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="fit the candidate recipe (model and prior) that wins an inner "
                              "cross-validation, and estimate that choice's error by "
                              "leave-one-goal-out around it")
-    parser.add_argument("--inner-folds", type=int, default=3,
+    parser.add_argument("--inner-folds", type=int, default=0,
                         help="--nested-cv: goal folds of the inner cross-validation "
-                             "(0: one goal each)")
+                             "(default 0: one goal each)")
     parser.add_argument("--weights-out", help="write the fitted weights JSON here")
     parser.add_argument("--report", help="folder for report.txt and one PNG per trajectory")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -180,10 +180,9 @@ def format_nested(nested: dict) -> list[str]:
                      f"{fold['d_theta_mean']:>15.3f}{fold['d_xy_time_mean']:>15.3f}"
                      f"{100 * fold['duration_abs_error_mean']:>15.1f}")
     for stat in ("mean", "std"):
-        lines.append(f"{stat:<40}" + "".join(
-            f"{nested[f'{key}_{stat}'] * (100 if key == 'duration_abs_error' else 1):>{width}.3f}"
-            for key, width in (("d_xy", 10), ("d_theta", 15), ("d_xy_time", 15),
-                               ("duration_abs_error", 15))))
+        lines.append(f"{stat:<40}{nested[f'd_xy_{stat}']:>10.3f}"
+                     f"{nested[f'd_theta_{stat}']:>15.3f}{nested[f'd_xy_time_{stat}']:>15.3f}"
+                     f"{100 * nested[f'duration_abs_error_{stat}']:>15.1f}")
     choice = nested["selection"]
     lines.append("recipe chosen on all the data: " + choice["chosen"] + " (inner CV error per "
                  "trajectory: " + ", ".join(f"{name} {error:.4f}" for name, error

@@ -8,12 +8,13 @@ cost is
     + phi_t(X_N),
 
 plus the extension's running terms (`running_linear_map`) and its jerk term
-g4 dt_ref^3 sum_k |U[k] - U[k-1]|^2 / h (U[-1] = 0), that is, at h = dt_ref, g4 times
-the squared control increments per node: the integral of the squared jerk scaled like
-the control terms. It makes the table leave rest smoothly (the acceleration starts
-at zero) while leaving the final deceleration free. On a `return` trip (carrying the
-table back to where the carriage began) time costs a0 + g5 instead of a0: the study's
-return paths take 0.76-0.88 times as long as the forward ones to the same goal.
+g4 dt_ref^3 sum_{k=0..N} |U[k] - U[k-1]|^2 / h (U[-1] = U[N] = 0), that is, at
+h = dt_ref, g4 times the squared control increments per node: the integral of the
+squared jerk scaled like the control terms. The table then leaves rest and comes to
+rest smoothly (the acceleration is zero at both ends), as the humans' mean paths do.
+On a `return` trip (carrying the table back to where the carriage began) time costs
+a0 + g5 instead of a0: the study's return paths take 0.76-0.88 times as long as the
+forward ones to the same goal.
 
 that is, at h = dt_ref = 0.1 s, the per-node sum of the authors' Crocoddyl models with
 the control terms expressed as velocity increments per node (u dt_ref)^2. Read as a
@@ -140,7 +141,7 @@ class GenerationProblem:
 
     Per interval the running residuals are sqrt(h / dt_ref) times: the linear ones
     (`running_linear_map`), then sqrt(a4) psi; then the terminal residuals; then, with
-    the jerk term on, sqrt(g4 dt_ref^3 / h) (U[k] - U[k-1]) per interval.
+    the jerk term on, sqrt(g4 dt_ref^3 / h) (U[k] - U[k-1]) for k = 0..N.
     """
 
     def __init__(self, settings: GeneratorSettings, weights: CostWeights) -> None:
@@ -162,16 +163,18 @@ class GenerationProblem:
         jerk_weight = weights.gamma[JERK_INDEX]
         self._jerk_scale = np.sqrt(jerk_weight * settings.dt_ref ** 3)
         jerk_first = per_interval * n + STATE_SIZE
-        n_residuals = jerk_first + (CONTROL_SIZE * n if jerk_weight > 0 else 0)
+        n_residuals = jerk_first + (CONTROL_SIZE * (n + 1) if jerk_weight > 0 else 0)
         shape = (n_residuals, layout.size)
         self._running = BlockPattern(running_rows, running_cols, shape)
         self._terminal = BlockPattern(per_interval * n + np.arange(STATE_SIZE)[None, :],
                                       layout.state_cols[-1:], shape)
-        jerk_rows = jerk_first + np.arange(CONTROL_SIZE * n).reshape(n, CONTROL_SIZE)
-        # Residual k over (U[k], h), and from the second on over U[k-1].
-        self._jerk_current = BlockPattern(jerk_rows, np.concatenate(
+        jerk_rows = jerk_first + np.arange(CONTROL_SIZE * (n + 1)).reshape(n + 1, CONTROL_SIZE)
+        # Residual k over (U[k], h) (the last, U[N] = 0, over h only), from the second on
+        # over U[k-1].
+        self._jerk_current = BlockPattern(jerk_rows[:-1], np.concatenate(
             [layout.control_cols, np.full((n, 1), layout.step_col)], axis=1), shape)
-        self._jerk_previous = BlockPattern(jerk_rows[1:], layout.control_cols[:-1], shape)
+        self._jerk_landing = BlockPattern(jerk_rows[-1:], np.array([[layout.step_col]]), shape)
+        self._jerk_previous = BlockPattern(jerk_rows[1:], layout.control_cols, shape)
         self._time_weights = {"forward": a[0], "return": a[0] + weights.gamma[RETURN_TIME_INDEX]}
         self._linear = np.zeros(layout.size)
         self.set_trip("forward")
@@ -213,16 +216,20 @@ class GenerationProblem:
         if self._jerk_scale > 0:
             jerk = self._jerk_residuals(controls, h)
             gain = self._jerk_scale / np.sqrt(h) * np.eye(CONTROL_SIZE)
+            step = -jerk[:, :, None] / (2.0 * h)
             current = np.concatenate([np.broadcast_to(gain, (n, CONTROL_SIZE, CONTROL_SIZE)),
-                                      -jerk[:, :, None] / (2.0 * h)], axis=2)
+                                      step[:-1]], axis=2)
             jacobian = (jacobian + self._jerk_current.matrix(current)
-                        + self._jerk_previous.matrix(np.broadcast_to(-gain, (n - 1,) + gain.shape)))
+                        + self._jerk_landing.matrix(step[-1:])
+                        + self._jerk_previous.matrix(np.broadcast_to(-gain, (n,) + gain.shape)))
             residuals.append(jerk.ravel())
         return np.concatenate(residuals), jacobian
 
     def _jerk_residuals(self, controls: np.ndarray, h: float) -> np.ndarray:
-        """sqrt(g4 dt_ref^3 / h) (U[k] - U[k-1]) with U[-1] = 0, (N, 3)."""
-        increments = np.diff(controls, axis=0, prepend=np.zeros((1, CONTROL_SIZE)))
+        """sqrt(g4 dt_ref^3 / h) (U[k] - U[k-1]) for k = 0..N with U[-1] = U[N] = 0,
+        (N + 1, 3)."""
+        rest = np.zeros((1, CONTROL_SIZE))
+        increments = np.diff(controls, axis=0, prepend=rest, append=rest)
         return self._jerk_scale / np.sqrt(h) * increments
 
     def residual_curvature(self, z: np.ndarray) -> np.ndarray:
@@ -231,7 +238,8 @@ class GenerationProblem:
 
         A jerk residual r_k = s (U[k] - U[k-1]) / sqrt(h) curves in (U, h) only:
         2 r_k d2r_k/dU[k]dh = -s r_k h^-1.5 (and the opposite for U[k-1]) and
-        2 r_k d2r_k/dh2 = 1.5 r_k^2 / h^2, so every entry sits in interval k's block."""
+        2 r_k d2r_k/dh2 = 1.5 r_k^2 / h^2, so every entry sits in interval k's block (the
+        landing residual r_N's h term in the last one)."""
         states, controls, h = self.layout.split(z)
         dt_ref = self.settings.dt_ref
         inner = self._linear_residuals(states, controls)
@@ -241,11 +249,11 @@ class GenerationProblem:
         blocks[:, -1, -1] = -np.sum(inner ** 2, axis=1) / (2.0 * h * dt_ref)
         if self._jerk_scale > 0:
             jerk = self._jerk_residuals(controls, h)
-            following = np.vstack([jerk[1:], np.zeros((1, CONTROL_SIZE))])
-            control_h = self._jerk_scale * h ** -1.5 * (following - jerk)
+            control_h = self._jerk_scale * h ** -1.5 * (jerk[1:] - jerk[:-1])
             blocks[:, STATE_SIZE:-1, -1] += control_h
             blocks[:, -1, STATE_SIZE:-1] += control_h
-            blocks[:, -1, -1] += 1.5 * np.sum(jerk ** 2, axis=1) / h ** 2
+            blocks[:, -1, -1] += 1.5 * np.sum(jerk[:-1] ** 2, axis=1) / h ** 2
+            blocks[-1, -1, -1] += 1.5 * np.sum(jerk[-1] ** 2) / h ** 2
         return blocks
 
     def linear_gradient(self) -> np.ndarray:

@@ -187,6 +187,10 @@ class Fit:
     wall_s: float
 
 
+# A fold's fit: (trajectories, the fold's name, its progress bar's line) -> Fit.
+Fitter = Callable[[list[MeanTrajectory], str, int], "Fit"]
+
+
 class _BudgetSpent(Exception):
     """Stops the outer search when the evaluation budget is used up."""
 
@@ -390,23 +394,28 @@ def run_together(jobs: list[Callable[[], T]], parallel: bool,
 
 def cross_validate(trajectories: list[MeanTrajectory], settings: IocSettings,
                    solver: InnerSolver, log: EvaluationLog, max_evaluations: int,
-                   progress: bool = False, n_folds: int = 0, prefix: str = "",
-                   stop: threading.Event | None = None) -> list[FoldResult]:
+                   progress: bool = False, n_folds: int = 0,
+                   stop: threading.Event | None = None,
+                   fitter: Fitter | None = None) -> list[FoldResult]:
     """For each fold's goals (both directions together): fit on the others, score them.
 
-    `n_folds`: see `goal_folds`; a fold's name in the log is `prefix` then its goals.
+    `n_folds`: see `goal_folds`. Each fold's fit is `fit` under the fold's goals as its
+    name in the log, unless a `fitter` (trajectories, name, bar position) is given.
     On an engine of several workers the folds' searches run at once: each search is
     deterministic, so the folds come out as if run one after another.
     """
     folds = goal_folds([m.goal for m in trajectories], n_folds)
     stop = stop if stop is not None else threading.Event()
+    if fitter is None:
+        def fitter(kept: list[MeanTrajectory], name: str, position: int) -> Fit:
+            return fit(kept, settings, solver, log, max_evaluations, fold=name,
+                       progress=progress, position=position, stop=stop)
 
     def fold(position: int, goals: tuple[str, ...]) -> FoldResult:
         kept = [m for m in trajectories if m.goal not in goals]
         left_out = [m for m in trajectories if m.goal in goals]
         name = "+".join(goals)
-        result = fit(kept, settings, solver, log, max_evaluations, fold=prefix + name,
-                     progress=progress, position=position, stop=stop)
+        result = fitter(kept, name, position)
         return FoldResult(name, result, solver.solve(result.weights, left_out))
 
     jobs = [functools.partial(fold, position, goals) for position, goals in enumerate(folds)]

@@ -9,15 +9,18 @@ error on goals it has not seen: for each goal, `select_and_fit` on the other goa
 scored on that goal. So the reported error is the procedure's, selection included, not
 that of its best run.
 
-Every fit is one fold of the evaluation log, named `<outer goal or all>/<candidate>/
-<inner fold or all>`, so a run resumes where it stopped. All the searches run at once on
-an engine of several workers (threads sharing the engine), each deterministic.
+The same recipe fitted on the same goals gives the same fit (the search is
+deterministic), and the nesting asks for many such twins (leave-one-goal-out inside
+leave-one-goal-out: 28 distinct training sets out of 56 fits on seven goals), so each
+is computed once (`SharedFits`) and logged as the fold `<recipe>|<its training goals>`;
+a run resumes where it stopped. All searches run at once on an engine of several
+workers (threads sharing the engine).
 """
 
 from __future__ import annotations
 
-import functools
 import threading
+from concurrent.futures import Future
 from dataclasses import dataclass
 
 import numpy as np
@@ -26,7 +29,6 @@ from drake_carry.errors import BadInput
 from drake_carry.study.data import MeanTrajectory
 from drake_carry.table_model.comparison import Comparison
 from drake_carry.table_model.ioc import (
-    FULL_FOLD,
     Fit,
     FoldResult,
     IocSettings,
@@ -85,48 +87,73 @@ def inner_error(folds: list[FoldResult], criterion: str) -> float:
     return float(np.mean([score(c, criterion) for f in folds for c in f.left_out]))
 
 
+class SharedFits:
+    """Fits of one run keyed by recipe and training goals: the first thread to ask
+    computes one, the others wait for it."""
+
+    def __init__(self, solver: InnerSolver, log: EvaluationLog, max_evaluations: int,
+                 stop: threading.Event) -> None:
+        self.solver, self.log, self.max_evaluations, self.stop = solver, log, max_evaluations, stop
+        self._fits: dict[str, Future] = {}
+        self._lock = threading.Lock()
+
+    def fit(self, trajectories: list[MeanTrajectory], settings: IocSettings) -> Fit:
+        goals = "+".join(sorted({m.goal for m in trajectories}))
+        name = f"{candidate_name(settings)}|{goals}"
+        with self._lock:
+            future = self._fits.get(name)
+            owner = future is None
+            if owner:
+                future = self._fits[name] = Future()
+        if not owner:
+            return future.result()
+        try:
+            result = fit(trajectories, settings, self.solver, self.log, self.max_evaluations,
+                         fold=name, stop=self.stop)
+        except BaseException as error:
+            future.set_exception(error)
+            raise
+        future.set_result(result)
+        return result
+
+
 def select_and_fit(trajectories: list[MeanTrajectory], candidates: list[IocSettings],
-                   solver: InnerSolver, log: EvaluationLog, max_evaluations: int,
-                   inner_folds: int, prefix: str = FULL_FOLD,
-                   stop: threading.Event | None = None) -> Selection:
+                   fits: SharedFits, inner_folds: int) -> Selection:
     """Cross-validate every candidate on `trajectories` (`inner_folds`: see
     `ioc.goal_folds`), choose the best and fit it on all of them."""
     check_candidates(candidates)
-    stop = stop if stop is not None else threading.Event()
-    parallel = solver.engine.workers > 1
-    jobs = [functools.partial(cross_validate, trajectories, settings, solver, log,
-                              max_evaluations, n_folds=inner_folds,
-                              prefix=f"{prefix}/{candidate_name(settings)}/", stop=stop)
-            for settings in candidates]
-    inner = run_together(jobs, parallel, stop)
+    solver = fits.solver
+
+    def validated(settings: IocSettings) -> list[FoldResult]:
+        return cross_validate(trajectories, settings, solver, fits.log, fits.max_evaluations,
+                              n_folds=inner_folds, stop=fits.stop,
+                              fitter=lambda kept, _name, _position: fits.fit(kept, settings))
+
+    inner = run_together([lambda c=c: validated(c) for c in candidates],
+                         solver.engine.workers > 1, fits.stop)
     errors = [inner_error(folds, candidates[0].criterion) for folds in inner]
     chosen = int(np.argmin(errors))
-    settings = candidates[chosen]
-    final = fit(trajectories, settings, solver, log, max_evaluations,
-                fold=f"{prefix}/{candidate_name(settings)}/{FULL_FOLD}", stop=stop)
-    return Selection(candidates, inner, errors, chosen, final)
+    return Selection(candidates, inner, errors, chosen, fits.fit(trajectories, candidates[chosen]))
 
 
 def nested_cross_validate(trajectories: list[MeanTrajectory], candidates: list[IocSettings],
                           solver: InnerSolver, log: EvaluationLog, max_evaluations: int,
-                          inner_folds: int = 3) -> tuple[list[NestedFold], Selection]:
+                          inner_folds: int = 0) -> tuple[list[NestedFold], Selection]:
     """Leave-one-goal-out around `select_and_fit`, and `select_and_fit` on everything
     (the recipe's fit to ship), all run at once."""
     check_candidates(candidates)
     goals = [g for (g,) in goal_folds([m.goal for m in trajectories])]
     if len(goals) < 3:
         raise BadInput("nested cross-validation needs trajectories to at least three goals")
-    stop = threading.Event()
+    fits = SharedFits(solver, log, max_evaluations, threading.Event())
 
     def outer(goal: str) -> NestedFold:
         kept = [m for m in trajectories if m.goal != goal]
-        selection = select_and_fit(kept, candidates, solver, log, max_evaluations,
-                                   inner_folds, prefix=goal, stop=stop)
+        selection = select_and_fit(kept, candidates, fits, inner_folds)
         left_out = [m for m in trajectories if m.goal == goal]
         return NestedFold(goal, selection, solver.solve(selection.fit.weights, left_out))
 
-    jobs = [functools.partial(outer, goal) for goal in goals]
-    jobs.append(functools.partial(select_and_fit, trajectories, candidates, solver, log,
-                                  max_evaluations, inner_folds, FULL_FOLD, stop))
-    *folds, final = run_together(jobs, solver.engine.workers > 1, stop)
+    jobs = [lambda g=g: outer(g) for g in goals]
+    jobs.append(lambda: select_and_fit(trajectories, candidates, fits, inner_folds))
+    *folds, final = run_together(jobs, solver.engine.workers > 1, fits.stop)
     return folds, final

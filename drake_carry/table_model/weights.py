@@ -35,7 +35,7 @@ class CostWeights:
     beta = (b0 position, b1 heading, b2 linear speed, b3 angular speed) at the end;
     gamma = running terms beyond the paper, zero in its model:
     (g0 squared distance to the goal, g1 v_f^2, g2 v_o^2, g3 omega^2, g4 jerk^2: the
-    squared rate of change of the three controls, from zero at the start; g5: time's
+    squared rate of change of the three controls, from and back to zero; g5: time's
     extra price on a return trip, a0 + g5 instead of a0)."""
 
     alpha: tuple[float, float, float, float, float]

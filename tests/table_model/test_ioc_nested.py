@@ -4,6 +4,7 @@ import dataclasses
 import json
 import subprocess
 import sys
+import threading
 
 import numpy as np
 import pytest
@@ -21,6 +22,7 @@ from drake_carry.table_model.ioc import (
 )
 from drake_carry.table_model.ioc_log import EvaluationLog
 from drake_carry.table_model.ioc_nested import (
+    SharedFits,
     candidate_name,
     nested_cross_validate,
     select_and_fit,
@@ -71,19 +73,25 @@ def test_a_negative_or_nan_prior_is_refused():
             IocSettings(prior=bad)
 
 
+def _training_goals(result) -> set[str]:
+    return set(result.fold.split("|")[1].split("+"))
+
+
 def test_selection_keeps_the_candidate_with_the_best_inner_error(solver, trajectories):
     """The paper's weights held by a strong prior against a free search: the free one
     recovers the synthetic data's turn-rate weight and wins the inner cross-validation."""
     base = IocSettings(generator=COARSE, model="paper")
     candidates = [dataclasses.replace(base, prior=1e6), base]
     with _log(base, trajectories) as log:
-        selection = select_and_fit(trajectories, candidates, solver, log, 40, inner_folds=0)
+        fits = SharedFits(solver, log, 40, threading.Event())
+        selection = select_and_fit(trajectories, candidates, fits, inner_folds=0)
         folds = {row.fold for row in log.rows}
     assert selection.chosen == int(np.argmin(selection.errors)) == 1
     assert selection.errors[0] > selection.errors[1]
-    names = [candidate_name(c) for c in candidates]
     goals = sorted(name.rsplit("_", 1)[0] for name in GOALS)
-    assert folds == {f"all/{n}/{g}" for n in names for g in goals} | {f"all/{names[1]}/all"}
+    pairs = {"+".join(g for g in goals if g != out) for out in goals}
+    assert folds == ({f"{candidate_name(c)}|{p}" for c in candidates for p in pairs}
+                     | {f"{candidate_name(base)}|{'+'.join(goals)}"})
 
 
 def test_nested_cross_validation_never_fits_on_the_goal_it_scores(solver, trajectories):
@@ -91,18 +99,22 @@ def test_nested_cross_validation_never_fits_on_the_goal_it_scores(solver, trajec
     candidates = [base, dataclasses.replace(base, prior=1.0)]
     goals = sorted(name.rsplit("_", 1)[0] for name in GOALS)
     with _log(base, trajectories) as log:
-        outer, final = nested_cross_validate(trajectories, candidates, solver, log, 2,
-                                             inner_folds=0)
+        outer, final = nested_cross_validate(trajectories, candidates, solver, log, 2)
         rows = log.rows
     assert [f.goal for f in outer] == goals
     for fold in outer:
         assert [c.measured.goal for c in fold.left_out] == [fold.goal]
-        own = {r.fold for r in rows if r.fold.startswith(fold.goal + "/")}
-        # inner folds hold out one of the other goals each; the refit uses both others
-        held_out = {name.rsplit("/", 1)[1] for name in own}
-        assert fold.goal not in held_out and held_out == (set(goals) - {fold.goal}) | {"all"}
-        assert fold.selection.chosen == int(np.argmin(fold.selection.errors))
-    assert final.fit.fold == f"all/{final.chosen_name}/all"
+        selection = fold.selection
+        used = [selection.fit] + [f.fit for folds in selection.inner for f in folds]
+        assert all(fold.goal not in _training_goals(f) for f in used)
+        assert _training_goals(selection.fit) == set(goals) - {fold.goal}
+        assert selection.chosen == int(np.argmin(selection.errors))
+    assert _training_goals(final.fit) == set(goals)
+    # Each recipe fitted once per training set: 3 single goals and 3 pairs, and all three
+    # goals for the chosen one; 2 evaluations each.
+    names = {row.fold for row in rows}
+    assert len(names) == 2 * 6 + 1 and len(rows) == 2 * len(names)
+    assert {candidate_name(c) for c in candidates} == {n.split("|")[0] for n in names}
 
 
 def test_cli_nested_cv_reports_each_goal_and_the_recipe(synthetic, tmp_path):
