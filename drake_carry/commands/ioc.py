@@ -31,11 +31,13 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import json
 import time
 from pathlib import Path
 
 from drake_carry.commands.common import add_data_argument, add_engine_arguments, dataset, engine
 from drake_carry.errors import BadInput, CommandFailed
+from drake_carry.files import atomic_write, json_safe
 from drake_carry.report.ioc_fit import write_fit_report
 from drake_carry.table_model.generation import GeneratorSettings
 from drake_carry.table_model.ioc import (
@@ -98,6 +100,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="--nested-cv: goal folds of the inner cross-validation "
                              "(default 0: one goal each)")
     parser.add_argument("--weights-out", help="write the fitted weights JSON here")
+    parser.add_argument("--cv-out", help="--nested-cv: write its record (the folds, the "
+                                         "choice, the run's config) as JSON here")
     parser.add_argument("--report", help="folder for report.txt and one PNG per trajectory")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
@@ -199,6 +203,8 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
     candidates = parse_candidates(args.nested_cv, settings) if args.nested_cv else []
     if candidates and args.cv:
         raise BadInput("--cv and --nested-cv are two cross-validations: ask for one")
+    if args.cv_out and not candidates:
+        raise BadInput("--cv-out records a --nested-cv run: ask for one")
     if candidates:
         config["nested"] = {"candidates": [candidate_name(c) for c in candidates],
                             "inner_folds": args.inner_folds}
@@ -234,6 +240,12 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
     if args.weights_out:
         result.weights.save(args.weights_out)
         report["weights_out"] = args.weights_out
+    if args.cv_out and nested is not None:
+        record = {"config": config, "max_evaluations": args.max_evals,
+                  "weights": result.weights.as_dict(), **nested}
+        with atomic_write(args.cv_out) as stream:
+            json.dump(json_safe(record), stream, indent=1)
+        report["cv_out"] = args.cv_out
     if args.report:
         write_fit_report(Path(args.report), text, paper, fitted)
         report["report"] = args.report

@@ -18,7 +18,7 @@ from tqdm import tqdm
 from drake_carry.errors import BadInput
 from drake_carry.files import atomic_write, json_safe
 from drake_carry.report.following import section_carry, section_follow
-from drake_carry.report.model import section_model, section_weights
+from drake_carry.report.model import section_model, section_model_cv, section_weights
 from drake_carry.report.page import ReportContext, Section, markdown_table
 from drake_carry.report.prediction import section_prediction_figure, section_table_i
 from drake_carry.report.proactivity import section_proactivity
@@ -33,6 +33,7 @@ SECTIONS: list[tuple[str, Callable[[ReportContext], Section]]] = [
     ("Human-human study (Sec. II-A)", section_analysis),
     ("IOC weights beside Eq. 5", section_weights),
     ("OC model against the measured means (Sec. II-B, Fig. 4)", section_model),
+    ("The shipped fit's recipe, cross-validated on goals it has not seen", section_model_cv),
     ("Prediction accuracy (Table I)", section_table_i),
     ("Predictions along one trajectory (Fig. 7)", section_prediction_figure),
     ("Walking plan (Sec. III, Fig. 8)", section_walk_plan),

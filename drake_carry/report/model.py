@@ -10,10 +10,12 @@ from drake_carry.report.page import ReportContext, Section, markdown_table, plus
 from drake_carry.table_model.comparison import Comparison, summarise
 from drake_carry.table_model.ioc_evaluation import InnerSolver
 from drake_carry.table_model.weights import (
+    CV_RECORD,
     FITTED_RESOURCES,
     WEIGHT_NAMES,
     CostWeights,
     load_weights,
+    shipped_cv_record,
 )
 from drake_carry.viz.plots import plot_paths
 
@@ -113,3 +115,32 @@ def section_model(context: ReportContext) -> Section:
                for key in ("d_xy_mean", "d_xy_std", "d_theta_mean", "d_theta_std",
                            "d_xy_time_mean", "duration_error_mean")}
     return Section("\n\n".join(parts), numbers)
+
+
+def section_model_cv(context: ReportContext) -> Section:
+    """The nested cross-validation that chose the `fitted-cv` recipe, as recorded when
+    the fit was made (it takes about an hour: not recomputed here)."""
+    record = shipped_cv_record()
+    rows = [(f["goal"], f["chosen"], f["d_xy_mean"], f["d_theta_mean"], f["d_xy_time_mean"],
+             f"{100 * f['duration_abs_error_mean']:.1f}") for f in record["folds"]]
+    for stat in ("mean", "std"):
+        rows.append((stat, "", record[f"d_xy_{stat}"], record[f"d_theta_{stat}"],
+                     record[f"d_xy_time_{stat}"],
+                     f"{100 * record[f'duration_abs_error_{stat}']:.1f}"))
+    choice = record["selection"]
+    errors = ", ".join(f"`{name}` {error:.4f}" for name, error in choice["errors"].items())
+    settings = record["config"]["settings"]
+    text = (f"Recorded in `{CV_RECORD}` when `fitted-cv` was fitted, not recomputed by this "
+            f"report. Each goal is left out in turn; on the other goals each candidate "
+            f"recipe is cross-validated by goal "
+            f"({record['config']['nested']['inner_folds'] or 'one goal each'} folds), the "
+            f"best is fitted on all of them ({record['max_evaluations']} evaluations, "
+            f"`{settings['criterion']}` criterion) and scored on the goal left out. So "
+            f"the mean is the error of the whole recipe, its selection included, on goals "
+            f"it has not seen. On all the data the inner cross-validation chose "
+            f"`{choice['chosen']}` (criterion per left-out trajectory: {errors}).")
+    table = markdown_table(["left-out goal", "recipe chosen without it", "d_xy (m)",
+                            "d_theta (rad)", "d_xy_time (m)", "|duration error| (%)"], rows)
+    numbers = {key: record[key] for key in record if key.endswith(("_mean", "_std"))}
+    numbers["chosen"] = choice["chosen"]
+    return Section(text + "\n\n" + table, numbers)

@@ -15,7 +15,10 @@ from drake_carry.files import atomic_write
 PAPER_ALPHA = (3.01e-3, 6.03, 5.99, 8.63e-2, 1.00e-7)
 PAPER_BETA = (9.98, 7.99, 14.99, 0.42)
 # Fits shipped with the package (drake-carry ioc on the full shared data), by name.
-FITTED_RESOURCES = {"fitted": "fitted_weights.json", "fitted-timed": "fitted_timed_weights.json"}
+FITTED_RESOURCES = {"fitted": "fitted_weights.json", "fitted-timed": "fitted_timed_weights.json",
+                    "fitted-cv": "fitted_cv_weights.json"}
+# The nested cross-validation that chose `fitted-cv`'s recipe, as `ioc --cv-out` wrote it.
+CV_RECORD = "fitted_cv_record.json"
 
 
 NO_EXTENSION = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
@@ -105,7 +108,8 @@ def weights_from_json(text: str, source: str) -> CostWeights:
 
 def load_weights(spec: str) -> CostWeights:
     """`paper` (Eq. 5), `fitted` (the IOC fit of d_xy + d_theta shipped with the package),
-    `fitted-timed` (the shipped fit that also matches speed and duration) or a JSON file."""
+    `fitted-timed` (the shipped fit that also matches speed and duration), `fitted-cv`
+    (the shipped fit of the recipe a nested cross-validation chose) or a JSON file."""
     if spec == "paper":
         return PAPER_WEIGHTS
     if spec in FITTED_RESOURCES:
@@ -116,6 +120,14 @@ def load_weights(spec: str) -> CostWeights:
         return weights_from_json(resource.read_text(), f"package resource {name}")
     path = Path(spec)
     if not path.is_file():
-        raise BadInput(f"--weights: '{spec}' is neither 'paper', 'fitted', 'fitted-timed' "
-                       "nor a JSON file")
+        raise BadInput(f"--weights: '{spec}' is neither 'paper', "
+                       f"{', '.join(repr(name) for name in FITTED_RESOURCES)} nor a JSON file")
     return weights_from_json(path.read_text(), str(path))
+
+
+def shipped_cv_record() -> dict:
+    """The nested cross-validation record shipped with `fitted-cv` (see `CV_RECORD`)."""
+    resource = resources.files("drake_carry.resources").joinpath(CV_RECORD)
+    if not resource.is_file():
+        raise BadInput(f"no cross-validation record ({CV_RECORD}) ships with this version")
+    return json.loads(resource.read_text())

@@ -27,6 +27,7 @@ from drake_carry.table_model.ioc_nested import (
     nested_cross_validate,
     select_and_fit,
 )
+from drake_carry.table_model.weights import load_weights
 from tests.table_model.conftest import COARSE, GOALS
 
 
@@ -123,7 +124,8 @@ def test_cli_nested_cv_reports_each_goal_and_the_recipe(synthetic, tmp_path):
         [sys.executable, "-m", "drake_carry.cli", "ioc", "--data", str(synthetic),
          "--n-intervals", "12", "--model", "paper", "--max-evals", "2", "--workers", "1",
          "--nested-cv", "paper:0,paper:0.5", "--inner-folds", "0", "--quiet", "--json",
-         "--weights-out", str(out)], capture_output=True, text=True)
+         "--weights-out", str(out), "--cv-out", str(tmp_path / "cv.json")],
+        capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     report = json.loads(result.stdout.strip().splitlines()[-1])
     nested = report["nested_cv"]
@@ -131,7 +133,10 @@ def test_cli_nested_cv_reports_each_goal_and_the_recipe(synthetic, tmp_path):
     assert nested["selection"]["chosen"] in ("paper prior 0", "paper prior 0.5")
     assert nested["d_xy_mean"] == pytest.approx(np.mean([f["d_xy_mean"]
                                                           for f in nested["folds"]]))
-    assert out.is_file()
+    record = json.loads((tmp_path / "cv.json").read_text())
+    assert record["folds"] == nested["folds"] and record["max_evaluations"] == 2
+    assert load_weights(str(out)).as_dict() == record["weights"]
+    assert record["config"]["nested"]["candidates"] == ["paper prior 0", "paper prior 0.5"]
 
 
 @pytest.mark.parametrize("args, message", [
@@ -139,6 +144,7 @@ def test_cli_nested_cv_reports_each_goal_and_the_recipe(synthetic, tmp_path):
     (["--nested-cv", "nope:1"], "model must be one of"),
     (["--nested-cv", "paper:0,paper:0"], "must differ"),
     (["--nested-cv", "paper:0", "--cv"], "ask for one"),
+    (["--cv-out", "x.json"], "records a --nested-cv run"),
 ])
 def test_cli_refuses_bad_candidates(synthetic, args, message):
     result = subprocess.run([sys.executable, "-m", "drake_carry.cli", "ioc", "--data",
