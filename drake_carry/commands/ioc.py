@@ -2,7 +2,7 @@
 
     drake-carry ioc [--data D] [--out LOG.csv [--resume]] [--workers N]
                     [--scheduler tcp://HOST:PORT] [--seed S]
-                    [--criterion paper|timed] [--model extended|jerk|trip|full|paper]
+                    [--criterion paper|timed] [--model extended|jerk|trip|full|reduced|paper]
                     [--method nelder-mead|powell]
                     [--max-evals N] [--init paper|fitted|FILE] [--prior LAMBDA] [--cv]
                     [--nested-cv MODEL:LAMBDA,... [--inner-folds K]]
@@ -72,7 +72,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--model", choices=MODELS, default=IocSettings.model,
                         help="extended (default): also fit the running terms beyond the "
                              "paper (gamma g0-g3); jerk: and g4; trip: g0-g3 and the return "
-                             "trip's time (g5); full: all; paper: the paper's nine weights")
+                             "trip's time (g5); full: all; reduced: all gamma but of the "
+                             "paper's only a0, a2, b2; paper: the paper's nine weights")
     parser.add_argument("--method", choices=METHODS, default="nelder-mead")
     parser.add_argument("--max-evals", type=int, default=800,
                         help="outer evaluations per fit (default 800)")

@@ -12,9 +12,12 @@ A failed inner solve scores `FAILURE_PENALTY` instead, and is counted.
 Models. `paper` searches the paper's nine weights (alpha, beta); `extended` (the
 default) also four running terms beyond the paper (gamma: distance to the goal,
 v_f^2, v_o^2, omega^2; see `weights.CostWeights`); `jerk` also the jerk term, `trip`
-the extended terms and the return trip's time weight instead, `full` all of them. A
-searched gamma term is started at `EXTENSION_START` when the start weights have it off;
-the others keep their start values.
+the extended terms and the return trip's time weight instead, `full` all of them.
+`reduced` searches all six gamma terms but of the paper's weights only a0 (time), a2
+(u_vo^2) and b2 (final speed): on the shared data, putting any other alpha or beta of
+a `full` fit back to Eq. 5 moves the timed criterion by less than 1 %. A searched
+gamma term is started at `EXTENSION_START` when the start weights have it off; the
+weights not searched keep their start values.
 
 Parametrisation. The discrete cost (see `generation.py`) is linear in the weights
 jointly: a0 multiplies the duration, the others scale squared residuals, and neither
@@ -68,15 +71,23 @@ from drake_carry.table_model.weights import PAPER_WEIGHTS, CostWeights
 
 CRITERIA = ("paper", "timed")
 METHODS = ("nelder-mead", "powell")
-# Per model, the gamma terms its search moves (by index in CostWeights.gamma).
-MODEL_TERMS = {"paper": (), "extended": (0, 1, 2, 3), "jerk": (0, 1, 2, 3, 4),
-               "trip": (0, 1, 2, 3, 5), "full": (0, 1, 2, 3, 4, 5)}
-MODELS = tuple(MODEL_TERMS)
+GAMMA_FIRST = 9                      # where gamma starts in the weight vector
+SCALE_INDEX = 1                      # a1, fixed: it sets the scale of the cost
+PAPER_FREE = tuple(i for i in range(GAMMA_FIRST) if i != SCALE_INDEX)
+# Per model, the indices of the weight vector (alpha, beta, gamma) its search moves.
+MODEL_WEIGHTS = {
+    "paper": PAPER_FREE,
+    "extended": PAPER_FREE + tuple(GAMMA_FIRST + i for i in (0, 1, 2, 3)),
+    "jerk": PAPER_FREE + tuple(GAMMA_FIRST + i for i in (0, 1, 2, 3, 4)),
+    "trip": PAPER_FREE + tuple(GAMMA_FIRST + i for i in (0, 1, 2, 3, 5)),
+    "full": PAPER_FREE + tuple(GAMMA_FIRST + i for i in range(6)),
+    "reduced": (0, 2, 7) + tuple(GAMMA_FIRST + i for i in range(6)),
+}
+MODELS = tuple(MODEL_WEIGHTS)
 # Each gamma weight's start when the start point has it off: where it begins to matter.
 # g0-g3 and g5 at 1e-3; the jerk at 10 (its effect on the shared paths grows from ~1e-3 m
 # of d_xy at 10 to ~0.03 m at 1000).
 EXTENSION_START = (1e-3, 1e-3, 1e-3, 1e-3, 10.0, 1e-3)
-SCALE_INDEX = 1                      # a1, fixed: it sets the scale of the cost
 LOG_BOUNDS = (math.log(1e-9), math.log(1e4))
 FAILURE_PENALTY = 10.0               # per failed inner solve (typical scores: 0.1-0.5)
 FULL_FOLD = "all"
@@ -126,24 +137,20 @@ def vector_weights(vector: np.ndarray) -> CostWeights:
     return CostWeights(tuple(values[:5]), tuple(values[5:9]), tuple(values[9:]))
 
 
-GAMMA_FIRST = 9  # where gamma starts in the weight vector
-
-
 def start_vector(settings: IocSettings) -> np.ndarray:
     """The search's start point: the initial weights, with every gamma term the model
     searches turned on at `EXTENSION_START` if it was off."""
     vector = weight_vector(settings.initial_weights)
-    searched = GAMMA_FIRST + np.array(MODEL_TERMS[settings.model], dtype=int)
+    searched = searched_indices(settings)
+    searched = searched[searched >= GAMMA_FIRST]
     starts = np.array(EXTENSION_START)[searched - GAMMA_FIRST]
     vector[searched] = np.where(vector[searched] == 0.0, starts, vector[searched])
     return vector
 
 
 def searched_indices(settings: IocSettings) -> np.ndarray:
-    """Indices of the weight vector the search moves: alpha and beta but a1 (the
-    scale), then the model's gamma terms."""
-    paper = np.delete(np.arange(GAMMA_FIRST), SCALE_INDEX)
-    return np.concatenate([paper, GAMMA_FIRST + np.array(MODEL_TERMS[settings.model], dtype=int)])
+    """Indices of the weight vector the search moves (never a1, the scale)."""
+    return np.array(MODEL_WEIGHTS[settings.model], dtype=int)
 
 
 def score(comparison: Comparison, criterion: str) -> float:

@@ -183,6 +183,9 @@ def test_the_extended_model_also_searches_the_terms_beyond_the_paper():
     assert list(searched_indices(jerk)) == [0, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13]
     trip = IocSettings(model="trip")
     assert list(searched_indices(trip)) == [0, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 14]
+    reduced = IocSettings(model="reduced")
+    assert list(searched_indices(reduced)) == [0, 2, 7, 9, 10, 11, 12, 13, 14]
+    assert list(start_vector(reduced)[:9]) == list(PAPER_WEIGHTS.values[:9])
     assert list(start_vector(paper)[9:]) == [0.0] * 6
     starts = list(EXTENSION_START)
     assert list(start_vector(extended)[9:]) == starts[:4] + [0.0, 0.0]
