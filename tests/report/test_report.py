@@ -118,3 +118,20 @@ def test_a_readme_without_the_markers_is_refused():
 
     with pytest.raises(ValueError, match="markers"):
         replace_block("# no table here\n", {})
+
+
+def test_the_shipped_cv_record_belongs_to_the_shipped_fit_and_is_reported(tmp_path,
+                                                                         synthetic_folder):
+    from drake_carry.report.model import section_model_cv
+    from drake_carry.table_model.weights import load_weights, shipped_cv_record
+
+    record = shipped_cv_record()
+    assert load_weights("fitted-cv").as_dict() == record["weights"]
+    goals = [fold["goal"] for fold in record["folds"]]
+    assert goals == sorted({name.rsplit("_", 1)[0] for name in Dataset().names()})
+    assert record["d_xy_mean"] == pytest.approx(np.mean([f["d_xy_mean"]
+                                                         for f in record["folds"]]))
+    section = section_model_cv(ReportContext(Dataset(synthetic_folder), tmp_path, quick=True))
+    assert section.numbers["d_xy_mean"] == record["d_xy_mean"]
+    assert all(f"| {goal} | " in section.markdown for goal in goals)
+    assert "not recomputed" in section.markdown
