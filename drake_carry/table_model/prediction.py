@@ -9,9 +9,11 @@ term is the generator's running cost without a goal (same weights, same dt_ref s
 see `generation.running_linear_map`): the control effort, and the velocity terms of the
 extension when they are on. The generator's time term a0 h is a constant at fixed h,
 and without a goal there is no bearing term, no distance to the goal and no terminal
-cost. Nodes N0-1 .. N_OC-1 are the predicted path: since only effort (and speed, with
-the extension) is charged there, the prediction extrapolates the fitted state at the
-last measurement with least effort (slowing down as the velocity terms ask).
+cost; the jerk and the return trip's time (gamma g4, g5) are left out too (there is no
+trip, and the acceleration before the first fitted node is unknown). Nodes
+N0-1 .. N_OC-1 are the predicted path: since only effort (and speed, with the
+extension) is charged there, the prediction extrapolates the fitted state at the last
+measurement with least effort (slowing down as the velocity terms ask).
 
 `PathPredictor` solves it online: warm-started from the previous solution shifted by
 one sample, one Gauss-Newton step per update (`CollocationGaussNewton`), a second one
