@@ -246,6 +246,7 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
                   "weights": result.weights.as_dict(), **nested}
         with atomic_write(args.cv_out) as stream:
             json.dump(json_safe(record), stream, indent=1)
+            stream.write("\n")
         report["cv_out"] = args.cv_out
     if args.report:
         write_fit_report(Path(args.report), text, paper, fitted)

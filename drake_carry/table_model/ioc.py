@@ -74,14 +74,15 @@ METHODS = ("nelder-mead", "powell")
 GAMMA_FIRST = 9                      # where gamma starts in the weight vector
 SCALE_INDEX = 1                      # a1, fixed: it sets the scale of the cost
 PAPER_FREE = tuple(i for i in range(GAMMA_FIRST) if i != SCALE_INDEX)
+ALL_GAMMA = tuple(range(GAMMA_FIRST, GAMMA_FIRST + 6))
 # Per model, the indices of the weight vector (alpha, beta, gamma) its search moves.
 MODEL_WEIGHTS = {
     "paper": PAPER_FREE,
-    "extended": PAPER_FREE + tuple(GAMMA_FIRST + i for i in (0, 1, 2, 3)),
-    "jerk": PAPER_FREE + tuple(GAMMA_FIRST + i for i in (0, 1, 2, 3, 4)),
-    "trip": PAPER_FREE + tuple(GAMMA_FIRST + i for i in (0, 1, 2, 3, 5)),
-    "full": PAPER_FREE + tuple(GAMMA_FIRST + i for i in range(6)),
-    "reduced": (0, 2, 7) + tuple(GAMMA_FIRST + i for i in range(6)),
+    "extended": PAPER_FREE + ALL_GAMMA[:4],
+    "jerk": PAPER_FREE + ALL_GAMMA[:5],
+    "trip": PAPER_FREE + ALL_GAMMA[:4] + ALL_GAMMA[5:],
+    "full": PAPER_FREE + ALL_GAMMA,
+    "reduced": (0, 2, 7) + ALL_GAMMA,  # a0, a2, b2
 }
 MODELS = tuple(MODEL_WEIGHTS)
 # Each gamma weight's start when the start point has it off: where it begins to matter.
