@@ -85,3 +85,20 @@ handling:
   leg_load_n: 5.0
   release_s: 0.4
   stand_s: 1.0
+# Faults injected into the carry (handling/faults.py), each NAME@T with T its onset in
+# seconds after the carry phase starts: let-go, let-go-one-hand, stop, reverse,
+# shove-table, push-robot, heavier, lighter, noisy-pose, predictor-failure, qp-failure
+# (`--fault NAME@T`, repeatable, replaces this list). E.g. [let-go@3.0, push-robot@1.5].
+faults: []
+fault_sizes:
+  shove_force_n: 80.0       # on the table's top centre, world +y
+  shove_s: 0.3
+  push_force_n: 60.0        # on TALOS's pelvis, world +y
+  push_s: 0.2
+  mass_change: 0.3          # heavier / lighter: of the table's mass
+  pose_noise_m: 0.005       # noisy-pose: white, standard deviation
+  pose_noise_rad: 0.01
+  pose_delay_s: 0.03
+  pose_rate_hz: 100.0
+  predictor_failure_s: 1.0
+  qp_failure_s: 0.02        # 20 controller ticks

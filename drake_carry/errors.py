@@ -1,4 +1,7 @@
-"""Exceptions that the command line maps to exit statuses."""
+"""Exceptions that the command line maps to exit statuses, and a settings check."""
+
+import dataclasses
+import math
 
 
 class BadInput(ValueError):
@@ -14,3 +17,15 @@ class CommandFailed(RuntimeError):
     def __init__(self, message: str, report: dict) -> None:
         super().__init__(message)
         self.report = report
+
+
+def require_nonnegative(settings, section: str, positive: tuple[str, ...] = ()) -> None:
+    """Raise ValueError naming `section.field` for the first field of the dataclass
+    `settings` that is not a finite number >= 0, or not > 0 for the fields in
+    `positive`."""
+    for field in dataclasses.fields(settings):
+        value = getattr(settings, field.name)
+        if not (math.isfinite(value) and value >= 0):
+            raise ValueError(f"{section}.{field.name} must be a finite number >= 0, got {value}")
+        if field.name in positive and value == 0:
+            raise ValueError(f"{section}.{field.name} must be > 0, got 0")

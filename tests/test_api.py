@@ -25,7 +25,9 @@ def documented_ports() -> dict[str, tuple[set[str], set[str]]]:
 
 def built_systems(study_data) -> dict:
     """One instance of every LeafSystem, from the Diagrams that use them."""
-    carries = [build_carry_diagram(CarryScenario(lead=lead, walk_with_load=lead == "oracle"),
+    carries = [build_carry_diagram(CarryScenario(lead=lead, walk_with_load=lead == "oracle",
+                                                 faults=["noisy-pose@1"] if lead == "reactive"
+                                                 else []),
                                    study_data)[0] for lead in ("predictor", "reactive", "oracle")]
     stand = build_stand_diagram(StandScenario(duration_s=3.0, push_force_n=10.0),
                                 foot_forces=True)
@@ -49,7 +51,7 @@ def test_every_listed_name_is_in_the_api():
 def test_the_leafsystem_table_lists_every_port(study_data):
     systems = built_systems(study_data)
     documented = documented_ports()
-    assert len(documented) == 21
+    assert len(documented) == 23
     for name, (inputs, outputs) in documented.items():
         assert name in systems, f"{name} is documented but no Diagram here builds it"
         assert ports(systems[name]) == (inputs, outputs), name

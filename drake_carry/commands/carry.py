@@ -14,6 +14,7 @@ from drake_carry.commands.common import (
     replayed_role,
 )
 from drake_carry.files import write_csv
+from drake_carry.handling.faults import FAULT_NAMES
 from drake_carry.partner.human import PartnerGains
 from drake_carry.scenarios import runner
 from drake_carry.scenarios.carry import (
@@ -38,7 +39,7 @@ LOG_COLUMNS = ("t", "phase", "table_x", "table_y", "table_theta", "table_z", "ta
                *(f"{who}_{hand}_f{axis}" for who in ("human", "robot")
                  for hand in ("left", "right") for axis in "xyz"),
                *(f"leg{k}_fz" for k in range(4)), "pelvis_z", "lead_vx", "lead_vy",
-               "lead_wz")
+               "lead_wz", "faults_active")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -66,6 +67,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "'prediction-only' (the paper's robot: the prediction, not "
                              "the force) or 'oracle' (the replayed carriage's own future, "
                              "yielding: an upper bound, not a usable mode)")
+    parser.add_argument("--fault", action="append", metavar="NAME@T",
+                        help="inject a fault T s after the carry starts (repeatable; replaces "
+                             "the scenario's list): " + ", ".join(FAULT_NAMES)
+                             + "; sizes in the scenario YAML's fault_sizes")
     parser.add_argument("--log", help=f"write {', '.join(LOG_COLUMNS)} at 1 kHz here")
     parser.add_argument("--plots", help="write carry.png (table path, human force, phases) "
                                         "here")
@@ -84,6 +89,7 @@ def _scenario(args: argparse.Namespace) -> CarryScenario:
         "goal": None if args.goal is None else list(args.goal),
         "lead": args.lead,
         "predict_from": args.predict_from,
+        "faults": args.fault,
     })
     if args.partner is not None:
         scenario.partner = partner_gains(args.partner)
@@ -96,10 +102,11 @@ def _write_log(path: str, result: runner.RunResult) -> None:
     r, n = result.signals, len(result.t)
     robot = -r["hand_wrench"].reshape(2, 6, n)[:, 3:].reshape(6, n)  # TALOS's, on the table
     lead = r.get("lead_velocity", np.zeros((3, n)))
+    faults = r["fault_active"].sum(axis=0) if "fault_active" in r else np.zeros(n)
     write_csv(path, LOG_COLUMNS, np.column_stack([
         result.t, r["phase"][0], r["table_pose"].T, r["table_state"][6],
         np.arcsin(np.clip(table_up(r["table_state"])[:2].T, -1.0, 1.0)), r["table_target"].T,
-        r["human_forces"].T, robot.T, r["leg_forces"].T, result.pelvis_z, lead.T]))
+        r["human_forces"].T, robot.T, r["leg_forces"].T, result.pelvis_z, lead.T, faults]))
 
 
 def run(args: argparse.Namespace) -> tuple[dict, str]:
@@ -135,5 +142,10 @@ def _summary(scenario: CarryScenario, report: dict) -> str:
             f"{number('human_force_mean_n', '.0f')} N ({number('human_work_per_m_j', '.0f')} "
             f"J per metre of table travel); {report['qp_failures']} QP and "
             f"{report['predictor_failures']} predictor failures; real-time factor "
-            f"{report['realtime_factor']:.2f}")
+            f"{report['realtime_factor']:.2f}" + "".join(
+                f"; {f['fault']}: {' > '.join(f['phases_after']) or 'never happened'}"
+                for f in report["faults"])
+            + (f"; TABLE DROPPED (floor {report['table_floor_speed_max_mps']:.1f} m/s, "
+               f"toward TALOS {report['table_toward_robot_speed_max_mps']:.1f} m/s)"
+               if report["table_dropped"] else ""))
 

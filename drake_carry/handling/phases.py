@@ -9,6 +9,8 @@ on the legs just under the top), metres above the floor; times in seconds.
               within `grasp_tolerance_m` of their holds
     lift      both partners raise the table to `carry_height_m`, the CoM back up
     carry     the human leads along the replayed carriage (its clock starts here)
+              (carry or settle: a leg carrying `leg_load_n` on the floor, as when the
+              human lets go of its end, goes to stop: TALOS sets its own end down)
     settle    the replay is over: TALOS stops following the prediction (over
               `settle_blend_s`), then follows only the pull it feels, until the human has
               brought the table to rest at its goal
@@ -22,9 +24,10 @@ on the legs just under the top), metres above the floor; times in seconds.
 
 import dataclasses
 import enum
-import math
 
 import numpy as np
+
+from drake_carry.errors import require_nonnegative
 
 
 class Phase(enum.IntEnum):
@@ -68,15 +71,11 @@ class HandlingSchedule:
 
     def validate(self) -> "HandlingSchedule":
         """Raise ValueError naming the first setting out of its range; returns self."""
-        for field in dataclasses.fields(self):
-            value = getattr(self, field.name)
-            if not (math.isfinite(value) and value >= 0):
-                raise ValueError(f"handling.{field.name} must be a finite number >= 0, "
-                                 f"got {value}")
-        for name in ("reach_s", "grip_s", "lift_s", "settle_blend_s", "set_down_s",
-                     "release_s"):
-            if getattr(self, name) <= 0:
-                raise ValueError(f"handling.{name} must be > 0 s, got {getattr(self, name)}")
+        require_nonnegative(self, "handling", positive=(
+            "reach_s", "grip_s", "lift_s", "settle_blend_s", "set_down_s", "release_s"))
+        if self.set_down_grip > 1:
+            raise ValueError(f"handling.set_down_grip must be in [0, 1], got "
+                             f"{self.set_down_grip}")
         return self
 
     def lift_start_s(self) -> float:
@@ -98,6 +97,7 @@ class Signals:
     replay_over: bool                 # the replayed carriage has ended
     settled: bool                     # the table has arrived (or the settling time is over)
     walking: bool                     # the walking pattern generator is still stepping
+    grounded: bool = False            # a leg carries leg_load_n on the floor
 
 
 def next_phase(phase: Phase, s: Signals, schedule: HandlingSchedule) -> Phase:
@@ -112,6 +112,8 @@ def next_phase(phase: Phase, s: Signals, schedule: HandlingSchedule) -> Phase:
     if phase in timed:
         duration, after = timed[phase]
         return after if s.elapsed_s >= duration else phase
+    if phase in (Phase.CARRY, Phase.SETTLE) and s.grounded:
+        return Phase.STOP
     if phase == Phase.CARRY:
         return Phase.SETTLE if s.replay_over else phase
     if phase == Phase.SETTLE:

@@ -37,14 +37,14 @@ class AdmittanceGains:
     turn_window_s: float = 1.0
 
     def validate(self) -> "AdmittanceGains":
+        """Raise ValueError naming the first gain out of its range; returns self."""
         for name in ("damping_n_s_per_m", "max_speed_mps", "time_constant_s", "period_s",
                      "turn_radius_m", "turn_window_s"):
             if not getattr(self, name) > 0:
-                raise ValueError(f"admittance {name} must be positive, got "
-                                 f"{getattr(self, name)}")
+                raise ValueError(f"admittance.{name} must be > 0, got {getattr(self, name)}")
         for name in ("dead_band_n", "max_turn_rate_rad_s"):
             if not getattr(self, name) >= 0:
-                raise ValueError(f"admittance {name} must be >= 0, got {getattr(self, name)}")
+                raise ValueError(f"admittance.{name} must be >= 0, got {getattr(self, name)}")
         return self
 
 

@@ -25,8 +25,10 @@ class PartnerGains:
     pull_toward: str = "table"
     stiffness_n_per_m: float = 75.0    # horizontal, K
     damping_n_s_per_m: float = 30.0    # horizontal, mu
-    max_force_n: float = 20.0          # limit of the hands' common pull, per hand (.inf: none)
-    max_couple_force_n: float = 20.0   # limit of each hand's share of the couple (.inf: none)
+    # The limits of the hands' common pull, per hand, and of each hand's share of the
+    # couple (.inf: none; `inf_allowed` tells `scenarios.settings.check_numbers`).
+    max_force_n: float = dataclasses.field(default=20.0, metadata={"inf_allowed": True})
+    max_couple_force_n: float = dataclasses.field(default=20.0, metadata={"inf_allowed": True})
     height_stiffness_n_per_m: float = 1000.0  # K_z, toward the hold height z_ref
     height_damping_n_s_per_m: float = 100.0   # mu_z
     # K_i: each hand's height error integrated (`systems.HumanPartner`): a person holds

@@ -14,6 +14,8 @@ from pydrake.math import RigidTransform
 from pydrake.multibody.plant import CoulombFriction, MultibodyPlant
 from pydrake.multibody.tree import BodyIndex, RigidBody, SpatialInertia
 
+from drake_carry.errors import require_nonnegative
+
 # The study's table (data README): 1.22 x 0.8 x 0.77 m, 20.7 kg.
 TABLE_LENGTH_M, TABLE_WIDTH_M, TABLE_HEIGHT_M, TABLE_MASS_KG = 1.22, 0.8, 0.77, 20.7
 TABLE_TOP_THICKNESS_M, TABLE_LEG_SIDE_M = 0.05, 0.05
@@ -79,6 +81,12 @@ class GraspCompliance:
     force_damping_n_s_per_m: float = 300.0
     torque_stiffness_n_m_per_rad: float = 50.0
     torque_damping_n_m_s_per_rad: float = 0.3
+
+    def validate(self) -> "GraspCompliance":
+        """Raise ValueError naming the first gain that is not a finite number >= 0;
+        returns self."""
+        require_nonnegative(self, "grasp")
+        return self
 
 
 @dataclasses.dataclass(frozen=True)

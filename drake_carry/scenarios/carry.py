@@ -27,6 +27,7 @@ from pydrake.multibody.tree import ModelInstanceIndex
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
 
 from drake_carry.errors import BadInput
+from drake_carry.handling.faults import Fault, FaultSizes, parse_fault
 from drake_carry.handling.phases import HandlingSchedule
 from drake_carry.partner.admittance import AdmittanceGains
 from drake_carry.partner.human import PartnerGains
@@ -42,7 +43,13 @@ from drake_carry.robot.table import (
     leg_geometries,
 )
 from drake_carry.robot.talos import build_control_plant, load_model_config, talos_mass
+from drake_carry.scenarios.carry_faults import add_fault_injector, measured_pose
 from drake_carry.scenarios.carry_metrics import carry_metrics
+from drake_carry.scenarios.fault_metrics import (
+    fault_entries,
+    faults_summary,
+    hand_horizontal_force,
+)
 from drake_carry.scenarios.replayed_role import (
     ReplayedRole,
     add_path_lead,
@@ -111,6 +118,15 @@ class CarryScenario(ReplayedRole):
     walk_with_load: bool = False  # the walking plan leans against the load on the hands
     max_heading_ahead_rad: float = 0.3  # the led reference's heading kept this far ahead
     replay_max_speed_mps: float = 0.0  # > 0: the carriage slowed to this peak table speed
+    faults: list[str] = dataclasses.field(default_factory=list)  # NAME@T (handling.faults)
+    fault_sizes: FaultSizes = dataclasses.field(default_factory=FaultSizes)
+
+    def parsed_faults(self) -> list[Fault]:
+        """`faults` as `Fault`s, in order; `BadInput` naming the bad entry."""
+        try:
+            return [parse_fault(text) for text in self.faults]
+        except ValueError as error:
+            raise BadInput(str(error)) from None
 
     def validate(self) -> "CarryScenario":
         super().validate()
@@ -135,12 +151,7 @@ class CarryScenario(ReplayedRole):
                            f"humans' own pace), got {self.replay_max_speed_mps}")
         if not 0.15 <= self.hold_forward_m <= 0.5:
             raise BadInput(f"hold_forward_m must be in [0.15, 0.5] m, got {self.hold_forward_m}")
-        try:
-            self.partner.validate()
-            self.admittance.validate()
-            self.handling.validate()
-        except ValueError as error:
-            raise BadInput(str(error)) from None
+        self.parsed_faults()  # the sections' own checks ran in super().validate()
         return self
 
 
@@ -253,6 +264,11 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
             schedule, len(attachments), float(replay_trajectory.t[-1]), scenario.settle_s,
             replay_trajectory.table[-1], place.start_hand_height_m, GRASP_HEIGHT_ON_FLOOR_M))
         made["supervisor"] = supervisor
+        faults = scenario.parsed_faults()
+        injector = (add_fault_injector(builder, faults, scenario.fault_sizes, plant, supervisor)
+                    if faults else None)
+        # The clock the human follows its carriage by (a fault's, stopped or reversed).
+        human_clock = (supervisor if injector is None else injector).GetOutputPort("replay_time")
         grasps = builder.AddSystem(GraspSprings(plant.GetBodyByName("table").index(),
                                                 attachments, scenario.grasp))
         leg_forces = builder.AddSystem(TableLegForces(legs))
@@ -271,15 +287,22 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
         builder.Connect(generator.GetOutputPort("walking"), supervisor.GetInputPort("walking"))
         builder.Connect(supervisor.GetOutputPort("stop_walking"),
                         generator.GetInputPort("stop_walking"))
-        builder.Connect(supervisor.GetOutputPort("replay_time"), replay.GetInputPort("replay_time"))
+        builder.Connect(human_clock, replay.GetInputPort("replay_time"))
         builder.Connect(replay.GetOutputPort("table_pose"), human.GetInputPort("table_target"))
         subject = 2 if scenario.robot_side == 1 else 1  # the one the human plays
         builder.Connect(replay.GetOutputPort(f"subject{subject}_pose"),
                         human.GetInputPort("subject_target"))
         builder.Connect(supervisor.GetOutputPort("hold_height"), human.GetInputPort("hold_height"))
-        forces = builder.AddSystem(ExternallyAppliedSpatialForceMultiplexer(2))
-        builder.Connect(grasps.GetOutputPort("applied_force"), forces.get_input_port(0))
-        builder.Connect(human.GetOutputPort("applied_force"), forces.get_input_port(1))
+        applied = [grasps.GetOutputPort("applied_force"), human.GetOutputPort("applied_force")]
+        if injector is not None:
+            applied.append(injector.GetOutputPort("applied_force"))
+            builder.Connect(injector.GetOutputPort("human_holding"),
+                            human.GetInputPort("hands_holding"))
+            builder.Connect(injector.GetOutputPort("qp_failure"),
+                            controller.GetInputPort("inject_failure"))
+        forces = builder.AddSystem(ExternallyAppliedSpatialForceMultiplexer(len(applied)))
+        for k, port in enumerate(applied):
+            builder.Connect(port, forces.get_input_port(k))
         builder.Connect(forces.get_output_port(), plant.get_applied_spatial_force_input_port())
         for name in ("com_reference", "left_foot_reference", "right_foot_reference"):
             builder.Connect(generator.GetOutputPort(name), references.GetInputPort(name))
@@ -301,9 +324,10 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
             builder.Connect(load.GetOutputPort("zmp_shift"), generator.GetInputPort("zmp_shift"))
         sensor = builder.AddSystem(TablePoseSensor(plant, "table"))
         builder.Connect(poses, sensor.get_input_port(0))
-        builder.Connect(sensor.get_output_port(0), supervisor.GetInputPort("table_pose"))
-        builder.Connect(sensor.get_output_port(0), references.GetInputPort("table_pose"))
-        table_pose = (sensor.get_output_port(0) if scenario.predict_from == "simulated"
+        measured = measured_pose(builder, sensor.get_output_port(0), injector)  # TALOS's
+        builder.Connect(measured, supervisor.GetInputPort("table_pose"))
+        builder.Connect(measured, references.GetInputPort("table_pose"))
+        table_pose = (measured if scenario.predict_from == "simulated"
                       else replay.GetOutputPort("table_pose"))
         human_grip = tuple(place.human_holds[:, :2].mean(0))  # where the lead turns about
         adapter = RobotPathAdapter(  # the human's full turn overrides the predicted one
@@ -317,19 +341,21 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
                                            TablePredictor(settings, weights, place.planar),
                                            adapter)
             logs["predictor_status"] = log_port(builder, predictor.GetOutputPort("status"))
+            if injector is not None:
+                builder.Connect(injector.GetOutputPort("predictor_failure"),
+                                predictor.GetInputPort("inject_failure"))
             made["predictions"] = builder.AddSystem(
                 SnapshotRecorder(AbstractValue.Make(empty_path()), SNAPSHOT_PERIOD_S))
             builder.Connect(predictor.GetOutputPort("predicted_path"),
                             made["predictions"].get_input_port())
         elif scenario.lead == "reactive":
             held = builder.AddSystem(HeldPosePath(config.horizon * config.period_s))
-            builder.Connect(sensor.get_output_port(0), held.GetInputPort("table_pose"))
+            builder.Connect(measured, held.GetInputPort("table_pose"))
             add_path_lead(builder, held.GetOutputPort("table_path"), generator, adapter)
         else:  # the oracle
             future = builder.AddSystem(ReplayFuturePath(replay_trajectory,
                                                         settings.n_future * settings.step))
-            builder.Connect(supervisor.GetOutputPort("replay_time"),
-                            future.GetInputPort("replay_time"))
+            builder.Connect(human_clock, future.GetInputPort("replay_time"))
             add_path_lead(builder, future.GetOutputPort("table_path"), generator, adapter)
         builder.Connect(supervisor.GetOutputPort("hold_path"), adapter.GetInputPort("hold"))
         admittance = builder.AddSystem(ForceAdmittance(  # turning about the human's grip
@@ -337,8 +363,10 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
         builder.Connect(grasps.GetOutputPort("hand_wrench"), admittance.GetInputPort("hand_wrench"))
         builder.Connect(grasps.GetOutputPort("hold_positions"),
                         admittance.GetInputPort("hand_positions"))
-        builder.Connect(sensor.get_output_port(0), admittance.GetInputPort("table_pose"))
+        builder.Connect(measured, admittance.GetInputPort("table_pose"))
         builder.Connect(admittance.GetOutputPort("smoothed_force"), load.GetInputPort("pull"))
+        if injector is not None:
+            logs["fault_active"] = log_port(builder, injector.GetOutputPort("active"))
         if scenario.lead != "prediction-only":
             builder.Connect(admittance.GetOutputPort("lead_velocity"),
                             adapter.GetInputPort("lead_velocity"))
@@ -394,12 +422,16 @@ def draw_overlays(sim: Simulation, result: RunResult) -> None:
 
 def carry_report(scenario: CarryScenario, sim: Simulation, result: RunResult,
                  replayed: MeanTrajectory, place: Layout) -> dict:
-    """The DESIGN's `carry` keys (`carry_metrics`), with the run's settings and where the
-    table started and was to go."""
+    """The DESIGN's `carry` keys (`carry_metrics`), with the run's settings, where the
+    table started and was to go, and what its faults did (`fault_metrics.fault_entries`)."""
+    r = result.signals
+    faults = (fault_entries(scenario.parsed_faults(), result.t, r["fault_active"],
+                            np.round(r["phase"][0]), hand_horizontal_force(r["hand_wrench"]))
+              if "fault_active" in r else [])
     return {"robot_side": scenario.robot_side, "lead": scenario.lead,
             "predict_from": scenario.predict_from, "partner": scenario.partner.pull_toward,
             "table_start": place.planar.tolist(), "table_goal": replayed.table[-1].tolist(),
-            "faults": [],
+            "faults": faults, **faults_summary(faults),
             **carry_metrics(sim, result, replayed, scenario.partner.max_force_n)}
 
 

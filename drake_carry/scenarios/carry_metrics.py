@@ -12,6 +12,7 @@ from drake_carry.geometry import wrap_angle
 from drake_carry.handling.phases import Phase
 from drake_carry.robot.table import LEG_LENGTH_M, TABLE_TOP_THICKNESS_M, leg_centres
 from drake_carry.scenarios import walk_metrics
+from drake_carry.scenarios.fault_metrics import hand_horizontal_force, handling_safety
 from drake_carry.scenarios.runner import RunResult
 from drake_carry.scenarios.wiring import LOG_PERIOD, Simulation
 from drake_carry.study.data import MeanTrajectory
@@ -119,7 +120,7 @@ def carry_metrics(sim: Simulation, result: RunResult, replayed: MeanTrajectory,
         "table_goal_error_m": float(np.linalg.norm(table[:2, -1] - goal[:2])),
         "table_goal_error_rad": abs(float(wrap_angle(table[2, -1] - goal[2]))),
         "hand_vertical_force_mean_n": _mean(-on_hands[2], carry),
-        "hand_horizontal_force_mean_n": _mean(np.linalg.norm(on_hands[:2], axis=0), carry),
+        "hand_horizontal_force_mean_n": _mean(hand_horizontal_force(r["hand_wrench"]), carry),
         "human_vertical_force_mean_n": _mean(human_forces[:, 2].sum(axis=0), carry),
         "human_force_mean_n": _mean(human_horizontal, carry),
         "human_force_p95_n": (float(np.percentile(human_horizontal[carry], 95)) if carry.any()
@@ -140,6 +141,8 @@ def carry_metrics(sim: Simulation, result: RunResult, replayed: MeanTrajectory,
         "time_to_goal_s": (float(t[near_goal[0]] - carry_start) if len(near_goal) else None),
         "predictor_failures": (int(r["predictor_status"][1, -1]) if "predictor_status" in r
                                else 0),
+        **handling_safety(result.state, r["table_state"], robot_holds, r["hand_wrench"],
+                          phase >= Phase.CARRY),
     }
 
 

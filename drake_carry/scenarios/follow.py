@@ -13,6 +13,7 @@ import dataclasses
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
 
+from drake_carry.errors import BadInput
 from drake_carry.scenarios import walk_metrics
 from drake_carry.scenarios.replayed_role import (
     ReplayedRole,
@@ -44,6 +45,13 @@ class FollowScenario(ReplayedRole):
     """TALOS walks its subject's side of the replayed carriage (no physical table)."""
 
     turn_to_travel_rad: float = 1.0  # the robot turns toward its travel by up to this
+
+    def validate(self) -> "FollowScenario":
+        """Raise `BadInput` on settings the scenario cannot run with; returns self."""
+        super().validate()
+        if self.turn_to_travel_rad < 0:
+            raise BadInput(f"turn_to_travel_rad must be >= 0 rad, got {self.turn_to_travel_rad}")
+        return self
 
 
 def build_follow_diagram(scenario: FollowScenario, data: Dataset, html: bool = False

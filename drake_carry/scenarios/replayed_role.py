@@ -4,7 +4,6 @@ TALOS takes (`ReplayedRole`), the trajectory moved to TALOS, and the predictor l
 walking pattern generator's reference)."""
 
 import dataclasses
-import math
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
@@ -12,6 +11,7 @@ from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from drake_carry.errors import BadInput
 from drake_carry.geometry import wrap_angle
 from drake_carry.scenarios.prediction_assessment import settings_for
+from drake_carry.scenarios.settings import check_numbers
 from drake_carry.study.data import MeanTrajectory
 from drake_carry.systems.predicted_path_reference import PredictedPathReference
 from drake_carry.systems.robot_path_adapter import RobotPathAdapter
@@ -34,13 +34,15 @@ class ReplayedRole:
     settle_s: float = 2.0      # simulated after the replay has ended
 
     def validate(self):
-        """Raise `BadInput` on settings the scenario cannot run with; returns self."""
+        """Raise `BadInput` on settings the scenario cannot run with (any NaN or infinity
+        too, in a subclass's fields as well: `check_numbers`); returns self."""
+        check_numbers(self)
         if self.robot_side not in (1, 2):
-            raise BadInput(f"robot side must be 1 or 2, got {self.robot_side}")
+            raise BadInput(f"robot_side must be 1 or 2, got {self.robot_side}")
         if not 2 <= self.n0 < self.n_oc:
-            raise BadInput(f"need 2 <= N0 < N_OC, got N0={self.n0}, N_OC={self.n_oc}")
-        if not (math.isfinite(self.settle_s) and self.settle_s >= 0):
-            raise BadInput(f"settle time must be >= 0 s, got {self.settle_s}")
+            raise BadInput(f"need 2 <= n0 < n_oc, got n0={self.n0}, n_oc={self.n_oc}")
+        if self.settle_s < 0:
+            raise BadInput(f"settle_s must be >= 0 s, got {self.settle_s}")
         return self
 
     def prediction_settings(self, trajectory: MeanTrajectory) -> PredictionSettings:

@@ -1,6 +1,8 @@
 """Scenario settings: the shipped diagrams/*.yaml, loaded into each scenario's dataclass,
 with a user's YAML file and single settings (dotted names) over them."""
 
+import dataclasses
+import math
 import os
 from typing import Any, Mapping, TypeVar
 
@@ -22,6 +24,31 @@ def load_scenario(schema: type[S], name: str, user_file: str | os.PathLike | Non
         return scenario
     return load_typed(schema, user_text(user_file, "scenario file"), str(user_file),
                       defaults=scenario)
+
+
+def check_numbers(settings: Any, prefix: str = "") -> None:
+    """Raise `BadInput` naming the dotted key (`partner.stiffness_n_per_m`, `goal[1]`) of
+    the first NaN, or infinity, in the dataclass `settings`, its nested dataclasses and
+    their lists of numbers (a field with `metadata={"inf_allowed": True}` may be +-inf),
+    then run each nested dataclass's own `validate()`, if it has one (its `ValueError` as
+    `BadInput`)."""
+    for field in dataclasses.fields(settings):
+        key, value = f"{prefix}{field.name}", getattr(settings, field.name)
+        if dataclasses.is_dataclass(value):
+            check_numbers(value, f"{key}.")
+            if hasattr(value, "validate"):
+                try:
+                    value.validate()
+                except ValueError as error:
+                    raise BadInput(str(error)) from None
+            continue
+        numbers = ([(f"{key}[{i}]", v) for i, v in enumerate(value)]
+                   if isinstance(value, list) else [(key, value)])
+        for where, number in numbers:
+            if not isinstance(number, float) or math.isfinite(number):
+                continue
+            if math.isnan(number) or not field.metadata.get("inf_allowed"):
+                raise BadInput(f"{where} must be a finite number, got {number}")
 
 
 def nested(overrides: Mapping[str, Any], where: str) -> dict:

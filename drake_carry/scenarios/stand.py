@@ -9,6 +9,7 @@ from pydrake.systems.framework import DiagramBuilder, LeafSystem
 
 from drake_carry.errors import BadInput
 from drake_carry.robot.talos import load_model_config
+from drake_carry.scenarios.settings import check_numbers
 from drake_carry.scenarios.walk import make_plan
 from drake_carry.scenarios.wiring import Feed, Simulation, build_simulation
 from drake_carry.systems.fixed_footstep_walker import FixedFootstepWalker
@@ -28,6 +29,10 @@ class StandScenario:
 
     def validate(self) -> "StandScenario":
         """Raise `BadInput` on settings the scenario cannot run with; returns self."""
+        check_numbers(self)
+        for name in ("push_force_n", "push_start_s", "push_duration_s"):
+            if getattr(self, name) < 0:  # push_direction says which way
+                raise BadInput(f"{name} must be >= 0, got {getattr(self, name)}")
         standing = GaitConfig().double_support_s  # the stand-in walker's shortest plan
         if not self.duration_s > standing:
             raise BadInput(f"duration_s must exceed {standing:g} s, got {self.duration_s}")

@@ -9,6 +9,7 @@ from pydrake.systems.primitives import ConstantValueSource, VectorLogSink
 
 from drake_carry.errors import BadInput
 from drake_carry.scenarios.runner import RunResult
+from drake_carry.scenarios.settings import check_numbers
 from drake_carry.scenarios.walk_metrics import Kinematics, kinematics, walking_metrics
 from drake_carry.scenarios.wiring import (
     Feed,
@@ -50,7 +51,9 @@ class WalkScenario:
     gait: GaitConfig = dataclasses.field(default_factory=GaitConfig)
 
     def validate(self) -> "WalkScenario":
-        """Raise `BadInput` on settings the scenario cannot run with; returns self."""
+        """Raise `BadInput` on settings the scenario cannot run with (`gait`'s too); returns
+        self."""
+        check_numbers(self)
         if self.path not in WALK_PATHS:
             raise BadInput(f"unknown path {self.path!r}; choose from {', '.join(WALK_PATHS)}")
         if not 0 < self.speed_mps <= 1.5:

@@ -30,7 +30,8 @@ from drake_carry.handling.phases import (
 
 UPDATE_PERIOD_S = 0.01
 OUTPUTS = ("phase", "grip", "hold_height", "crouch", "replay_time", "hold_path",
-           "stop_walking")
+           "stop_walking", "carry_time")
+NOT_YET = -1.0  # the carry's start time before it has started
 
 
 class HandlingSupervisor(LeafSystem):
@@ -40,13 +41,16 @@ class HandlingSupervisor(LeafSystem):
     (a `Phase` number), `grip` (0..1), `hold_height` (m, the grasp spots' target),
     `crouch` (m, the CoM lowered by), `replay_time` (s since the carry started, 0 before),
     `hold_path` (0 .. 1: from following the predicted path to the felt pull only, over
-    the `settle` phase's first `settle_blend_s`) and
-    `stop_walking` (1 from the `stop` phase on).
+    the `settle` phase's first `settle_blend_s`), `stop_walking` (1 from the `stop`
+    phase on) and `carry_time` (s since the carry phase started, going on after it; -1
+    before).
 
-    Discrete state [phase, the time it started, the table's last x, y], updated every
-    10 ms. The carry lasts the replayed carriage's `replay_s`; the settling after it lasts
-    until the table is within `schedule.arrive_m` and `arrive_rad` of `goal` (x, y,
-    theta) and slower than `arrive_speed_mps`, or for `settle_s` at most;
+    Discrete state [phase, the time it started, the table's last x, y, when the carry
+    started (-1: not yet)], updated every 10 ms. The carry lasts the replayed carriage's
+    `replay_s`; the settling after it lasts until the table is within
+    `schedule.arrive_m` and `arrive_rad` of `goal` (x, y, theta) and slower than
+    `arrive_speed_mps`, or for `settle_s` at most (a leg on the floor while carried ends
+    either at once: `handling.phases`);
     `finished(context)` is true once the stand (or an abort) has lasted `schedule.stand_s`.
     """
 
@@ -61,8 +65,10 @@ class HandlingSupervisor(LeafSystem):
         self._leg_forces = self.DeclareVectorInputPort("leg_forces", 4)
         self._walking = self.DeclareVectorInputPort("walking", 1)
         self._table = self.DeclareVectorInputPort("table_pose", 3)
-        # [phase, the time it started, the table's x, y at the last update]
-        self._state = self.DeclareDiscreteState(np.array([float(Phase.REACH), 0.0, 0.0, 0.0]))
+        # [phase, the time it started, the table's x, y at the last update, the carry's
+        # start]
+        self._state = self.DeclareDiscreteState(
+            np.array([float(Phase.REACH), 0.0, 0.0, 0.0, NOT_YET]))
         self.DeclarePeriodicDiscreteUpdateEvent(UPDATE_PERIOD_S, 0.0, self._update)
         # All the outputs at once (`OUTPUTS`' order), once per time or state change.
         self._outputs = self.DeclareCacheEntry(
@@ -95,7 +101,7 @@ class HandlingSupervisor(LeafSystem):
     def _settled(self, context: Context, elapsed: float) -> bool:
         """The table has arrived (near its goal and slow), or the settling time is over."""
         table = self._table.Eval(context)
-        last = context.get_discrete_state(self._state).get_value()[2:]
+        last = context.get_discrete_state(self._state).get_value()[2:4]
         h = self.schedule
         arrived = (np.linalg.norm(table[:2] - self._goal[:2]) <= h.arrive_m
                    and abs(wrap_angle(table[2] - self._goal[2])) <= h.arrive_rad
@@ -104,23 +110,30 @@ class HandlingSupervisor(LeafSystem):
 
     def _update(self, context: Context, state: DiscreteValues) -> None:
         phase, elapsed = self.phase(context)
+        value = np.array(context.get_discrete_state(self._state).get_value())
+        t = context.get_time()
+        legs = self._leg_forces.Eval(context)
         signals = Signals(
             elapsed_s=elapsed,
             hold_errors_m=tuple(self._hold_error.Eval(context)),
-            leg_forces_n=tuple(self._leg_forces.Eval(context)),
+            leg_forces_n=tuple(legs),
             replay_over=phase == Phase.CARRY and elapsed >= self._replay_s,
             settled=phase == Phase.SETTLE and self._settled(context, elapsed),
-            walking=bool(self._walking.Eval(context)[0] > 0.5))
+            walking=bool(self._walking.Eval(context)[0] > 0.5),
+            grounded=max(legs) >= self.schedule.leg_load_n)
         after = next_phase(phase, signals, self.schedule)
-        value = np.array(context.get_discrete_state(self._state).get_value())
         if after != phase:
-            value[:2] = float(after), context.get_time()
-        value[2:] = self._table.Eval(context)[:2]
+            value[:2] = float(after), t
+            if after == Phase.CARRY:
+                value[4] = t
+        value[2:4] = self._table.Eval(context)[:2]
         state.get_mutable_vector(self._state).SetFromVector(value)
 
     def _calc_outputs(self, context: Context, value: AbstractValue) -> None:
         phase, elapsed = self.phase(context)
         point = setpoints(phase, elapsed, self.schedule, *self._heights)
+        carry_start = context.get_discrete_state(self._state).get_value()[4]
+        carry_time = context.get_time() - carry_start if carry_start >= 0 else NOT_YET
         value.set_value(np.array([float(phase), point.grip, point.hold_height_m, point.crouch_m,
                                   self._carry_clock(phase, elapsed), point.hold_path,
-                                  float(Phase.STOP <= phase)]))
+                                  float(Phase.STOP <= phase), carry_time]))

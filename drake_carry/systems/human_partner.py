@@ -25,10 +25,12 @@ class HumanPartner(LeafSystem):
     """Inputs `body_poses`, `body_spatial_velocities` (the plant's), `table_target` and
     `subject_target` (x, y, theta each: the replayed table and the replayed subject the
     human plays), `hold_height` (1: m, z_ref) and `grip` (1: 0 open .. 1 holding).
+    Optional input `hands_holding` (n: each hand 1 holding, 0 let go; a fault's, e.g.
+    `FaultInjector`'s), unconnected all 1.
     Outputs `applied_force` (for the plant's applied spatial force input: one force at
     each hold `holds[k]` on the table body), `hand_forces` (3 per hand, N, world) and
     `hand_positions` (3 per hand, m, world). Each hand's force is
-    `grip * partner.human.hand_forces`, carrying `load_share` of the weight of `mass`
+    `grip * holding_k * partner.human.hand_forces`, carrying `load_share` of the weight of `mass`
     (kg) split evenly over the hands."""
 
     def __init__(self, plant: MultibodyPlant, table_body: str, holds: np.ndarray,
@@ -47,6 +49,7 @@ class HumanPartner(LeafSystem):
         self._subject_target = self.DeclareVectorInputPort("subject_target", 3)
         self._height = self.DeclareVectorInputPort("hold_height", 1)
         self._grip = self.DeclareVectorInputPort("grip", 1)
+        self._holding = self.DeclareVectorInputPort("hands_holding", n)
         # What each hand holds up beyond its share (N): K_i times its height error
         # integrated while the grip is closed (at most the table's weight per hand),
         # fading while it is not.
@@ -84,6 +87,8 @@ class HumanPartner(LeafSystem):
                            self._holds, self.gains)
         height = self._height.Eval(context)[0]
         grip = float(np.clip(self._grip.Eval(context)[0], 0.0, 1.0))
+        if self._holding.HasValue(context):  # a hand let go holds nothing
+            grip = grip * np.clip(self._holding.Eval(context), 0.0, 1.0)[:, None]
         motion = [point_motion(X_WT, V_WT, hold) for hold in self._holds]
         positions, velocities = (np.array([m[k] for m in motion]) for k in (0, 1))
         held = self._weight_share + context.get_discrete_state(self._held).value()

@@ -38,7 +38,9 @@ def empty_path(n_points: int = 1) -> PredictedPath:
 class TablePredictor(LeafSystem):
     """Input `table_pose` (x, y, theta); outputs `predicted_path` (`PredictedPath`, N_OC - N0
     + 1 poses from the last measurement on), `predicted_final_pose` (3) and `status`
-    (`PredictorStatus`, failure count, solve ms). Updates every `settings.step` s."""
+    (`PredictorStatus`, failure count, solve ms). Updates every `settings.step` s.
+    Optional input `inject_failure` (1: > 0.5 makes each update fail without solving, as
+    a fault; unconnected, none)."""
 
     def __init__(self, settings: PredictionSettings = PredictionSettings(),
                  weights: CostWeights = PAPER_WEIGHTS,
@@ -49,6 +51,7 @@ class TablePredictor(LeafSystem):
         self.predictor = PathPredictor(settings, weights)
         self.n_points = settings.n_future + 1
         self.DeclareVectorInputPort("table_pose", 3)
+        self._inject_failure = self.DeclareVectorInputPort("inject_failure", 1)
         self._window = self.DeclareDiscreteState(3 * settings.n0)
         # received poses, status code, failures, solve ms, warm start valid, path start time
         self._counters = self.DeclareDiscreteState(6)
@@ -83,9 +86,10 @@ class TablePredictor(LeafSystem):
                 path_start = t
         else:
             previous = context.get_discrete_state(self._solution).value() if warm else None
-            update = self.predictor.update(window, t, previous)
-            solve_ms = 1e3 * update.solve_time_s
-            if update.success:
+            update = None if self._failure_injected(context) else self.predictor.update(
+                window, t, previous)
+            solve_ms = 0.0 if update is None else 1e3 * update.solve_time_s
+            if update is not None and update.success:
                 status, warm, path_start = PredictorStatus.OK, 1.0, t
                 state.get_mutable_vector(self._path).SetFromVector(update.path.poses.ravel())
                 state.get_mutable_vector(self._solution).SetFromVector(update.z)
@@ -93,6 +97,10 @@ class TablePredictor(LeafSystem):
                 status, warm, failures = PredictorStatus.FAILED, 0.0, failures + 1
         state.get_mutable_vector(self._counters).SetFromVector(
             [received, float(status), failures, solve_ms, warm, path_start])
+
+    def _failure_injected(self, context: Context) -> bool:
+        port = self._inject_failure
+        return port.HasValue(context) and port.Eval(context)[0] > 0.5
 
     def _stored_path(self, context: Context) -> PredictedPath:
         poses = context.get_discrete_state(self._path).value().reshape(self.n_points, 3)

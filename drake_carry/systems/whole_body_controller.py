@@ -23,6 +23,7 @@ class WholeBodyController(LeafSystem):
     [torque, force] on the left then right hand frame, world) and `hand_poses` (14: [x y z
     qw qx qy qz] of each hand frame in world; the hand pose tasks run only when connected)
     with optional `hand_velocities` (12: [w; v] of each hand frame, world).
+    Optional input `inject_failure` (1: > 0.5 fails the tick without solving, as a fault).
     Outputs: `actuation` (nu) and `status` [ok, failures, tick_time_s]. A failed solve
     keeps the previous torques and counts the failure.
     """
@@ -47,6 +48,7 @@ class WholeBodyController(LeafSystem):
         self.hand_wrench = self.DeclareVectorInputPort("hand_wrench", 12)
         self.hand_poses = self.DeclareVectorInputPort("hand_poses", 14)
         self.hand_velocities = self.DeclareVectorInputPort("hand_velocities", 12)
+        self.inject_failure = self.DeclareVectorInputPort("inject_failure", 1)
         self._state = self.DeclareDiscreteState(self.nu + STATUS_SIZE)
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
         self.DeclareInitializationDiscreteUpdateEvent(self._update)
@@ -74,13 +76,17 @@ class WholeBodyController(LeafSystem):
     def _update(self, context, discrete_state) -> None:
         x = self.plant_state.Eval(context)
         previous = context.get_discrete_state(self._state).get_value()
+        injected = (self.inject_failure.HasValue(context)
+                    and self.inject_failure.Eval(context)[0] > 0.5)
         start = time.perf_counter()
-        solution = self.core.step(x[: self.nq], x[self.nq :], self._references(context))
+        solution = None if injected else self.core.step(x[: self.nq], x[self.nq :],
+                                                        self._references(context))
         tick = time.perf_counter() - start
-        failures = previous[self.nu + 1] + (0 if solution.ok else 1)
-        torques = solution.torques if solution.ok else previous[: self.nu]
+        ok = solution is not None and solution.ok
+        failures = previous[self.nu + 1] + (0 if ok else 1)
+        torques = solution.torques if ok else previous[: self.nu]
         discrete_state.get_mutable_vector(self._state).SetFromVector(
-            np.concatenate([torques, [float(solution.ok), failures, tick]])
+            np.concatenate([torques, [float(ok), failures, tick]])
         )
 
     def _actuation(self, context, output: BasicVector) -> None:

@@ -14,7 +14,7 @@ import numpy as np
 from pydrake.planning import ZmpPlanner
 from pydrake.trajectories import PiecewisePolynomial
 
-from drake_carry.errors import BadInput
+from drake_carry.errors import BadInput, require_nonnegative
 from drake_carry.geometry import GRAVITY
 from drake_carry.walking.footsteps import Footstep
 from drake_carry.walking.planner import SIDES
@@ -36,6 +36,12 @@ class GaitConfig:
     step_height_m: float = 0.05
     turn_radius_m: float = 1.0
     max_step_m: float = 0.35  # faster walks shorten the step period instead of lengthening steps
+
+    def validate(self) -> "GaitConfig":
+        """Raise ValueError naming the first setting out of its range; returns self."""
+        require_nonnegative(self, "gait", positive=("single_support_s", "double_support_s",
+                                                    "turn_radius_m", "max_step_m"))
+        return self
 
 
 def _advance_per_step(path: str) -> int:

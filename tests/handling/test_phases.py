@@ -30,6 +30,13 @@ def test_the_grips_close_only_once_both_hands_are_at_their_holds():
     assert _after(Phase.REACH, elapsed_s=late, hold_errors_m=off) == Phase.ABORTED
 
 
+def test_a_table_on_the_floor_while_carried_is_set_down():
+    for phase in (Phase.CARRY, Phase.SETTLE):
+        assert _after(phase, grounded=True) == Phase.STOP
+    assert _after(Phase.LIFT, grounded=True) == Phase.LIFT  # not carried yet
+    assert _after(Phase.CARRY) == Phase.CARRY
+
+
 def test_the_timed_phases_follow_each_other():
     assert _after(Phase.GRASP, elapsed_s=SCHEDULE.grip_s - 0.01) == Phase.GRASP
     assert _after(Phase.GRASP, elapsed_s=SCHEDULE.grip_s) == Phase.LIFT

@@ -58,11 +58,11 @@ def test_a_generated_carriage_ends_at_its_goal():
 
 
 @pytest.mark.parametrize("changes, named", [
-    ({"robot_side": 0}, "robot side"), ({"n0": 10, "n_oc": 5}, "N0"),
+    ({"robot_side": 0}, "robot_side"), ({"n0": 10, "n_oc": 5}, "n0"),
     ({"partner": PartnerGains(load_share=1.5)}, "partner.load_share"),
     ({"partner": PartnerGains(max_force_n=-1.0)}, "partner.max_force_n"),
     ({"handling": HandlingSchedule(lift_s=0.0)}, "handling.lift_s"),
-    ({"admittance": AdmittanceGains(turn_radius_m=0.0)}, "admittance turn_radius_m"),
+    ({"admittance": AdmittanceGains(turn_radius_m=0.0)}, "admittance.turn_radius_m"),
     ({"predict_from": "nowhere"}, "predict_from"), ({"goal": [1.0, 2.0]}, "goal"),
     ({"goal": [1.0, float("nan"), 0.0]}, "goal"), ({"hold_forward_m": 0.9}, "hold_forward"),
     ({"max_walk_speed_mps": 0.0}, "max_walk_speed_mps"),

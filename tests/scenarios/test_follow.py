@@ -79,7 +79,7 @@ def test_follow_cli_rejects_n0_not_below_noc(capsys):
     from drake_carry.cli import main
 
     assert main(["follow", "--n0", "200", "--noc", "100"]) == 2
-    assert "N0" in capsys.readouterr().err
+    assert "n0" in capsys.readouterr().err
 
 
 @pytest.mark.slow

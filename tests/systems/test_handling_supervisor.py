@@ -10,6 +10,7 @@ from drake_carry.systems.handling_supervisor import HandlingSupervisor
 SCHEDULE = HandlingSchedule(reach_s=0.5, grip_s=0.2, lift_s=0.5, set_down_s=0.3,
                             release_s=0.2, stand_s=0.3)
 GOAL = np.array([2.0, 0.0, np.pi])
+AIRBORNE = (0.0,) * 4  # no leg on the floor: the table is carried
 
 
 def _run(until: float, hold_error=(0.0, 0.0), legs=(40.0,) * 4, walking=1.0,
@@ -37,17 +38,32 @@ def test_the_ports():
               for i in range(supervisor.num_input_ports())}
     assert inputs == {"hold_error": 2, "leg_forces": 4, "walking": 1, "table_pose": 3}
     assert set(outputs) == {"phase", "grip", "hold_height", "crouch", "replay_time",
-                            "hold_path", "stop_walking"}
+                            "hold_path", "stop_walking", "carry_time"}
     assert outputs["phase"] == Phase.REACH and outputs["grip"] == 0.0
+    assert outputs["carry_time"] == -1.0
 
 
 def test_it_grasps_lifts_and_carries_on_schedule():
     _, _, grasping = _run(SCHEDULE.reach_s + 0.1)
     assert grasping["phase"] == Phase.GRASP and 0 < grasping["grip"] < 1
-    _, _, carrying = _run(SCHEDULE.carry_start_s() + 0.5)
+    _, _, carrying = _run(SCHEDULE.carry_start_s() + 0.5, legs=AIRBORNE)
     assert carrying["phase"] == Phase.CARRY
     assert carrying["replay_time"] == pytest.approx(0.5, abs=0.011)
+    assert carrying["carry_time"] == pytest.approx(carrying["replay_time"])
     assert carrying["hold_height"] == SCHEDULE.carry_height_m and carrying["grip"] == 1.0
+    _, _, settling = _run(SCHEDULE.carry_start_s() + 1.5, legs=AIRBORNE, table=GOAL + 1)
+    assert settling["phase"] == Phase.SETTLE and settling["replay_time"] == 1.0
+    assert settling["carry_time"] == pytest.approx(1.5, abs=0.011)  # it goes on
+
+
+def test_a_table_on_the_floor_while_carried_stops_the_carry():
+    """Legs on the floor (the human let go of its end): TALOS stops to set it down;
+    legs barely touching it (under leg_load_n) carries on."""
+    after = SCHEDULE.carry_start_s() + 0.05
+    _, _, touching = _run(after, legs=(0.0, 0.0, 4.0, 4.0))
+    assert touching["phase"] == Phase.CARRY
+    _, _, stopped = _run(after, legs=(0.0, 0.0, 30.0, 30.0))
+    assert stopped["phase"] == Phase.STOP and stopped["stop_walking"] == 1.0
 
 
 def test_hands_away_from_their_holds_abort_the_task():
@@ -59,16 +75,17 @@ def test_hands_away_from_their_holds_abort_the_task():
 
 def test_after_the_replay_it_settles_until_the_table_arrives_or_time_is_up():
     after_replay = SCHEDULE.carry_start_s() + 1.1  # the replay lasts 1 s
-    _, _, arrived = _run(after_replay)
+    _, _, arrived = _run(after_replay, legs=AIRBORNE)
     assert arrived["phase"] == Phase.STOP and arrived["stop_walking"] == 1.0
     assert arrived["replay_time"] == 1.0  # held at the replay's end
     away = GOAL + [0.5, 0.0, 0.0]
-    _, _, waiting = _run(after_replay, table=away)  # 0.1 s into the settling: blending
+    _, _, waiting = _run(after_replay, table=away, legs=AIRBORNE)  # 0.1 s into the settling
     assert waiting["phase"] == Phase.SETTLE and waiting["stop_walking"] == 0.0
     assert 0.0 < waiting["hold_path"] < 0.1
-    _, _, holding = _run(after_replay + SCHEDULE.settle_blend_s, table=away)
+    _, _, holding = _run(after_replay + SCHEDULE.settle_blend_s, table=away, legs=AIRBORNE)
     assert holding["phase"] == Phase.SETTLE and holding["hold_path"] == 1.0
-    _, _, gave_up = _run(SCHEDULE.carry_start_s() + 3.1, table=away)  # settle_s = 2 s
+    _, _, gave_up = _run(SCHEDULE.carry_start_s() + 3.1, table=away,
+                         legs=AIRBORNE)  # settle_s = 2 s
     assert gave_up["phase"] == Phase.STOP
 
 
@@ -79,6 +96,7 @@ def test_a_full_task_ends_standing_with_open_hands():
 
 
 def test_the_set_down_waits_for_the_legs():
-    _, _, outputs = _run(SCHEDULE.carry_start_s() + 1.1 + 0.5, walking=0.0,
+    # (three legs on the floor end the carry at once: grounded)
+    _, _, outputs = _run(SCHEDULE.carry_start_s() + 0.8, walking=0.0,
                          legs=(40.0, 40.0, 40.0, 0.0))
     assert outputs["phase"] == Phase.SET_DOWN

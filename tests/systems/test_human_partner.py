@@ -83,6 +83,21 @@ def test_an_open_hand_applies_nothing(setup):
     assert partner.GetOutputPort("hand_forces").Eval(context) == pytest.approx(np.zeros(6))
 
 
+def test_a_hand_that_lets_go_applies_nothing_and_the_other_holds_on(setup):
+    plant, partner = setup
+    context, _ = _context(plant, partner, RigidTransform([0, 0, 0.8]),
+                          SpatialVelocity(np.ones(6)), np.ones(3), np.ones(3), 1.0)
+    both = partner.GetOutputPort("hand_forces").Eval(context).reshape(2, 3).copy()
+    assert partner.GetInputPort("hands_holding").size() == 2
+    partner.GetInputPort("hands_holding").FixValue(context, [0.0, 1.0])
+    one = partner.GetOutputPort("hand_forces").Eval(context).reshape(2, 3)
+    np.testing.assert_array_equal(one[0], np.zeros(3))
+    np.testing.assert_array_equal(one[1], both[1])
+    partner.GetInputPort("hands_holding").FixValue(context, [0.0, 0.0])
+    applied = partner.GetOutputPort("applied_force").Eval(context)
+    assert all(np.all(a.F_Bq_W.translational() == 0) for a in applied)
+
+
 def test_the_two_hands_turn_the_table_by_a_couple(setup):
     """Holding the table at rest on its target but for a heading 0.1 rad short, the two
     hands pull opposite ways along the table: a torque about the vertical."""

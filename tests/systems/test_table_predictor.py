@@ -81,6 +81,26 @@ def test_a_failed_solve_keeps_the_last_prediction(predictor):
     assert status[0] == PredictorStatus.OK and status[1] == SETTINGS.n0
 
 
+def test_an_injected_failure_keeps_the_last_prediction_without_solving(predictor):
+    context = predictor.CreateDefaultContext()
+    inject = predictor.GetInputPort("inject_failure")
+    assert inject.size() == 1
+    inject.FixValue(context, [0.0])
+    for k in range(SETTINGS.n0 + 3):
+        step(predictor, context, arc_pose(k))
+    good_path, _, _ = outputs(predictor, context)
+    inject.FixValue(context, [1.0])
+    for k in range(SETTINGS.n0 + 3, SETTINGS.n0 + 6):
+        step(predictor, context, arc_pose(k))
+        path, _, status = outputs(predictor, context)
+        assert status[0] == PredictorStatus.FAILED and status[2] == 0.0  # no solve
+        np.testing.assert_array_equal(path.poses, good_path.poses)
+    assert status[1] == 3
+    inject.FixValue(context, [0.0])
+    step(predictor, context, arc_pose(SETTINGS.n0 + 6))
+    assert outputs(predictor, context)[2][0] == PredictorStatus.OK
+
+
 def test_an_iteration_limit_keeps_the_last_prediction():
     """With one step allowed, a sudden half-radian heading jump is not solved in one."""
     system = TablePredictor(replace(SETTINGS, update_iterations=1))

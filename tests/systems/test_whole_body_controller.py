@@ -31,7 +31,8 @@ def test_ports_match_the_walking_pattern_generator_contract(controller):
     nq, nv = controller.nq, controller.nv
     assert sizes == {"plant_state": nq + nv, "com_reference": 9, "left_foot_reference": 12,
                      "right_foot_reference": 12, "contact_phase": 2, "posture_reference": nq,
-                     "hand_wrench": 12, "hand_poses": 14, "hand_velocities": 12}
+                     "hand_wrench": 12, "hand_poses": 14, "hand_velocities": 12,
+                     "inject_failure": 1}
     assert controller.GetOutputPort("actuation").size() == controller.nu == 32
     assert controller.GetOutputPort("status").size() == STATUS_SIZE
 
@@ -59,3 +60,26 @@ def test_failed_solve_keeps_previous_torques_and_counts_it(controller):
     np.testing.assert_array_equal(controller.GetOutputPort("actuation").Eval(context), torques)
     ok, failures, tick_time = controller.GetOutputPort("status").Eval(context)
     assert ok == 0.0 and failures == 1.0 and np.isfinite(tick_time)
+
+
+def test_an_injected_failure_skips_the_solve_and_keeps_the_torques(controller):
+    context = controller.CreateDefaultContext()
+    state = np.concatenate([controller.core.default_posture, np.zeros(controller.nv)])
+    fix_standing_inputs(controller, context, state)
+    controller.GetInputPort("inject_failure").FixValue(context, [0.0])
+    context.SetDiscreteState(controller.EvalUniquePeriodicDiscreteUpdate(context).get_vector()
+                             .CopyToVector())
+    torques = controller.GetOutputPort("actuation").Eval(context).copy()
+    controller.GetInputPort("plant_state").FixValue(context, state + 0.01)  # other torques
+    controller.GetInputPort("inject_failure").FixValue(context, [1.0])
+    for _ in range(3):
+        context.SetDiscreteState(controller.EvalUniquePeriodicDiscreteUpdate(context)
+                                 .get_vector().CopyToVector())
+    np.testing.assert_array_equal(controller.GetOutputPort("actuation").Eval(context), torques)
+    ok, failures, _ = controller.GetOutputPort("status").Eval(context)
+    assert ok == 0.0 and failures == 3.0
+    controller.GetInputPort("inject_failure").FixValue(context, [0.0])
+    context.SetDiscreteState(controller.EvalUniquePeriodicDiscreteUpdate(context).get_vector()
+                             .CopyToVector())
+    assert controller.GetOutputPort("status").Eval(context)[0] == 1.0
+    assert not np.array_equal(controller.GetOutputPort("actuation").Eval(context), torques)
