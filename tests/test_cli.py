@@ -83,3 +83,13 @@ def test_the_json_stays_the_last_line_when_stdout_is_a_pipe(tmp_path):
                           env={"PATH": "/usr/bin:/bin", "HOME": str(tmp_path)},
                           capture_output=True, text=True, check=True)
     assert json.loads(done.stdout.strip().splitlines()[-1])["max_step_m"] > 0
+
+
+@pytest.mark.parametrize("fault, message", [("drop@1", "the name must be one of"),
+                                            ("let-go", "give its onset")])
+def test_a_bad_fault_exits_2_naming_it_and_writes_nothing(fault, message, tmp_path):
+    html = tmp_path / "carry.html"
+    result = run_cli("carry", "--fault", "push-robot@1", "--fault", fault, "--html", str(html))
+    assert result.returncode == 2
+    assert fault in result.stderr and message in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1 and not html.exists()

@@ -14,6 +14,9 @@ wrenches -> ForceAdmittance -> the adapter's lead twist, about the human's grip,
 smoothed pull -> `HandLoadModel`. `lead` (LEADS) swaps what the adapter follows:
 prediction-only (the paper's robot: no lead twist, the pull still fed forward), reactive
 (HeldPosePath: the measured table, no prediction), oracle (ReplayFuturePath).
+`faults` (`handling.faults`) add a `FaultInjector` on the supervisor's clocks
+(`carry_faults`): what the human does, forces on the table and TALOS, a degraded pose
+measurement for everything of TALOS's, failed solves.
 """
 
 import dataclasses
