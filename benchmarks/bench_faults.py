@@ -8,7 +8,7 @@ carriages (`d2_p7_jaune_1` straight, `d1_p4_gris_1` turning; `--quick`: the firs
 TALOS at either end, and the same carries without a fault, on the sweep engine (all
 local cores by default). The rows go to `--out` as they arrive (default
 docs/results/faults.csv): an interrupted run resumes. Prints one line per fault (its
-runs, falls, tables dropped, the table's fastest approach to the floor and to TALOS, the
+runs, falls, runs whose logs hold no NaN, tables dropped, the table's fastest approach to the floor and to TALOS, the
 peak force in TALOS's hands, the set-down's distance from the goal, what TALOS did after
 the onset, the recovery) and the noisy, late pose against the clean runs.
 """
@@ -68,6 +68,7 @@ def fault_table(rows: list[dict]) -> str:
         lines.append([
             fault if fault == CLEAN else f"{fault}@{ONSETS[fault]:g}", len(ran),
             len(ran) - len(ok), sum(bool(r["fell"]) for r in ok),
+            f"{sum(bool(r['logs_finite']) for r in ok)}/{len(ok)}",
             sum(bool(r["table_dropped"]) for r in ok),
             _max(ok, "table_floor_speed_max_mps"), _max(ok, "table_toward_robot_speed_max_mps"),
             _max(ok, "peak_hand_force_n"),
@@ -77,7 +78,7 @@ def fault_table(rows: list[dict]) -> str:
             _median(r["recovery_s"] for r in ok) if fault != CLEAN else None,
             "; ".join(f"{n}x {text}" for text, n in reactions.most_common()) if fault != CLEAN
             else ""])
-    header = ["fault", "runs", "failed", "falls", "tables dropped",
+    header = ["fault", "runs", "failed", "falls", "logs without NaN", "tables dropped",
               "into the floor, max (m/s)", "into TALOS, max (m/s)", "peak hand force (N)",
               "QP / predictor failures", "set down from the goal, max (m)",
               "human work per metre, median (J/m)", "recovery, median (s)",

@@ -48,11 +48,6 @@ from drake_carry.robot.table import (
 from drake_carry.robot.talos import build_control_plant, load_model_config, talos_mass
 from drake_carry.scenarios.carry_faults import add_fault_injector, measured_pose
 from drake_carry.scenarios.carry_metrics import carry_metrics
-from drake_carry.scenarios.fault_metrics import (
-    fault_entries,
-    faults_summary,
-    hand_horizontal_force,
-)
 from drake_carry.scenarios.replayed_role import (
     ReplayedRole,
     add_path_lead,
@@ -427,15 +422,11 @@ def carry_report(scenario: CarryScenario, sim: Simulation, result: RunResult,
                  replayed: MeanTrajectory, place: Layout) -> dict:
     """The DESIGN's `carry` keys (`carry_metrics`), with the run's settings, where the
     table started and was to go, and what its faults did (`fault_metrics.fault_entries`)."""
-    r = result.signals
-    faults = (fault_entries(scenario.parsed_faults(), result.t, r["fault_active"],
-                            np.round(r["phase"][0]), hand_horizontal_force(r["hand_wrench"]))
-              if "fault_active" in r else [])
     return {"robot_side": scenario.robot_side, "lead": scenario.lead,
             "predict_from": scenario.predict_from, "partner": scenario.partner.pull_toward,
             "table_start": place.planar.tolist(), "table_goal": replayed.table[-1].tolist(),
-            "faults": faults, **faults_summary(faults),
-            **carry_metrics(sim, result, replayed, scenario.partner.max_force_n)}
+            **carry_metrics(sim, result, replayed, scenario.partner.max_force_n,
+                            scenario.parsed_faults())}
 
 
 def run_carry(scenario: CarryScenario, data: Dataset) -> tuple[dict, RunResult]:

@@ -5,14 +5,21 @@ DESIGN's `carry` keys)."""
 from __future__ import annotations
 
 import math
+from typing import Sequence
 
 import numpy as np
 
 from drake_carry.geometry import wrap_angle
+from drake_carry.handling.faults import Fault
 from drake_carry.handling.phases import Phase
 from drake_carry.robot.table import LEG_LENGTH_M, TABLE_TOP_THICKNESS_M, leg_centres
 from drake_carry.scenarios import walk_metrics
-from drake_carry.scenarios.fault_metrics import hand_horizontal_force, handling_safety
+from drake_carry.scenarios.fault_metrics import (
+    com_error,
+    fault_report,
+    hand_horizontal_force,
+    handling_safety,
+)
 from drake_carry.scenarios.runner import RunResult
 from drake_carry.scenarios.wiring import LOG_PERIOD, Simulation
 from drake_carry.study.data import MeanTrajectory
@@ -76,9 +83,12 @@ def travelled(table_xy: np.ndarray, carrying: np.ndarray, period_s: float) -> fl
 
 
 def carry_metrics(sim: Simulation, result: RunResult, replayed: MeanTrajectory,
-                  force_limit_n: float) -> dict:
-    """The task, table, effort and walking metrics of a carry run (see the module)."""
+                  force_limit_n: float, faults: Sequence[Fault] = ()) -> dict:
+    """The task, table, effort and walking metrics of a carry run (see the module), and
+    what its `faults` did (`fault_metrics`; their `active` flags logged as
+    `fault_active`)."""
     r, t = result.signals, result.t
+    kin = walk_metrics.kinematics(result.state)
     phase = np.round(r["phase"][0]).astype(int)
     carrying = phase == Phase.CARRY
     reached = set(phase.tolist())
@@ -106,7 +116,7 @@ def carry_metrics(sim: Simulation, result: RunResult, replayed: MeanTrajectory,
     travel = travelled(table[:2], carrying, LOG_PERIOD)
     return {
         "trajectory": replayed.name,
-        **walk_metrics.walking_metrics(sim, result, walk_metrics.kinematics(result.state)),
+        **walk_metrics.walking_metrics(sim, result, kin),
         "phases": phases(r["phase"][0], t),
         "lifted": bool(carry.any() and lowest[carry].min() > 0.0),
         "released": released,
@@ -143,6 +153,10 @@ def carry_metrics(sim: Simulation, result: RunResult, replayed: MeanTrajectory,
                                else 0),
         **handling_safety(result.state, r["table_state"], robot_holds, r["hand_wrench"],
                           phase >= Phase.CARRY),
+        "logs_finite": bool(np.isfinite(result.state).all()
+                            and all(np.isfinite(log).all() for log in r.values())),
+        **fault_report(faults, t, r.get("fault_active"), phase,
+                       com_error(kin.com, r["com_reference"])),
     }
 
 

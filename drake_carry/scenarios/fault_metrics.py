@@ -1,8 +1,11 @@
 """What the faults of a carry did, and how safely the table was handled, from the run's
-logs: each fault's onset and the phases TALOS went through after it, its recovery, the
-table's fastest approach to the floor and to TALOS, the peak force in TALOS's hands."""
+logs: each fault's onset and the phases TALOS went through after it, its recovery (of
+TALOS's balance: its CoM tracking), the table's fastest approach to the floor and to
+TALOS, the peak force in TALOS's hands."""
 
 from __future__ import annotations
+
+from typing import Sequence
 
 import numpy as np
 
@@ -13,7 +16,7 @@ from drake_carry.scenarios.wiring import LOG_PERIOD
 
 NEAR_FLOOR_M = 0.05   # a leg's foot this close to the floor is landing on it
 DROP_SPEED_MPS = 1.0  # the table faster than this into the floor or TALOS: dropped
-RECOVERED_FOR_S = 0.5  # the hands' force back in its pre-fault range this long: recovered
+RECOVERED_FOR_S = 0.5  # the CoM error back in its pre-fault range this long: recovered
 BASE_XY = slice(4, 6)  # the pelvis x, y in TALOS's q
 
 
@@ -55,19 +58,26 @@ def toward_robot_speed_max(robot_holds: np.ndarray, base_xy: np.ndarray,
     return float(max(0.0, closing[after].max())) if after.any() else 0.0
 
 
-def recovery_s(force: np.ndarray, t: np.ndarray, carrying: np.ndarray, onset: int,
+def recovery_s(error: np.ndarray, t: np.ndarray, carrying: np.ndarray, onset: int,
                end: int) -> float | None:
-    """Seconds from the sample `onset` until `force` (n) is back under its 95th
-    percentile over the carry before the onset, from the fault's `end` on, for
-    RECOVERED_FOR_S; None if it never is (or there was no carry before)."""
+    """Seconds from the sample `onset` until `error` (n, e.g. the CoM's tracking error)
+    is back under its 95th percentile over the carry before the onset, from the sample
+    `end` on (where the fault stops acting), for RECOVERED_FOR_S; None if it never is (or
+    there was no carry before)."""
     before = carrying[:onset]
     if not before.any():
         return None
-    calm = force <= np.percentile(force[:onset][before], 95)
+    calm = error <= np.percentile(error[:onset][before], 95)
     run = round(RECOVERED_FOR_S / LOG_PERIOD)
     counts = np.convolve(calm[end:].astype(int), np.ones(run, int), mode="valid")
     start = np.flatnonzero(counts == run)
     return float(t[end + start[0]] - t[onset]) if len(start) else None
+
+
+def com_error(com: np.ndarray, com_reference: np.ndarray) -> np.ndarray:
+    """(n) the horizontal distance (m) of TALOS's CoM (n, 3) from its reference (9, n:
+    position first)."""
+    return np.linalg.norm(com[:, :2] - com_reference[:2].T, axis=1)
 
 
 def hand_horizontal_force(hand_wrench: np.ndarray) -> np.ndarray:
@@ -77,9 +87,11 @@ def hand_horizontal_force(hand_wrench: np.ndarray) -> np.ndarray:
 
 
 def fault_entries(faults: list[Fault], t: np.ndarray, active: np.ndarray, phase: np.ndarray,
-                  hand_force: np.ndarray) -> list[dict]:
+                  com_errors: np.ndarray) -> list[dict]:
     """One entry per fault: its onset (simulated s, None if the run ended first), how long
-    it acted, the phases from its onset on and its recovery (`recovery_s`)."""
+    it acted, the phases from its onset on and its recovery (`recovery_s` of the CoM's
+    tracking error `com_errors`, from the fault's end; from its onset if it acts to the
+    end of the run)."""
     entries = []
     carrying = phase == Phase.CARRY
     for fault, flags in zip(faults, active):
@@ -91,9 +103,10 @@ def fault_entries(faults: list[Fault], t: np.ndarray, active: np.ndarray, phase:
             after = phase[on[0]:]
             labels = [Phase(int(p)).label for k, p in enumerate(after)
                       if k == 0 or p != after[k - 1]]
+            end = on[-1] if on[-1] < len(t) - 1 else on[0]
             entry.update(onset_time_s=float(t[on[0]]), active_s=len(on) * LOG_PERIOD,
                          phases_after=labels,
-                         recovery_s=recovery_s(hand_force, t, carrying, on[0], on[-1]))
+                         recovery_s=recovery_s(com_errors, t, carrying, on[0], end))
         entries.append(entry)
     return entries
 
@@ -107,6 +120,14 @@ def faults_summary(entries: list[dict]) -> dict:
     return {"recovery_s": (max(recoveries) if recoveries and None not in recoveries
                            else None),
             "fault_reaction": " > ".join(happened[0]["phases_after"]) if happened else ""}
+
+
+def fault_report(faults: Sequence[Fault], t: np.ndarray, active: np.ndarray | None,
+                 phase: np.ndarray, com_errors: np.ndarray) -> dict:
+    """The carry JSON's `faults` (`fault_entries`, [] without faults), `recovery_s` and
+    `fault_reaction` (`faults_summary`)."""
+    entries = fault_entries(list(faults), t, active, phase, com_errors) if faults else []
+    return {"faults": entries, **faults_summary(entries)}
 
 
 def handling_safety(result_state: np.ndarray, table_state: np.ndarray,

@@ -21,7 +21,7 @@ def _faulty_carry(study_data, faults: list[str], settle_s: float = 3.0):
     report = carry_report(scenario, sim, result, replayed, place)
     for name, log in result.signals.items():
         assert np.all(np.isfinite(log)), f"NaN or inf in the {name} log"
-    assert np.all(np.isfinite(result.state))
+    assert np.all(np.isfinite(result.state)) and report["logs_finite"]
     assert not report["fell"], report["phases"]
     assert [f["fault"] for f in report["faults"]] == faults
     for entry in report["faults"]:

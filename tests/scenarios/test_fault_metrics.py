@@ -8,6 +8,7 @@ from drake_carry.handling.phases import Phase
 from drake_carry.robot.table import LEG_LENGTH_M, TABLE_TOP_THICKNESS_M
 from drake_carry.scenarios.fault_metrics import (
     fault_entries,
+    fault_report,
     faults_summary,
     floor_speed_max,
     leg_feet,
@@ -98,3 +99,15 @@ def test_the_summary_is_the_longest_recovery_and_what_followed_the_first_onset()
     entries[0]["recovery_s"] = None  # one never recovered
     assert faults_summary(entries)["recovery_s"] is None
     assert faults_summary([]) == {"recovery_s": None, "fault_reaction": ""}
+
+
+def test_a_fault_acting_to_the_end_recovers_from_its_onset():
+    t = np.arange(0, 4, LOG_PERIOD)
+    error = np.full(len(t), 0.01)
+    error[(t >= 2) & (t < 2.5)] = 0.05  # the CoM off its reference for 0.5 s
+    phase = np.full(len(t), float(Phase.CARRY))
+    [entry] = fault_entries([parse_fault("stop@1")], t, (t >= 2).astype(float)[None], phase,
+                            error)
+    assert entry["recovery_s"] == pytest.approx(0.5, abs=0.01)
+    assert fault_report([], t, None, phase, error) == {
+        "faults": [], "recovery_s": None, "fault_reaction": ""}
