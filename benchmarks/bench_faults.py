@@ -8,9 +8,10 @@ carriages (`d2_p7_jaune_1` straight, `d1_p4_gris_1` turning; `--quick`: the firs
 TALOS at either end, and the same carries without a fault, on the sweep engine (all
 local cores by default). The rows go to `--out` as they arrive (default
 docs/results/faults.csv): an interrupted run resumes. Prints one line per fault (its
-runs, falls, runs whose logs hold no NaN, tables dropped, the table's fastest approach to the floor and to TALOS, the
-peak force in TALOS's hands, the set-down's distance from the goal, what TALOS did after
-the onset, the recovery) and the noisy, late pose against the clean runs.
+runs, falls, runs whose logs hold no NaN, tables dropped, the table's fastest approach
+to the floor and to TALOS, the peak force in TALOS's hands, the set-down's distance from
+the goal, what TALOS did after the onset, the recovery) and the noisy, late pose
+against the clean runs.
 """
 
 from __future__ import annotations

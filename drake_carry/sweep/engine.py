@@ -25,6 +25,7 @@ import multiprocessing
 import os
 import signal
 import threading
+import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Callable, Sequence
@@ -34,6 +35,7 @@ from drake_carry.errors import BadInput
 SCHEDULER_VARIABLE = "DRAKE_CARRY_SCHEDULER"
 MAX_RESTARTS = 3  # pool replacements per `map` before giving up
 CONNECT_TIMEOUT_S = 10.0
+ORPHAN_POLL_S = 1.0  # how often a pool worker checks that its parent is still there
 BLAS_THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
 
 Callback = Callable[[int, Any], None] | None
@@ -75,9 +77,18 @@ class SerialEngine(Engine):
         return results
 
 
-def _ignore_interrupts() -> None:
-    """Pool workers leave Ctrl-C to the parent, which stops the run cleanly."""
+def _start_worker(parent: int) -> None:
+    """A pool worker leaves Ctrl-C to the parent, which stops the run cleanly, and exits
+    once the parent process `parent` is gone (killed, e.g. by SIGTERM, it could not shut
+    its pool down): no worker goes on computing for nobody."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    threading.Thread(target=_exit_when_orphaned, args=(parent,), daemon=True).start()
+
+
+def _exit_when_orphaned(parent: int) -> None:
+    while os.getppid() == parent:
+        time.sleep(ORPHAN_POLL_S)
+    os._exit(1)
 
 
 class PoolEngine(Engine):
@@ -98,7 +109,7 @@ class PoolEngine(Engine):
                     os.environ.setdefault(variable, "1")
                 self._pool = ProcessPoolExecutor(
                     self.workers, mp_context=multiprocessing.get_context("spawn"),
-                    initializer=_ignore_interrupts)
+                    initializer=_start_worker, initargs=(os.getpid(),))
             return self._pool
 
     def _replace(self, broken: ProcessPoolExecutor) -> None:

@@ -2,8 +2,11 @@
 
 import os
 import signal
+import subprocess
+import sys
 import threading
 import time
+from pathlib import Path
 
 import pytest
 
@@ -84,3 +87,29 @@ def test_a_dask_worker_killed_mid_sweep_loses_no_run(tmp_path):
                            lambda index, result: started.set())
         killer.join()
     assert results == [x * x for x in range(8)]
+
+
+def test_pool_workers_exit_when_their_parent_is_killed(tmp_path):
+    """A sweep killed by SIGTERM (no clean shutdown) leaves no worker computing."""
+    script = ("import sys; from drake_carry.sweep.engine import PoolEngine; "
+              "from tests.sweep import workload; "
+              f"PoolEngine(2).map(workload.pid_then_sleep, [({str(tmp_path)!r}, 60.0)] * 2)")
+    parent = subprocess.Popen([sys.executable, "-c", script], cwd=Path(__file__).parents[2])
+    deadline = time.monotonic() + 60.0
+    while len(list(tmp_path.glob("pid_*"))) < 2 and time.monotonic() < deadline:
+        time.sleep(0.2)
+    workers = [int(p.name.removeprefix("pid_")) for p in tmp_path.glob("pid_*")]
+    assert len(workers) == 2
+    parent.send_signal(signal.SIGTERM)
+    parent.wait(timeout=10)
+
+    def alive(pid: int) -> bool:  # a zombie (exited, not yet reaped) is not
+        try:
+            return Path(f"/proc/{pid}/stat").read_text().split(")")[-1].split()[0] != "Z"
+        except FileNotFoundError:
+            return False
+
+    deadline = time.monotonic() + 10.0
+    while any(alive(pid) for pid in workers) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert not any(alive(pid) for pid in workers)

@@ -37,3 +37,10 @@ def counted(spec: RunSpec) -> dict:
     if x < 0:
         raise ValueError(f"negative x {x}\nsecond line")
     return {"square": x * x, "nested": {"half": x / 2}, "fell": x > 2}
+
+
+def pid_then_sleep(task: tuple[str, float]) -> None:
+    """Leaves this worker's pid as a file in the folder `task[0]`, then sleeps `task[1]` s."""
+    folder, seconds = task
+    (Path(folder) / f"pid_{os.getpid()}").touch()
+    time.sleep(seconds)
