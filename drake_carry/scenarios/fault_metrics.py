@@ -113,13 +113,14 @@ def fault_entries(faults: list[Fault], t: np.ndarray, active: np.ndarray, phase:
 
 def faults_summary(entries: list[dict]) -> dict:
     """`recovery_s`, the longest of the faults' recoveries (None if one never recovered,
-    or without faults), and `fault_reaction`, the phases from the first onset on."""
+    or without faults), and `fault_reaction`, the phases from the first onset on (None
+    if no fault happened)."""
     happened = sorted((e for e in entries if e["onset_time_s"] is not None),
                       key=lambda e: e["onset_time_s"])
     recoveries = [e["recovery_s"] for e in happened]
     return {"recovery_s": (max(recoveries) if recoveries and None not in recoveries
                            else None),
-            "fault_reaction": " > ".join(happened[0]["phases_after"]) if happened else ""}
+            "fault_reaction": " > ".join(happened[0]["phases_after"]) if happened else None}
 
 
 def fault_report(faults: Sequence[Fault], t: np.ndarray, active: np.ndarray | None,

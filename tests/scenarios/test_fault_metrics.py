@@ -98,7 +98,7 @@ def test_the_summary_is_the_longest_recovery_and_what_followed_the_first_onset()
     assert faults_summary(entries) == {"recovery_s": 2.0, "fault_reaction": "carry > settle"}
     entries[0]["recovery_s"] = None  # one never recovered
     assert faults_summary(entries)["recovery_s"] is None
-    assert faults_summary([]) == {"recovery_s": None, "fault_reaction": ""}
+    assert faults_summary([]) == {"recovery_s": None, "fault_reaction": None}
 
 
 def test_a_fault_acting_to_the_end_recovers_from_its_onset():
@@ -110,4 +110,4 @@ def test_a_fault_acting_to_the_end_recovers_from_its_onset():
                             error)
     assert entry["recovery_s"] == pytest.approx(0.5, abs=0.01)
     assert fault_report([], t, None, phase, error) == {
-        "faults": [], "recovery_s": None, "fault_reaction": ""}
+        "faults": [], "recovery_s": None, "fault_reaction": None}
