@@ -38,6 +38,11 @@ def leg_centres() -> np.ndarray:
     return np.array([[sx * LEG_X_M, sy * LEG_Y_M] for sx in (-1, 1) for sy in (-1, 1)])
 
 
+def leg_feet() -> np.ndarray:
+    """(4, 3) the legs' feet (their bottom centres) in the table frame, `leg_centres` order."""
+    return np.column_stack([leg_centres(), np.full(4, -TABLE_TOP_THICKNESS_M - LEG_LENGTH_M)])
+
+
 def grasp_spots(end: int) -> np.ndarray:
     """(2, 3) the two grasp points (table frame) at the table's `end` (+1: the +x legs,
     -1: the -x legs), left then right as seen by a carrier standing at that end facing

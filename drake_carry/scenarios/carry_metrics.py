@@ -12,7 +12,7 @@ import numpy as np
 from drake_carry.geometry import wrap_angle
 from drake_carry.handling.faults import Fault
 from drake_carry.handling.phases import Phase
-from drake_carry.robot.table import LEG_LENGTH_M, TABLE_TOP_THICKNESS_M, leg_centres
+from drake_carry.robot.table import leg_feet
 from drake_carry.scenarios import walk_metrics
 from drake_carry.scenarios.fault_metrics import (
     com_error,
@@ -52,8 +52,7 @@ def table_geometry(table_state: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """From the table's logged state (13, n): the tilt (n: rad, its z axis from the
     vertical) and the lowest leg bottom's height (n: m)."""
     up = table_up(table_state)
-    bottoms = np.column_stack([leg_centres(),
-                               np.full(4, -TABLE_TOP_THICKNESS_M - LEG_LENGTH_M)])
+    bottoms = leg_feet()
     tilt = np.arccos(np.clip(up[2], -1.0, 1.0))
     lowest = table_state[6] + np.min(bottoms @ up, axis=0)
     return tilt, lowest

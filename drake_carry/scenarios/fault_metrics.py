@@ -11,7 +11,7 @@ import numpy as np
 
 from drake_carry.handling.faults import Fault
 from drake_carry.handling.phases import Phase
-from drake_carry.robot.table import LEG_LENGTH_M, TABLE_TOP_THICKNESS_M, leg_centres
+from drake_carry.robot.table import leg_feet as table_leg_feet
 from drake_carry.scenarios.wiring import LOG_PERIOD
 
 NEAR_FLOOR_M = 0.05   # a leg's foot this close to the floor is landing on it
@@ -34,8 +34,7 @@ def leg_feet(table_state: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """From the table's logged state (13, n: quaternion, position, angular then
     translational velocity, world): each leg foot's height (4, n: m) and vertical
     velocity (4, n: m/s), v + w x (R p) at the feet p (table frame)."""
-    feet = np.column_stack([leg_centres(), np.full(4, -TABLE_TOP_THICKNESS_M - LEG_LENGTH_M)])
-    offsets = np.einsum("nij,kj->kni", rotations(table_state[:4]), feet)  # (4, n, 3)
+    offsets = np.einsum("nij,kj->kni", rotations(table_state[:4]), table_leg_feet())  # (4, n, 3)
     heights = table_state[6] + offsets[..., 2]
     w, v = table_state[7:10].T, table_state[10:13].T  # (n, 3)
     vertical = v[:, 2] + np.cross(w, offsets)[..., 2]
