@@ -13,6 +13,7 @@ from pydrake.systems.primitives import VectorLogSink
 
 from drake_carry.geometry import yaw_of
 from drake_carry.robot.talos import add_talos_world, build_control_plant, load_model_config
+from drake_carry.scenarios.settings import check_numbers
 from drake_carry.systems.foot_force_sensor import FootForceSensor
 from drake_carry.systems.snapshot_recorder import SnapshotRecorder
 from drake_carry.systems.whole_body_controller import WholeBodyController
@@ -57,8 +58,10 @@ def initial_feet_and_com():
 
 
 def robot_walking_config(name_or_path: str) -> WalkingConfig:
-    """A walking config with TALOS's half-sitting CoM height and foot separation."""
+    """A walking config with TALOS's half-sitting CoM height and foot separation; a NaN
+    or an infinity in it is `BadInput` naming its key."""
     config = load_walking_config(name_or_path)
+    check_numbers(config, f"walking config {name_or_path}: ")
     feet_xy, _, com = initial_feet_and_com()
     config.com_height_m = float(com[2])
     config.foot_separation_m = float(feet_xy[0, 1] - feet_xy[1, 1])

@@ -34,7 +34,7 @@ class GraspSprings(LeafSystem):
     def __init__(self, table: BodyIndex, hands: list[HandAttachment],
                  compliance: GraspCompliance = GraspCompliance()) -> None:
         super().__init__()
-        self._table, self._hands, self._compliance = table, hands, compliance
+        self._table, self._hands, self._compliance = table, hands, compliance.validate()
         n = len(hands)
         # Per hand: the hand frame's origin and orientation on its body, its hold's on the table.
         self._p_BH = [hand.X_BH.translation() for hand in hands]

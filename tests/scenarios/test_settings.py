@@ -90,3 +90,13 @@ def test_the_walk_yaml_sets_the_walk_of_the_command_and_of_the_report(monkeypatc
     section = section_walk(ReportContext(study_data, tmp_path, quick=False))
     assert section.numbers["distance_m"] == pytest.approx(0.6, abs=0.03)
     assert "--distance 0.6" in section.markdown
+
+
+@pytest.mark.parametrize("line", ["w_zmp: .nan", "reach_forward_m: .inf"])
+def test_a_walking_config_file_with_a_bad_number_exits_2_naming_its_key(tmp_path, capsys,
+                                                                        line):
+    config = tmp_path / "walking.yaml"
+    config.write_text(f"period_s: 0.1\n{line}\n")
+    assert main(["walk", "--config", str(config), "--json"]) == 2
+    assert f"walking config {config}: {line.split(':')[0]} must be a finite number" in (
+        capsys.readouterr().err)

@@ -89,3 +89,10 @@ def test_the_grip_scales_the_wrench_and_the_table_feels_the_opposite():
     poses = springs.GetInputPort("body_poses").Eval(closed)
     same_point = [poses[f.body_index] @ f.p_BoBq_B for f in (on_hand, on_table)]
     np.testing.assert_allclose(*same_point, atol=1e-12)
+
+
+def test_a_negative_gain_is_refused_naming_it():
+    plant, table, hand, _, _ = _grasp()
+    with pytest.raises(ValueError, match="grasp.force_damping_n_s_per_m"):
+        GraspSprings(table.index(), [HandAttachment(hand.index(), X_BH, X_TH)],
+                     GraspCompliance(force_damping_n_s_per_m=-1.0))
