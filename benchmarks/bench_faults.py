@@ -20,6 +20,7 @@ import json
 import statistics
 from collections import Counter
 
+from bench_sensing import AGAINST_CLEAN_HEADER, against_clean
 from cli_runs import print_row, sweep_parser
 
 from drake_carry.commands.runs import run_spec
@@ -34,7 +35,6 @@ CLEAN = "none"
 # Mid-carriage for the events; the whole carry for a wrong load model or a bad sensor.
 ONSETS = {name: 0.0 if name in ("heavier", "lighter", "noisy-pose") else 3.0
           for name in FAULT_NAMES}
-SAME_WITHIN = 0.20  # the noisy pose's goal error and human effort, against the clean run
 
 
 def fault_specs(trajectories) -> list[RunSpec]:
@@ -90,26 +90,11 @@ def fault_table(rows: list[dict]) -> str:
 
 def noisy_against_clean(rows: list[dict]) -> str:
     """Per carry: the noisy, late pose's goal error and human work per metre against the
-    clean run's, and whether both are within SAME_WITHIN."""
-    def key(r: dict) -> tuple:
-        return r["trajectory"], r["robot_side"]
-
-    clean = {key(r): r for r in rows if fault_of(r) == CLEAN and not r.get(ERROR)}
-    lines = []
-    for r in rows:
-        if fault_of(r) != "noisy-pose" or r.get(ERROR) or key(r) not in clean:
-            continue
-        base = clean[key(r)]
-        ratios = [r[k] / base[k] - 1.0 if base[k] else None
-                  for k in ("table_goal_error_m", "human_work_per_m_j")]
-        lines.append([*key(r), base["table_goal_error_m"], r["table_goal_error_m"],
-                      base["human_work_per_m_j"], r["human_work_per_m_j"],
-                      *(f"{v:+.0%}" if v is not None else "n/a" for v in ratios),
-                      all(v is not None and abs(v) <= SAME_WITHIN for v in ratios)])
-    header = ["trajectory", "TALOS's end", "goal error clean (m)", "goal error noisy (m)",
-              "work clean (J/m)", "work noisy (J/m)", "goal error change",
-              "work change", f"both within {SAME_WITHIN:.0%}"]
-    return markdown_table(header, lines)
+    clean run's (`bench_sensing.against_clean`)."""
+    clean = {(r["trajectory"], r["robot_side"]): r for r in rows
+             if fault_of(r) == CLEAN and not r.get(ERROR)}
+    noisy = [r for r in rows if fault_of(r) == "noisy-pose"]
+    return markdown_table(AGAINST_CLEAN_HEADER, against_clean(clean, noisy, "noisy, filtered"))
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -102,3 +102,14 @@ fault_sizes:
   pose_rate_hz: 100.0
   predictor_failure_s: 1.0
   qp_failure_s: 0.02        # 20 controller ticks
+# How TALOS reads a motion-capture stream of the table's pose (the noisy-pose fault's):
+# a constant-velocity Kalman filter told the stream's data sheet, run forward by its
+# latency (handling/pose_filter.py); enabled: false, the stream as it comes.
+pose_filter:
+  enabled: true
+  rate_hz: 100.0
+  delay_s: 0.03
+  noise_m: 0.005            # standard deviation
+  noise_rad: 0.01
+  accel_mps2: 2.0           # the table's white acceleration, standard deviation
+  angular_accel_rad_s2: 4.0

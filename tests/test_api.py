@@ -51,7 +51,7 @@ def test_every_listed_name_is_in_the_api():
 def test_the_leafsystem_table_lists_every_port(study_data):
     systems = built_systems(study_data)
     documented = documented_ports()
-    assert len(documented) == 23
+    assert len(documented) == 24
     for name, (inputs, outputs) in documented.items():
         assert name in systems, f"{name} is documented but no Diagram here builds it"
         assert ports(systems[name]) == (inputs, outputs), name

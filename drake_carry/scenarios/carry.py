@@ -32,6 +32,7 @@ from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from drake_carry.errors import BadInput
 from drake_carry.handling.faults import Fault, FaultSizes, parse_fault
 from drake_carry.handling.phases import HandlingSchedule
+from drake_carry.handling.pose_filter import PoseFilterSettings
 from drake_carry.partner.admittance import AdmittanceGains
 from drake_carry.partner.human import PartnerGains
 from drake_carry.robot.table import (
@@ -118,6 +119,7 @@ class CarryScenario(ReplayedRole):
     replay_max_speed_mps: float = 0.0  # > 0: the carriage slowed to this peak table speed
     faults: list[str] = dataclasses.field(default_factory=list)  # NAME@T (handling.faults)
     fault_sizes: FaultSizes = dataclasses.field(default_factory=FaultSizes)
+    pose_filter: PoseFilterSettings = dataclasses.field(default_factory=PoseFilterSettings)
 
     def parsed_faults(self) -> list[Fault]:
         """`faults` as `Fault`s, in order; `BadInput` naming the bad entry."""
@@ -322,7 +324,8 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
             builder.Connect(load.GetOutputPort("zmp_shift"), generator.GetInputPort("zmp_shift"))
         sensor = builder.AddSystem(TablePoseSensor(plant, "table"))
         builder.Connect(poses, sensor.get_input_port(0))
-        measured = measured_pose(builder, sensor.get_output_port(0), injector)  # TALOS's
+        measured = measured_pose(builder, sensor.get_output_port(0), injector,
+                                 scenario.pose_filter)  # TALOS's
         builder.Connect(measured, supervisor.GetInputPort("table_pose"))
         builder.Connect(measured, references.GetInputPort("table_pose"))
         table_pose = (measured if scenario.predict_from == "simulated"

@@ -5,6 +5,7 @@ import pytest
 
 from drake_carry.errors import BadInput
 from drake_carry.handling.phases import HandlingSchedule
+from drake_carry.handling.pose_filter import PoseFilterSettings
 from drake_carry.partner.admittance import AdmittanceGains
 from drake_carry.partner.human import PartnerGains
 from drake_carry.robot.table import GRASP_HEIGHT_ON_FLOOR_M, TABLE_HEIGHT_M, grasp_spots
@@ -94,6 +95,17 @@ def test_walking_with_the_load_feeds_the_generator_the_zmp_shift_of_the_hands_lo
     unloaded, _, _ = build_carry_diagram(CarryScenario(trajectory="still"), StillCarriage())
     assert not unloaded.generator.GetInputPort("zmp_shift").HasValue(
         unloaded.generator.GetMyContextFromRoot(unloaded.diagram.CreateDefaultContext()))
+
+
+def test_talos_reads_a_noisy_pose_stream_through_its_filter_unless_it_is_disabled():
+    def system_names(**changes) -> set[str]:
+        scenario = CarryScenario(trajectory="still", faults=["noisy-pose@0"], **changes)
+        sim, _, _ = build_carry_diagram(scenario, StillCarriage())
+        return {type(s).__name__ for s in sim.diagram.GetSystems()}
+
+    assert {"DegradedPoseSensor", "TablePoseFilter"} <= system_names()
+    unfiltered = system_names(pose_filter=PoseFilterSettings(enabled=False))
+    assert "DegradedPoseSensor" in unfiltered and "TablePoseFilter" not in unfiltered
 
 
 @pytest.mark.slow
