@@ -1,11 +1,14 @@
 """Benchmark: the fault matrix, every fault a carry survives (or not).
 
-    .venv/bin/python benchmarks/bench_faults.py [--quick] [--out FILE] [--workers N]
-                                                [--scheduler ADDR]
+    .venv/bin/python benchmarks/bench_faults.py [--quick | --all | --trajectory NAME ...]
+                                                [--fault NAME ...] [--out FILE]
+                                                [--workers N] [--scheduler ADDR]
 
 Each fault of `handling.faults` at its onset (`ONSETS`, s after the carry starts) x two
-carriages (`d2_p7_jaune_1` straight, `d1_p4_gris_1` turning; `--quick`: the first) x
-TALOS at either end, and the same carries without a fault, on the sweep engine (all
+carriages (`d2_p7_jaune_1` straight, `d1_p4_gris_1` turning; `--quick`: the first;
+`--all`: every mean trajectory; `--trajectory`: those named) x TALOS at either end
+(`--fault`: only the faults named), and the same carries without a fault, on the sweep
+engine (all
 local cores by default). The rows go to `--out` as they arrive (default
 docs/results/faults.csv): an interrupted run resumes. Prints one line per fault (its
 runs, falls, runs whose logs hold no NaN, tables dropped, the table's fastest approach
@@ -21,7 +24,7 @@ import statistics
 from collections import Counter
 
 from bench_sensing import AGAINST_CLEAN_HEADER, against_clean
-from cli_runs import print_row, sweep_parser
+from cli_runs import print_row, sweep_parser, trajectory_names
 
 from drake_carry.commands.runs import run_spec
 from drake_carry.handling.faults import FAULT_NAMES
@@ -37,11 +40,11 @@ ONSETS = {name: 0.0 if name in ("heavier", "lighter", "noisy-pose") else 3.0
           for name in FAULT_NAMES}
 
 
-def fault_specs(trajectories) -> list[RunSpec]:
-    """A clean carry and one per fault, per trajectory and TALOS's end."""
+def fault_specs(trajectories, faults=FAULT_NAMES) -> list[RunSpec]:
+    """A clean carry and one per fault of `faults`, per trajectory and TALOS's end."""
     return [RunSpec("carry", {"trajectory": name, "robot_side": side,
                               "faults": [] if fault == CLEAN else [f"{fault}@{ONSETS[fault]:g}"]})
-            for fault in (CLEAN, *FAULT_NAMES) for name in trajectories for side in (1, 2)]
+            for fault in (CLEAN, *faults) for name in trajectories for side in (1, 2)]
 
 
 def fault_of(row: dict) -> str:
@@ -64,6 +67,8 @@ def fault_table(rows: list[dict]) -> str:
     lines = []
     for fault in (CLEAN, *FAULT_NAMES):
         ran = [r for r in rows if fault_of(r) == fault]
+        if not ran:
+            continue
         ok = [r for r in ran if not r.get(ERROR)]
         reactions = Counter(r["fault_reaction"] or "never happened" for r in ok)
         lines.append([
@@ -100,10 +105,16 @@ def noisy_against_clean(rows: list[dict]) -> str:
 def main(argv: list[str] | None = None) -> None:
     parser = sweep_parser(__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help=f"{TRAJECTORIES[0]} only")
+    parser.add_argument("--trajectory", action="append", metavar="NAME",
+                        help="this carriage instead of the two (repeatable)")
+    parser.add_argument("--fault", action="append", choices=FAULT_NAMES, metavar="NAME",
+                        help="only this fault, and the clean carries (repeatable)")
     parser.add_argument("--out", default="docs/results/faults.csv",
                         help="the rows' CSV (resumed if it exists)")
     args = parser.parse_args(argv)
-    specs = fault_specs(TRAJECTORIES[:1] if args.quick else TRAJECTORIES)
+    trajectories = (trajectory_names(args) if args.all else args.trajectory
+                    or (TRAJECTORIES[:1] if args.quick else TRAJECTORIES))
+    specs = fault_specs(trajectories, args.fault or FAULT_NAMES)
     with engine_for(args.workers, args.scheduler) as engine:
         rows = run_sweep(run_spec, specs, engine, args.out, progress=True,
                          description="faults").rows
