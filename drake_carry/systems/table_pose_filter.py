@@ -43,12 +43,13 @@ class TablePoseFilter(LeafSystem):
         if self._streaming.Eval(context)[0] > 0.5:
             new = self.filter.update(previous, sample)
         else:
-            # the pose `sample` was `since` ago, so that `estimate` is `sample` now
-            since = self.filter.settings.delay_s + 0.5 * self.period_s
+            # `sample` is the pose now; the state holds the pose `back` earlier (when a
+            # stream's sample arriving now would have measured), so `estimate` is `sample`
+            back = self.filter.settings.delay_s + 0.5 * self.period_s
             rate = sample - self.filter.estimate(previous, 0.5 * self.period_s)
             rate[2] = wrap_angle(rate[2])
             rate = rate / self.period_s
-            new = np.concatenate([sample - since * rate, rate])
+            new = np.concatenate([sample - back * rate, rate])
         state.get_mutable_vector(self._state).SetFromVector(new)
         state.get_mutable_vector(self._arrival).SetFromVector(
             [context.get_time() - 0.5 * self.period_s])
