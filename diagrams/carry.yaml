@@ -34,8 +34,10 @@ hold_forward_m: 0.26
 max_walk_speed_mps: 0.55
 # The walking pattern generator plans the ZMP that the load on TALOS's hands moves (the
 # table's weight ahead of the CoM, the human's pull at hand height: up to 7 cm; see
-# walking/load.py), so that TALOS leans against it; false: it plans as if unloaded.
-walk_with_load: false
+# walking/load.py), so that TALOS leans against it; false: it plans as if unloaded (and
+# a sideways shove on the table at subject 1's end of d1_p6_gris_2 and d3_p7_gris_2
+# pushed the ZMP out of TALOS's stance foot: it fell).
+walk_with_load: true
 # A turn the human leads and TALOS has not made yet is kept, up to this far ahead of the
 # table's measured heading (rad; 0: each update restarts from the measured heading, and
 # TALOS at subject 1's end hardly turned d1_p4_gris_1 while led at the full turn rate).

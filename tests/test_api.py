@@ -25,7 +25,7 @@ def documented_ports() -> dict[str, tuple[set[str], set[str]]]:
 
 def built_systems(study_data) -> dict:
     """One instance of every LeafSystem, from the Diagrams that use them."""
-    carries = [build_carry_diagram(CarryScenario(lead=lead, walk_with_load=lead == "oracle",
+    carries = [build_carry_diagram(CarryScenario(lead=lead, walk_with_load=lead != "reactive",
                                                  faults=["noisy-pose@1"] if lead == "reactive"
                                                  else []),
                                    study_data)[0] for lead in ("predictor", "reactive", "oracle")]

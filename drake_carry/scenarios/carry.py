@@ -114,7 +114,7 @@ class CarryScenario(ReplayedRole):
     hold_forward_m: float = 0.26  # TALOS's hands ahead of its feet, holding the table
     hand_turn_max_rad: float = 0.0  # the hands turn with the table by this much at most
     max_walk_speed_mps: float = 0.55  # TALOS's reference at most this fast
-    walk_with_load: bool = False  # the walking plan leans against the load on the hands
+    walk_with_load: bool = True  # the walking plan leans against the load on the hands
     max_heading_ahead_rad: float = 0.3  # the led reference's heading kept this far ahead
     replay_max_speed_mps: float = 0.0  # > 0: the carriage slowed to this peak table speed
     faults: list[str] = dataclasses.field(default_factory=list)  # NAME@T (handling.faults)

@@ -85,14 +85,14 @@ class StillCarriage:
 
 
 def test_walking_with_the_load_feeds_the_generator_the_zmp_shift_of_the_hands_load():
-    sim, _, _ = build_carry_diagram(CarryScenario(trajectory="still", walk_with_load=True),
-                                    StillCarriage())
+    sim, _, _ = build_carry_diagram(CarryScenario(trajectory="still"), StillCarriage())
     context = sim.diagram.CreateDefaultContext()
     port = sim.generator.GetInputPort("zmp_shift")
     assert port.HasValue(sim.generator.GetMyContextFromRoot(context))
     # Before the grasp nothing is held: no shift.
     assert port.Eval(sim.generator.GetMyContextFromRoot(context)) == pytest.approx([0.0, 0.0])
-    unloaded, _, _ = build_carry_diagram(CarryScenario(trajectory="still"), StillCarriage())
+    unloaded, _, _ = build_carry_diagram(CarryScenario(trajectory="still", walk_with_load=False),
+                                         StillCarriage())
     assert not unloaded.generator.GetInputPort("zmp_shift").HasValue(
         unloaded.generator.GetMyContextFromRoot(unloaded.diagram.CreateDefaultContext()))
 
