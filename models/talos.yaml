@@ -34,16 +34,17 @@ controller:
     weight: 100.0
     kp: 400.0
     kd: 40.0
-  # The trunk's orientation as heavy as the hands' grip. At 1, a partner holding on with
+  # The pelvis's orientation as heavy as the hands' grip. At 1, a partner holding on with
   # one hand tilted TALOS's pelvis by 0.4-0.6 rad under the table's uneven load
   # (d1_p4_gris_1, subject 2's end, let-go-one-hand; with walk_with_load it fell); at 10,
-  # by 0.15 rad at most, and it stayed up.
+  # by 0.18 rad at most, and it stayed up. The torso stays at 1: at 10 it kept TALOS's
+  # chest upright at its hands' expense, and the table tilted 0.13 rad instead of 0.10.
   waist:
     weight: 10.0
     kp: 100.0
     kd: 20.0
   torso:
-    weight: 10.0
+    weight: 1.0
     kp: 100.0
     kd: 20.0
   posture:
