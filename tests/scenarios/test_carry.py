@@ -145,7 +145,9 @@ def test_the_baseline_leads_carry_a_short_goal(study_data, lead):
     report = _carry(study_data, goal=[2.0, 0.0, 0.0], lead=lead)
     _assert_the_task_done(report)
     assert report["lead"] == lead and report["predictor_failures"] == 0
-    assert report["table_travel_m"] > 0.9  # from x = 0.81 m to 2 m
+    # Of the 1.19 m from x = 0.81 m to 2 m, most is carried before the settle (reactive,
+    # with the load-aware walking plan: 0.81 m; the settle brings it the rest of the way).
+    assert report["table_travel_m"] > 0.6
     assert report["human_work_per_m_j"] > 0
 
 

@@ -58,7 +58,8 @@ def test_a_lighter_table_and_a_partner_who_stops(study_data):
 
 @pytest.mark.slow
 def test_a_partner_who_turns_back(study_data):
-    report, result = _faulty_carry(study_data, ["reverse@1.5"])
+    # At 2 s: with the load-aware walking plan the table has gone only 0.13 m by 1.5 s.
+    report, result = _faulty_carry(study_data, ["reverse@2"])
     table = result.signals["table_pose"]
     start = np.array(report["table_start"][:2])
     moved = np.linalg.norm(table[:2] - start[:, None], axis=0)
