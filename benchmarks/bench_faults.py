@@ -8,8 +8,7 @@ Each fault of `handling.faults` at its onset (`ONSETS`, s after the carry starts
 carriages (`d2_p7_jaune_1` straight, `d1_p4_gris_1` turning; `--quick`: the first;
 `--all`: every mean trajectory; `--trajectory`: those named) x TALOS at either end
 (`--fault`: only the faults named), and the same carries without a fault, on the sweep
-engine (all
-local cores by default). The rows go to `--out` as they arrive (default
+engine (all local cores by default). The rows go to `--out` as they arrive (default
 docs/results/faults.csv): an interrupted run resumes. Prints one line per fault (its
 runs, falls, runs whose logs hold no NaN, tables dropped, the table's fastest approach
 to the floor and to TALOS, the peak force in TALOS's hands, the set-down's distance from

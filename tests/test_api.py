@@ -24,7 +24,8 @@ def documented_ports() -> dict[str, tuple[set[str], set[str]]]:
 
 
 def built_systems(study_data) -> dict:
-    """One instance of every LeafSystem, from the Diagrams that use them."""
+    """One instance of every LeafSystem, from the Diagrams that use them (the last
+    carry's `HandLoadModel` walks with the load: it has the `zmp_shift` ports)."""
     carries = [build_carry_diagram(CarryScenario(lead=lead, walk_with_load=lead != "reactive",
                                                  faults=["noisy-pose@1"] if lead == "reactive"
                                                  else []),
