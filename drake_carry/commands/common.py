@@ -23,9 +23,9 @@ def add_data_argument(parser: argparse.ArgumentParser) -> None:
 
 def add_weights_argument(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--weights", default="paper",
-                        help="'paper' (Eq. 5, the default), 'fitted' or 'fitted-timed' "
-                             "(the shipped IOC fits) or a JSON file "
-                             "{\"alpha\": [5], \"beta\": [4]}")
+                        help="'paper' (Eq. 5, the default), 'fitted', 'fitted-timed' or "
+                             "'fitted-cv' (the shipped IOC fits) or a JSON file "
+                             "{\"alpha\": [5], \"beta\": [4](, \"gamma\": [7])}")
 
 
 def add_engine_arguments(parser: argparse.ArgumentParser, what: str) -> None:

@@ -72,8 +72,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--model", choices=MODELS, default=IocSettings.model,
                         help="extended (default): also fit the running terms beyond the "
                              "paper (gamma g0-g3); jerk: and g4; trip: g0-g3 and the return "
-                             "trip's time (g5); full: all; reduced: all gamma but of the "
-                             "paper's only a0, a2, b2; paper: the paper's nine weights")
+                             "trip's time (g5); full: all but g6; reduced: g0-g5 but of the "
+                             "paper's only a0, a2, b2; linear: reduced with the linear goal "
+                             "distance g6 instead of g0; paper: the paper's nine weights")
     parser.add_argument("--method", choices=METHODS, default="nelder-mead")
     parser.add_argument("--max-evals", type=int, default=800,
                         help="outer evaluations per fit (default 800)")
@@ -189,6 +190,9 @@ def format_nested(nested: dict) -> list[str]:
                      f"{nested[f'd_theta_{stat}']:>15.3f}{nested[f'd_xy_time_{stat}']:>15.3f}"
                      f"{100 * nested[f'duration_abs_error_{stat}']:>15.1f}")
     choice = nested["selection"]
+    if not choice["errors"]:
+        lines.append("one candidate recipe, fitted on all the data: " + choice["chosen"])
+        return lines
     lines.append("recipe chosen on all the data: " + choice["chosen"] + " (inner CV error per "
                  "trajectory: " + ", ".join(f"{name} {error:.4f}" for name, error
                                             in choice["errors"].items()) + ")")

@@ -130,15 +130,23 @@ def section_model_cv(context: ReportContext) -> Section:
     choice = record["selection"]
     errors = ", ".join(f"`{name}` {error:.4f}" for name, error in choice["errors"].items())
     settings = record["config"]["settings"]
+    budget = (f"{record['max_evaluations']} evaluations, `{settings['criterion']}` "
+              f"criterion")
+    if errors:
+        procedure = (f"on the other goals each candidate recipe is cross-validated by goal "
+                     f"({record['config']['nested']['inner_folds'] or 'one goal each'} "
+                     f"folds), the best is fitted on all of them ({budget}) and scored on "
+                     f"the goal left out. So the mean is the error of the whole recipe, its "
+                     f"selection included, on goals it has not seen. On all the data the "
+                     f"inner cross-validation chose `{choice['chosen']}` (criterion per "
+                     f"left-out trajectory: {errors}).")
+    else:
+        procedure = (f"the one candidate recipe, `{choice['chosen']}`, is fitted on the "
+                     f"other goals ({budget}) and scored on the goal left out: there is "
+                     f"nothing to choose, so no inner cross-validation. So the mean is the "
+                     f"recipe's error on goals it has not seen.")
     text = (f"Recorded in `{CV_RECORD}` when `fitted-cv` was fitted, not recomputed by this "
-            f"report. Each goal is left out in turn; on the other goals each candidate "
-            f"recipe is cross-validated by goal "
-            f"({record['config']['nested']['inner_folds'] or 'one goal each'} folds), the "
-            f"best is fitted on all of them ({record['max_evaluations']} evaluations, "
-            f"`{settings['criterion']}` criterion) and scored on the goal left out. So "
-            f"the mean is the error of the whole recipe, its selection included, on goals "
-            f"it has not seen. On all the data the inner cross-validation chose "
-            f"`{choice['chosen']}` (criterion per left-out trajectory: {errors}).")
+            f"report. Each goal is left out in turn; " + procedure)
     table = markdown_table(["left-out goal", "recipe chosen without it", "d_xy (m)",
                             "d_theta (rad)", "d_xy_time (m)", "|duration error| (%)"], rows)
     numbers = {key: record[key] for key in record if key.endswith(("_mean", "_std"))}

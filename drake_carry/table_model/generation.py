@@ -12,6 +12,9 @@ g4 dt_ref^3 sum_{k=0..N} |U[k] - U[k-1]|^2 / h (U[-1] = U[N] = 0), that is, at
 h = dt_ref, g4 times the squared control increments per node: the integral of the
 squared jerk scaled like the control terms. The table then leaves rest and comes to
 rest smoothly (the acceleration is zero at both ends), as the humans' mean paths do.
+The g6 term charges the distance to the goal along the way linearly beyond 0.1 m
+(`GoalDistanceTerms`), where g0 charges it squared: its pull towards the goal does
+not fade as the table closes in.
 On a `return` trip (carrying the table back to where the carriage began) time costs
 a0 + g5 instead of a0: the study's return paths take 0.76-0.88 times as long as the
 forward ones to the same goal.
@@ -42,6 +45,7 @@ from drake_carry.table_model.sqp import (
     SolverSettings,
 )
 from drake_carry.table_model.weights import (
+    GOAL_DISTANCE_INDEX,
     JERK_INDEX,
     PAPER_WEIGHTS,
     RETURN_TIME_INDEX,
@@ -50,6 +54,7 @@ from drake_carry.table_model.weights import (
 
 DT_REF = 0.1
 PSI_EPSILON = 1e-4  # m^2: floor of the squared goal distance in the bearing gradient
+GOAL_DISTANCE_EPSILON = 0.1  # m: where the g6 goal-distance term turns from squared to linear
 GUESS_SPEED = 0.5   # m/s, for the initial guess's duration
 GUESS_TURN_RATE = 0.6  # rad/s
 TRIPS = ("forward", "return")  # to a goal, or back to where the carriage began
@@ -126,6 +131,48 @@ def running_linear_map(weights: CostWeights, dt_ref: float) -> tuple[np.ndarray,
     return np.vstack(rows), np.array(goal_rows)
 
 
+# (x, y, h) within an interval's (X[k], U[k], h) block
+GOAL_DISTANCE_COLUMNS = np.array([0, 1, INTERVAL_SIZE])
+
+
+class GoalDistanceTerms:
+    """The g6 running term of the intervals, c_k = w |d_k|^2 / sqrt(|d_k|^2 + eps^2) with
+    d_k = (x, y)[k] - goal and w = g6 h / dt_ref: squared within eps of the goal, linear
+    beyond, so that its pull towards the goal does not fade with the distance as the
+    squared term's (g0) does. As residuals r_k = sqrt(w) d_k q_k^(-1/4), q = |d|^2 + eps^2.
+    """
+
+    def __init__(self, offsets: np.ndarray, weight: float) -> None:
+        self.offsets, self.weight = offsets, weight
+        self.q = np.sum(offsets ** 2, axis=1) + GOAL_DISTANCE_EPSILON ** 2
+        self.residuals = np.sqrt(weight) * offsets * self.q[:, None] ** -0.25
+
+    def jacobian(self, h: float) -> np.ndarray:
+        """d r_k / d (x, y, h), (N, 2, 3): sqrt(w) (q^-1/4 I - d d^T q^-5/4 / 2), then
+        r_k / (2 h) (w is proportional to h)."""
+        outer = self.offsets[:, :, None] * self.offsets[:, None, :]
+        position = np.sqrt(self.weight) * (self.q[:, None, None] ** -0.25 * np.eye(2)
+                                           - 0.5 * outer * self.q[:, None, None] ** -1.25)
+        return np.concatenate([position, self.residuals[:, :, None] / (2.0 * h)], axis=2)
+
+    def curvature(self, h: float) -> np.ndarray:
+        """The Hessian of c_k over (x, y, h) beyond Gauss-Newton's 2 J^T J, (N, 3, 3).
+
+        With u = |d|^2 and psi(u) = u q^(-1/2): psi' = (u + 2 eps^2) / (2 q^1.5),
+        psi'' = -(u + 4 eps^2) / (4 q^2.5); c = w psi is linear in h (w = g6 h / dt_ref)."""
+        u = self.q - GOAL_DISTANCE_EPSILON ** 2
+        d = self.offsets
+        first = (u + 2 * GOAL_DISTANCE_EPSILON ** 2) / (2.0 * self.q ** 1.5)
+        second = -(u + 4 * GOAL_DISTANCE_EPSILON ** 2) / (4.0 * self.q ** 2.5)
+        outer = d[:, :, None] * d[:, None, :]
+        exact = np.zeros((len(d), 3, 3))
+        exact[:, :2, :2] = self.weight * (2 * first[:, None, None] * np.eye(2)
+                                          + 4 * second[:, None, None] * outer)
+        exact[:, :2, 2] = exact[:, 2, :2] = self.weight / h * 2 * first[:, None] * d
+        jacobian = self.jacobian(h)
+        return exact - 2.0 * np.einsum("kri,krj->kij", jacobian, jacobian)
+
+
 def bearing(states: np.ndarray, goal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """psi = atan2(y_f - y, x_f - x) - theta wrapped to [-pi, pi), and d psi/d(x, y, theta)."""
     dx = goal[0] - states[:, 0]
@@ -163,8 +210,14 @@ class GenerationProblem:
         jerk_weight = weights.gamma[JERK_INDEX]
         self._jerk_scale = np.sqrt(jerk_weight * settings.dt_ref ** 3)
         jerk_first = per_interval * n + STATE_SIZE
-        n_residuals = jerk_first + (CONTROL_SIZE * (n + 1) if jerk_weight > 0 else 0)
+        goal_first = jerk_first + (CONTROL_SIZE * (n + 1) if jerk_weight > 0 else 0)
+        self._goal_distance_weight = weights.gamma[GOAL_DISTANCE_INDEX]
+        n_residuals = goal_first + (2 * n if self._goal_distance_weight > 0 else 0)
         shape = (n_residuals, layout.size)
+        self._goal_distance = BlockPattern(
+            goal_first + np.arange(2 * n).reshape(n, 2),
+            np.concatenate([layout.state_cols[:-1, :2], np.full((n, 1), layout.step_col)],
+                           axis=1), shape)
         self._running = BlockPattern(running_rows, running_cols, shape)
         self._terminal = BlockPattern(per_interval * n + np.arange(STATE_SIZE)[None, :],
                                       layout.state_cols[-1:], shape)
@@ -223,7 +276,15 @@ class GenerationProblem:
                         + self._jerk_landing.matrix(step[-1:])
                         + self._jerk_previous.matrix(np.broadcast_to(-gain, (n,) + gain.shape)))
             residuals.append(jerk.ravel())
+        if self._goal_distance_weight > 0:
+            distance = self._goal_distance_terms(states, h)
+            jacobian = jacobian + self._goal_distance.matrix(distance.jacobian(h))
+            residuals.append(distance.residuals.ravel())
         return np.concatenate(residuals), jacobian
+
+    def _goal_distance_terms(self, states: np.ndarray, h: float) -> GoalDistanceTerms:
+        return GoalDistanceTerms(states[:-1, :2] - self.goal[:2],
+                                 self._goal_distance_weight * h / self.settings.dt_ref)
 
     def _jerk_residuals(self, controls: np.ndarray, h: float) -> np.ndarray:
         """sqrt(g4 dt_ref^3 / h) (U[k] - U[k-1]) for k = 0..N with U[-1] = U[N] = 0,
@@ -254,6 +315,9 @@ class GenerationProblem:
             blocks[:, -1, STATE_SIZE:-1] += control_h
             blocks[:, -1, -1] += 1.5 * np.sum(jerk[:-1] ** 2, axis=1) / h ** 2
             blocks[-1, -1, -1] += 1.5 * np.sum(jerk[-1] ** 2) / h ** 2
+        if self._goal_distance_weight > 0:
+            at = np.ix_(np.arange(len(blocks)), GOAL_DISTANCE_COLUMNS, GOAL_DISTANCE_COLUMNS)
+            blocks[at] += self._goal_distance_terms(states, h).curvature(h)
         return blocks
 
     def linear_gradient(self) -> np.ndarray:

@@ -12,12 +12,13 @@ A failed inner solve scores `FAILURE_PENALTY` instead, and is counted.
 Models. `paper` searches the paper's nine weights (alpha, beta); `extended` (the
 default) also four running terms beyond the paper (gamma: distance to the goal,
 v_f^2, v_o^2, omega^2; see `weights.CostWeights`); `jerk` also the jerk term, `trip`
-the extended terms and the return trip's time weight instead, `full` all of them.
-`reduced` searches all six gamma terms but of the paper's weights only a0 (time), a2
-(u_vo^2) and b2 (final speed): on the shared data, putting any other alpha or beta of
-a `full` fit back to Eq. 5 moves the timed criterion by less than 1 %. A searched
-gamma term is started at `EXTENSION_START` when the start weights have it off; the
-weights not searched keep their start values.
+the extended terms and the return trip's time weight instead, `full` all of them but
+g6. `reduced` searches g0-g5 but of the paper's weights only a0 (time), a2 (u_vo^2)
+and b2 (final speed): on the shared data, putting any other alpha or beta of a `full`
+fit back to Eq. 5 moves the timed criterion by less than 1 %. `linear` is `reduced`
+with the distance to the goal charged linearly (g6 instead of g0). A searched gamma
+term is started at `EXTENSION_START` when the start weights have it off; the weights
+not searched keep their start values.
 
 Parametrisation. The discrete cost (see `generation.py`) is linear in the weights
 jointly: a0 multiplies the duration, the others scale squared residuals, and neither
@@ -74,21 +75,23 @@ METHODS = ("nelder-mead", "powell")
 GAMMA_FIRST = 9                      # where gamma starts in the weight vector
 SCALE_INDEX = 1                      # a1, fixed: it sets the scale of the cost
 PAPER_FREE = tuple(i for i in range(GAMMA_FIRST) if i != SCALE_INDEX)
-ALL_GAMMA = tuple(range(GAMMA_FIRST, GAMMA_FIRST + 6))
+ALL_GAMMA = tuple(range(GAMMA_FIRST, GAMMA_FIRST + 7))
+SIX_GAMMA = ALL_GAMMA[:6]            # g0-g5: all but the linear goal distance
 # Per model, the indices of the weight vector (alpha, beta, gamma) its search moves.
 MODEL_WEIGHTS = {
     "paper": PAPER_FREE,
     "extended": PAPER_FREE + ALL_GAMMA[:4],
     "jerk": PAPER_FREE + ALL_GAMMA[:5],
-    "trip": PAPER_FREE + ALL_GAMMA[:4] + ALL_GAMMA[5:],
-    "full": PAPER_FREE + ALL_GAMMA,
-    "reduced": (0, 2, 7) + ALL_GAMMA,  # a0, a2, b2
+    "trip": PAPER_FREE + ALL_GAMMA[:4] + ALL_GAMMA[5:6],
+    "full": PAPER_FREE + SIX_GAMMA,
+    "reduced": (0, 2, 7) + SIX_GAMMA,  # a0, a2, b2
+    "linear": (0, 2, 7) + ALL_GAMMA[1:],  # reduced, the goal distance linear (g6, not g0)
 }
 MODELS = tuple(MODEL_WEIGHTS)
 # Each gamma weight's start when the start point has it off: where it begins to matter.
 # g0-g3 and g5 at 1e-3; the jerk at 10 (its effect on the shared paths grows from ~1e-3 m
 # of d_xy at 10 to ~0.03 m at 1000).
-EXTENSION_START = (1e-3, 1e-3, 1e-3, 1e-3, 10.0, 1e-3)
+EXTENSION_START = (1e-3, 1e-3, 1e-3, 1e-3, 10.0, 1e-3, 1e-3)
 LOG_BOUNDS = (math.log(1e-9), math.log(1e4))
 FAILURE_PENALTY = 10.0               # per failed inner solve (typical scores: 0.1-0.5)
 FULL_FOLD = "all"

@@ -54,6 +54,7 @@ class Selection:
     candidates: list[IocSettings]
     inner: list[list[FoldResult]]   # per candidate, its inner folds
     errors: list[float]             # per candidate: mean criterion per left-out trajectory
+                                    # (none for a single candidate)
     chosen: int
     fit: Fit
 
@@ -120,8 +121,12 @@ class SharedFits:
 def select_and_fit(trajectories: list[MeanTrajectory], candidates: list[IocSettings],
                    fits: SharedFits, inner_folds: int) -> Selection:
     """Cross-validate every candidate on `trajectories` (`inner_folds`: see
-    `ioc.goal_folds`), choose the best and fit it on all of them."""
+    `ioc.goal_folds`), choose the best and fit it on all of them. A single candidate
+    has nothing to be chosen against: it is fitted on all of them at once, with no inner
+    cross-validation (no inner folds, no errors)."""
     check_candidates(candidates)
+    if len(candidates) == 1:
+        return Selection(candidates, [[]], [], 0, fits.fit(trajectories, candidates[0]))
     solver = fits.solver
 
     def validated(settings: IocSettings) -> list[FoldResult]:

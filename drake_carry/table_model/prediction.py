@@ -8,8 +8,8 @@ under the generator's Euler dynamics, with X_0 (pose and velocities) free. The s
 term is the generator's running cost without a goal (same weights, same dt_ref scaling,
 see `generation.running_linear_map`): the control effort, and the velocity terms of the
 extension when they are on. The generator's time term a0 h is a constant at fixed h,
-and without a goal there is no bearing term, no distance to the goal and no terminal
-cost; the jerk and the return trip's time (gamma g4, g5) are left out too (there is no
+and without a goal there is no bearing term, no distance to the goal (g0, g6) and no
+terminal cost; the jerk and the return trip's time (gamma g4, g5) are left out too (there is no
 trip, and the acceleration before the first fitted node is unknown). Nodes
 N0-1 .. N_OC-1 are the predicted path: since only effort (and speed, with the
 extension) is charged there, the prediction extrapolates the fitted state at the last

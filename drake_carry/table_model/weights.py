@@ -21,15 +21,16 @@ FITTED_RESOURCES = {"fitted": "fitted_weights.json", "fitted-timed": "fitted_tim
 CV_RECORD = "fitted_cv_record.json"
 
 
-NO_EXTENSION = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+NO_EXTENSION = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 JERK_INDEX = 4         # in gamma
 RETURN_TIME_INDEX = 5  # in gamma
+GOAL_DISTANCE_INDEX = 6  # in gamma
 FIRST_GAMMA_SIZE = 4   # weight files written before the jerk and return terms hold 4 values
 # Every weight in the order alpha, beta, gamma, as reports name them.
 WEIGHT_NAMES = ("a0 time", "a1 u_vf^2", "a2 u_vo^2", "a3 u_omega^2", "a4 psi^2",
                 "b0 position", "b1 heading", "b2 speed", "b3 turn rate",
                 "g0 goal dist^2", "g1 v_f^2", "g2 v_o^2", "g3 omega^2", "g4 jerk^2",
-                "g5 return time")
+                "g5 return time", "g6 goal dist")
 
 
 @dataclass(frozen=True)
@@ -39,11 +40,12 @@ class CostWeights:
     gamma = running terms beyond the paper, zero in its model:
     (g0 squared distance to the goal, g1 v_f^2, g2 v_o^2, g3 omega^2, g4 jerk^2: the
     squared rate of change of the three controls, from and back to zero; g5: time's
-    extra price on a return trip, a0 + g5 instead of a0)."""
+    extra price on a return trip, a0 + g5 instead of a0; g6: the distance to the goal,
+    not squared, |d|^2 / sqrt(|d|^2 + eps^2) with eps = `generation.GOAL_DISTANCE_EPSILON`)."""
 
     alpha: tuple[float, float, float, float, float]
     beta: tuple[float, float, float, float]
-    gamma: tuple[float, float, float, float, float, float] = NO_EXTENSION
+    gamma: tuple[float, float, float, float, float, float, float] = NO_EXTENSION
 
     def __post_init__(self) -> None:
         if len(self.alpha) != 5 or len(self.beta) != 4 or len(self.gamma) != len(NO_EXTENSION):

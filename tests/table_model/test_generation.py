@@ -76,7 +76,7 @@ def test_a_larger_time_weight_makes_it_faster():
 
 
 EXTENDED = CostWeights((*PAPER_WEIGHTS.alpha[:4], 0.0), PAPER_WEIGHTS.beta,
-                       (0.3, 0.2, 0.5, 0.1, 0.4, 0.0))  # a4 = 0: exact curvature
+                       (0.3, 0.2, 0.5, 0.1, 0.4, 0.0, 0.2))  # a4 = 0: exact curvature
 
 
 def _interval_curvature_matrix(problem: GenerationProblem, z: np.ndarray) -> np.ndarray:
@@ -124,7 +124,7 @@ def test_the_distance_to_goal_term_makes_the_table_start_faster(generator):
     """The paper's rest-to-rest profile is nearly symmetric in time; charging the distance
     to the goal along the way moves the table earlier, as the humans do."""
     eager = TrajectoryGenerator(CostWeights(PAPER_WEIGHTS.alpha, PAPER_WEIGHTS.beta,
-                                            (0.02, 0.0, 0.0, 0.0, 0.0, 0.0)))
+                                            (0.02, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)))
     plain = generator.generate((0, 0, 0), (3, 0, 0))
     early = eager.generate((0, 0, 0), (3, 0, 0))
     assert plain.success and early.success
@@ -153,9 +153,9 @@ def test_weights_files(tmp_path):
     with pytest.raises(BadInput, match="non-negative"):
         load_weights(str(path))
     path.write_text('{"alpha": [1, 2, 3, 4, 5], "beta": [1, 2, 3, 4], "gamma": [1, 2, 3, 4]}')
-    assert load_weights(str(path)).gamma == (1, 2, 3, 4, 0, 0)  # before the jerk and trip
+    assert load_weights(str(path)).gamma == (1, 2, 3, 4, 0, 0, 0)  # before the jerk and trip
     path.write_text('{"alpha": [1, 2, 3, 4, 5], "beta": [1, 2, 3, 4], "gamma": [1, 2]}')
-    with pytest.raises(BadInput, match="6 gamma"):
+    with pytest.raises(BadInput, match="7 gamma"):
         load_weights(str(path))
     path.write_text('{"alpha": [1, 2, 3, 4, 5], "beta": [1, 2, 3, 4], "gamma": 3}')
     with pytest.raises(BadInput, match="'gamma' is not a list"):
@@ -171,7 +171,8 @@ def test_the_jerk_term_makes_the_table_leave_rest_smoothly(generator):
     """Without it the acceleration jumps at the start; with it the first acceleration
     is small and the table still reaches the goal."""
     plain = generator.generate((0, 0, 0), (3, 1, 0.5))
-    jerk = CostWeights(PAPER_WEIGHTS.alpha, PAPER_WEIGHTS.beta, (0.0, 0.0, 0.0, 0.0, 100.0, 0.0))
+    jerk = CostWeights(PAPER_WEIGHTS.alpha, PAPER_WEIGHTS.beta,
+                       (0.0, 0.0, 0.0, 0.0, 100.0, 0.0, 0.0))
     smooth = TrajectoryGenerator(jerk).generate((0, 0, 0), (3, 1, 0.5))
     assert plain.success and smooth.success
     first, sizes = np.linalg.norm(smooth.controls[0]), np.linalg.norm(smooth.controls, axis=1)
@@ -183,7 +184,7 @@ def test_the_jerk_term_makes_the_table_leave_rest_smoothly(generator):
 
 def test_a_return_trip_is_quicker_when_its_time_costs_more(generator):
     priced = CostWeights(PAPER_WEIGHTS.alpha, PAPER_WEIGHTS.beta,
-                         (0.0, 0.0, 0.0, 0.0, 0.0, 2 * PAPER_WEIGHTS.alpha[0]))
+                         (0.0, 0.0, 0.0, 0.0, 0.0, 2 * PAPER_WEIGHTS.alpha[0], 0.0))
     both = TrajectoryGenerator(priced)
     forward = both.generate((0, 0, 0), (3, 1, 0.5))
     back = both.generate((0, 0, 0), (3, 1, 0.5), trip="return")
@@ -195,3 +196,21 @@ def test_a_return_trip_is_quicker_when_its_time_costs_more(generator):
     assert again.duration_s == pytest.approx(forward.duration_s, rel=1e-6)
     with pytest.raises(BadInput, match="trip must be one of"):
         both.generate((0, 0, 0), (3, 1, 0.5), trip="there")
+
+
+def test_the_linear_goal_distance_lets_a_longer_carriage_take_longer():
+    """Charged squared (g0), the distance to the goal pulls harder the farther the goal:
+    8 m take hardly longer than 2 m. Charged linearly (g6), the pull is the same at any
+    distance, so the duration grows with the distance, as a walking pace would have it."""
+    def durations(gamma):
+        generator = TrajectoryGenerator(CostWeights(PAPER_WEIGHTS.alpha, PAPER_WEIGHTS.beta,
+                                                    gamma))
+        runs = [generator.generate((0, 0, 0), (d, 0, 0)) for d in (2.0, 8.0)]
+        assert all(run.success for run in runs)
+        assert all(abs(run.final_pose[0] - d) < 0.05 for run, d in zip(runs, (2.0, 8.0)))
+        return [run.duration_s for run in runs]
+
+    short, long = durations((0.02, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0))
+    assert long < 1.15 * short
+    short, long = durations((0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.05))
+    assert long > 1.35 * short

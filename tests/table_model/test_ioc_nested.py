@@ -95,6 +95,21 @@ def test_selection_keeps_the_candidate_with_the_best_inner_error(solver, traject
                      | {f"{candidate_name(base)}|{'+'.join(goals)}"})
 
 
+def test_a_single_candidate_is_fitted_without_an_inner_cross_validation(solver,
+                                                                       trajectories):
+    """Nothing to choose between: the nested run is a plain leave-one-goal-out of the
+    recipe, one fit per training set."""
+    base = IocSettings(generator=COARSE, model="paper")
+    goals = sorted(name.rsplit("_", 1)[0] for name in GOALS)
+    with _log(base, trajectories) as log:
+        outer, final = nested_cross_validate(trajectories, [base], solver, log, 2)
+        names = {row.fold for row in log.rows}
+    assert final.inner == [[]] and final.errors == [] and final.chosen == 0
+    assert all(f.selection.inner == [[]] for f in outer)
+    pairs = {"+".join(g for g in goals if g != out) for out in goals}
+    assert names == {f"{candidate_name(base)}|{p}" for p in pairs | {"+".join(goals)}}
+
+
 def test_nested_cross_validation_never_fits_on_the_goal_it_scores(solver, trajectories):
     base = IocSettings(generator=COARSE, model="paper")
     candidates = [base, dataclasses.replace(base, prior=1.0)]

@@ -130,7 +130,7 @@ def test_the_extension_velocity_terms_slow_the_predicted_future():
     states = model_path()
     slowing = PathPredictor(PredictionSettings(n0=N0, n_oc=N_OC, step=STEP),
                             CostWeights(PAPER_WEIGHTS.alpha, PAPER_WEIGHTS.beta,
-                                        (0.0, 0.3, 0.3, 0.3, 0.0, 0.0)))
+                                        (0.0, 0.3, 0.3, 0.3, 0.0, 0.0, 0.0)))
     plain = PathPredictor(PredictionSettings(n0=N0, n_oc=N_OC, step=STEP))
     slow = slowing.update(states[:N0, :3], (N0 - 1) * STEP)
     fast = plain.update(states[:N0, :3], (N0 - 1) * STEP)
