@@ -185,18 +185,21 @@ def test_the_extended_model_also_searches_the_terms_beyond_the_paper():
     assert list(searched_indices(trip)) == [0, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 14]
     reduced = IocSettings(model="reduced")
     assert list(searched_indices(reduced)) == [0, 2, 7, 9, 10, 11, 12, 13, 14]
+    linear = IocSettings(model="linear")  # g6 in place of g0
+    assert list(searched_indices(linear)) == [0, 2, 7, 10, 11, 12, 13, 14, 15]
     assert list(start_vector(reduced)[:9]) == list(PAPER_WEIGHTS.values[:9])
-    assert list(start_vector(paper)[9:]) == [0.0] * 6
+    assert list(start_vector(paper)[9:]) == [0.0] * 7
     starts = list(EXTENSION_START)
-    assert list(start_vector(extended)[9:]) == starts[:4] + [0.0, 0.0]
-    assert list(start_vector(jerk)[9:]) == starts[:5] + [0.0]
-    assert list(start_vector(trip)[9:]) == starts[:4] + [0.0, starts[5]]
+    assert list(start_vector(extended)[9:]) == starts[:4] + [0.0, 0.0, 0.0]
+    assert list(start_vector(jerk)[9:]) == starts[:5] + [0.0, 0.0]
+    assert list(start_vector(trip)[9:]) == starts[:4] + [0.0, starts[5], 0.0]
+    assert list(start_vector(linear)[9:]) == [0.0] + starts[1:]
     assert list(start_vector(extended)[:9]) == list(weight_vector(PAPER_WEIGHTS)[:9])
     with pytest.raises(BadInput, match="extended model"):
         IocSettings(model="paper", initial_weights=load_weights("fitted"))
 
 
-@pytest.mark.parametrize("spec", ["fitted", "fitted-timed"])
+@pytest.mark.parametrize("spec", ["fitted", "fitted-timed", "fitted-cv"])
 def test_the_shipped_fits_load(spec):
     weights = load_weights(spec)
     assert weights != PAPER_WEIGHTS
@@ -215,7 +218,7 @@ def test_ctrl_c_leaves_a_resumable_log(synthetic, tmp_path):
     assert '"new_evaluations": 2' in result.stdout
 
 
-@pytest.mark.parametrize("spec", ["fitted", "fitted-timed"])
+@pytest.mark.parametrize("spec", ["fitted", "fitted-timed", "fitted-cv"])
 def test_the_shipped_fits_beat_the_paper_weights_on_the_study_data(study_data, spec):
     """The IOC criterion (sum of d_xy + d_theta) of each shipped fit is below Eq. 5's."""
     trajectories = study_data.trajectories()
