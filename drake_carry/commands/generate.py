@@ -22,7 +22,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--trip", choices=TRIPS, default="forward",
                         help="forward: to a goal; return: back to where the carriage began "
                              "(quicker with weights that price it, gamma g5)")
-    parser.add_argument("--csv", help="write t, x, y, theta, v_f, v_o, omega per node")
+    parser.add_argument("--csv", help="write t, x, y, theta, v_f, v_o, omega per node of the "
+                                      "motion (t from the start of the first rest)")
 
 
 def run(args: argparse.Namespace) -> tuple[dict, str]:
@@ -32,6 +33,7 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
     final = trajectory.final_pose
     report = {
         "success": trajectory.success, "t_final": trajectory.duration_s,
+        "motion_s": trajectory.motion_s, "rest_s": list(trajectory.rest_s),
         "final_pose": final.tolist(), "solve_time_s": trajectory.solve_time_s,
         "iterations": trajectory.iterations,
         "goal_error_m": float(np.hypot(*(final[:2] - goal[:2]))),
@@ -43,9 +45,11 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
     if args.csv:
         with atomic_write(args.csv) as stream:
             stream.write(",".join(CSV_COLUMNS) + "\n")
-            for t, state in zip(trajectory.t, trajectory.states):
+            for t, state in zip(trajectory.rest_s[0] + trajectory.t, trajectory.states):
                 stream.write(",".join(f"{v:.9g}" for v in (t, *state)) + "\n")
+    rests = (f" (resting {trajectory.rest_s[0]:.2f} s before, {trajectory.rest_s[1]:.2f} s "
+             "after)" if any(trajectory.rest_s) else "")
     text = (f"reached ({final[0]:.3f}, {final[1]:.3f}, {final[2]:.3f}) in "
-            f"{trajectory.duration_s:.2f} s; solved in {1e3 * trajectory.solve_time_s:.0f} ms "
-            f"({trajectory.iterations} iterations)")
+            f"{trajectory.duration_s:.2f} s{rests}; solved in "
+            f"{1e3 * trajectory.solve_time_s:.0f} ms ({trajectory.iterations} iterations)")
     return report, text

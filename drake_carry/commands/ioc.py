@@ -74,7 +74,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "paper (gamma g0-g3); jerk: and g4; trip: g0-g3 and the return "
                              "trip's time (g5); full: all but g6; reduced: g0-g5 but of the "
                              "paper's only a0, a2, b2; linear: reduced with the linear goal "
-                             "distance g6 instead of g0; paper: the paper's nine weights")
+                             "distance g6 instead of g0; linear-rest: linear, and the rests "
+                             "at both ends (r0, r1) fitted at every evaluation; paper: the "
+                             "paper's nine weights")
     parser.add_argument("--method", choices=METHODS, default="nelder-mead")
     parser.add_argument("--max-evals", type=int, default=800,
                         help="outer evaluations per fit (default 800)")

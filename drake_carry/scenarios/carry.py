@@ -203,17 +203,16 @@ def world_goal(goal, start: np.ndarray) -> np.ndarray:
 def generated_carriage(start, goal, weights: CostWeights,
                        samples: int = REPLAY_SAMPLES) -> MeanTrajectory:
     """The OC model's table path from `start` to `goal` (x, y, theta, world) as a
-    trajectory the human can lead along: `samples` poses evenly timed (its subjects
-    stand at the table)."""
+    trajectory the human can lead along: `samples` poses evenly timed, the model's rests
+    included (its subjects stand at the table)."""
     generated = TrajectoryGenerator(weights).generate(start, goal)
     if not generated.success:
         raise BadInput(f"the OC model found no path to the goal {list(goal)}: "
                        f"{generated.message}")
-    t = np.linspace(0.0, generated.t[-1], samples)
-    poses = np.column_stack([np.interp(t, generated.t, generated.poses[:, k]) for k in range(3)])
+    poses = generated.timed_poses(samples)
     return MeanTrajectory(name="generated", leader="all", orientation_group="generated",
                           n_trials=0, table=poses, subject1=poses, subject2=poses,
-                          duration_s=float(generated.t[-1]))
+                          duration_s=generated.duration_s)
 
 
 def carriage(scenario: CarryScenario, data: Dataset, start: np.ndarray,

@@ -1,14 +1,18 @@
 """The OC model against measured mean trajectories: generate from each first pose to
-each last pose and score the distance (paper Sec. II-B.3)."""
+each last pose and score the distance (paper Sec. II-B.3).
+
+d_xy compares the paths' shapes, so it scores the motion alone; d_theta, d_xy_time and
+the duration are by time, so they score the whole trajectory, its rests included."""
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 
 from drake_carry.study.data import MeanTrajectory
-from drake_carry.study.distances import path_distances
+from drake_carry.study.distances import N_POINTS, d_theta, d_xy, d_xy_time
 from drake_carry.table_model.generation import TableTrajectory, TrajectoryGenerator
 
 
@@ -22,6 +26,11 @@ class Comparison:
     d_theta: float
     d_xy_time: float
 
+    def with_rests(self, rest_s: tuple[float, float]) -> "Comparison":
+        """The same motion between rests of `rest_s` (s), scored again."""
+        return _scored(self.measured, dataclasses.replace(self.generated, rest_s=rest_s),
+                       self.d_xy)
+
     @property
     def duration_error(self) -> float:
         """Generated over measured duration, minus one."""
@@ -31,6 +40,7 @@ class Comparison:
         return {
             "trajectory": self.measured.name, "d_xy": self.d_xy, "d_theta": self.d_theta,
             "d_xy_time": self.d_xy_time, "duration_s": self.generated.duration_s,
+            "rest_s": list(self.generated.rest_s),
             "human_duration_s": self.measured.duration_s,
             "duration_error": self.duration_error, "success": self.generated.success,
             "iterations": self.generated.iterations,
@@ -43,9 +53,14 @@ def compare_one(generator: TrajectoryGenerator, measured: MeanTrajectory,
     """Generate between the measured end poses (optionally from `warm_start`) and score."""
     generated = generator.generate(measured.table[0], measured.table[-1], warm_start,
                                    trip=measured.direction)
-    distances = path_distances(measured.table, generated.poses)
-    return Comparison(measured, generated, distances.d_xy, distances.d_theta,
-                      distances.d_xy_time)
+    return _scored(measured, generated, d_xy(measured.table, generated.poses))
+
+
+def _scored(measured: MeanTrajectory, generated: TableTrajectory, path_distance: float
+            ) -> Comparison:
+    timed = generated.timed_poses(N_POINTS)
+    return Comparison(measured, generated, path_distance,
+                      d_theta(measured.table[:, 2], timed[:, 2]), d_xy_time(measured.table, timed))
 
 
 def summarise(comparisons: list[Comparison]) -> dict:

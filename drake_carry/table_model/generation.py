@@ -15,6 +15,9 @@ rest smoothly (the acceleration is zero at both ends), as the humans' mean paths
 The g6 term charges the distance to the goal along the way linearly beyond 0.1 m
 (`GoalDistanceTerms`), where g0 charges it squared: its pull towards the goal does
 not fade as the table closes in.
+The table may also rest, still, for rest_s = (r0, r1) seconds before its motion begins
+and after it ends (`CostWeights.rest_s`): the humans' mean paths do, and no motion that
+the cost prices can, since time costs a0 whether the table moves or not.
 On a `return` trip (carrying the table back to where the carriage began) time costs
 a0 + g5 instead of a0: the study's return paths take 0.76-0.88 times as long as the
 forward ones to the same goal.
@@ -47,6 +50,7 @@ from drake_carry.table_model.sqp import (
 from drake_carry.table_model.weights import (
     GOAL_DISTANCE_INDEX,
     JERK_INDEX,
+    NO_REST,
     PAPER_WEIGHTS,
     RETURN_TIME_INDEX,
     CostWeights,
@@ -73,7 +77,9 @@ class GeneratorSettings:
 
 @dataclass(frozen=True)
 class TableTrajectory:
-    """A generated trajectory: states (N+1, 6) at times t, controls (N, 3)."""
+    """A generated trajectory: the optimal motion's states (N+1, 6) at times t (from the
+    moment the table starts moving), controls (N, 3); and the rests (s) the table holds
+    still before and after that motion (`CostWeights.rest_s`)."""
 
     t: np.ndarray
     states: np.ndarray
@@ -83,14 +89,28 @@ class TableTrajectory:
     iterations: int
     solve_time_s: float
     message: str
+    rest_s: tuple[float, float] = NO_REST
 
     @property
     def poses(self) -> np.ndarray:
+        """The motion's poses (x, y, theta) at its nodes."""
         return self.states[:, :3]
 
     @property
-    def duration_s(self) -> float:
+    def motion_s(self) -> float:
+        """How long the table moves (s)."""
         return float(self.t[-1])
+
+    @property
+    def duration_s(self) -> float:
+        """The whole trajectory (s): rest, motion, rest."""
+        return self.rest_s[0] + self.motion_s + self.rest_s[1]
+
+    def timed_poses(self, samples: int) -> np.ndarray:
+        """`samples` poses evenly timed over `duration_s`, the rests included (linear
+        between the motion's nodes)."""
+        times = np.linspace(0.0, self.duration_s, samples) - self.rest_s[0]
+        return np.column_stack([np.interp(times, self.t, self.poses[:, k]) for k in range(3)])
 
     @property
     def final_pose(self) -> np.ndarray:
@@ -371,13 +391,14 @@ class TrajectoryGenerator:
     def __init__(self, weights: CostWeights = PAPER_WEIGHTS,
                  settings: GeneratorSettings = GeneratorSettings()) -> None:
         self.settings = settings
+        self.rest_s = weights.rest_s
         self.problem = GenerationProblem(settings, weights)
         self.solver = NewtonShooting(self.problem, settings.solver)
 
     def generate(self, start, goal, warm_start: TableTrajectory | None = None,
                  trip: str = "forward") -> TableTrajectory:
         """The optimal trajectory from `start` (x, y, theta; at rest) towards `goal`, on
-        a `forward` or a `return` trip (`TRIPS`)."""
+        a `forward` or a `return` trip (`TRIPS`), between the weights' rests."""
         start = validate_pose(start, "start")
         goal = validate_pose(goal, "goal")
         self.problem.set_trip(trip)
@@ -398,5 +419,5 @@ class TrajectoryGenerator:
         return TableTrajectory(
             t=h * np.arange(len(states)), states=states.copy(), controls=controls.copy(),
             success=result.success, cost=result.cost, iterations=result.iterations,
-            solve_time_s=elapsed, message=result.message,
+            solve_time_s=elapsed, message=result.message, rest_s=self.rest_s,
         )

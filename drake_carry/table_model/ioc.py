@@ -20,6 +20,12 @@ with the distance to the goal charged linearly (g6 instead of g0). A searched ga
 term is started at `EXTENSION_START` when the start weights have it off; the weights
 not searched keep their start values.
 
+Rests. `linear-rest` searches what `linear` does and also fits the rests the table
+holds at both ends (`CostWeights.rest_s`). They do not change the optimal motion, only
+its timing, so each evaluation fits them to its own motions (`fitted_rests`: the
+criterion's minimum over the two rests, a small bounded search from `REST_START`)
+instead of the outer search carrying two more dimensions.
+
 Parametrisation. The discrete cost (see `generation.py`) is linear in the weights
 jointly: a0 multiplies the duration, the others scale squared residuals, and neither
 the step bounds nor the solver's relative tolerances depend on them. Scaling all of them
@@ -48,6 +54,7 @@ evaluation starts cold).
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import hashlib
 import json
@@ -68,7 +75,7 @@ from drake_carry.table_model.comparison import Comparison
 from drake_carry.table_model.generation import GeneratorSettings, TableTrajectory
 from drake_carry.table_model.ioc_evaluation import InnerSolver
 from drake_carry.table_model.ioc_log import EvaluationLog, LoggedEvaluation
-from drake_carry.table_model.weights import PAPER_WEIGHTS, CostWeights
+from drake_carry.table_model.weights import MAX_REST_S, PAPER_WEIGHTS, CostWeights
 
 CRITERIA = ("paper", "timed")
 METHODS = ("nelder-mead", "powell")
@@ -76,6 +83,7 @@ GAMMA_FIRST = 9                      # where gamma starts in the weight vector
 SCALE_INDEX = 1                      # a1, fixed: it sets the scale of the cost
 PAPER_FREE = tuple(i for i in range(GAMMA_FIRST) if i != SCALE_INDEX)
 ALL_GAMMA = tuple(range(GAMMA_FIRST, GAMMA_FIRST + 7))
+REST_FIRST = GAMMA_FIRST + len(ALL_GAMMA)  # where the two rests start in the vector
 SIX_GAMMA = ALL_GAMMA[:6]            # g0-g5: all but the linear goal distance
 # Per model, the indices of the weight vector (alpha, beta, gamma) its search moves.
 MODEL_WEIGHTS = {
@@ -87,7 +95,12 @@ MODEL_WEIGHTS = {
     "reduced": (0, 2, 7) + SIX_GAMMA,  # a0, a2, b2
     "linear": (0, 2, 7) + ALL_GAMMA[1:],  # reduced, the goal distance linear (g6, not g0)
 }
+MODEL_WEIGHTS["linear-rest"] = MODEL_WEIGHTS["linear"]
+REST_MODELS = ("linear-rest",)       # the models whose evaluations fit the rests
 MODELS = tuple(MODEL_WEIGHTS)
+# s: where `fitted_rests` starts, near the shared paths' rests (speed under 5 % of its
+# peak for 0.3-0.5 s at the start, 0.6-1.1 s at the end, part of it the motion's own).
+REST_START = (0.2, 0.5)
 # Each gamma weight's start when the start point has it off: where it begins to matter.
 # g0-g3 and g5 at 1e-3; the jerk at 10 (its effect on the shared paths grows from ~1e-3 m
 # of d_xy at 10 to ~0.03 m at 1000).
@@ -132,13 +145,14 @@ class IocSettings:
 
 
 def weight_vector(weights: CostWeights) -> np.ndarray:
-    """(a0..a4, b0..b3, g0..g3)."""
+    """(a0..a4, b0..b3, g0..g6, r0, r1)."""
     return np.array(weights.values, dtype=float)
 
 
 def vector_weights(vector: np.ndarray) -> CostWeights:
     values = [float(v) for v in vector]
-    return CostWeights(tuple(values[:5]), tuple(values[5:9]), tuple(values[9:]))
+    return CostWeights(tuple(values[:5]), tuple(values[5:9]),
+                       tuple(values[GAMMA_FIRST:REST_FIRST]), tuple(values[REST_FIRST:]))
 
 
 def start_vector(settings: IocSettings) -> np.ndarray:
@@ -165,6 +179,20 @@ def score(comparison: Comparison, criterion: str) -> float:
     if criterion == "timed":
         value += comparison.d_xy_time + abs(comparison.duration_error)
     return value if math.isfinite(value) else FAILURE_PENALTY
+
+
+def fitted_rests(comparisons: list[Comparison], criterion: str) -> tuple[float, float]:
+    """The rests (s, each in [0, MAX_REST_S]) that minimise the criterion summed over
+    `comparisons` (their motions' timing only: d_xy does not depend on them).
+    Deterministic: a bounded Nelder-Mead from `REST_START`, to 1 ms."""
+    def criterion_at(rest: np.ndarray) -> float:
+        rest_s = (float(rest[0]), float(rest[1]))
+        return sum(score(c.with_rests(rest_s), criterion) for c in comparisons)
+
+    result = scipy.optimize.minimize(criterion_at, REST_START, method="Nelder-Mead",
+                                     bounds=[(0.0, MAX_REST_S)] * 2,
+                                     options={"xatol": 1e-3, "fatol": 1e-6, "maxfev": 200})
+    return float(result.x[0]), float(result.x[1])
 
 
 def data_fingerprint(trajectories: list[MeanTrajectory]) -> str:
@@ -241,9 +269,9 @@ class _Objective:
             raise _Stopped
         weights = self.weights(x)
         if self.count < len(self.replay):
-            value = self._replayed(self.replay[self.count], weights)
+            value, weights = self._replayed(self.replay[self.count], weights)
         else:
-            value = self._evaluated(weights)
+            value, weights = self._evaluated(weights)
         value += self.penalty(x)
         if self.best is None or value < self.best[0]:
             self.best = (value, weights)
@@ -260,18 +288,27 @@ class _Objective:
         offset = np.clip(x, *LOG_BOUNDS) - self.prior_centre
         return self.settings.prior * len(self.trajectories) * float(np.mean(offset ** 2))
 
-    def _replayed(self, row: LoggedEvaluation, weights: CostWeights) -> float:
-        if row.weights != tuple(weight_vector(weights)):
+    def _replayed(self, row: LoggedEvaluation, weights: CostWeights
+                  ) -> tuple[float, CostWeights]:
+        """The logged criterion and weights (with their fitted rests, if fitted)."""
+        asked = weight_vector(weights)
+        compared = REST_FIRST if self.settings.model in REST_MODELS else len(asked)
+        if row.weights[:compared] != tuple(asked[:compared]):
             raise BadInput(f"--resume: evaluation {row.evaluation} of fold {self.fold} in the "
                            "log has other weights than this run asks for (log not from this "
                            "run's seed and config, or edited)")
-        return row.criterion
+        return row.criterion, vector_weights(np.array(row.weights))
 
-    def _evaluated(self, weights: CostWeights) -> float:
+    def _evaluated(self, weights: CostWeights) -> tuple[float, CostWeights]:
+        """Solve, score and log `weights`; with a rest model, at the rests that fit."""
         began = time.perf_counter()
         starts = self.warm if self.settings.warm_start else None
         comparisons = self.solver.solve(weights, self.trajectories, starts)
         failures = sum(not c.generated.success for c in comparisons)
+        if self.settings.model in REST_MODELS and not failures:
+            rest_s = fitted_rests(comparisons, self.settings.criterion)
+            weights = dataclasses.replace(weights, rest_s=rest_s)
+            comparisons = [c.with_rests(rest_s) for c in comparisons]
         iterations = sum(c.generated.iterations for c in comparisons)
         for i, c in enumerate(comparisons):
             if c.generated.success:
@@ -289,7 +326,7 @@ class _Objective:
                                                    for c in comparisons])),
             failures=failures, inner_iterations=iterations,
             wall_s=time.perf_counter() - began))
-        return value
+        return value, weights
 
 
 def _nelder_mead(objective: _Objective, x0: np.ndarray, step: float,

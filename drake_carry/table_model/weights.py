@@ -22,6 +22,8 @@ CV_RECORD = "fitted_cv_record.json"
 
 
 NO_EXTENSION = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+NO_REST = (0.0, 0.0)
+MAX_REST_S = 5.0  # s: the longest rest a weight file may hold at either end
 JERK_INDEX = 4         # in gamma
 RETURN_TIME_INDEX = 5  # in gamma
 GOAL_DISTANCE_INDEX = 6  # in gamma
@@ -30,7 +32,7 @@ FIRST_GAMMA_SIZE = 4   # weight files written before the jerk and return terms h
 WEIGHT_NAMES = ("a0 time", "a1 u_vf^2", "a2 u_vo^2", "a3 u_omega^2", "a4 psi^2",
                 "b0 position", "b1 heading", "b2 speed", "b3 turn rate",
                 "g0 goal dist^2", "g1 v_f^2", "g2 v_o^2", "g3 omega^2", "g4 jerk^2",
-                "g5 return time", "g6 goal dist")
+                "g5 return time", "g6 goal dist", "r0 start rest s", "r1 end rest s")
 
 
 @dataclass(frozen=True)
@@ -41,11 +43,15 @@ class CostWeights:
     (g0 squared distance to the goal, g1 v_f^2, g2 v_o^2, g3 omega^2, g4 jerk^2: the
     squared rate of change of the three controls, from and back to zero; g5: time's
     extra price on a return trip, a0 + g5 instead of a0; g6: the distance to the goal,
-    not squared, |d|^2 / sqrt(|d|^2 + eps^2) with eps = `generation.GOAL_DISTANCE_EPSILON`)."""
+    not squared, |d|^2 / sqrt(|d|^2 + eps^2) with eps = `generation.GOAL_DISTANCE_EPSILON`);
+    rest_s = (r0, r1), not costs but times: the rests (s) the table holds still before
+    its optimal motion begins and after it ends, as the humans' mean paths do (zero in
+    the paper's model)."""
 
     alpha: tuple[float, float, float, float, float]
     beta: tuple[float, float, float, float]
     gamma: tuple[float, float, float, float, float, float, float] = NO_EXTENSION
+    rest_s: tuple[float, float] = NO_REST
 
     def __post_init__(self) -> None:
         if len(self.alpha) != 5 or len(self.beta) != 4 or len(self.gamma) != len(NO_EXTENSION):
@@ -54,11 +60,13 @@ class CostWeights:
         values = self.values
         if not all(isinstance(v, (int, float)) and math.isfinite(v) and v >= 0 for v in values):
             raise BadInput(f"weights must be finite non-negative numbers, got {values}")
+        if len(self.rest_s) != 2 or max(self.rest_s) > MAX_REST_S:
+            raise BadInput(f"rest_s must be two rests of 0 to {MAX_REST_S:g} s, got {self.rest_s}")
 
     @property
     def values(self) -> tuple[float, ...]:
-        """All the weights in `WEIGHT_NAMES` order."""
-        return (*self.alpha, *self.beta, *self.gamma)
+        """All the weights, then the rests, in `WEIGHT_NAMES` order."""
+        return (*self.alpha, *self.beta, *self.gamma, *self.rest_s)
 
     @property
     def extended(self) -> bool:
@@ -66,14 +74,18 @@ class CostWeights:
         return any(self.gamma)
 
     def as_dict(self) -> dict[str, list[float]]:
-        """`alpha` and `beta`, and `gamma` only when the extension is on."""
-        content = {"alpha": list(self.alpha), "beta": list(self.beta)}
+        """`alpha` and `beta`, `gamma` only when the extension is on, `rest_s` only when
+        there are rests."""
+        content: dict[str, list[float]] = {"alpha": list(self.alpha), "beta": list(self.beta)}
         if self.extended:
             content["gamma"] = list(self.gamma)
+        if any(self.rest_s):
+            content["rest_s"] = list(self.rest_s)
         return content
 
     def save(self, path: str | os.PathLike) -> None:
-        """Write `{"alpha": [...], "beta": [...](, "gamma": [...])}` atomically."""
+        """Write `{"alpha": [...], "beta": [...](, "gamma": [...], "rest_s": [...])}`
+        atomically."""
         with atomic_write(path) as stream:
             json.dump(self.as_dict(), stream, indent=2)
             stream.write("\n")
@@ -83,9 +95,9 @@ PAPER_WEIGHTS = CostWeights(PAPER_ALPHA, PAPER_BETA)
 
 
 def weights_from_json(text: str, source: str) -> CostWeights:
-    """Parse `{"alpha": [5 floats], "beta": [4 floats]}`, optionally with `"gamma": [6
+    """Parse `{"alpha": [5 floats], "beta": [4 floats]}`, optionally with `"gamma": [7
     floats]` (the terms beyond the paper; from 4 floats on, the terms left out are off:
-    older files); `source` names the text in errors."""
+    older files) and `"rest_s": [2 floats]`; `source` names the text in errors."""
     try:
         content = json.loads(text)
     except json.JSONDecodeError as error:
@@ -95,17 +107,23 @@ def weights_from_json(text: str, source: str) -> CostWeights:
     for key in ("alpha", "beta"):
         if not isinstance(content.get(key), list):
             raise BadInput(f"{source}: field '{key}' missing or not a list")
-    if not isinstance(content.get("gamma", []), list):
-        raise BadInput(f"{source}: field 'gamma' is not a list")
+    for key in ("gamma", "rest_s"):
+        if not isinstance(content.get(key, []), list):
+            raise BadInput(f"{source}: field '{key}' is not a list")
     try:
         alpha = tuple(float(v) for v in content["alpha"])
         beta = tuple(float(v) for v in content["beta"])
         gamma = tuple(float(v) for v in content.get("gamma", NO_EXTENSION))
+        rest_s = tuple(float(v) for v in content.get("rest_s", NO_REST))
     except (TypeError, ValueError):
-        raise BadInput(f"{source}: 'alpha', 'beta' and 'gamma' must hold numbers") from None
+        raise BadInput(f"{source}: 'alpha', 'beta', 'gamma' and 'rest_s' must hold numbers"
+                       ) from None
     if FIRST_GAMMA_SIZE <= len(gamma) < len(NO_EXTENSION):
         gamma = (*gamma, *NO_EXTENSION[len(gamma):])
-    return CostWeights(alpha, beta, gamma)
+    try:
+        return CostWeights(alpha, beta, gamma, rest_s)
+    except BadInput as error:
+        raise BadInput(f"{source}: {error}") from None
 
 
 def load_weights(spec: str) -> CostWeights:

@@ -188,12 +188,15 @@ def test_the_extended_model_also_searches_the_terms_beyond_the_paper():
     linear = IocSettings(model="linear")  # g6 in place of g0
     assert list(searched_indices(linear)) == [0, 2, 7, 10, 11, 12, 13, 14, 15]
     assert list(start_vector(reduced)[:9]) == list(PAPER_WEIGHTS.values[:9])
-    assert list(start_vector(paper)[9:]) == [0.0] * 7
+    linear_rest = IocSettings(model="linear-rest")  # and the rests, fitted per evaluation
+    assert list(searched_indices(linear_rest)) == list(searched_indices(linear))
+    assert list(start_vector(paper)[9:]) == [0.0] * 9
     starts = list(EXTENSION_START)
-    assert list(start_vector(extended)[9:]) == starts[:4] + [0.0, 0.0, 0.0]
-    assert list(start_vector(jerk)[9:]) == starts[:5] + [0.0, 0.0]
-    assert list(start_vector(trip)[9:]) == starts[:4] + [0.0, starts[5], 0.0]
-    assert list(start_vector(linear)[9:]) == [0.0] + starts[1:]
+    assert list(start_vector(extended)[9:16]) == starts[:4] + [0.0, 0.0, 0.0]
+    assert list(start_vector(jerk)[9:16]) == starts[:5] + [0.0, 0.0]
+    assert list(start_vector(trip)[9:16]) == starts[:4] + [0.0, starts[5], 0.0]
+    assert list(start_vector(linear)[9:16]) == [0.0] + starts[1:]
+    assert list(start_vector(linear_rest)[16:]) == [0.0, 0.0]  # the rests are not searched
     assert list(start_vector(extended)[:9]) == list(weight_vector(PAPER_WEIGHTS)[:9])
     with pytest.raises(BadInput, match="extended model"):
         IocSettings(model="paper", initial_weights=load_weights("fitted"))
