@@ -20,6 +20,8 @@ N_POINTS = 500
 def resample_by_time(samples: np.ndarray, n_points: int = N_POINTS) -> np.ndarray:
     """Linear resampling of evenly timed samples to `n_points` over normalised time."""
     samples = np.asarray(samples, dtype=float)
+    if len(samples) == n_points:  # already there (interpolating at the knots is exact)
+        return samples
     s_old = np.linspace(0.0, 1.0, len(samples))
     s_new = np.linspace(0.0, 1.0, n_points)
     if samples.ndim == 1:
@@ -58,14 +60,44 @@ def d_xy_time(path_a: np.ndarray, path_b: np.ndarray, n_points: int = N_POINTS) 
     """Mean point-wise distance (m) of both paths resampled by normalised time."""
     a = resample_by_time(np.asarray(path_a)[:, :2], n_points)
     b = resample_by_time(np.asarray(path_b)[:, :2], n_points)
-    return float(np.mean(np.linalg.norm(a - b, axis=1)))
+    return _mean_gap(a, b)
 
 
 def d_theta(theta_a: np.ndarray, theta_b: np.ndarray, n_points: int = N_POINTS) -> float:
     """Mean absolute angle difference (rad) by normalised time; 2*pi jumps cost nothing."""
     a = resample_by_time(np.unwrap(np.asarray(theta_a, dtype=float)), n_points)
     b = resample_by_time(np.unwrap(np.asarray(theta_b, dtype=float)), n_points)
-    return float(np.mean(np.abs(wrap_angle(a - b))))
+    return _mean_angle_gap(a, b)
+
+
+def _mean_gap(xy_a: np.ndarray, xy_b: np.ndarray) -> float:
+    return float(np.mean(np.linalg.norm(xy_a - xy_b, axis=1)))
+
+
+def _mean_angle_gap(theta_a: np.ndarray, theta_b: np.ndarray) -> float:
+    return float(np.mean(np.abs(wrap_angle(theta_a - theta_b))))
+
+
+@dataclass(frozen=True)
+class TimedSamples:
+    """A pose trajectory resampled once by normalised time, (x, y) and unwrapped theta at
+    `N_POINTS`, to be scored against many others without resampling it again: for two
+    (N, 3) trajectories a and b, `of(a).d_theta(of(b)) == d_theta(a[:, 2], b[:, 2])`, and
+    likewise for d_xy_time."""
+
+    xy: np.ndarray
+    theta: np.ndarray
+
+    @classmethod
+    def of(cls, poses: np.ndarray) -> "TimedSamples":
+        poses = np.asarray(poses, dtype=float)
+        return cls(resample_by_time(poses[:, :2]), resample_by_time(np.unwrap(poses[:, 2])))
+
+    def d_xy_time(self, other: "TimedSamples") -> float:
+        return _mean_gap(self.xy, other.xy)
+
+    def d_theta(self, other: "TimedSamples") -> float:
+        return _mean_angle_gap(self.theta, other.theta)
 
 
 def d_pred(predicted: np.ndarray) -> float:

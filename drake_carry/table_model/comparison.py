@@ -7,12 +7,12 @@ the duration are by time, so they score the whole trajectory, its rests included
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from drake_carry.study.data import MeanTrajectory
-from drake_carry.study.distances import N_POINTS, d_theta, d_xy, d_xy_time
+from drake_carry.study.distances import N_POINTS, TimedSamples, d_xy
 from drake_carry.table_model.generation import TableTrajectory, TrajectoryGenerator
 
 
@@ -25,11 +25,12 @@ class Comparison:
     d_xy: float
     d_theta: float
     d_xy_time: float
+    measured_timed: TimedSamples = field(repr=False, compare=False)
 
     def with_rests(self, rest_s: tuple[float, float]) -> "Comparison":
         """The same motion between rests of `rest_s` (s), scored again."""
         return _scored(self.measured, dataclasses.replace(self.generated, rest_s=rest_s),
-                       self.d_xy)
+                       self.d_xy, self.measured_timed)
 
     @property
     def duration_error(self) -> float:
@@ -53,14 +54,15 @@ def compare_one(generator: TrajectoryGenerator, measured: MeanTrajectory,
     """Generate between the measured end poses (optionally from `warm_start`) and score."""
     generated = generator.generate(measured.table[0], measured.table[-1], warm_start,
                                    trip=measured.direction)
-    return _scored(measured, generated, d_xy(measured.table, generated.poses))
+    return _scored(measured, generated, d_xy(measured.table, generated.poses),
+                   TimedSamples.of(measured.table))
 
 
-def _scored(measured: MeanTrajectory, generated: TableTrajectory, path_distance: float
-            ) -> Comparison:
-    timed = generated.timed_poses(N_POINTS)
-    return Comparison(measured, generated, path_distance,
-                      d_theta(measured.table[:, 2], timed[:, 2]), d_xy_time(measured.table, timed))
+def _scored(measured: MeanTrajectory, generated: TableTrajectory, path_distance: float,
+            measured_timed: TimedSamples) -> Comparison:
+    timed = TimedSamples.of(generated.timed_poses(N_POINTS))
+    return Comparison(measured, generated, path_distance, measured_timed.d_theta(timed),
+                      measured_timed.d_xy_time(timed), measured_timed)
 
 
 def summarise(comparisons: list[Comparison]) -> dict:

@@ -184,14 +184,14 @@ def score(comparison: Comparison, criterion: str) -> float:
 def fitted_rests(comparisons: list[Comparison], criterion: str) -> tuple[float, float]:
     """The rests (s, each in [0, MAX_REST_S]) that minimise the criterion summed over
     `comparisons` (their motions' timing only: d_xy does not depend on them).
-    Deterministic: a bounded Nelder-Mead from `REST_START`, to 1 ms."""
+    Deterministic: a bounded Nelder-Mead from `REST_START`, to about 5 ms."""
     def criterion_at(rest: np.ndarray) -> float:
         rest_s = (float(rest[0]), float(rest[1]))
         return sum(score(c.with_rests(rest_s), criterion) for c in comparisons)
 
     result = scipy.optimize.minimize(criterion_at, REST_START, method="Nelder-Mead",
                                      bounds=[(0.0, MAX_REST_S)] * 2,
-                                     options={"xatol": 1e-3, "fatol": 1e-6, "maxfev": 200})
+                                     options={"xatol": 5e-3, "fatol": 1e-4, "maxfev": 200})
     return float(result.x[0]), float(result.x[1])
 
 
