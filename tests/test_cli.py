@@ -37,6 +37,21 @@ def test_generate_prints_the_contract_keys_and_writes_csv(tmp_path):
     assert len(lines) == 52
 
 
+def test_generate_holds_the_weights_rests_before_and_after_the_motion(tmp_path):
+    weights = tmp_path / "rested.json"
+    weights.write_text(json.dumps({"alpha": [3.01e-3, 6.03, 5.99, 8.63e-2, 1e-7],
+                                   "beta": [9.98, 7.99, 14.99, 0.42], "rest_s": [0.4, 0.9]}))
+    csv = tmp_path / "trajectory.csv"
+    result = run_cli("generate", "--start", "0", "0", "0", "--goal", "3", "0", "1.57",
+                     "--weights", str(weights), "--csv", str(csv), "--json")
+    assert result.returncode == 0, result.stderr
+    report = last_json(result)
+    assert report["rest_s"] == [0.4, 0.9]
+    assert report["t_final"] == pytest.approx(report["motion_s"] + 1.3)
+    times = [float(line.split(",")[0]) for line in csv.read_text().splitlines()[1:]]
+    assert times[0] == pytest.approx(0.4) and times[-1] == pytest.approx(0.4 + report["motion_s"])
+
+
 @pytest.mark.parametrize("args, message", [
     (["--start", "0", "nan", "0", "--goal", "3", "0", "0"], "--start must be three finite"),
     (["--start", "0", "0", "--goal", "3", "0", "0"], "expected 3 argument"),

@@ -58,6 +58,16 @@ def test_a_generated_carriage_ends_at_its_goal():
     assert np.all(np.diff(carriage.t) > 0)
 
 
+def test_a_generated_carriage_holds_the_models_rests():
+    rested = dataclasses.replace(PAPER_WEIGHTS, rest_s=(0.5, 1.0))
+    plain = generated_carriage([0.0, 0.0, 0.0], [2.0, 0.5, 0.3], PAPER_WEIGHTS)
+    carriage = generated_carriage([0.0, 0.0, 0.0], [2.0, 0.5, 0.3], rested)
+    assert carriage.duration_s == pytest.approx(plain.duration_s + 1.5, abs=1e-6)
+    still_before, still_after = carriage.t < 0.5, carriage.t > carriage.duration_s - 1.0
+    np.testing.assert_allclose(carriage.table[still_before], [[0.0, 0.0, 0.0]] * still_before.sum())
+    np.testing.assert_allclose(carriage.table[still_after] - carriage.table[-1], 0.0)
+
+
 @pytest.mark.parametrize("changes, named", [
     ({"robot_side": 0}, "robot_side"), ({"n0": 10, "n_oc": 5}, "n0"),
     ({"partner": PartnerGains(load_share=1.5)}, "partner.load_share"),
