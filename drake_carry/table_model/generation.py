@@ -214,6 +214,7 @@ class GenerationProblem:
     def __init__(self, settings: GeneratorSettings, weights: CostWeights) -> None:
         self.settings = settings
         self.layout = Layout(settings.n_intervals)
+        self.inertial = weights.inertial
         self.start = np.zeros(STATE_SIZE)
         self.goal = np.zeros(3)
         n = settings.n_intervals
@@ -352,8 +353,8 @@ class GenerationProblem:
         return lower, upper
 
 
-def initial_guess(start: np.ndarray, goal: np.ndarray,
-                  n_intervals: int) -> tuple[np.ndarray, np.ndarray, float]:
+def initial_guess(start: np.ndarray, goal: np.ndarray, n_intervals: int,
+                  inertial: bool = False) -> tuple[np.ndarray, np.ndarray, float]:
     """A dynamically consistent guess: straight line, smooth speed, heading interpolated."""
     distance = float(np.hypot(*(goal[:2] - start[:2])))
     turn = abs(float(goal[2] - start[2]))
@@ -370,7 +371,11 @@ def initial_guess(start: np.ndarray, goal: np.ndarray,
     states[:-1, 4] = -s_ * delta[:, 0] + c * delta[:, 1]
     states[:-1, 5] = delta[:, 2]
     controls = np.diff(states[:, 3:], axis=0) / h
-    states = rollout(states[0], controls, h)
+    if inertial:  # the frame velocities' derivatives less the rotation's share (`dynamics`)
+        v_f, v_o, omega = states[:-1, 3], states[:-1, 4], states[:-1, 5]
+        controls[:, 0] -= omega * v_o
+        controls[:, 1] += omega * v_f
+    states = rollout(states[0], controls, h, inertial)
     return states, controls, h
 
 
@@ -410,7 +415,8 @@ class TrajectoryGenerator:
             h = warm_start.t[1] - warm_start.t[0]
             z0 = self.problem.layout.join(warm_start.states, warm_start.controls, h)
         else:
-            z0 = self.problem.layout.join(*initial_guess(self.problem.start, goal, n))
+            z0 = self.problem.layout.join(*initial_guess(self.problem.start, goal, n,
+                                                         self.problem.inertial))
         result = self.solver.solve(z0)
         return self._trajectory(result, time.perf_counter() - began)
 

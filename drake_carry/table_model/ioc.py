@@ -24,7 +24,9 @@ Rests. `linear-rest` searches what `linear` does and also fits the rests the tab
 holds at both ends (`CostWeights.rest_s`). They do not change the optimal motion, only
 its timing, so each evaluation fits them to its own motions (`fitted_rests`: the
 criterion's minimum over the two rests, a small bounded search from `REST_START`)
-instead of the outer search carrying two more dimensions.
+instead of the outer search carrying two more dimensions. `inertial-rest` is
+`linear-rest` with inertial controls (`CostWeights.inertial`, see `dynamics`): the
+effort charged is the table's acceleration, so a turning table is not drawn into an arc.
 
 Parametrisation. The discrete cost (see `generation.py`) is linear in the weights
 jointly: a0 multiplies the duration, the others scale squared residuals, and neither
@@ -96,7 +98,9 @@ MODEL_WEIGHTS = {
     "linear": (0, 2, 7) + ALL_GAMMA[1:],  # reduced, the goal distance linear (g6, not g0)
 }
 MODEL_WEIGHTS["linear-rest"] = MODEL_WEIGHTS["linear"]
-REST_MODELS = ("linear-rest",)       # the models whose evaluations fit the rests
+MODEL_WEIGHTS["inertial-rest"] = MODEL_WEIGHTS["linear"]
+REST_MODELS = ("linear-rest", "inertial-rest")  # the models whose evaluations fit the rests
+INERTIAL_MODELS = ("inertial-rest",)  # the models whose controls are accelerations
 MODELS = tuple(MODEL_WEIGHTS)
 # s: where `fitted_rests` starts, near the shared paths' rests (speed under 5 % of its
 # peak for 0.3-0.5 s at the start, 0.6-1.1 s at the end, part of it the motion's own).
@@ -136,6 +140,9 @@ class IocSettings:
         if self.model == "paper" and self.initial_weights.extended:
             raise BadInput("the start weights use terms beyond the paper's model (gamma); "
                            "fit them with the extended model")
+        if self.initial_weights.inertial and self.model not in INERTIAL_MODELS:
+            raise BadInput("the start weights have inertial controls; fit them with "
+                           f"{' or '.join(INERTIAL_MODELS)}")
         if not self.initial_step > 0:
             raise BadInput("the initial step must be positive")
         if self.restart_every < 0:
@@ -149,10 +156,11 @@ def weight_vector(weights: CostWeights) -> np.ndarray:
     return np.array(weights.values, dtype=float)
 
 
-def vector_weights(vector: np.ndarray) -> CostWeights:
+def vector_weights(vector: np.ndarray, inertial: bool = False) -> CostWeights:
     values = [float(v) for v in vector]
     return CostWeights(tuple(values[:5]), tuple(values[5:9]),
-                       tuple(values[GAMMA_FIRST:REST_FIRST]), tuple(values[REST_FIRST:]))
+                       tuple(values[GAMMA_FIRST:REST_FIRST]), tuple(values[REST_FIRST:]),
+                       inertial)
 
 
 def start_vector(settings: IocSettings) -> np.ndarray:
@@ -249,6 +257,7 @@ class _Objective:
         self.replay = log.previous(fold)
         self.start = start_vector(settings)
         self.searched = searched_indices(settings)
+        self.inertial = settings.model in INERTIAL_MODELS
         self.prior_centre = np.clip(np.log(self.start[self.searched]), *LOG_BOUNDS)
         self.count = self.failures = self.iterations = 0
         self.best: tuple[float, CostWeights] | None = None
@@ -260,7 +269,7 @@ class _Objective:
     def weights(self, x: np.ndarray) -> CostWeights:
         vector = self.start.copy()
         vector[self.searched] = np.exp(np.clip(x, *LOG_BOUNDS))
-        return vector_weights(vector)
+        return vector_weights(vector, self.inertial)
 
     def __call__(self, x: np.ndarray) -> float:
         if self.count >= self.budget:
@@ -297,7 +306,7 @@ class _Objective:
             raise BadInput(f"--resume: evaluation {row.evaluation} of fold {self.fold} in the "
                            "log has other weights than this run asks for (log not from this "
                            "run's seed and config, or edited)")
-        return row.criterion, vector_weights(np.array(row.weights))
+        return row.criterion, vector_weights(np.array(row.weights), self.inertial)
 
     def _evaluated(self, weights: CostWeights) -> tuple[float, CostWeights]:
         """Solve, score and log `weights`; with a rest model, at the rests that fit."""

@@ -31,9 +31,8 @@ from drake_carry.table_model.dynamics import (
     CONTROL_SIZE,
     STATE_SIZE,
     defect_curvature_blocks,
+    defect_jacobian_blocks,
     rollout,
-    state_derivative,
-    state_jacobian,
 )
 
 
@@ -91,6 +90,7 @@ class OptimalControlProblem(Protocol):
     """What the solver needs from a problem, besides the shared Euler dynamics."""
 
     layout: Layout
+    inertial: bool  # the dynamics' controls: `dynamics` (False: the paper's)
 
     def residuals(self, z: np.ndarray) -> tuple[np.ndarray, sp.csc_matrix]:
         """Residuals r(z) (cost = sum r^2 + linear_gradient . z) and dr/dz."""
@@ -159,35 +159,34 @@ class NewtonShooting:
 
     def z_from_params(self, p: np.ndarray) -> np.ndarray:
         controls = p[STATE_SIZE:-1].reshape(-1, CONTROL_SIZE)
-        return self.problem.layout.join(rollout(p[:STATE_SIZE], controls, p[-1]), controls, p[-1])
+        return self.problem.layout.join(rollout(p[:STATE_SIZE], controls, p[-1],
+                                                       self.problem.inertial), controls, p[-1])
 
     def cost(self, z: np.ndarray) -> float:
         r, _ = self.problem.residuals(z)
         return float(r @ r + self.problem.linear_gradient() @ z)
 
-    def _z_sensitivity(self, states: np.ndarray, controls: np.ndarray, h: float) -> np.ndarray:
-        """dz/dp, dense (size of z, n_params), by forward sensitivity of the rollout."""
-        n = len(controls)
-        derivative = state_derivative(states[:-1], controls)
-        step = np.eye(STATE_SIZE) + h * state_jacobian(states[:-1])
+    def _z_sensitivity(self, step: np.ndarray, by_control: np.ndarray, by_h: np.ndarray
+                       ) -> np.ndarray:
+        """dz/dp, dense (size of z, n_params), by forward sensitivity of the rollout, from
+        the steps' Jacobians X[k+1] w.r.t. X[k] (N, 6, 6), U[k] (N, 6, 3) and h (N, 6)."""
+        n = len(step)
         sens = np.zeros((n + 1, STATE_SIZE, self.n_params))
         sens[0, :, :STATE_SIZE] = np.eye(STATE_SIZE)
-        velocity_rows = np.arange(3, STATE_SIZE)
         for k in range(n):
             sens[k + 1] = step[k] @ sens[k]
             first = STATE_SIZE + CONTROL_SIZE * k
-            sens[k + 1, velocity_rows, first + np.arange(CONTROL_SIZE)] += h
-            sens[k + 1, :, -1] += derivative[k]
+            sens[k + 1, :, first:first + CONTROL_SIZE] += by_control[k]
+            sens[k + 1, :, -1] += by_h[k]
         dz_dp = np.zeros((self.problem.layout.size, self.n_params))
         dz_dp[:(n + 1) * STATE_SIZE] = sens.reshape(-1, self.n_params)
         dz_dp[(n + 1) * STATE_SIZE:, STATE_SIZE:] = np.eye(n * CONTROL_SIZE + 1)
         return dz_dp
 
-    def _multipliers(self, states: np.ndarray, h: float, gradient_z: np.ndarray) -> np.ndarray:
+    def _multipliers(self, step: np.ndarray, gradient_z: np.ndarray) -> np.ndarray:
         """Adjoint multipliers of the dynamics: grad_z J + (d defects/dz)^T lambda = 0 on X_1..N."""
-        n = len(states) - 1
+        n = len(step)
         state_cols = self.problem.layout.state_cols
-        step = np.eye(STATE_SIZE) + h * state_jacobian(states[:-1])
         lam = np.zeros((n, STATE_SIZE))
         lam[n - 1] = -gradient_z[state_cols[n]]
         for j in range(n - 1, 0, -1):
@@ -198,12 +197,15 @@ class NewtonShooting:
                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Gradient, exact Hessian and Gauss-Newton Hessian w.r.t. p."""
         states, controls, h = self.problem.layout.split(z)
-        dz_dp = self._z_sensitivity(states, controls, h)
+        inertial = self.problem.inertial
+        # A step X[k+1] = step(X[k], U[k], h) has the defect's Jacobians, negated.
+        d_state, _, d_control, d_step = defect_jacobian_blocks(states, controls, h, inertial)
+        dz_dp = self._z_sensitivity(-d_state, -d_control, -d_step)
         gradient_z = 2.0 * (jr.T @ r) + self.problem.linear_gradient()
         jacobian = jr @ dz_dp
         gauss_newton = 2.0 * (jacobian.T @ jacobian)
         curvature = self.problem.residual_curvature(z) + defect_curvature_blocks(
-            states, controls, h, self._multipliers(states, h, gradient_z))
+            states, controls, h, self._multipliers(-d_state, gradient_z), inertial)
         interval_sens = dz_dp[self._interval_cols]  # (N, 10, n_params)
         flat = interval_sens.reshape(-1, self.n_params)
         exact = gauss_newton + flat.T @ (curvature @ interval_sens).reshape(-1, self.n_params)

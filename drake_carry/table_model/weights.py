@@ -46,12 +46,15 @@ class CostWeights:
     not squared, |d|^2 / sqrt(|d|^2 + eps^2) with eps = `generation.GOAL_DISTANCE_EPSILON`);
     rest_s = (r0, r1), not costs but times: the rests (s) the table holds still before
     its optimal motion begins and after it ends, as the humans' mean paths do (zero in
-    the paper's model)."""
+    the paper's model); inertial, not a cost either: whether the controls are the
+    table's acceleration in its frame rather than the paper's derivatives of its frame
+    velocities (see `dynamics`)."""
 
     alpha: tuple[float, float, float, float, float]
     beta: tuple[float, float, float, float]
     gamma: tuple[float, float, float, float, float, float, float] = NO_EXTENSION
     rest_s: tuple[float, float] = NO_REST
+    inertial: bool = False
 
     def __post_init__(self) -> None:
         if len(self.alpha) != 5 or len(self.beta) != 4 or len(self.gamma) != len(NO_EXTENSION):
@@ -62,6 +65,8 @@ class CostWeights:
             raise BadInput(f"weights must be finite non-negative numbers, got {values}")
         if len(self.rest_s) != 2 or max(self.rest_s) > MAX_REST_S:
             raise BadInput(f"rest_s must be two rests of 0 to {MAX_REST_S:g} s, got {self.rest_s}")
+        if not isinstance(self.inertial, bool):
+            raise BadInput(f"inertial must be true or false, got {self.inertial!r}")
 
     @property
     def values(self) -> tuple[float, ...]:
@@ -73,19 +78,22 @@ class CostWeights:
         """Whether any term beyond the paper's model is on."""
         return any(self.gamma)
 
-    def as_dict(self) -> dict[str, list[float]]:
+    def as_dict(self) -> dict[str, list[float] | bool]:
         """`alpha` and `beta`, `gamma` only when the extension is on, `rest_s` only when
-        there are rests."""
-        content: dict[str, list[float]] = {"alpha": list(self.alpha), "beta": list(self.beta)}
+        there are rests, `inertial` only when true."""
+        content: dict[str, list[float] | bool] = {"alpha": list(self.alpha),
+                                                  "beta": list(self.beta)}
         if self.extended:
             content["gamma"] = list(self.gamma)
         if any(self.rest_s):
             content["rest_s"] = list(self.rest_s)
+        if self.inertial:
+            content["inertial"] = True
         return content
 
     def save(self, path: str | os.PathLike) -> None:
-        """Write `{"alpha": [...], "beta": [...](, "gamma": [...], "rest_s": [...])}`
-        atomically."""
+        """Write `{"alpha": [...], "beta": [...](, "gamma": [...], "rest_s": [...],
+        "inertial": true)}` atomically."""
         with atomic_write(path) as stream:
             json.dump(self.as_dict(), stream, indent=2)
             stream.write("\n")
@@ -97,7 +105,8 @@ PAPER_WEIGHTS = CostWeights(PAPER_ALPHA, PAPER_BETA)
 def weights_from_json(text: str, source: str) -> CostWeights:
     """Parse `{"alpha": [5 floats], "beta": [4 floats]}`, optionally with `"gamma": [7
     floats]` (the terms beyond the paper; from 4 floats on, the terms left out are off:
-    older files) and `"rest_s": [2 floats]`; `source` names the text in errors."""
+    older files), `"rest_s": [2 floats]` and `"inertial": true|false`; `source` names
+    the text in errors."""
     try:
         content = json.loads(text)
     except json.JSONDecodeError as error:
@@ -120,8 +129,11 @@ def weights_from_json(text: str, source: str) -> CostWeights:
                        ) from None
     if FIRST_GAMMA_SIZE <= len(gamma) < len(NO_EXTENSION):
         gamma = (*gamma, *NO_EXTENSION[len(gamma):])
+    inertial = content.get("inertial", False)
+    if not isinstance(inertial, bool):
+        raise BadInput(f"{source}: 'inertial' must be true or false, got {inertial!r}")
     try:
-        return CostWeights(alpha, beta, gamma, rest_s)
+        return CostWeights(alpha, beta, gamma, rest_s, inertial)
     except BadInput as error:
         raise BadInput(f"{source}: {error}") from None
 
