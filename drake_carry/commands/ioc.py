@@ -75,9 +75,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "trip's time (g5); full: all but g6; reduced: g0-g5 but of the "
                              "paper's only a0, a2, b2; linear: reduced with the linear goal "
                              "distance g6 instead of g0; linear-rest: linear, and the rests "
-                             "at both ends (r0, r1) fitted at every evaluation; inertial-rest: "
-                             "linear-rest with the table's accelerations as its controls "
-                             "(CostWeights.inertial); paper: the "
+                             "at both ends (r0, r1) fitted at every evaluation; coriolis-rest: "
+                             "linear-rest and kappa, how much of the table's turn its "
+                             "velocity does not follow (CostWeights.coriolis); paper: the "
                              "paper's nine weights")
     parser.add_argument("--method", choices=METHODS, default="nelder-mead")
     parser.add_argument("--max-evals", type=int, default=800,

@@ -106,7 +106,7 @@ class CollocationGaussNewton:
         """d defect_k / d(X[k], X[k+1], U[k]), shape (N, 6, 15)."""
         states, controls, h = self.problem.layout.split(z)
         d_state, d_next, d_control, _ = defect_jacobian_blocks(states, controls, h,
-                                                         self.problem.inertial)
+                                                         self.problem.coriolis)
         return np.concatenate([d_state, d_next, d_control], axis=2)
 
     def _defect_matrix(self, z: np.ndarray) -> sp.csc_matrix:
@@ -116,7 +116,7 @@ class CollocationGaussNewton:
 
     def max_defect(self, z: np.ndarray) -> float:
         states, controls, h = self.problem.layout.split(z)
-        return float(np.max(np.abs(defects(states, controls, h, self.problem.inertial))))
+        return float(np.max(np.abs(defects(states, controls, h, self.problem.coriolis))))
 
     def cost(self, z: np.ndarray) -> float:
         r, _ = self.problem.residuals(z)
@@ -139,7 +139,7 @@ class CollocationGaussNewton:
             matrix = self._defect_matrix(z)
             x = z[:-1]
             self._dynamics.evaluator().UpdateCoefficients(
-                matrix, matrix @ x - defects(states, controls, h, self.problem.inertial).ravel())
+                matrix, matrix @ x - defects(states, controls, h, self.problem.coriolis).ravel())
             r, _ = self.problem.residuals(z)
             offset = r - self._jacobian @ x  # r(z) = J x + offset
             gradient = 2.0 * (self._jacobian.T @ offset) + self.problem.linear_gradient()[:-1]

@@ -214,7 +214,7 @@ class GenerationProblem:
     def __init__(self, settings: GeneratorSettings, weights: CostWeights) -> None:
         self.settings = settings
         self.layout = Layout(settings.n_intervals)
-        self.inertial = weights.inertial
+        self.coriolis = weights.coriolis
         self.start = np.zeros(STATE_SIZE)
         self.goal = np.zeros(3)
         n = settings.n_intervals
@@ -354,8 +354,9 @@ class GenerationProblem:
 
 
 def initial_guess(start: np.ndarray, goal: np.ndarray, n_intervals: int,
-                  inertial: bool = False) -> tuple[np.ndarray, np.ndarray, float]:
-    """A dynamically consistent guess: straight line, smooth speed, heading interpolated."""
+                  coriolis: float = 0.0) -> tuple[np.ndarray, np.ndarray, float]:
+    """A dynamically consistent guess: straight line, smooth speed, heading interpolated
+    (`coriolis`: the dynamics' kappa)."""
     distance = float(np.hypot(*(goal[:2] - start[:2])))
     turn = abs(float(goal[2] - start[2]))
     duration = max(2.0, distance / GUESS_SPEED, turn / GUESS_TURN_RATE)
@@ -371,11 +372,11 @@ def initial_guess(start: np.ndarray, goal: np.ndarray, n_intervals: int,
     states[:-1, 4] = -s_ * delta[:, 0] + c * delta[:, 1]
     states[:-1, 5] = delta[:, 2]
     controls = np.diff(states[:, 3:], axis=0) / h
-    if inertial:  # the frame velocities' derivatives less the rotation's share (`dynamics`)
-        v_f, v_o, omega = states[:-1, 3], states[:-1, 4], states[:-1, 5]
-        controls[:, 0] -= omega * v_o
-        controls[:, 1] += omega * v_f
-    states = rollout(states[0], controls, h, inertial)
+    if coriolis:  # the velocity's free turn taken out (`dynamics`): u = (w' - e^(-i h r) w) / h
+        w = states[:, 3] + 1j * states[:, 4]
+        pushes = (w[1:] - np.exp(-1j * h * coriolis * states[:-1, 5]) * w[:-1]) / h
+        controls[:, 0], controls[:, 1] = pushes.real, pushes.imag
+    states = rollout(states[0], controls, h, coriolis)
     return states, controls, h
 
 
@@ -416,7 +417,7 @@ class TrajectoryGenerator:
             z0 = self.problem.layout.join(warm_start.states, warm_start.controls, h)
         else:
             z0 = self.problem.layout.join(*initial_guess(self.problem.start, goal, n,
-                                                         self.problem.inertial))
+                                                         self.problem.coriolis))
         result = self.solver.solve(z0)
         return self._trajectory(result, time.perf_counter() - began)
 

@@ -24,9 +24,10 @@ Rests. `linear-rest` searches what `linear` does and also fits the rests the tab
 holds at both ends (`CostWeights.rest_s`). They do not change the optimal motion, only
 its timing, so each evaluation fits them to its own motions (`fitted_rests`: the
 criterion's minimum over the two rests, a small bounded search from `REST_START`)
-instead of the outer search carrying two more dimensions. `inertial-rest` is
-`linear-rest` with inertial controls (`CostWeights.inertial`, see `dynamics`): the
-effort charged is the table's acceleration, so a turning table is not drawn into an arc.
+instead of the outer search carrying two more dimensions. `coriolis-rest` also searches
+kappa (`CostWeights.coriolis`, see `dynamics`, started at `CORIOLIS_START` when off, at
+most 1): how much of the table's turn its velocity does not follow for free, so how
+far a table that turns on its way is drawn into an arc.
 
 Parametrisation. The discrete cost (see `generation.py`) is linear in the weights
 jointly: a0 multiplies the duration, the others scale squared residuals, and neither
@@ -86,6 +87,8 @@ SCALE_INDEX = 1                      # a1, fixed: it sets the scale of the cost
 PAPER_FREE = tuple(i for i in range(GAMMA_FIRST) if i != SCALE_INDEX)
 ALL_GAMMA = tuple(range(GAMMA_FIRST, GAMMA_FIRST + 7))
 REST_FIRST = GAMMA_FIRST + len(ALL_GAMMA)  # where the two rests start in the vector
+REST_INDICES = (REST_FIRST, REST_FIRST + 1)
+CORIOLIS_INDEX = REST_FIRST + 2      # kappa, after the rests
 SIX_GAMMA = ALL_GAMMA[:6]            # g0-g5: all but the linear goal distance
 # Per model, the indices of the weight vector (alpha, beta, gamma) its search moves.
 MODEL_WEIGHTS = {
@@ -98,9 +101,8 @@ MODEL_WEIGHTS = {
     "linear": (0, 2, 7) + ALL_GAMMA[1:],  # reduced, the goal distance linear (g6, not g0)
 }
 MODEL_WEIGHTS["linear-rest"] = MODEL_WEIGHTS["linear"]
-MODEL_WEIGHTS["inertial-rest"] = MODEL_WEIGHTS["linear"]
-REST_MODELS = ("linear-rest", "inertial-rest")  # the models whose evaluations fit the rests
-INERTIAL_MODELS = ("inertial-rest",)  # the models whose controls are accelerations
+MODEL_WEIGHTS["coriolis-rest"] = MODEL_WEIGHTS["linear"] + (CORIOLIS_INDEX,)
+REST_MODELS = ("linear-rest", "coriolis-rest")  # the models whose evaluations fit the rests
 MODELS = tuple(MODEL_WEIGHTS)
 # s: where `fitted_rests` starts, near the shared paths' rests (speed under 5 % of its
 # peak for 0.3-0.5 s at the start, 0.6-1.1 s at the end, part of it the motion's own).
@@ -109,7 +111,11 @@ REST_START = (0.2, 0.5)
 # g0-g3 and g5 at 1e-3; the jerk at 10 (its effect on the shared paths grows from ~1e-3 m
 # of d_xy at 10 to ~0.03 m at 1000).
 EXTENSION_START = (1e-3, 1e-3, 1e-3, 1e-3, 10.0, 1e-3, 1e-3)
+# kappa's start when the start point has it off: halfway between the paper's frame
+# velocities (0) and the table's acceleration (1).
+CORIOLIS_START = 0.5
 LOG_BOUNDS = (math.log(1e-9), math.log(1e4))
+LOG_CORIOLIS_MAX = 0.0               # ln 1: kappa is at most 1
 FAILURE_PENALTY = 10.0               # per failed inner solve (typical scores: 0.1-0.5)
 FULL_FOLD = "all"
 T = TypeVar("T")
@@ -140,9 +146,6 @@ class IocSettings:
         if self.model == "paper" and self.initial_weights.extended:
             raise BadInput("the start weights use terms beyond the paper's model (gamma); "
                            "fit them with the extended model")
-        if self.initial_weights.inertial and self.model not in INERTIAL_MODELS:
-            raise BadInput("the start weights have inertial controls; fit them with "
-                           f"{' or '.join(INERTIAL_MODELS)}")
         if not self.initial_step > 0:
             raise BadInput("the initial step must be positive")
         if self.restart_every < 0:
@@ -156,22 +159,29 @@ def weight_vector(weights: CostWeights) -> np.ndarray:
     return np.array(weights.values, dtype=float)
 
 
-def vector_weights(vector: np.ndarray, inertial: bool = False) -> CostWeights:
+def vector_weights(vector: np.ndarray) -> CostWeights:
     values = [float(v) for v in vector]
     return CostWeights(tuple(values[:5]), tuple(values[5:9]),
-                       tuple(values[GAMMA_FIRST:REST_FIRST]), tuple(values[REST_FIRST:]),
-                       inertial)
+                       tuple(values[GAMMA_FIRST:REST_FIRST]),
+                       tuple(values[REST_FIRST:CORIOLIS_INDEX]), values[CORIOLIS_INDEX])
 
 
 def start_vector(settings: IocSettings) -> np.ndarray:
     """The search's start point: the initial weights, with every gamma term the model
-    searches turned on at `EXTENSION_START` if it was off."""
+    searches turned on at `EXTENSION_START` if it was off, and kappa at `CORIOLIS_START`."""
     vector = weight_vector(settings.initial_weights)
     searched = searched_indices(settings)
     searched = searched[searched >= GAMMA_FIRST]
-    starts = np.array(EXTENSION_START)[searched - GAMMA_FIRST]
+    starts = np.append(EXTENSION_START, [0.0, 0.0, CORIOLIS_START])[searched - GAMMA_FIRST]
     vector[searched] = np.where(vector[searched] == 0.0, starts, vector[searched])
     return vector
+
+
+def log_bounds(searched: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The bounds of the searched log-weights: `LOG_BOUNDS`, kappa at most 1."""
+    lower = np.full(len(searched), LOG_BOUNDS[0])
+    upper = np.where(searched == CORIOLIS_INDEX, LOG_CORIOLIS_MAX, LOG_BOUNDS[1])
+    return lower, upper
 
 
 def searched_indices(settings: IocSettings) -> np.ndarray:
@@ -257,8 +267,8 @@ class _Objective:
         self.replay = log.previous(fold)
         self.start = start_vector(settings)
         self.searched = searched_indices(settings)
-        self.inertial = settings.model in INERTIAL_MODELS
-        self.prior_centre = np.clip(np.log(self.start[self.searched]), *LOG_BOUNDS)
+        self.bounds = log_bounds(self.searched)
+        self.prior_centre = np.clip(np.log(self.start[self.searched]), *self.bounds)
         self.count = self.failures = self.iterations = 0
         self.best: tuple[float, CostWeights] | None = None
         self.best_point: np.ndarray | None = None  # the best evaluation's log-weights
@@ -268,8 +278,8 @@ class _Objective:
 
     def weights(self, x: np.ndarray) -> CostWeights:
         vector = self.start.copy()
-        vector[self.searched] = np.exp(np.clip(x, *LOG_BOUNDS))
-        return vector_weights(vector, self.inertial)
+        vector[self.searched] = np.exp(np.clip(x, *self.bounds))
+        return vector_weights(vector)
 
     def __call__(self, x: np.ndarray) -> float:
         if self.count >= self.budget:
@@ -284,7 +294,7 @@ class _Objective:
         value += self.penalty(x)
         if self.best is None or value < self.best[0]:
             self.best = (value, weights)
-            self.best_point = np.clip(x, *LOG_BOUNDS)
+            self.best_point = np.clip(x, *self.bounds)
         self.count += 1
         self.bar.update(1)
         self.bar.set_postfix(best=f"{self.best[0]:.4f}")
@@ -294,19 +304,20 @@ class _Objective:
         """The prior's term: lambda n_traj mean (ln w - ln w0)^2 (zero without a prior)."""
         if self.settings.prior == 0.0:
             return 0.0
-        offset = np.clip(x, *LOG_BOUNDS) - self.prior_centre
+        offset = np.clip(x, *self.bounds) - self.prior_centre
         return self.settings.prior * len(self.trajectories) * float(np.mean(offset ** 2))
 
     def _replayed(self, row: LoggedEvaluation, weights: CostWeights
                   ) -> tuple[float, CostWeights]:
         """The logged criterion and weights (with their fitted rests, if fitted)."""
         asked = weight_vector(weights)
-        compared = REST_FIRST if self.settings.model in REST_MODELS else len(asked)
-        if row.weights[:compared] != tuple(asked[:compared]):
+        compared = [i for i in range(len(asked))
+                    if i not in REST_INDICES or self.settings.model not in REST_MODELS]
+        if [row.weights[i] for i in compared] != list(asked[compared]):
             raise BadInput(f"--resume: evaluation {row.evaluation} of fold {self.fold} in the "
                            "log has other weights than this run asks for (log not from this "
                            "run's seed and config, or edited)")
-        return row.criterion, vector_weights(np.array(row.weights), self.inertial)
+        return row.criterion, vector_weights(np.array(row.weights))
 
     def _evaluated(self, weights: CostWeights) -> tuple[float, CostWeights]:
         """Solve, score and log `weights`; with a rest model, at the rests that fit."""
@@ -344,8 +355,9 @@ def _nelder_mead(objective: _Objective, x0: np.ndarray, step: float,
     evaluations."""
     n = len(x0)
     rotation, _ = np.linalg.qr(rng.standard_normal((n, n)))
-    simplex = np.clip(np.vstack([x0, x0 + step * rotation.T]), *LOG_BOUNDS)
-    scipy.optimize.minimize(objective, x0, method="Nelder-Mead", bounds=[LOG_BOUNDS] * n,
+    simplex = np.clip(np.vstack([x0, x0 + step * rotation.T]), *objective.bounds)
+    scipy.optimize.minimize(objective, x0, method="Nelder-Mead",
+                            bounds=list(zip(*objective.bounds)),
                             options={"initial_simplex": simplex, "adaptive": True,
                                      "maxfev": budget, "maxiter": 10**9,
                                      "xatol": 1e-4, "fatol": 1e-7})
@@ -355,7 +367,7 @@ def _search(objective: _Objective, settings: IocSettings) -> None:
     x0 = np.log(start_vector(settings)[searched_indices(settings)])
     if not np.all(np.isfinite(x0)):
         raise BadInput("initial weights must be positive to be searched in log space")
-    x0 = np.clip(x0, *LOG_BOUNDS)
+    x0 = np.clip(x0, *objective.bounds)
     n = len(x0)
     rng = np.random.default_rng(settings.seed)
     try:

@@ -69,7 +69,7 @@ class PredictionProblem:
                  ) -> None:
         self.settings = settings
         self.layout = Layout(settings.n_oc - 1)
-        self.inertial = weights.inertial
+        self.coriolis = weights.coriolis
         self.measured = np.zeros((settings.n0, 3))
         layout, n0, n = self.layout, settings.n0, self.layout.n_intervals
         self._tracking_scale = np.sqrt([settings.position_weight, settings.position_weight,
@@ -147,16 +147,16 @@ class PredictionUpdate:
     solve_time_s: float
 
 
-def shift_solution(layout: Layout, z: np.ndarray, inertial: bool = False) -> np.ndarray:
+def shift_solution(layout: Layout, z: np.ndarray, coriolis: float = 0.0) -> np.ndarray:
     """The solution one sample later: drop the first node, append a zero-control step."""
     states, controls, h = layout.split(z)
-    last = rollout(states[-1], np.zeros((1, CONTROL_SIZE)), h, inertial)[-1]
+    last = rollout(states[-1], np.zeros((1, CONTROL_SIZE)), h, coriolis)[-1]
     return layout.join(np.vstack([states[1:], last]),
                        np.vstack([controls[1:], np.zeros(CONTROL_SIZE)]), h)
 
 
 def guess_from_measurements(layout: Layout, measured: np.ndarray, h: float,
-                            inertial: bool = False) -> np.ndarray:
+                            coriolis: float = 0.0) -> np.ndarray:
     """A cold start: measured poses, finite-difference velocities, then no control."""
     n0 = len(measured)
     rate = np.gradient(measured, h, axis=0)
@@ -167,7 +167,7 @@ def guess_from_measurements(layout: Layout, measured: np.ndarray, h: float,
     states[:n0] = np.column_stack([measured, velocity])
     controls = np.zeros((layout.n_intervals, CONTROL_SIZE))
     controls[:n0 - 1] = np.diff(velocity, axis=0) / h
-    states[n0 - 1:] = rollout(states[n0 - 1], controls[n0 - 1:], h, inertial)
+    states[n0 - 1:] = rollout(states[n0 - 1], controls[n0 - 1:], h, coriolis)
     return layout.join(states, controls, h)
 
 
@@ -207,13 +207,13 @@ class PathPredictor:
             return PredictionUpdate(None, None, False, 0, "non-finite or mis-shaped poses",
                                     time.perf_counter() - began)
         if previous is not None:
-            z0 = shift_solution(self.layout, previous, self.problem.inertial)
+            z0 = shift_solution(self.layout, previous, self.problem.coriolis)
             measured = unwrap_measurements(poses, self.layout.split(z0)[0][0, 2])
             budget = settings.update_iterations
         else:
             measured = unwrap_measurements(poses, None)
             z0 = guess_from_measurements(self.layout, measured, settings.step,
-                                         self.problem.inertial)
+                                         self.problem.coriolis)
             budget = settings.cold_iterations
         self.problem.set_measurements(measured)
         result = self.solver.solve(z0, budget if max_iterations is None else max_iterations)

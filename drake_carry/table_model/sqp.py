@@ -90,7 +90,7 @@ class OptimalControlProblem(Protocol):
     """What the solver needs from a problem, besides the shared Euler dynamics."""
 
     layout: Layout
-    inertial: bool  # the dynamics' controls: `dynamics` (False: the paper's)
+    coriolis: float  # kappa of the dynamics (`dynamics`; 0: the paper's)
 
     def residuals(self, z: np.ndarray) -> tuple[np.ndarray, sp.csc_matrix]:
         """Residuals r(z) (cost = sum r^2 + linear_gradient . z) and dr/dz."""
@@ -160,7 +160,7 @@ class NewtonShooting:
     def z_from_params(self, p: np.ndarray) -> np.ndarray:
         controls = p[STATE_SIZE:-1].reshape(-1, CONTROL_SIZE)
         return self.problem.layout.join(rollout(p[:STATE_SIZE], controls, p[-1],
-                                                       self.problem.inertial), controls, p[-1])
+                                                       self.problem.coriolis), controls, p[-1])
 
     def cost(self, z: np.ndarray) -> float:
         r, _ = self.problem.residuals(z)
@@ -197,15 +197,15 @@ class NewtonShooting:
                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Gradient, exact Hessian and Gauss-Newton Hessian w.r.t. p."""
         states, controls, h = self.problem.layout.split(z)
-        inertial = self.problem.inertial
+        coriolis = self.problem.coriolis
         # A step X[k+1] = step(X[k], U[k], h) has the defect's Jacobians, negated.
-        d_state, _, d_control, d_step = defect_jacobian_blocks(states, controls, h, inertial)
+        d_state, _, d_control, d_step = defect_jacobian_blocks(states, controls, h, coriolis)
         dz_dp = self._z_sensitivity(-d_state, -d_control, -d_step)
         gradient_z = 2.0 * (jr.T @ r) + self.problem.linear_gradient()
         jacobian = jr @ dz_dp
         gauss_newton = 2.0 * (jacobian.T @ jacobian)
         curvature = self.problem.residual_curvature(z) + defect_curvature_blocks(
-            states, controls, h, self._multipliers(-d_state, gradient_z), inertial)
+            states, controls, h, self._multipliers(-d_state, gradient_z), coriolis)
         interval_sens = dz_dp[self._interval_cols]  # (N, 10, n_params)
         flat = interval_sens.reshape(-1, self.n_params)
         exact = gauss_newton + flat.T @ (curvature @ interval_sens).reshape(-1, self.n_params)

@@ -32,7 +32,8 @@ FIRST_GAMMA_SIZE = 4   # weight files written before the jerk and return terms h
 WEIGHT_NAMES = ("a0 time", "a1 u_vf^2", "a2 u_vo^2", "a3 u_omega^2", "a4 psi^2",
                 "b0 position", "b1 heading", "b2 speed", "b3 turn rate",
                 "g0 goal dist^2", "g1 v_f^2", "g2 v_o^2", "g3 omega^2", "g4 jerk^2",
-                "g5 return time", "g6 goal dist", "r0 start rest s", "r1 end rest s")
+                "g5 return time", "g6 goal dist", "r0 start rest s", "r1 end rest s",
+                "kappa coriolis")
 
 
 @dataclass(frozen=True)
@@ -46,15 +47,16 @@ class CostWeights:
     not squared, |d|^2 / sqrt(|d|^2 + eps^2) with eps = `generation.GOAL_DISTANCE_EPSILON`);
     rest_s = (r0, r1), not costs but times: the rests (s) the table holds still before
     its optimal motion begins and after it ends, as the humans' mean paths do (zero in
-    the paper's model); inertial, not a cost either: whether the controls are the
-    table's acceleration in its frame rather than the paper's derivatives of its frame
-    velocities (see `dynamics`)."""
+    the paper's model); coriolis = kappa in [0, 1], not a cost either: how much of the
+    table's turn its velocity does not follow for free, 0 in the paper's model (the
+    controls are the derivatives of the frame velocities), 1 when they are the table's
+    acceleration (see `dynamics`)."""
 
     alpha: tuple[float, float, float, float, float]
     beta: tuple[float, float, float, float]
     gamma: tuple[float, float, float, float, float, float, float] = NO_EXTENSION
     rest_s: tuple[float, float] = NO_REST
-    inertial: bool = False
+    coriolis: float = 0.0
 
     def __post_init__(self) -> None:
         if len(self.alpha) != 5 or len(self.beta) != 4 or len(self.gamma) != len(NO_EXTENSION):
@@ -65,35 +67,35 @@ class CostWeights:
             raise BadInput(f"weights must be finite non-negative numbers, got {values}")
         if len(self.rest_s) != 2 or max(self.rest_s) > MAX_REST_S:
             raise BadInput(f"rest_s must be two rests of 0 to {MAX_REST_S:g} s, got {self.rest_s}")
-        if not isinstance(self.inertial, bool):
-            raise BadInput(f"inertial must be true or false, got {self.inertial!r}")
+        if not self.coriolis <= 1.0:
+            raise BadInput(f"coriolis must be a number from 0 to 1, got {self.coriolis}")
 
     @property
     def values(self) -> tuple[float, ...]:
-        """All the weights, then the rests, in `WEIGHT_NAMES` order."""
-        return (*self.alpha, *self.beta, *self.gamma, *self.rest_s)
+        """All the weights, then the rests and kappa, in `WEIGHT_NAMES` order."""
+        return (*self.alpha, *self.beta, *self.gamma, *self.rest_s, self.coriolis)
 
     @property
     def extended(self) -> bool:
         """Whether any term beyond the paper's model is on."""
         return any(self.gamma)
 
-    def as_dict(self) -> dict[str, list[float] | bool]:
+    def as_dict(self) -> dict[str, list[float] | float]:
         """`alpha` and `beta`, `gamma` only when the extension is on, `rest_s` only when
-        there are rests, `inertial` only when true."""
-        content: dict[str, list[float] | bool] = {"alpha": list(self.alpha),
-                                                  "beta": list(self.beta)}
+        there are rests, `coriolis` only when nonzero."""
+        content: dict[str, list[float] | float] = {"alpha": list(self.alpha),
+                                                   "beta": list(self.beta)}
         if self.extended:
             content["gamma"] = list(self.gamma)
         if any(self.rest_s):
             content["rest_s"] = list(self.rest_s)
-        if self.inertial:
-            content["inertial"] = True
+        if self.coriolis:
+            content["coriolis"] = self.coriolis
         return content
 
     def save(self, path: str | os.PathLike) -> None:
         """Write `{"alpha": [...], "beta": [...](, "gamma": [...], "rest_s": [...],
-        "inertial": true)}` atomically."""
+        "coriolis": kappa)}` atomically."""
         with atomic_write(path) as stream:
             json.dump(self.as_dict(), stream, indent=2)
             stream.write("\n")
@@ -105,8 +107,8 @@ PAPER_WEIGHTS = CostWeights(PAPER_ALPHA, PAPER_BETA)
 def weights_from_json(text: str, source: str) -> CostWeights:
     """Parse `{"alpha": [5 floats], "beta": [4 floats]}`, optionally with `"gamma": [7
     floats]` (the terms beyond the paper; from 4 floats on, the terms left out are off:
-    older files), `"rest_s": [2 floats]` and `"inertial": true|false`; `source` names
-    the text in errors."""
+    older files), `"rest_s": [2 floats]` and `"coriolis": kappa`; `source` names the
+    text in errors."""
     try:
         content = json.loads(text)
     except json.JSONDecodeError as error:
@@ -129,11 +131,11 @@ def weights_from_json(text: str, source: str) -> CostWeights:
                        ) from None
     if FIRST_GAMMA_SIZE <= len(gamma) < len(NO_EXTENSION):
         gamma = (*gamma, *NO_EXTENSION[len(gamma):])
-    inertial = content.get("inertial", False)
-    if not isinstance(inertial, bool):
-        raise BadInput(f"{source}: 'inertial' must be true or false, got {inertial!r}")
+    coriolis = content.get("coriolis", 0.0)
+    if isinstance(coriolis, bool) or not isinstance(coriolis, (int, float)):
+        raise BadInput(f"{source}: 'coriolis' must be a number from 0 to 1, got {coriolis!r}")
     try:
-        return CostWeights(alpha, beta, gamma, rest_s, inertial)
+        return CostWeights(alpha, beta, gamma, rest_s, float(coriolis))
     except BadInput as error:
         raise BadInput(f"{source}: {error}") from None
 

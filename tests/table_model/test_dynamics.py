@@ -48,27 +48,31 @@ def random_problem(seed: int = 0, n: int = 5):
     return rng.standard_normal((n + 1, 6)), rng.standard_normal((n, 3)), 0.2
 
 
-def test_inertial_controls_are_the_world_acceleration_in_the_table_frame():
+def test_with_kappa_1_the_controls_are_the_world_acceleration_in_the_table_frame():
     """A table turning at 1 rad/s with no inertial control keeps its world velocity
     (the paper's model keeps its frame velocity instead, and curves)."""
     h, n = 1e-3, 1000
     start = np.array([0.0, 0.0, 0.0, 1.0, 0.0, 1.0])  # 1 m/s forward, turning
-    straight = rollout(start, np.zeros((n, 3)), h, inertial=True)[-1]
+    straight = rollout(start, np.zeros((n, 3)), h, coriolis=1.0)[-1]
     assert straight[2] == pytest.approx(1.0)
     assert straight[:2] == pytest.approx([1.0, 0.0], abs=2e-3)
     # The same world velocity (1, 0) seen from the turned frame.
     assert straight[3:5] == pytest.approx([np.cos(1.0), -np.sin(1.0)], abs=2e-3)
     arc = rollout(start, np.zeros((n, 3)), h)[-1]
     assert arc[:2] == pytest.approx([np.sin(1.0), 1.0 - np.cos(1.0)], abs=2e-3)
+    # kappa = 1/2: the velocity turns at half the table's rate, an arc of twice the radius.
+    half = rollout(start, np.zeros((n, 3)), h, 0.5)[-1]
+    assert half[:2] == pytest.approx([2 * np.sin(0.5), 2 * (1.0 - np.cos(0.5))], abs=2e-3)
 
 
-def test_the_inertial_rollout_zeroes_its_defects_and_keeps_the_speed_of_a_free_turn():
+def test_the_coriolis_rollout_zeroes_its_defects_and_keeps_the_speed_of_a_free_turn():
     states, controls, h = random_problem(n=8)
-    rolled = rollout(states[0], controls, h, inertial=True)
-    np.testing.assert_allclose(defects(rolled, controls, h, inertial=True), 0.0, atol=1e-12)
+    for coriolis in (0.4, 1.0):
+        rolled = rollout(states[0], controls, h, coriolis)
+        np.testing.assert_allclose(defects(rolled, controls, h, coriolis), 0.0, atol=1e-12)
     # No control, a fast turn, long steps: the speed stays (Euler's turn would grow it).
     spin = rollout(np.array([0.0, 0.0, 0.0, 1.0, 0.0, 3.0]), np.zeros((50, 3)), 0.2,
-                   inertial=True)
+                   coriolis=1.0)
     np.testing.assert_allclose(np.hypot(spin[:, 3], spin[:, 4]), 1.0, atol=1e-12)
 
 
@@ -83,33 +87,33 @@ def test_state_jacobian_matches_finite_differences():
     np.testing.assert_allclose(state_jacobian(states[0]), numeric, atol=1e-8)
 
 
-@pytest.mark.parametrize("inertial", [False, True])
-def test_defect_jacobians_match_finite_differences(inertial):
+@pytest.mark.parametrize("coriolis", [0.0, 0.6, 1.0])
+def test_defect_jacobians_match_finite_differences(coriolis):
     states, controls, h = random_problem()
-    d_state, d_next, d_control, d_step = defect_jacobian_blocks(states, controls, h, inertial)
+    d_state, d_next, d_control, d_step = defect_jacobian_blocks(states, controls, h, coriolis)
     eps = 1e-6
     for i in range(6):
         e = np.zeros_like(states)
         e[0, i] = eps
-        numeric = (defects(states + e, controls, h, inertial)
-                   - defects(states - e, controls, h, inertial))[0] / (2 * eps)
+        numeric = (defects(states + e, controls, h, coriolis)
+                   - defects(states - e, controls, h, coriolis))[0] / (2 * eps)
         np.testing.assert_allclose(d_state[0][:, i], numeric, atol=1e-7)
-    numeric_h = (defects(states, controls, h + eps, inertial)
-                 - defects(states, controls, h - eps, inertial)) / (2 * eps)
+    numeric_h = (defects(states, controls, h + eps, coriolis)
+                 - defects(states, controls, h - eps, coriolis)) / (2 * eps)
     np.testing.assert_allclose(d_step, numeric_h, atol=1e-7)
     np.testing.assert_allclose(d_next[0], np.eye(6))
     np.testing.assert_allclose(d_control[0][3:], -h * np.eye(3))
 
 
-@pytest.mark.parametrize("inertial", [False, True])
-def test_defect_curvature_matches_finite_differences_of_the_jacobian(inertial):
+@pytest.mark.parametrize("coriolis", [0.0, 0.6, 1.0])
+def test_defect_curvature_matches_finite_differences_of_the_jacobian(coriolis):
     states, controls, h = random_problem(n=1)
     lam = np.random.default_rng(1).standard_normal(6)
 
     def gradient(v: np.ndarray) -> np.ndarray:
         x = states.copy()
         x[0] = v[:6]
-        d_state, _, d_control, d_step = defect_jacobian_blocks(x, v[None, 6:9], v[9], inertial)
+        d_state, _, d_control, d_step = defect_jacobian_blocks(x, v[None, 6:9], v[9], coriolis)
         return np.concatenate([lam @ d_state[0], lam @ d_control[0], [lam @ d_step[0]]])
 
     v = np.concatenate([states[0], controls[0], [h]])
@@ -118,5 +122,5 @@ def test_defect_curvature_matches_finite_differences_of_the_jacobian(inertial):
         e = np.zeros(10)
         e[i] = 1e-6
         numeric[:, i] = (gradient(v + e) - gradient(v - e)) / 2e-6
-    analytic = defect_curvature_blocks(states, controls, h, lam, inertial)[0]
+    analytic = defect_curvature_blocks(states, controls, h, lam, coriolis)[0]
     np.testing.assert_allclose(analytic, numeric, atol=1e-7)

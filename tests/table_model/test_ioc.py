@@ -14,6 +14,7 @@ from drake_carry.sweep.engine import PoolEngine
 from drake_carry.table_model.comparison import compare_one
 from drake_carry.table_model.generation import TrajectoryGenerator
 from drake_carry.table_model.ioc import (
+    CORIOLIS_START,
     EXTENSION_START,
     FAILURE_PENALTY,
     IocSettings,
@@ -190,13 +191,16 @@ def test_the_extended_model_also_searches_the_terms_beyond_the_paper():
     assert list(start_vector(reduced)[:9]) == list(PAPER_WEIGHTS.values[:9])
     linear_rest = IocSettings(model="linear-rest")  # and the rests, fitted per evaluation
     assert list(searched_indices(linear_rest)) == list(searched_indices(linear))
-    assert list(start_vector(paper)[9:]) == [0.0] * 9
+    coriolis = IocSettings(model="coriolis-rest")  # and kappa
+    assert list(searched_indices(coriolis)) == list(searched_indices(linear)) + [18]
+    assert list(start_vector(paper)[9:]) == [0.0] * 10
     starts = list(EXTENSION_START)
     assert list(start_vector(extended)[9:16]) == starts[:4] + [0.0, 0.0, 0.0]
     assert list(start_vector(jerk)[9:16]) == starts[:5] + [0.0, 0.0]
     assert list(start_vector(trip)[9:16]) == starts[:4] + [0.0, starts[5], 0.0]
     assert list(start_vector(linear)[9:16]) == [0.0] + starts[1:]
-    assert list(start_vector(linear_rest)[16:]) == [0.0, 0.0]  # the rests are not searched
+    assert list(start_vector(linear_rest)[16:]) == [0.0] * 3  # the rests are not searched
+    assert list(start_vector(coriolis)[16:]) == [0.0, 0.0, CORIOLIS_START]
     assert list(start_vector(extended)[:9]) == list(weight_vector(PAPER_WEIGHTS)[:9])
     with pytest.raises(BadInput, match="extended model"):
         IocSettings(model="paper", initial_weights=load_weights("fitted"))

@@ -111,4 +111,4 @@ def test_a_rest_model_fit_logs_its_rests_and_resumes_as_one_run(solver, rested, 
     rows = read_log(log_path, config)
     best = min(rows, key=lambda row: row.criterion)
     assert best.weights == tuple(weight_vector(straight.weights))  # the rests logged too
-    assert all(min(row.weights[REST_FIRST:]) > 0 for row in rows)
+    assert all(min(row.weights[REST_FIRST:REST_FIRST + 2]) > 0 for row in rows)

@@ -1,4 +1,5 @@
-"""Inertial controls (`CostWeights.inertial`): the effort is the table's acceleration."""
+"""kappa (`CostWeights.coriolis`): how much of the table's turn its velocity does not
+follow for free; at 1 the controls are the table's acceleration."""
 
 import dataclasses
 import json
@@ -9,14 +10,14 @@ import pytest
 from drake_carry.errors import BadInput
 from drake_carry.table_model.dynamics import defects
 from drake_carry.table_model.generation import TrajectoryGenerator
-from drake_carry.table_model.ioc import IocSettings, run_config
+from drake_carry.table_model.ioc import CORIOLIS_INDEX, CORIOLIS_START, IocSettings, run_config
 from drake_carry.table_model.ioc import fit as ioc_fit
-from drake_carry.table_model.ioc_log import EvaluationLog
+from drake_carry.table_model.ioc_log import EvaluationLog, read_log
 from drake_carry.table_model.prediction import PathPredictor, PredictionSettings
 from drake_carry.table_model.weights import PAPER_WEIGHTS, load_weights
 from tests.table_model.conftest import COARSE, TRUE_WEIGHTS
 
-INERTIAL = dataclasses.replace(TRUE_WEIGHTS, inertial=True)
+INERTIAL = dataclasses.replace(TRUE_WEIGHTS, coriolis=1.0)
 
 
 def off_line(poses: np.ndarray, goal) -> float:
@@ -25,20 +26,28 @@ def off_line(poses: np.ndarray, goal) -> float:
     return float(np.max(np.abs(poses[:, 0] * direction[1] - poses[:, 1] * direction[0])))
 
 
-def test_inertial_round_trips_through_a_weights_file_and_bad_values_are_refused(tmp_path):
+def test_kappa_round_trips_through_a_weights_file(tmp_path):
     path = tmp_path / "w.json"
-    INERTIAL.save(path)
-    assert json.loads(path.read_text())["inertial"] is True
-    assert load_weights(str(path)) == INERTIAL
-    TRUE_WEIGHTS.save(path)  # the paper's controls: no field, as files written before it
-    assert "inertial" not in json.loads(path.read_text())
-    path.write_text(json.dumps({**PAPER_WEIGHTS.as_dict(), "inertial": "yes"}))
-    with pytest.raises(BadInput, match="'inertial' must be true or false"):
+    weights = dataclasses.replace(TRUE_WEIGHTS, coriolis=0.7)
+    weights.save(path)
+    assert json.loads(path.read_text())["coriolis"] == 0.7
+    assert load_weights(str(path)) == weights
+    TRUE_WEIGHTS.save(path)  # the paper's dynamics: no field, as files written before it
+    assert "coriolis" not in json.loads(path.read_text())
+
+
+@pytest.mark.parametrize("value, message", [
+    ("yes", "'coriolis' must be a number"), (True, "'coriolis' must be a number"),
+    (1.5, "from 0 to 1"), (-0.1, "non-negative")])
+def test_a_bad_kappa_in_a_weights_file_is_refused_by_name(tmp_path, value, message):
+    path = tmp_path / "w.json"
+    path.write_text(json.dumps({**PAPER_WEIGHTS.as_dict(), "coriolis": value}))
+    with pytest.raises(BadInput, match=message):
         load_weights(str(path))
 
 
 @pytest.mark.parametrize("goal", [(3.0, 0.0, np.pi / 2), (-2.0, 3.0, 3.0)])
-def test_a_table_turning_on_its_way_goes_straight_with_inertial_controls(goal):
+def test_a_table_turning_on_its_way_goes_straight_with_kappa_1(goal):
     """The paper's controls let a turning table bow into an arc; the table's acceleration
     as the control does not."""
     paper = TrajectoryGenerator(TRUE_WEIGHTS).generate((0.0, 0.0, 0.0), goal)
@@ -49,11 +58,12 @@ def test_a_table_turning_on_its_way_goes_straight_with_inertial_controls(goal):
     final = inertial.final_pose
     assert np.hypot(*(final[:2] - np.array(goal[:2]))) < 0.05 and abs(final[2] - goal[2]) < 0.05
     h = inertial.t[1] - inertial.t[0]
-    assert np.max(np.abs(defects(inertial.states, inertial.controls, h, inertial=True))) < 1e-9
+    assert np.max(np.abs(defects(inertial.states, inertial.controls, h, 1.0))) < 1e-9
 
 
-def test_the_inertial_optimum_is_a_local_minimum_and_a_warm_start_converges_at_once():
-    generator = TrajectoryGenerator(INERTIAL)
+@pytest.mark.parametrize("coriolis", [0.5, 1.0])
+def test_the_optimum_is_a_local_minimum_and_a_warm_start_converges_at_once(coriolis):
+    generator = TrajectoryGenerator(dataclasses.replace(TRUE_WEIGHTS, coriolis=coriolis))
     trajectory = generator.generate((0.0, 0.0, 0.0), (3.0, 1.0, 1.5))
     solver = generator.solver
     h = trajectory.t[1] - trajectory.t[0]
@@ -72,15 +82,15 @@ def test_the_inertial_optimum_is_a_local_minimum_and_a_warm_start_converges_at_o
 def test_a_long_straight_carriage_does_not_spin_the_table(gamma):
     """With Euler's turn of the frame velocity a spin would speed the table up for free
     (the solver found it: 4 rad of spin on 8 m); the exact turn gives nothing for it."""
-    weights = dataclasses.replace(PAPER_WEIGHTS, gamma=gamma, inertial=True)
+    weights = dataclasses.replace(PAPER_WEIGHTS, gamma=gamma, coriolis=1.0)
     trajectory = TrajectoryGenerator(weights).generate((0.0, 0.0, 0.0), (8.0, 0.0, 0.0))
     assert trajectory.success, trajectory.message
     assert np.max(np.abs(trajectory.poses[:, 1:])) < 1e-3
 
 
-def test_the_inertial_predictor_carries_a_turning_table_on_in_a_straight_line():
+def test_a_kappa_1_predictor_carries_a_turning_table_on_in_a_straight_line():
     """Measured: 0.5 m/s along x while the table turns at 0.3 rad/s. Least effort with
-    inertial controls goes on straight; with the paper's it curves with the table."""
+    kappa = 1 goes on straight; with the paper's dynamics it curves with the table."""
     settings = PredictionSettings(n0=20, n_oc=60, step=0.05)
     t = settings.step * np.arange(settings.n0)
     measured = np.column_stack([0.5 * t, np.zeros_like(t), 0.3 * t])
@@ -94,12 +104,18 @@ def test_the_inertial_predictor_carries_a_turning_table_on_in_a_straight_line():
     assert sideways(TRUE_WEIGHTS) > 0.05
 
 
-def test_an_inertial_fit_keeps_its_controls_and_other_models_refuse_inertial_weights(
-        solver, trajectories):
-    settings = IocSettings(generator=COARSE, criterion="timed", model="inertial-rest",
-                           initial_weights=TRUE_WEIGHTS)
-    with EvaluationLog(None, run_config(settings, trajectories), False) as log:
-        result = ioc_fit(trajectories, settings, solver, log, 3)
-    assert result.weights.inertial and result.failures == 0
-    with pytest.raises(BadInput, match="inertial controls"):
-        IocSettings(model="linear-rest", initial_weights=INERTIAL)
+def test_a_coriolis_fit_searches_kappa_within_0_and_1_and_resumes_as_one_run(
+        solver, trajectories, tmp_path):
+    settings = IocSettings(generator=COARSE, criterion="timed", model="coriolis-rest",
+                           initial_weights=TRUE_WEIGHTS, initial_step=3.0)
+    config = run_config(settings, trajectories)
+    with EvaluationLog(None, config, False) as log:
+        straight = ioc_fit(trajectories, settings, solver, log, 8)
+    with EvaluationLog(tmp_path / "log.csv", config, False) as log:
+        ioc_fit(trajectories, settings, solver, log, 4)
+    with EvaluationLog(tmp_path / "log.csv", config, True) as log:
+        resumed = ioc_fit(trajectories, settings, solver, log, 8)
+    assert resumed.weights == straight.weights and resumed.new_evaluations == 4
+    kappas = [row.weights[CORIOLIS_INDEX] for row in read_log(tmp_path / "log.csv", config)]
+    assert kappas[0] == CORIOLIS_START and all(0.0 < k <= 1.0 for k in kappas)
+    assert len(set(kappas)) > 1 and max(kappas) == 1.0  # searched, and held at its bound
