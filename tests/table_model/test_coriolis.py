@@ -61,23 +61,6 @@ def test_a_table_turning_on_its_way_goes_straight_with_kappa_1(goal):
     assert np.max(np.abs(defects(inertial.states, inertial.controls, h, 1.0))) < 1e-9
 
 
-@pytest.mark.parametrize("coriolis", [0.5, 1.0])
-def test_the_optimum_is_a_local_minimum_and_a_warm_start_converges_at_once(coriolis):
-    generator = TrajectoryGenerator(dataclasses.replace(TRUE_WEIGHTS, coriolis=coriolis))
-    trajectory = generator.generate((0.0, 0.0, 0.0), (3.0, 1.0, 1.5))
-    solver = generator.solver
-    h = trajectory.t[1] - trajectory.t[0]
-    z = generator.problem.layout.join(trajectory.states, trajectory.controls, h)
-    best, p = solver.cost(z), solver.params_from_z(z)
-    rng = np.random.default_rng(0)
-    for _ in range(20):
-        delta = 1e-3 * rng.standard_normal(len(p))
-        delta[:6] = 0.0
-        assert solver.cost(solver.z_from_params(p + delta)) >= best - 1e-12
-    again = generator.generate((0.0, 0.0, 0.0), (3.0, 1.0, 1.5), warm_start=trajectory)
-    assert again.success and again.iterations <= 2
-
-
 @pytest.mark.parametrize("gamma", [(0.02, 0, 0, 0, 0, 0, 0), (0, 0, 0, 0, 0, 0, 0.05)])
 def test_a_long_straight_carriage_does_not_spin_the_table(gamma):
     """With Euler's turn of the frame velocity a spin would speed the table up for free

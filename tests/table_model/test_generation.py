@@ -1,3 +1,5 @@
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -38,8 +40,10 @@ def test_generation_reaches_the_goal(generator, goal):
     assert 2.0 < trajectory.duration_s < 30.0
 
 
-def test_the_optimum_is_a_local_minimum(generator):
+@pytest.mark.parametrize("coriolis", [0.0, 0.5, 1.0])  # kappa: see test_coriolis.py
+def test_the_optimum_is_a_local_minimum(coriolis):
     """Perturbing the optimal controls (and rolling out) never lowers the cost."""
+    generator = TrajectoryGenerator(dataclasses.replace(PAPER_WEIGHTS, coriolis=coriolis))
     trajectory = generator.generate((0.0, 0.0, 0.0), (3.0, 1.0, 0.5))
     solver = generator.solver
     h = trajectory.t[1] - trajectory.t[0]
@@ -53,7 +57,9 @@ def test_the_optimum_is_a_local_minimum(generator):
         assert solver.cost(solver.z_from_params(p + delta)) >= best - 1e-12
 
 
-def test_warm_start_converges_at_once(generator):
+@pytest.mark.parametrize("coriolis", [0.0, 1.0])
+def test_warm_start_converges_at_once(coriolis):
+    generator = TrajectoryGenerator(dataclasses.replace(PAPER_WEIGHTS, coriolis=coriolis))
     first = generator.generate((0.0, 0.0, 0.0), (3.0, 1.0, 0.5))
     again = generator.generate((0.0, 0.0, 0.0), (3.0, 1.0, 0.5), warm_start=first)
     assert again.success
