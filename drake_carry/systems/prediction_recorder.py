@@ -6,8 +6,9 @@ from dataclasses import dataclass
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import Context, LeafSystem, State
+from pydrake.systems.framework import Context, LeafSystem
 
+from drake_carry.systems.context_log import ContextLog
 from drake_carry.systems.table_predictor import STATUS_SIZE, empty_path
 from drake_carry.table_model.prediction import PredictedPath
 
@@ -23,7 +24,7 @@ class PredictionRecord:
 
 class PredictionRecorder(LeafSystem):
     """Inputs `predicted_path` (abstract) and `status`; records them every `period` into
-    its abstract state (a tuple of `PredictionRecord`), read back with `records(context)`.
+    its Context's log of `PredictionRecord` (`ContextLog`), read back with `records(context)`.
 
     The offset (half a period by default) makes it read each update of a predictor with
     the same period after that update.
@@ -33,17 +34,16 @@ class PredictionRecorder(LeafSystem):
         super().__init__()
         self.DeclareAbstractInputPort("predicted_path", AbstractValue.Make(empty_path()))
         self.DeclareVectorInputPort("status", STATUS_SIZE)
-        self._records = self.DeclareAbstractState(AbstractValue.Make(()))
-        self.DeclarePeriodicUnrestrictedUpdateEvent(
+        self._records = ContextLog(self, "the records so far")
+        self.DeclarePeriodicPublishEvent(
             period, 0.5 * period if offset is None else offset, self._record)
 
-    def _record(self, context: Context, state: State) -> None:
-        record = PredictionRecord(t=context.get_time(), path=self.get_input_port(0).Eval(context),
-                                  status=np.array(self.get_input_port(1).Eval(context)))
-        records = context.get_abstract_state(self._records).get_value()
-        state.get_mutable_abstract_state(self._records).set_value(records + (record,))
+    def _record(self, context: Context) -> None:
+        self._records.append(context, PredictionRecord(
+            t=context.get_time(), path=self.get_input_port(0).Eval(context),
+            status=np.array(self.get_input_port(1).Eval(context))))
 
     def records(self, root_context: Context) -> list[PredictionRecord]:
         """Every record so far, oldest first, in the Diagram's context `root_context`."""
         context = self.GetMyContextFromRoot(root_context)
-        return list(context.get_abstract_state(self._records).get_value())
+        return self._records.records(context)
