@@ -2,16 +2,18 @@
 
 The Drake side replays one measured mean trajectory through the assessment Diagram
 (TrajectoryReplay -> TablePredictor -> PredictionRecorder) and times every simulator
-advance over one sample, which runs one predictor update. The peer is Crocoddyl's
-FDDP on the same problem (same dynamics, costs and free initial state), fed the same
-measurement windows and warm-started the same way, with its action models written in
-Python as the authors' were. Run: `python benchmarks/bench_prediction.py`
+advance over one sample, which runs one predictor update: with the default step (its
+KKT system by banded LU) and, as the baseline, with Clarabel solving the step's QP.
+The peer is Crocoddyl's FDDP on the same problem (same dynamics, costs and free
+initial state), fed the same measurement windows and warm-started the same way, with its
+action models written in Python as the authors' were. Run: `python benchmarks/bench_prediction.py`
 (after `make bench`, which installs crocoddyl).
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import time
 
 import crocoddyl
@@ -21,6 +23,7 @@ from pydrake.systems.analysis import Simulator
 from drake_carry.scenarios.prediction_assessment import replay_diagram, settings_for
 from drake_carry.study.data import Dataset
 from drake_carry.systems.table_predictor import PredictorStatus
+from drake_carry.table_model.collocation import CollocationSettings
 from drake_carry.table_model.dynamics import state_derivative, state_jacobian
 from drake_carry.table_model.generation import control_scale
 from drake_carry.table_model.prediction import (
@@ -157,6 +160,11 @@ def crocoddyl_times(trajectory, settings: PredictionSettings, weights: CostWeigh
     return np.array(times[1:]), np.array(iterations[1:]), paths[1:]
 
 
+def max_difference(ours: list[np.ndarray], theirs: list[np.ndarray]) -> float:
+    """The largest distance (m, per axis) between two runs' predicted positions."""
+    return max(float(np.max(np.abs(a[:, :2] - b[:, :2]))) for a, b in zip(ours, theirs))
+
+
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--trajectory", default="d1_p4_gris_1")
@@ -167,11 +175,14 @@ def main(argv: list[str] | None = None) -> None:
     settings = settings_for(trajectory, args.n0, args.noc)
     update_ms, ours = drake_update_times(trajectory, settings, PAPER_WEIGHTS)
     rows = [("drake-carry TablePredictor (in the Diagram)", update_ms, None, 0.0)]
+    clarabel = dataclasses.replace(settings, solver=CollocationSettings(qp_solver="clarabel"))
+    clarabel_ms, clarabel_paths = drake_update_times(trajectory, clarabel, PAPER_WEIGHTS)
+    rows.append(("the same, its step QP by Clarabel", clarabel_ms, None,
+                 max_difference(ours, clarabel_paths)))
     for label, budget in (("Crocoddyl FDDP, warm, <= 10 iterations", 10),
                           ("Crocoddyl FDDP, warm, 1 iteration", 1)):
         times, iterations, paths = crocoddyl_times(trajectory, settings, PAPER_WEIGHTS, budget)
-        difference = max(float(np.max(np.abs(a[:, :2] - b[:, :2]))) for a, b in zip(ours, paths))
-        rows.append((label, times, iterations, difference))
+        rows.append((label, times, iterations, max_difference(ours, paths)))
     print(f"prediction update, N0={args.n0}, N_OC={args.noc}, {trajectory.name}, "
           f"T_OC={1e3 * trajectory.dt:.1f} ms, {len(update_ms)} updates")
     print(f"{'solver':<42}{'wall median (ms)':>17}{'wall p95 (ms)':>14}{'CPU median (ms)':>16}"

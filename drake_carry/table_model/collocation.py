@@ -5,9 +5,17 @@ problem's bounds). When the residuals r(z) are affine with a constant Jacobian J
 cost |r|^2 is an exact quadratic: its Hessian 2 J^T J is built once, and only its
 linear term moves with the data. The Euler dynamics enter as defects linearised at the
 current iterate: sparse linear equality constraints whose coefficients are updated in
-place. Each step is one convex QP of one `MathematicalProgram` built once (Clarabel by
-default); with a good warm start one step lands within a small fraction of a
-millimetre of the converged solution.
+place. Each step is one equality-constrained QP,
+
+    min_x  x^T D x / 2 + g^T x   s.t.  A x = b,   D = diag(2 J^T J),
+
+whose optimality (KKT) conditions are one linear system, [[D, A^T], [A, 0]] (x, lambda)
+= (-g, b). By default (`banded`) it is solved directly: ordered by stage (X[k], U[k],
+lambda[k]) the system is banded with the bandwidth of one interval, and LAPACK's banded
+LU (`scipy.linalg.solve_banded`) solves it in O(N). `clarabel` and `osqp` solve the same
+QP as a `MathematicalProgram` built once (the baseline of `bench_prediction.py`). With a
+good warm start one step lands within a small fraction of a millimetre of the converged
+solution.
 
 The solver reads the same `OptimalControlProblem` protocol as `NewtonShooting` and the
 same dynamics (`dynamics.defects`, `dynamics.defect_jacobian_blocks`).
@@ -19,6 +27,7 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.linalg as sla
 import scipy.sparse as sp
 from pydrake.solvers import ClarabelSolver, MathematicalProgram, OsqpSolver, SolverOptions
 
@@ -28,9 +37,10 @@ from drake_carry.table_model.dynamics import (
     defect_jacobian_blocks,
     defects,
 )
-from drake_carry.table_model.sqp import BlockPattern, OptimalControlProblem, SolveResult
+from drake_carry.table_model.sqp import BlockPattern, Layout, OptimalControlProblem, SolveResult
 
 QP_SOLVERS = {"clarabel": ClarabelSolver, "osqp": OsqpSolver}
+STEP_SOLVERS = ("banded", *QP_SOLVERS)  # the step's KKT system solved directly, or a QP solver
 # The step QPs have only equality constraints: Clarabel solves them with one KKT
 # factorisation, and its equilibration and presolve cost more time than they save.
 DEFAULT_QP_OPTIONS = {"clarabel": (("equilibrate_enable", False), ("presolve_enable", False)),
@@ -39,15 +49,62 @@ DEFAULT_QP_OPTIONS = {"clarabel": (("equilibrate_enable", False), ("presolve_ena
 
 @dataclass(frozen=True)
 class CollocationSettings:
-    """QP solver and the feasibility tolerance that makes a step a success."""
+    """Step solver (`STEP_SOLVERS`) and the feasibility tolerance that makes a step a
+    success."""
 
-    qp_solver: str = "clarabel"
+    qp_solver: str = "banded"
     qp_options: tuple[tuple[str, float | int], ...] | None = None  # None: DEFAULT_QP_OPTIONS
     defect_tolerance: float = 1e-5   # max |Euler defect| (m, rad, m/s, rad/s) of a success
 
+    def __post_init__(self) -> None:
+        if self.qp_solver not in STEP_SOLVERS:
+            raise ValueError(f"qp_solver must be one of {', '.join(STEP_SOLVERS)}, "
+                             f"got {self.qp_solver!r}")
+
+
+class BandedKkt:
+    """The step's KKT system [[D, A^T], [A, 0]] (x, lambda) = (-g, b) on a fixed sparsity,
+    in stage order (X[k], U[k], lambda[k] for k < N, then X[N]); only A's values and the
+    right-hand side change between solves. `a_rows`, `a_cols`: where A's values sit (A is
+    over z without h, its rows the defects)."""
+
+    def __init__(self, layout: Layout, diagonal: np.ndarray, a_rows: np.ndarray,
+                 a_cols: np.ndarray) -> None:
+        n_x, n = layout.size - 1, layout.n_intervals
+        multipliers = n_x + np.arange(n * STATE_SIZE).reshape(n, STATE_SIZE)
+        order = np.concatenate([np.concatenate([layout.state_cols[:-1], layout.control_cols,
+                                                multipliers], axis=1).ravel(),
+                                layout.state_cols[-1]])
+        self._order = order
+        self._position = np.empty(len(order), dtype=int)
+        self._position[order] = np.arange(len(order))  # KKT index -> banded index
+        rows, cols = self._position[n_x + a_rows], self._position[a_cols]
+        self.bandwidth = int(np.max(np.abs(rows - cols)))
+        self._banded = np.zeros((2 * self.bandwidth + 1, len(order)))
+        diagonal_at = self._position[np.arange(n_x)]
+        self._banded[self.bandwidth, diagonal_at] = diagonal
+        # A at (rows, cols) and A^T at (cols, rows), as LAPACK's band storage [ku + i - j, j]
+        self._a_at = (self.bandwidth + rows - cols, cols)
+        self._a_transposed_at = (self.bandwidth + cols - rows, rows)
+        self._n_x = n_x
+
+    def solve(self, a_values: np.ndarray, gradient: np.ndarray, rhs: np.ndarray
+              ) -> np.ndarray | None:
+        """x minimising x^T D x / 2 + gradient^T x subject to A x = rhs, or None when the
+        system is singular."""
+        self._banded[self._a_at] = a_values
+        self._banded[self._a_transposed_at] = a_values
+        right = np.concatenate([-gradient, rhs])[self._order]
+        try:
+            banded = sla.solve_banded((self.bandwidth, self.bandwidth), self._banded, right,
+                                      check_finite=False)
+        except (np.linalg.LinAlgError, ValueError):
+            return None
+        return banded[self._position[:self._n_x]]
+
 
 class CollocationGaussNewton:
-    """Solves one problem shape repeatedly; its QP program is built once."""
+    """Solves one problem shape repeatedly; its step system (or QP program) is built once."""
 
     def __init__(self, problem: OptimalControlProblem,
                  settings: CollocationSettings = CollocationSettings()) -> None:
@@ -71,14 +128,6 @@ class CollocationGaussNewton:
         if problem.residual_curvature(z).any():
             raise ValueError("collocation form needs residuals affine in z")
 
-        self._prog = MathematicalProgram()
-        self._x = self._prog.NewContinuousVariables(layout.size - 1, "z")
-        for cols in (*layout.state_cols, *layout.control_cols):  # one small cost per node
-            weighted = cols[diagonal[cols] > 0]
-            if len(weighted):
-                self._prog.AddQuadraticCost(np.diag(diagonal[weighted]), np.zeros(len(weighted)),
-                                            self._x[weighted], is_convex=True)
-        self._linear = self._prog.AddLinearCost(np.zeros(layout.size - 1), 0.0, self._x)
         rows = np.arange(n * STATE_SIZE).reshape(n, STATE_SIZE)
         cols = np.concatenate([layout.state_cols[:-1], layout.state_cols[1:],
                                layout.control_cols], axis=1)
@@ -94,13 +143,42 @@ class CollocationGaussNewton:
                                                                             block_cols)),
                                      shape=pattern.shape)
         self._order = self._matrix.data.astype(int) - 1
+        if settings.qp_solver == "banded":
+            a_cols = np.repeat(np.arange(pattern.shape[1]), np.diff(self._matrix.indptr))
+            self._kkt = BandedKkt(layout, diagonal, self._matrix.indices, a_cols)
+        else:
+            self._build_program(diagonal, self._defect_matrix(z))
+
+    def _build_program(self, diagonal: np.ndarray, defect_matrix: sp.csc_matrix) -> None:
+        """The step QP as a `MathematicalProgram` for `settings.qp_solver`."""
+        layout, settings = self.problem.layout, self.settings
+        self._prog = MathematicalProgram()
+        self._x = self._prog.NewContinuousVariables(layout.size - 1, "z")
+        for cols in (*layout.state_cols, *layout.control_cols):  # one small cost per node
+            weighted = cols[diagonal[cols] > 0]
+            if len(weighted):
+                self._prog.AddQuadraticCost(np.diag(diagonal[weighted]), np.zeros(len(weighted)),
+                                            self._x[weighted], is_convex=True)
+        self._linear = self._prog.AddLinearCost(np.zeros(layout.size - 1), 0.0, self._x)
         self._dynamics = self._prog.AddLinearEqualityConstraint(
-            self._defect_matrix(z), np.zeros(n * STATE_SIZE), self._x)
+            defect_matrix, np.zeros(defect_matrix.shape[0]), self._x)
         self._solver = QP_SOLVERS[settings.qp_solver]()
         self._options = SolverOptions()
         options = settings.qp_options
         for name, value in DEFAULT_QP_OPTIONS[settings.qp_solver] if options is None else options:
             self._options.SetOption(self._solver.solver_id(), name, value)
+
+    def _step(self, matrix: sp.csc_matrix, rhs: np.ndarray, gradient: np.ndarray
+              ) -> tuple[np.ndarray | None, str]:
+        """The step QP's solution x (None if it failed) and what failed."""
+        if self.settings.qp_solver == "banded":
+            return self._kkt.solve(matrix.data, gradient, rhs), "singular KKT system"
+        self._dynamics.evaluator().UpdateCoefficients(matrix, rhs)
+        self._linear.evaluator().UpdateCoefficients(gradient, 0.0)
+        result = self._solver.Solve(self._prog, None, self._options)
+        if not result.is_success():
+            return None, f"QP failed ({result.get_solution_result()})"
+        return result.get_x_val(), "QP failed"  # the program has no other variables
 
     def _defect_blocks(self, z: np.ndarray) -> np.ndarray:
         """d defect_k / d(X[k], X[k+1], U[k]), shape (N, 6, 15)."""
@@ -138,16 +216,13 @@ class CollocationGaussNewton:
             states, controls, h = self.problem.layout.split(z)
             matrix = self._defect_matrix(z)
             x = z[:-1]
-            self._dynamics.evaluator().UpdateCoefficients(
-                matrix, matrix @ x - defects(states, controls, h, self.problem.coriolis).ravel())
+            rhs = matrix @ x - defects(states, controls, h, self.problem.coriolis).ravel()
             r, _ = self.problem.residuals(z)
             offset = r - self._jacobian @ x  # r(z) = J x + offset
             gradient = 2.0 * (self._jacobian.T @ offset) + self.problem.linear_gradient()[:-1]
-            self._linear.evaluator().UpdateCoefficients(gradient, 0.0)
-            result = self._solver.Solve(self._prog, None, self._options)
-            solution = result.get_x_val()  # the program has no other variables
-            if not result.is_success() or not np.all(np.isfinite(solution)):
-                message = f"QP failed ({result.get_solution_result()})"
+            solution, failure = self._step(matrix, rhs, gradient)
+            if solution is None or not np.all(np.isfinite(solution)):
+                message = failure
                 break
             z = np.append(solution, self.step)
             history.append(self.cost(z))

@@ -4,7 +4,11 @@ import numpy as np
 import pytest
 
 from drake_carry.geometry import wrap_angle
-from drake_carry.table_model.collocation import CollocationGaussNewton
+from drake_carry.table_model.collocation import (
+    BandedKkt,
+    CollocationGaussNewton,
+    CollocationSettings,
+)
 from drake_carry.table_model.dynamics import rollout
 from drake_carry.table_model.generation import GenerationProblem, GeneratorSettings
 from drake_carry.table_model.prediction import PathPredictor, PredictionSettings, shift_solution
@@ -122,6 +126,38 @@ def test_bad_sizes_are_rejected(n0, n_oc):
 def test_the_collocation_form_rejects_a_free_step_problem():
     with pytest.raises(ValueError, match="fixed step"):
         CollocationGaussNewton(GenerationProblem(GeneratorSettings(), PAPER_WEIGHTS))
+
+
+@pytest.mark.parametrize("coriolis", [0.0, 0.7])
+def test_the_banded_kkt_step_is_the_qp_solvers_step(coriolis):
+    """The default step (the KKT system solved by banded LU) and Clarabel's interior-point
+    solve of the same QP give the same updates, cold and warm."""
+    states = model_path()
+    weights = CostWeights(PAPER_WEIGHTS.alpha, PAPER_WEIGHTS.beta, coriolis=coriolis)
+    paths = {}
+    for solver in ("banded", "clarabel"):
+        settings = PredictionSettings(n0=N0, n_oc=N_OC, step=STEP,
+                                      solver=CollocationSettings(qp_solver=solver))
+        predictor = PathPredictor(settings, weights)
+        update = predictor.update(states[:N0, :3], (N0 - 1) * STEP)
+        warm = predictor.update(states[1:N0 + 1, :3], N0 * STEP, update.z)
+        assert update.success and warm.success, (solver, update.message, warm.message)
+        paths[solver] = np.concatenate([update.path.poses, warm.path.poses])
+    assert PredictionSettings().solver.qp_solver == "banded"
+    np.testing.assert_allclose(paths["banded"], paths["clarabel"], atol=1e-7)
+
+
+def test_a_singular_kkt_system_is_a_failed_step_not_a_nan():
+    predictor = PathPredictor(PredictionSettings(n0=N0, n_oc=N_OC, step=STEP))
+    kkt = predictor.solver._kkt
+    assert isinstance(kkt, BandedKkt) and kkt.bandwidth < 16  # one interval's coupling
+    n_x = predictor.layout.size - 1
+    assert kkt.solve(np.zeros(len(kkt._a_at[0])), np.ones(n_x), np.ones(6 * (N_OC - 1))) is None
+
+
+def test_an_unknown_step_solver_is_refused():
+    with pytest.raises(ValueError, match="qp_solver must be one of banded"):
+        CollocationSettings(qp_solver="gurobi")
 
 
 def test_the_extension_velocity_terms_slow_the_predicted_future():
