@@ -1,6 +1,6 @@
 """Benchmark: where a simulated second goes, system by system, and the real-time factor.
 
-    .venv/bin/python benchmarks/bench_realtime.py [--quick] [--untimed] [--baseline REV]
+    .venv/bin/python benchmarks/bench_realtime.py [--quick] [--untimed] [--baseline REV [--repeat N]]
 
 For `stand` (3 s), `walk --speed 0.4` (2 m), `follow` and `carry` (their defaults), one
 run with every LeafSystem's Python callbacks timed (`scenarios.callback_timing`): each
@@ -9,14 +9,17 @@ second; `C++ (plant step, Drake systems, framework)` is the run's wall time that
 Python callback took. `--untimed` also runs each scenario without the switch first (the
 baseline: what the timing itself costs, in the real-time factor). `--quick`: stand and
 walk only. `--baseline REV`: instead, each scenario untimed by the command line of this
-checkout and of the git revision REV (a temporary worktree), one after the other, with
-the ratio of their real-time factors.
+checkout and of the git revision REV (a temporary worktree), alternately `--repeat`
+times each (3 by default: on this virtual machine one run's factor can move by a third
+with the CPU time its host steals), with the ratio of their median real-time factors.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -65,10 +68,23 @@ def cli_realtime_factor(checkout: Path, command: str, argv: list[str]) -> float:
     return json.loads(run.stdout.strip().splitlines()[-1])["realtime_factor"]
 
 
-def compare_with(revision: str, cases) -> None:
-    """Each case untimed here and at `revision`, as a Markdown table."""
-    print(f"| scenario | real-time factor at `{revision}` | here | ratio |")
-    print("|---|---|---|---|")
+def steal_s() -> float:
+    """CPU time the hypervisor has taken from this machine since boot (s, all cores), from
+    /proc/stat; 0 where it is not reported."""
+    try:
+        fields = Path("/proc/stat").read_text().splitlines()[0].split()
+    except OSError:
+        return 0.0
+    return int(fields[8]) / os.sysconf("SC_CLK_TCK") if len(fields) > 8 else 0.0
+
+
+def compare_with(revision: str, cases, repeat: int) -> None:
+    """Each case untimed here and at `revision`, alternately `repeat` times each, as a
+    Markdown table of median real-time factors (the range in brackets) and their ratio,
+    with the CPU time stolen by the hypervisor meanwhile (it slows both alike)."""
+    print(f"| scenario | real-time factor at `{revision}` | here | ratio of medians "
+          f"| CPU stolen (s) |")
+    print("|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as folder:
         baseline = Path(folder) / "baseline"
         subprocess.run(["git", "worktree", "add", "--detach", str(baseline), revision],
@@ -76,10 +92,16 @@ def compare_with(revision: str, cases) -> None:
         try:
             for name, command, argv in cases:
                 name_of = command.__name__.rsplit(".", 1)[-1]
-                before = cli_realtime_factor(baseline, name_of, argv)
-                after = cli_realtime_factor(REPOSITORY, name_of, argv)
-                print(f"| `{name}` | {before:.3f} | {after:.3f} | {after / before:.2f} |",
-                      flush=True)
+                stolen = steal_s()
+                factors: dict[Path, list[float]] = {baseline: [], REPOSITORY: []}
+                for _ in range(repeat):
+                    for checkout, values in factors.items():
+                        values.append(cli_realtime_factor(checkout, name_of, argv))
+                before, after = (statistics.median(v) for v in factors.values())
+                ranges = [f"{statistics.median(v):.3f} ({min(v):.3f}-{max(v):.3f})"
+                          for v in factors.values()]
+                print(f"| `{name}` | {ranges[0]} | {ranges[1]} | {after / before:.2f} "
+                      f"| {steal_s() - stolen:.1f} |", flush=True)
         finally:
             subprocess.run(["git", "worktree", "remove", "--force", str(baseline)],
                            cwd=REPOSITORY, capture_output=True, check=False)
@@ -92,10 +114,13 @@ def main(argv: list[str] | None = None) -> None:
                         help="also each run without the timing switch (its cost)")
     parser.add_argument("--baseline", metavar="REV",
                         help="compare untimed real-time factors with this git revision")
+    parser.add_argument("--repeat", type=int, default=3,
+                        help="with --baseline: runs of each case by each checkout, "
+                             "alternated (medians)")
     args = parser.parse_args(argv)
     cases = CASES[:2] if args.quick else CASES
     if args.baseline:
-        compare_with(args.baseline, cases)
+        compare_with(args.baseline, cases, max(1, args.repeat))
         return
     summary = []
     for name, command, case_argv in cases:
