@@ -1,6 +1,6 @@
 """Benchmark: where a simulated second goes, system by system, and the real-time factor.
 
-    .venv/bin/python benchmarks/bench_realtime.py [--quick] [--untimed] [--baseline REV [--repeat N]]
+    python benchmarks/bench_realtime.py [--quick] [--untimed] [--baseline REV [--repeat N]]
 
 For `stand` (3 s), `walk --speed 0.4` (2 m), `follow` and `carry` (their defaults), one
 run with every LeafSystem's Python callbacks timed (`scenarios.callback_timing`): each
