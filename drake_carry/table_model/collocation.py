@@ -98,7 +98,7 @@ class BandedKkt:
         try:
             banded = sla.solve_banded((self.bandwidth, self.bandwidth), self._banded, right,
                                       check_finite=False)
-        except (np.linalg.LinAlgError, ValueError):
+        except np.linalg.LinAlgError:  # singular
             return None
         return banded[self._position[:self._n_x]]
 
