@@ -9,6 +9,8 @@ from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.math import SpatialVelocity
 
 GRAVITY = 9.81  # m/s^2, downward along the world z axis
+# A body's motion in world as plain arrays: R_WB (3x3), p_WB (m), w_WB (rad/s), v_WB (m/s).
+BodyMotion = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
 
 
 def wrap_angle(angle: np.ndarray | float) -> np.ndarray | float:
@@ -48,9 +50,34 @@ def rotation_error(R_WA: np.ndarray, R_WC: np.ndarray) -> np.ndarray:
     return (math.atan2(0.5 * norm, cos) / norm) * s
 
 
-def point_motion(X_WB: RigidTransform, V_WB: SpatialVelocity, p_BQ: np.ndarray
-                 ) -> tuple[np.ndarray, np.ndarray]:
-    """Position and velocity (world, m and m/s) of the point Q fixed at `p_BQ` on body B:
-    p_WQ = p_WB + R_WB p_BQ, v_WQ = v_WB + w_WB x (R_WB p_BQ)."""
-    p_BQ_W = X_WB.rotation().matrix() @ p_BQ
-    return X_WB.translation() + p_BQ_W, V_WB.translational() + cross3(V_WB.rotational(), p_BQ_W)
+def body_motion(X_WB: RigidTransform, V_WB: SpatialVelocity) -> BodyMotion:
+    """A body's pose and spatial velocity as plain arrays (`BodyMotion`)."""
+    return (X_WB.rotation().matrix(), X_WB.translation(), V_WB.rotational(),
+            V_WB.translational())
+
+
+def point_motion(body: BodyMotion, p_BQ: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Position and velocity (world, m and m/s) of the point Q fixed at `p_BQ` on body B
+    moving as `body` = (R_WB, p_WB, w_WB, v_WB): p_WQ = p_WB + R_WB p_BQ,
+    v_WQ = v_WB + w_WB x (R_WB p_BQ)."""
+    R_WB, p_WB, w_WB, v_WB = body
+    p_BQ_W = R_WB @ p_BQ
+    return p_WB + p_BQ_W, v_WB + cross3(w_WB, p_BQ_W)
+
+
+def free_body_motion(state: np.ndarray) -> BodyMotion:
+    """R_WB (3x3), p_WB (m), w_WB (rad/s) and v_WB (m/s), world, of a free body from its
+    13-vector state in a MultibodyPlant, [qw qx qy qz, p, w, v] (e.g. the plant's state
+    output port for the body's model instance: 3 us, where the body-pose list costs 31).
+    R is Drake's matrix of the quaternion q, not necessarily of unit norm: with
+    s = 2 / |q|^2, R = I + s (w [q_v]x + [q_v]x^2), Drake's formula (equal to an ulp or two)."""
+    w, x, y, z = state[:4]
+    s = 2.0 / (w * w + x * x + y * y + z * z)
+    sx, sy, sz = s * x, s * y, s * z
+    swx, swy, swz = sx * w, sy * w, sz * w
+    sxx, sxy, sxz = sx * x, sy * x, sz * x
+    syy, syz, szz = sy * y, sz * y, sz * z
+    R = np.array([[1.0 - syy - szz, sxy - swz, sxz + swy],
+                  [sxy + swz, 1.0 - sxx - szz, syz - swx],
+                  [sxz - swy, syz + swx, 1.0 - sxx - syy]])
+    return R, state[4:7], state[7:10], state[10:13]

@@ -257,8 +257,7 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
 
     def feed(builder: DiagramBuilder, generator: LeafSystem, plant: MultibodyPlant,
              controller: LeafSystem) -> dict:
-        poses, velocities = (plant.get_body_poses_output_port(),
-                             plant.get_body_spatial_velocities_output_port())
+        table_state = plant.get_state_output_port(plant.GetModelInstanceByName("table"))
         supervisor = builder.AddSystem(HandlingSupervisor(
             schedule, len(attachments), float(replay_trajectory.t[-1]), scenario.settle_s,
             replay_trajectory.table[-1], place.start_hand_height_m, GRASP_HEIGHT_ON_FLOOR_M))
@@ -268,7 +267,7 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
                     if faults else None)
         # The clock the human follows its carriage by (a fault's, stopped or reversed).
         human_clock = (supervisor if injector is None else injector).GetOutputPort("replay_time")
-        grasps = builder.AddSystem(GraspSprings(plant.GetBodyByName("table").index(),
+        grasps = builder.AddSystem(GraspSprings(plant, plant.GetBodyByName("table").index(),
                                                 attachments, scenario.grasp))
         leg_forces = builder.AddSystem(TableLegForces(legs))
         replay = builder.AddSystem(TrajectoryReplay(replay_trajectory))
@@ -276,9 +275,9 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
                                                TABLE_MASS_KG, scenario.partner))
         references = builder.AddSystem(HandlingReferences(
             place.hands_in_robot, place.planar[2], scenario.hand_turn_max_rad))
+        builder.Connect(plant.get_state_output_port(), grasps.GetInputPort("plant_state"))
+        builder.Connect(table_state, human.GetInputPort("table_state"))
         for system in (grasps, human):
-            builder.Connect(poses, system.GetInputPort("body_poses"))
-            builder.Connect(velocities, system.GetInputPort("body_spatial_velocities"))
             builder.Connect(supervisor.GetOutputPort("grip"), system.GetInputPort("grip"))
         builder.Connect(plant.get_contact_results_output_port(), leg_forces.get_input_port())
         builder.Connect(grasps.GetOutputPort("hold_error"), supervisor.GetInputPort("hold_error"))
@@ -321,8 +320,8 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
             builder.Connect(generator.GetOutputPort("com_reference"),
                             load.GetInputPort("com_reference"))
             builder.Connect(load.GetOutputPort("zmp_shift"), generator.GetInputPort("zmp_shift"))
-        sensor = builder.AddSystem(TablePoseSensor(plant, "table"))
-        builder.Connect(poses, sensor.get_input_port(0))
+        sensor = builder.AddSystem(TablePoseSensor())
+        builder.Connect(table_state, sensor.get_input_port(0))
         measured = measured_pose(builder, sensor.get_output_port(0), injector,
                                  scenario.pose_filter)  # TALOS's
         builder.Connect(measured, supervisor.GetInputPort("table_pose"))
@@ -382,8 +381,7 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
                   "human_hands": human.GetOutputPort("hand_positions"),
                   "leg_forces": leg_forces.get_output_port(),
                   "phase": supervisor.GetOutputPort("phase"),
-                  "table_state": plant.get_state_output_port(
-                      plant.GetModelInstanceByName("table")),
+                  "table_state": table_state,
                   "com_reference": references.GetOutputPort("com_reference")}
         return {**logs, **{name: log_port(builder, port) for name, port in logged.items()}}
 

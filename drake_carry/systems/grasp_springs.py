@@ -11,40 +11,41 @@ from __future__ import annotations
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.math import RigidTransform
-from pydrake.multibody.math import SpatialForce, SpatialVelocity
-from pydrake.multibody.plant import ExternallyAppliedSpatialForce
+from pydrake.multibody.math import SpatialForce
+from pydrake.multibody.plant import ExternallyAppliedSpatialForce, MultibodyPlant
 from pydrake.multibody.tree import BodyIndex
 from pydrake.systems.framework import BasicVector, Context, LeafSystem, ValueProducer
 
-from drake_carry.geometry import point_motion
+from drake_carry.geometry import body_motion, point_motion
 from drake_carry.robot.grasp import grasp_wrench
 from drake_carry.robot.table import GraspCompliance, HandAttachment
 
 
 class GraspSprings(LeafSystem):
-    """Inputs `body_poses`, `body_spatial_velocities` (the plant's) and `grip` (1: 0 open
-    to 1 closed, e.g. `HandlingSupervisor`'s). Outputs `applied_force` (for the plant's
+    """Inputs `plant_state` (the plant's whole state: the hands' and the table's motion
+    come from its kinematics, in a Context of the plant's own, 23 us a tick where the
+    body-pose and body-velocity lists cost 62) and `grip` (1: 0 open to 1 closed, e.g.
+    `HandlingSupervisor`'s). Outputs `applied_force` (for the plant's
     applied spatial force input: each hand's wrench on its body and the opposite on
     the table, at the hand frame's origin), `hand_wrench` (6 per hand: [torque, force]
     on each hand from the table, world, as the controller's `hand_wrench` input),
     `hold_error` (1 per hand: m, from the hand frame to its hold, whatever the grip) and
     `hold_positions` (3 per hand: the holds on the table, world)."""
 
-    def __init__(self, table: BodyIndex, hands: list[HandAttachment],
+    def __init__(self, plant: MultibodyPlant, table: BodyIndex, hands: list[HandAttachment],
                  compliance: GraspCompliance = GraspCompliance()) -> None:
         super().__init__()
         self._table, self._hands, self._compliance = table, hands, compliance.validate()
+        self._plant, self._kinematics = plant, plant.CreateDefaultContext()
+        self._bodies = [plant.get_body(hand.hand) for hand in hands] + [plant.get_body(table)]
         n = len(hands)
         # Per hand: the hand frame's origin and orientation on its body, its hold's on the table.
         self._p_BH = [hand.X_BH.translation() for hand in hands]
         self._R_BH = [hand.X_BH.rotation().matrix() for hand in hands]
         self._p_TH = [hand.X_TH.translation() for hand in hands]
         self._R_TH = [hand.X_TH.rotation().matrix() for hand in hands]
-        self._poses = self.DeclareAbstractInputPort("body_poses",
-                                                    AbstractValue.Make([RigidTransform()]))
-        self._velocities = self.DeclareAbstractInputPort(
-            "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()]))
+        self._state = self.DeclareVectorInputPort(
+            "plant_state", plant.num_positions() + plant.num_velocities())
         self._grip = self.DeclareVectorInputPort("grip", 1)
         # Per hand: [torque, force, p_A, p_C, |p_C - p_A|, p_A in the table's frame] (16),
         # once per input change.
@@ -62,18 +63,19 @@ class GraspSprings(LeafSystem):
                                      lambda c, o: self._output(c, o, slice(9, 12)))
 
     def _calc_grasps(self, context: Context, value: AbstractValue) -> None:
-        poses, velocities = self._poses.Eval(context), self._velocities.Eval(context)
+        plant, kinematics = self._plant, self._kinematics
+        plant.SetPositionsAndVelocities(kinematics, self._state.Eval(context))
+        *hands, table = [body_motion(plant.EvalBodyPoseInWorld(kinematics, body),
+                                     plant.EvalBodySpatialVelocityInWorld(kinematics, body))
+                         for body in self._bodies]
         grip = min(max(self._grip.Eval(context)[0], 0.0), 1.0)
-        X_WT, V_WT = poses[self._table], velocities[self._table]
-        R_WT, p_WT = X_WT.rotation().matrix(), X_WT.translation()
+        R_WT, p_WT, w_WT, _ = table
         rows = np.empty((len(self._hands), 16))
-        for k, hand in enumerate(self._hands):
-            X_WB, V_WB = poses[hand.hand], velocities[hand.hand]
-            p_A, v_A = point_motion(X_WB, V_WB, self._p_BH[k])
-            p_C, v_C = point_motion(X_WT, V_WT, self._p_TH[k])
-            rows[k, :6] = grasp_wrench(p_A, v_A, V_WB.rotational(),
-                                       X_WB.rotation().matrix() @ self._R_BH[k],
-                                       p_C, v_C, V_WT.rotational(), R_WT @ self._R_TH[k],
+        for k, hand in enumerate(hands):
+            p_A, v_A = point_motion(hand, self._p_BH[k])
+            p_C, v_C = point_motion(table, self._p_TH[k])
+            rows[k, :6] = grasp_wrench(p_A, v_A, hand[2], hand[0] @ self._R_BH[k],
+                                       p_C, v_C, w_WT, R_WT @ self._R_TH[k],
                                        self._compliance, grip)
             rows[k, 6:9], rows[k, 9:12] = p_A, p_C
             rows[k, 12] = np.linalg.norm(p_C - p_A)

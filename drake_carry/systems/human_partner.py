@@ -3,8 +3,7 @@
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.math import RigidTransform
-from pydrake.multibody.math import SpatialForce, SpatialVelocity
+from pydrake.multibody.math import SpatialForce
 from pydrake.multibody.plant import ExternallyAppliedSpatialForce, MultibodyPlant
 from pydrake.systems.framework import (
     BasicVector,
@@ -14,7 +13,7 @@ from pydrake.systems.framework import (
     ValueProducer,
 )
 
-from drake_carry.geometry import GRAVITY, point_motion
+from drake_carry.geometry import GRAVITY, free_body_motion, point_motion
 from drake_carry.partner.human import PartnerGains, hand_forces, hand_goals
 
 HELD_PERIOD_S = 0.01  # the held loads' update period
@@ -22,7 +21,8 @@ HELD_FADE_S = 0.2     # their time constant of fading while the grip is not clos
 
 
 class HumanPartner(LeafSystem):
-    """Inputs `body_poses`, `body_spatial_velocities` (the plant's), `table_target` and
+    """Inputs `table_state` (13: the table's free-body state, the plant's state output
+    port for its model instance, see `geometry.free_body_motion`), `table_target` and
     `subject_target` (x, y, theta each: the replayed table and the replayed subject the
     human plays), `hold_height` (1: m, z_ref) and `grip` (1: 0 open .. 1 holding).
     Optional input `hands_holding` (n: each hand 1 holding, 0 let go; a fault's, e.g.
@@ -36,15 +36,12 @@ class HumanPartner(LeafSystem):
     def __init__(self, plant: MultibodyPlant, table_body: str, holds: np.ndarray,
                  mass: float, gains: PartnerGains = PartnerGains()) -> None:
         super().__init__()
-        self._body = plant.GetBodyByName(table_body).index()
+        self._body = plant.GetBodyByName(table_body).index()  # the applied forces' body
         self._holds = np.asarray(holds, dtype=float).reshape(-1, 3)
         self.gains = gains.validate()
         n = len(self._holds)
         self._weight_share = gains.load_share * mass * GRAVITY / n
-        self._poses = self.DeclareAbstractInputPort("body_poses",
-                                                    AbstractValue.Make([RigidTransform()]))
-        self._velocities = self.DeclareAbstractInputPort(
-            "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()]))
+        self._table = self.DeclareVectorInputPort("table_state", 13)
         self._table_target = self.DeclareVectorInputPort("table_target", 3)
         self._subject_target = self.DeclareVectorInputPort("subject_target", 3)
         self._height = self.DeclareVectorInputPort("hold_height", 1)
@@ -81,15 +78,14 @@ class HumanPartner(LeafSystem):
             -self._held_limit, self._held_limit))
 
     def _calc_hands(self, context: Context, value: AbstractValue) -> None:
-        X_WT = self._poses.Eval(context)[self._body]
-        V_WT = self._velocities.Eval(context)[self._body]
+        table = free_body_motion(self._table.Eval(context))
         goals = hand_goals(self._table_target.Eval(context), self._subject_target.Eval(context),
                            self._holds, self.gains)
         height = self._height.Eval(context)[0]
         grip = float(np.clip(self._grip.Eval(context)[0], 0.0, 1.0))
         if self._holding.HasValue(context):  # a hand let go holds nothing
             grip = grip * np.clip(self._holding.Eval(context), 0.0, 1.0)[:, None]
-        motion = [point_motion(X_WT, V_WT, hold) for hold in self._holds]
+        motion = [point_motion(table, hold) for hold in self._holds]
         positions, velocities = (np.array([m[k] for m in motion]) for k in (0, 1))
         held = self._weight_share + context.get_discrete_state(self._held).value()
         forces = grip * hand_forces(positions, velocities, goals, height, held, self.gains)

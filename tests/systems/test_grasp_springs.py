@@ -32,7 +32,8 @@ def _grasp():
         np.full(3, c.force_damping_n_s_per_m)))
     plant.Finalize()
     builder.Build()
-    springs = GraspSprings(table.index(), [HandAttachment(hand.index(), X_BH, X_TH)], COMPLIANCE)
+    springs = GraspSprings(plant, table.index(), [HandAttachment(hand.index(), X_BH, X_TH)],
+                           COMPLIANCE)
     return plant, table, hand, bushing, springs
 
 
@@ -45,10 +46,8 @@ def _context(plant, table, hand, springs, offset, hand_velocity, grip):
     plant.SetFreeBodySpatialVelocity(plant_context, hand,
                                      SpatialVelocity(np.asarray(hand_velocity, float)))
     context = springs.CreateDefaultContext()
-    springs.GetInputPort("body_poses").FixValue(
-        context, plant.get_body_poses_output_port().Eval(plant_context))
-    springs.GetInputPort("body_spatial_velocities").FixValue(
-        context, plant.get_body_spatial_velocities_output_port().Eval(plant_context))
+    springs.GetInputPort("plant_state").FixValue(
+        context, plant.get_state_output_port().Eval(plant_context))
     springs.GetInputPort("grip").FixValue(context, [grip])
     return plant_context, context
 
@@ -76,7 +75,8 @@ def test_a_closed_grip_is_the_bushing(offset, hand_velocity):
 
 def test_the_grip_scales_the_wrench_and_the_table_feels_the_opposite():
     plant, table, hand, _, springs = _grasp()
-    _, closed = _context(plant, table, hand, springs, [0.003, 0.0, 0.0], np.zeros(6), 1.0)
+    plant_context, closed = _context(plant, table, hand, springs, [0.003, 0.0, 0.0],
+                                     np.zeros(6), 1.0)
     _, half = _context(plant, table, hand, springs, [0.003, 0.0, 0.0], np.zeros(6), 0.5)
     _, open_ = _context(plant, table, hand, springs, [0.003, 0.0, 0.0], np.zeros(6), 0.0)
     full = springs.GetOutputPort("hand_wrench").Eval(closed)
@@ -86,7 +86,7 @@ def test_the_grip_scales_the_wrench_and_the_table_feels_the_opposite():
     assert on_hand.body_index == hand.index() and on_table.body_index == table.index()
     np.testing.assert_allclose(on_table.F_Bq_W.get_coeffs(), -on_hand.F_Bq_W.get_coeffs())
     np.testing.assert_allclose(on_hand.F_Bq_W.translational(), full[3:])
-    poses = springs.GetInputPort("body_poses").Eval(closed)
+    poses = plant.get_body_poses_output_port().Eval(plant_context)
     same_point = [poses[f.body_index] @ f.p_BoBq_B for f in (on_hand, on_table)]
     np.testing.assert_allclose(*same_point, atol=1e-12)
 
@@ -94,5 +94,5 @@ def test_the_grip_scales_the_wrench_and_the_table_feels_the_opposite():
 def test_a_negative_gain_is_refused_naming_it():
     plant, table, hand, _, _ = _grasp()
     with pytest.raises(ValueError, match="grasp.force_damping_n_s_per_m"):
-        GraspSprings(table.index(), [HandAttachment(hand.index(), X_BH, X_TH)],
+        GraspSprings(plant, table.index(), [HandAttachment(hand.index(), X_BH, X_TH)],
                      GraspCompliance(force_damping_n_s_per_m=-1.0))

@@ -6,7 +6,7 @@ from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
-from drake_carry.geometry import GRAVITY, point_motion
+from drake_carry.geometry import GRAVITY, body_motion, point_motion
 from drake_carry.partner.human import PartnerGains, hand_forces, hand_goals
 from drake_carry.robot.table import TABLE_MASS_KG, add_table, grasp_spots
 from drake_carry.systems.human_partner import HumanPartner
@@ -24,27 +24,30 @@ def setup():
 
 
 def _context(plant, partner, X_WT, V_WT, table_target, subject_target, grip):
-    body = plant.GetBodyByName("table").index()
-    poses = [RigidTransform()] * plant.num_bodies()
-    velocities = [SpatialVelocity(np.zeros(6))] * plant.num_bodies()
-    poses[body], velocities[body] = X_WT, V_WT
+    """The partner's context with the table at X_WT moving at V_WT, read as the plant's
+    state output for the table's model instance."""
+    table = plant.GetBodyByName("table")
+    plant_context = plant.CreateDefaultContext()
+    plant.SetFreeBodyPose(plant_context, table, X_WT)
+    plant.SetFreeBodySpatialVelocity(plant_context, table, V_WT)
     context = partner.CreateDefaultContext()
-    partner.GetInputPort("body_poses").FixValue(context, poses)
-    partner.GetInputPort("body_spatial_velocities").FixValue(context, velocities)
+    partner.GetInputPort("table_state").FixValue(
+        context, plant.get_state_output_port(table.model_instance()).Eval(plant_context))
     partner.GetInputPort("table_target").FixValue(context, table_target)
     partner.GetInputPort("subject_target").FixValue(context, subject_target)
     partner.GetInputPort("hold_height").FixValue(context, [HEIGHT])
     partner.GetInputPort("grip").FixValue(context, [grip])
-    return context, body
+    return context, table.index()
 
 
 def test_the_ports_by_name_and_size(setup):
     _, partner = setup
     inputs = {partner.get_input_port(i).get_name(): partner.get_input_port(i).size()
               for i in range(partner.num_input_ports())
-              if partner.get_input_port(i).get_name().endswith(("target", "height", "grip"))}
+              if partner.get_input_port(i).get_name() != "hands_holding"}
     outputs = [partner.get_output_port(i).get_name() for i in range(partner.num_output_ports())]
-    assert inputs == {"table_target": 3, "subject_target": 3, "hold_height": 1, "grip": 1}
+    assert inputs == {"table_state": 13, "table_target": 3, "subject_target": 3,
+                      "hold_height": 1, "grip": 1}
     assert outputs == ["applied_force", "hand_forces", "hand_positions"]
     assert partner.GetOutputPort("hand_forces").size() == 6
 
@@ -63,7 +66,7 @@ def test_each_hand_applies_the_force_law_at_its_hold(setup, seed, grip):
     positions = partner.GetOutputPort("hand_positions").Eval(context).reshape(2, 3)
     applied = partner.GetOutputPort("applied_force").Eval(context)
     share = 0.5 * TABLE_MASS_KG * GRAVITY / 2
-    motion = [point_motion(X_WT, V_WT, hold) for hold in HOLDS]
+    motion = [point_motion(body_motion(X_WT, V_WT), hold) for hold in HOLDS]
     expected = grip * hand_forces(np.array([m[0] for m in motion]),
                                   np.array([m[1] for m in motion]), goals, HEIGHT, share,
                                   partner.gains)

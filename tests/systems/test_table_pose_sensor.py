@@ -1,5 +1,4 @@
 import numpy as np
-from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import SpatialInertia
@@ -7,16 +6,24 @@ from pydrake.multibody.tree import SpatialInertia
 from drake_carry.systems.table_pose_sensor import TablePoseSensor
 
 
-def test_pose_sensor_reads_a_free_box():
+def test_the_ports_by_name_and_size():
+    sensor = TablePoseSensor()
+    assert [(sensor.get_input_port(i).get_name(), sensor.get_input_port(i).size())
+            for i in range(sensor.num_input_ports())] == [("table_state", 13)]
+    assert sensor.GetOutputPort("table_pose").size() == 3
+
+
+def test_pose_sensor_reads_a_free_box_from_its_state():
     plant = MultibodyPlant(0.0)
-    plant.AddRigidBody("table", SpatialInertia.SolidBoxWithMass(20.7, 1.22, 0.8, 0.05))
+    table = plant.AddRigidBody("table", SpatialInertia.SolidBoxWithMass(20.7, 1.22, 0.8, 0.05))
     plant.Finalize()
-    sensor = TablePoseSensor(plant, "table")
+    sensor = TablePoseSensor()
     context = plant.CreateDefaultContext()
-    X_WB = RigidTransform(RollPitchYaw(0.0, 0.0, 2.5), [1.0, -2.0, 0.75])
-    plant.SetFreeBodyPose(context, plant.GetBodyByName("table"), X_WB)
+    X_WB = RigidTransform(RollPitchYaw(0.1, -0.05, 2.5), [1.0, -2.0, 0.75])
+    plant.SetFreeBodyPose(context, table, X_WB)
     sensor_context = sensor.CreateDefaultContext()
-    sensor.GetInputPort("body_poses").FixValue(
-        sensor_context, AbstractValue.Make(plant.get_body_poses_output_port().Eval(context)))
+    sensor.GetInputPort("table_state").FixValue(
+        sensor_context, plant.get_state_output_port(table.model_instance()).Eval(context))
+    yaw = np.arctan2(X_WB.rotation().matrix()[1, 0], X_WB.rotation().matrix()[0, 0])
     np.testing.assert_allclose(sensor.GetOutputPort("table_pose").Eval(sensor_context),
-                               [1.0, -2.0, 2.5], atol=1e-12)
+                               [1.0, -2.0, yaw], atol=1e-12)
