@@ -2,18 +2,16 @@
 
 from __future__ import annotations
 
-import math
-
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
-from drake_carry.geometry import free_body_motion
+from drake_carry.geometry import free_body_motion, yaw_of
 
 
 class TablePoseSensor(LeafSystem):
     """Input `table_state` (13: the free body's state, [quaternion, position, angular
     velocity, velocity], e.g. the plant's state output port for the table's model
     instance); output `table_pose`: x, y of the body origin in the world and theta,
-    the yaw of the body's x axis, atan2(R[1, 0], R[0, 0])."""
+    the yaw of the body's x axis (`geometry.yaw_of`)."""
 
     def __init__(self) -> None:
         super().__init__()
@@ -22,4 +20,4 @@ class TablePoseSensor(LeafSystem):
 
     def _calc_pose(self, context: Context, output: BasicVector) -> None:
         R, p, _, _ = free_body_motion(self._state.Eval(context))
-        output.SetFromVector([p[0], p[1], math.atan2(R[1, 0], R[0, 0])])
+        output.SetFromVector([p[0], p[1], yaw_of(R)])

@@ -81,12 +81,11 @@ class BandedKkt:
         rows, cols = self._position[n_x + a_rows], self._position[a_cols]
         self.bandwidth = int(np.max(np.abs(rows - cols)))
         self._banded = np.zeros((2 * self.bandwidth + 1, len(order)))
-        diagonal_at = self._position[np.arange(n_x)]
-        self._banded[self.bandwidth, diagonal_at] = diagonal
+        self._x_at = self._position[:n_x]  # where x sits in the banded order
+        self._banded[self.bandwidth, self._x_at] = diagonal
         # A at (rows, cols) and A^T at (cols, rows), as LAPACK's band storage [ku + i - j, j]
         self._a_at = (self.bandwidth + rows - cols, cols)
         self._a_transposed_at = (self.bandwidth + cols - rows, rows)
-        self._n_x = n_x
 
     def solve(self, a_values: np.ndarray, gradient: np.ndarray, rhs: np.ndarray
               ) -> np.ndarray | None:
@@ -100,7 +99,7 @@ class BandedKkt:
                                       check_finite=False)
         except np.linalg.LinAlgError:  # singular
             return None
-        return banded[self._position[:self._n_x]]
+        return banded[self._x_at]
 
 
 class CollocationGaussNewton:
