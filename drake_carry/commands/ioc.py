@@ -77,8 +77,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "distance g6 instead of g0; linear-rest: linear, and the rests "
                              "at both ends (r0, r1) fitted at every evaluation; coriolis-rest: "
                              "linear-rest and kappa, how much of the table's turn its "
-                             "velocity does not follow (CostWeights.coriolis); paper: the "
-                             "paper's nine weights")
+                             "velocity does not follow (CostWeights.coriolis); lateral-rest: "
+                             "coriolis-rest and lambda, the weight of the lateral offset in "
+                             "a return trip's goal distance (CostWeights.return_lateral); "
+                             "paper: the paper's nine weights")
     parser.add_argument("--method", choices=METHODS, default="nelder-mead")
     parser.add_argument("--max-evals", type=int, default=800,
                         help="outer evaluations per fit (default 800)")

@@ -14,7 +14,9 @@ squared jerk scaled like the control terms. The table then leaves rest and comes
 rest smoothly (the acceleration is zero at both ends), as the humans' mean paths do.
 The g6 term charges the distance to the goal along the way linearly beyond 0.1 m
 (`GoalDistanceTerms`), where g0 charges it squared: its pull towards the goal does
-not fade as the table closes in.
+not fade as the table closes in. On a return trip it measures the offset across the
+goal's heading lambda times (`CostWeights.return_lateral`): the study's return paths
+close the distance along the goal's heading first and the lateral offset last.
 The table may also rest, still, for rest_s = (r0, r1) seconds before its motion begins
 and after it ends (`CostWeights.rest_s`): the humans' mean paths do, and no motion that
 the cost prices can, since time costs a0 whether the table moves or not.
@@ -156,41 +158,56 @@ GOAL_DISTANCE_COLUMNS = np.array([0, 1, INTERVAL_SIZE])
 
 
 class GoalDistanceTerms:
-    """The g6 running term of the intervals, c_k = w |d_k|^2 / sqrt(|d_k|^2 + eps^2) with
-    d_k = (x, y)[k] - goal and w = g6 h / dt_ref: squared within eps of the goal, linear
-    beyond, so that its pull towards the goal does not fade with the distance as the
-    squared term's (g0) does. As residuals r_k = sqrt(w) d_k q_k^(-1/4), q = |d|^2 + eps^2.
+    """The g6 running term of the intervals, c_k = w |e_k|^2 / sqrt(|e_k|^2 + eps^2) with
+    e_k = M d_k, d_k = (x, y)[k] - goal, M the distance's metric (`goal_metric`) and
+    w = g6 h / dt_ref: squared within eps of the goal, linear beyond, so that its pull
+    towards the goal does not fade with the distance as the squared term's (g0) does.
+    As residuals r_k = sqrt(w) e_k q_k^(-1/4), q = |e|^2 + eps^2.
     """
 
-    def __init__(self, offsets: np.ndarray, weight: float) -> None:
-        self.offsets, self.weight = offsets, weight
-        self.q = np.sum(offsets ** 2, axis=1) + GOAL_DISTANCE_EPSILON ** 2
-        self.residuals = np.sqrt(weight) * offsets * self.q[:, None] ** -0.25
+    def __init__(self, offsets: np.ndarray, weight: float,
+                 metric: np.ndarray = np.eye(2)) -> None:
+        self.offsets, self.weight, self.metric = offsets @ metric.T, weight, metric
+        self.q = np.sum(self.offsets ** 2, axis=1) + GOAL_DISTANCE_EPSILON ** 2
+        self.residuals = np.sqrt(weight) * self.offsets * self.q[:, None] ** -0.25
 
     def jacobian(self, h: float) -> np.ndarray:
-        """d r_k / d (x, y, h), (N, 2, 3): sqrt(w) (q^-1/4 I - d d^T q^-5/4 / 2), then
+        """d r_k / d (x, y, h), (N, 2, 3): sqrt(w) (q^-1/4 I - e e^T q^-5/4 / 2) M, then
         r_k / (2 h) (w is proportional to h)."""
         outer = self.offsets[:, :, None] * self.offsets[:, None, :]
         position = np.sqrt(self.weight) * (self.q[:, None, None] ** -0.25 * np.eye(2)
                                            - 0.5 * outer * self.q[:, None, None] ** -1.25)
-        return np.concatenate([position, self.residuals[:, :, None] / (2.0 * h)], axis=2)
+        return np.concatenate([position @ self.metric, self.residuals[:, :, None] / (2.0 * h)],
+                              axis=2)
 
     def curvature(self, h: float) -> np.ndarray:
         """The Hessian of c_k over (x, y, h) beyond Gauss-Newton's 2 J^T J, (N, 3, 3).
 
-        With u = |d|^2 and psi(u) = u q^(-1/2): psi' = (u + 2 eps^2) / (2 q^1.5),
-        psi'' = -(u + 4 eps^2) / (4 q^2.5); c = w psi is linear in h (w = g6 h / dt_ref)."""
+        With u = |e|^2 and psi(u) = u q^(-1/2): psi' = (u + 2 eps^2) / (2 q^1.5),
+        psi'' = -(u + 4 eps^2) / (4 q^2.5); c = w psi is linear in h (w = g6 h / dt_ref).
+        The Hessian over (e, h) is mapped to (x, y, h) by blockdiag(M, 1) (e is linear in
+        (x, y))."""
         u = self.q - GOAL_DISTANCE_EPSILON ** 2
-        d = self.offsets
+        e = self.offsets
         first = (u + 2 * GOAL_DISTANCE_EPSILON ** 2) / (2.0 * self.q ** 1.5)
         second = -(u + 4 * GOAL_DISTANCE_EPSILON ** 2) / (4.0 * self.q ** 2.5)
-        outer = d[:, :, None] * d[:, None, :]
-        exact = np.zeros((len(d), 3, 3))
+        outer = e[:, :, None] * e[:, None, :]
+        exact = np.zeros((len(e), 3, 3))
         exact[:, :2, :2] = self.weight * (2 * first[:, None, None] * np.eye(2)
                                           + 4 * second[:, None, None] * outer)
-        exact[:, :2, 2] = exact[:, 2, :2] = self.weight / h * 2 * first[:, None] * d
+        exact[:, :2, 2] = exact[:, 2, :2] = self.weight / h * 2 * first[:, None] * e
+        to_position = np.eye(3)
+        to_position[:2, :2] = self.metric
+        exact = to_position.T @ exact @ to_position
         jacobian = self.jacobian(h)
         return exact - 2.0 * np.einsum("kri,krj->kij", jacobian, jacobian)
+
+
+def goal_metric(goal_heading: float, lateral: float) -> np.ndarray:
+    """M = diag(1, lateral) R(goal_heading)^T: a world offset as (along, lateral times
+    `lateral`) in the goal's frame (the identity when `lateral` is 1)."""
+    c, s = np.cos(goal_heading), np.sin(goal_heading)
+    return np.array([[c, s], [-lateral * s, lateral * c]])
 
 
 def bearing(states: np.ndarray, goal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -250,6 +267,7 @@ class GenerationProblem:
         self._jerk_landing = BlockPattern(jerk_rows[-1:], np.array([[layout.step_col]]), shape)
         self._jerk_previous = BlockPattern(jerk_rows[1:], layout.control_cols, shape)
         self._time_weights = {"forward": a[0], "return": a[0] + weights.gamma[RETURN_TIME_INDEX]}
+        self._laterals = {"forward": 1.0, "return": weights.return_lateral}
         self._linear = np.zeros(layout.size)
         self.set_trip("forward")
 
@@ -259,6 +277,7 @@ class GenerationProblem:
             raise BadInput(f"the trip must be one of {', '.join(TRIPS)}, got {trip!r}")
         n, dt_ref = self.layout.n_intervals, self.settings.dt_ref
         self._linear[self.layout.step_col] = self._time_weights[trip] * n / dt_ref
+        self._lateral = self._laterals[trip]
 
     def _linear_residuals(self, states: np.ndarray, controls: np.ndarray) -> np.ndarray:
         """A (X[k], U[k]) - A_goal per interval, (N, m), before the sqrt(h / dt_ref) scale."""
@@ -305,7 +324,8 @@ class GenerationProblem:
 
     def _goal_distance_terms(self, states: np.ndarray, h: float) -> GoalDistanceTerms:
         return GoalDistanceTerms(states[:-1, :2] - self.goal[:2],
-                                 self._goal_distance_weight * h / self.settings.dt_ref)
+                                 self._goal_distance_weight * h / self.settings.dt_ref,
+                                 goal_metric(self.goal[2], self._lateral))
 
     def _jerk_residuals(self, controls: np.ndarray, h: float) -> np.ndarray:
         """sqrt(g4 dt_ref^3 / h) (U[k] - U[k-1]) for k = 0..N with U[-1] = U[N] = 0,

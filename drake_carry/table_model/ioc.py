@@ -27,7 +27,10 @@ criterion's minimum over the two rests, a small bounded search from `REST_START`
 instead of the outer search carrying two more dimensions. `coriolis-rest` also searches
 kappa (`CostWeights.coriolis`, see `dynamics`, started at `CORIOLIS_START` when off, at
 most 1): how much of the table's turn its velocity does not follow for free, so how
-far a table that turns on its way is drawn into an arc.
+far a table that turns on its way is drawn into an arc. `lateral-rest` also searches
+lambda (`CostWeights.return_lateral`, started at `RETURN_LATERAL_START` when off, at
+most 1): how little a return trip's goal distance counts the offset across the goal's
+heading.
 
 Parametrisation. The discrete cost (see `generation.py`) is linear in the weights
 jointly: a0 multiplies the duration, the others scale squared residuals, and neither
@@ -89,6 +92,7 @@ ALL_GAMMA = tuple(range(GAMMA_FIRST, GAMMA_FIRST + 7))
 REST_FIRST = GAMMA_FIRST + len(ALL_GAMMA)  # where the two rests start in the vector
 REST_INDICES = (REST_FIRST, REST_FIRST + 1)
 CORIOLIS_INDEX = REST_FIRST + 2      # kappa, after the rests
+RETURN_LATERAL_INDEX = CORIOLIS_INDEX + 1  # lambda, last
 SIX_GAMMA = ALL_GAMMA[:6]            # g0-g5: all but the linear goal distance
 # Per model, the indices of the weight vector (alpha, beta, gamma) its search moves.
 MODEL_WEIGHTS = {
@@ -102,7 +106,9 @@ MODEL_WEIGHTS = {
 }
 MODEL_WEIGHTS["linear-rest"] = MODEL_WEIGHTS["linear"]
 MODEL_WEIGHTS["coriolis-rest"] = MODEL_WEIGHTS["linear"] + (CORIOLIS_INDEX,)
-REST_MODELS = ("linear-rest", "coriolis-rest")  # the models whose evaluations fit the rests
+MODEL_WEIGHTS["lateral-rest"] = MODEL_WEIGHTS["coriolis-rest"] + (RETURN_LATERAL_INDEX,)
+# the models whose evaluations fit the rests
+REST_MODELS = ("linear-rest", "coriolis-rest", "lateral-rest")
 MODELS = tuple(MODEL_WEIGHTS)
 # s: where `fitted_rests` starts, near the shared paths' rests (speed under 5 % of its
 # peak for 0.3-0.5 s at the start, 0.6-1.1 s at the end, part of it the motion's own).
@@ -114,8 +120,11 @@ EXTENSION_START = (1e-3, 1e-3, 1e-3, 1e-3, 10.0, 1e-3, 1e-3)
 # kappa's start when the start point has it off: halfway between the paper's frame
 # velocities (0) and the table's acceleration (1).
 CORIOLIS_START = 0.5
+# lambda's start when the start point has it off (1, the plain distance).
+RETURN_LATERAL_START = 0.5
 LOG_BOUNDS = (math.log(1e-9), math.log(1e4))
-LOG_CORIOLIS_MAX = 0.0               # ln 1: kappa is at most 1
+LOG_UNIT_MAX = 0.0                   # ln 1: kappa and lambda are at most 1
+UNIT_INDICES = (CORIOLIS_INDEX, RETURN_LATERAL_INDEX)
 FAILURE_PENALTY = 10.0               # per failed inner solve (typical scores: 0.1-0.5)
 FULL_FOLD = "all"
 T = TypeVar("T")
@@ -155,7 +164,7 @@ class IocSettings:
 
 
 def weight_vector(weights: CostWeights) -> np.ndarray:
-    """(a0..a4, b0..b3, g0..g6, r0, r1)."""
+    """(a0..a4, b0..b3, g0..g6, r0, r1, kappa, lambda)."""
     return np.array(weights.values, dtype=float)
 
 
@@ -163,24 +172,28 @@ def vector_weights(vector: np.ndarray) -> CostWeights:
     values = [float(v) for v in vector]
     return CostWeights(tuple(values[:5]), tuple(values[5:9]),
                        tuple(values[GAMMA_FIRST:REST_FIRST]),
-                       tuple(values[REST_FIRST:CORIOLIS_INDEX]), values[CORIOLIS_INDEX])
+                       tuple(values[REST_FIRST:CORIOLIS_INDEX]), values[CORIOLIS_INDEX],
+                       values[RETURN_LATERAL_INDEX])
 
 
 def start_vector(settings: IocSettings) -> np.ndarray:
     """The search's start point: the initial weights, with every gamma term the model
-    searches turned on at `EXTENSION_START` if it was off, and kappa at `CORIOLIS_START`."""
+    searches turned on at `EXTENSION_START` if it was off, kappa at `CORIOLIS_START` and
+    lambda at `RETURN_LATERAL_START` (off: 1)."""
     vector = weight_vector(settings.initial_weights)
     searched = searched_indices(settings)
     searched = searched[searched >= GAMMA_FIRST]
-    starts = np.append(EXTENSION_START, [0.0, 0.0, CORIOLIS_START])[searched - GAMMA_FIRST]
-    vector[searched] = np.where(vector[searched] == 0.0, starts, vector[searched])
+    starts = np.append(EXTENSION_START, [0.0, 0.0, CORIOLIS_START, RETURN_LATERAL_START])
+    off = weight_vector(PAPER_WEIGHTS)[searched]
+    vector[searched] = np.where(vector[searched] == off, starts[searched - GAMMA_FIRST],
+                                vector[searched])
     return vector
 
 
 def log_bounds(searched: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The bounds of the searched log-weights: `LOG_BOUNDS`, kappa at most 1."""
+    """The bounds of the searched log-weights: `LOG_BOUNDS`, kappa and lambda at most 1."""
     lower = np.full(len(searched), LOG_BOUNDS[0])
-    upper = np.where(searched == CORIOLIS_INDEX, LOG_CORIOLIS_MAX, LOG_BOUNDS[1])
+    upper = np.where(np.isin(searched, UNIT_INDICES), LOG_UNIT_MAX, LOG_BOUNDS[1])
     return lower, upper
 
 

@@ -33,7 +33,7 @@ WEIGHT_NAMES = ("a0 time", "a1 u_vf^2", "a2 u_vo^2", "a3 u_omega^2", "a4 psi^2",
                 "b0 position", "b1 heading", "b2 speed", "b3 turn rate",
                 "g0 goal dist^2", "g1 v_f^2", "g2 v_o^2", "g3 omega^2", "g4 jerk^2",
                 "g5 return time", "g6 goal dist", "r0 start rest s", "r1 end rest s",
-                "kappa coriolis")
+                "kappa coriolis", "lr return lateral")
 
 
 @dataclass(frozen=True)
@@ -50,13 +50,18 @@ class CostWeights:
     the paper's model); coriolis = kappa in [0, 1], not a cost either: how much of the
     table's turn its velocity does not follow for free, 0 in the paper's model (the
     controls are the derivatives of the frame velocities), 1 when they are the table's
-    acceleration (see `dynamics`)."""
+    acceleration (see `dynamics`); return_lateral = lambda in (0, 1]: on a return trip
+    the g6 goal distance is measured in the goal's frame with the lateral offset (across
+    the goal's heading) times lambda, |(d_f, lambda d_o)|, so that the table closes the
+    distance along the goal's heading first (1 in the paper's model and on forward
+    trips: the plain distance; see `generation.goal_metric`)."""
 
     alpha: tuple[float, float, float, float, float]
     beta: tuple[float, float, float, float]
     gamma: tuple[float, float, float, float, float, float, float] = NO_EXTENSION
     rest_s: tuple[float, float] = NO_REST
     coriolis: float = 0.0
+    return_lateral: float = 1.0
 
     def __post_init__(self) -> None:
         if len(self.alpha) != 5 or len(self.beta) != 4 or len(self.gamma) != len(NO_EXTENSION):
@@ -69,11 +74,15 @@ class CostWeights:
             raise BadInput(f"rest_s must be two rests of 0 to {MAX_REST_S:g} s, got {self.rest_s}")
         if not self.coriolis <= 1.0:
             raise BadInput(f"coriolis must be a number from 0 to 1, got {self.coriolis}")
+        if not 0.0 < self.return_lateral <= 1.0:
+            raise BadInput(f"return_lateral must be a number above 0 and at most 1, "
+                           f"got {self.return_lateral}")
 
     @property
     def values(self) -> tuple[float, ...]:
-        """All the weights, then the rests and kappa, in `WEIGHT_NAMES` order."""
-        return (*self.alpha, *self.beta, *self.gamma, *self.rest_s, self.coriolis)
+        """All the weights, then the rests, kappa and lambda, in `WEIGHT_NAMES` order."""
+        return (*self.alpha, *self.beta, *self.gamma, *self.rest_s, self.coriolis,
+                self.return_lateral)
 
     @property
     def extended(self) -> bool:
@@ -82,7 +91,7 @@ class CostWeights:
 
     def as_dict(self) -> dict[str, list[float] | float]:
         """`alpha` and `beta`, `gamma` only when the extension is on, `rest_s` only when
-        there are rests, `coriolis` only when nonzero."""
+        there are rests, `coriolis` only when nonzero, `return_lateral` only below 1."""
         content: dict[str, list[float] | float] = {"alpha": list(self.alpha),
                                                    "beta": list(self.beta)}
         if self.extended:
@@ -91,11 +100,13 @@ class CostWeights:
             content["rest_s"] = list(self.rest_s)
         if self.coriolis:
             content["coriolis"] = self.coriolis
+        if self.return_lateral != 1.0:
+            content["return_lateral"] = self.return_lateral
         return content
 
     def save(self, path: str | os.PathLike) -> None:
         """Write `{"alpha": [...], "beta": [...](, "gamma": [...], "rest_s": [...],
-        "coriolis": kappa)}` atomically."""
+        "coriolis": kappa, "return_lateral": lambda)}` atomically."""
         with atomic_write(path) as stream:
             json.dump(self.as_dict(), stream, indent=2)
             stream.write("\n")
@@ -107,8 +118,8 @@ PAPER_WEIGHTS = CostWeights(PAPER_ALPHA, PAPER_BETA)
 def weights_from_json(text: str, source: str) -> CostWeights:
     """Parse `{"alpha": [5 floats], "beta": [4 floats]}`, optionally with `"gamma": [7
     floats]` (the terms beyond the paper; from 4 floats on, the terms left out are off:
-    older files), `"rest_s": [2 floats]` and `"coriolis": kappa`; `source` names the
-    text in errors."""
+    older files), `"rest_s": [2 floats]`, `"coriolis": kappa` and `"return_lateral":
+    lambda`; `source` names the text in errors."""
     try:
         content = json.loads(text)
     except json.JSONDecodeError as error:
@@ -131,13 +142,20 @@ def weights_from_json(text: str, source: str) -> CostWeights:
                        ) from None
     if FIRST_GAMMA_SIZE <= len(gamma) < len(NO_EXTENSION):
         gamma = (*gamma, *NO_EXTENSION[len(gamma):])
-    coriolis = content.get("coriolis", 0.0)
-    if isinstance(coriolis, bool) or not isinstance(coriolis, (int, float)):
-        raise BadInput(f"{source}: 'coriolis' must be a number from 0 to 1, got {coriolis!r}")
+    coriolis = _number(content, "coriolis", 0.0, "from 0 to 1", source)
+    return_lateral = _number(content, "return_lateral", 1.0, "above 0 and at most 1", source)
     try:
-        return CostWeights(alpha, beta, gamma, rest_s, float(coriolis))
+        return CostWeights(alpha, beta, gamma, rest_s, coriolis, return_lateral)
     except BadInput as error:
         raise BadInput(f"{source}: {error}") from None
+
+
+def _number(content: dict, key: str, default: float, bounds: str, source: str) -> float:
+    """The number `content[key]` (`default` when absent), or BadInput naming it."""
+    value = content.get(key, default)
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise BadInput(f"{source}: '{key}' must be a number {bounds}, got {value!r}")
+    return float(value)
 
 
 def load_weights(spec: str) -> CostWeights:

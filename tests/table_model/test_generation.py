@@ -96,8 +96,13 @@ def _interval_curvature_matrix(problem: GenerationProblem, z: np.ndarray) -> np.
     return matrix
 
 
-def test_residual_derivatives_match_finite_differences_with_the_extension_on():
-    problem = GenerationProblem(GeneratorSettings(n_intervals=6), EXTENDED)
+@pytest.mark.parametrize("trip", ["forward", "return"])
+def test_residual_derivatives_match_finite_differences_with_the_extension_on(trip):
+    """On the return trip the goal distance is measured in the goal's frame with the
+    lateral offset shrunk (lambda 0.3)."""
+    weights = dataclasses.replace(EXTENDED, return_lateral=0.3)
+    problem = GenerationProblem(GeneratorSettings(n_intervals=6), weights)
+    problem.set_trip(trip)
     problem.goal = np.array([2.0, 1.0, 0.5])
     z = np.random.default_rng(0).standard_normal(problem.layout.size)
     z[-1] = 0.15

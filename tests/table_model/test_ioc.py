@@ -17,6 +17,7 @@ from drake_carry.table_model.ioc import (
     CORIOLIS_START,
     EXTENSION_START,
     FAILURE_PENALTY,
+    RETURN_LATERAL_START,
     IocSettings,
     cross_validate,
     fit,
@@ -193,14 +194,17 @@ def test_the_extended_model_also_searches_the_terms_beyond_the_paper():
     assert list(searched_indices(linear_rest)) == list(searched_indices(linear))
     coriolis = IocSettings(model="coriolis-rest")  # and kappa
     assert list(searched_indices(coriolis)) == list(searched_indices(linear)) + [18]
-    assert list(start_vector(paper)[9:]) == [0.0] * 10
+    lateral = IocSettings(model="lateral-rest")  # and lambda
+    assert list(searched_indices(lateral)) == list(searched_indices(coriolis)) + [19]
+    assert list(start_vector(paper)[9:]) == [0.0] * 10 + [1.0]  # lambda 1: the plain distance
     starts = list(EXTENSION_START)
     assert list(start_vector(extended)[9:16]) == starts[:4] + [0.0, 0.0, 0.0]
     assert list(start_vector(jerk)[9:16]) == starts[:5] + [0.0, 0.0]
     assert list(start_vector(trip)[9:16]) == starts[:4] + [0.0, starts[5], 0.0]
     assert list(start_vector(linear)[9:16]) == [0.0] + starts[1:]
-    assert list(start_vector(linear_rest)[16:]) == [0.0] * 3  # the rests are not searched
-    assert list(start_vector(coriolis)[16:]) == [0.0, 0.0, CORIOLIS_START]
+    assert list(start_vector(linear_rest)[16:]) == [0.0] * 3 + [1.0]  # rests not searched
+    assert list(start_vector(coriolis)[16:]) == [0.0, 0.0, CORIOLIS_START, 1.0]
+    assert list(start_vector(lateral)[16:]) == [0.0, 0.0, CORIOLIS_START, RETURN_LATERAL_START]
     assert list(start_vector(extended)[:9]) == list(weight_vector(PAPER_WEIGHTS)[:9])
     with pytest.raises(BadInput, match="extended model"):
         IocSettings(model="paper", initial_weights=load_weights("fitted"))
