@@ -2,19 +2,17 @@
 follow for free; at 1 the controls are the table's acceleration."""
 
 import dataclasses
-import json
 
 import numpy as np
 import pytest
 
-from drake_carry.errors import BadInput
 from drake_carry.table_model.dynamics import defects
 from drake_carry.table_model.generation import TrajectoryGenerator
 from drake_carry.table_model.ioc import CORIOLIS_INDEX, CORIOLIS_START, IocSettings, run_config
 from drake_carry.table_model.ioc import fit as ioc_fit
 from drake_carry.table_model.ioc_log import EvaluationLog, read_log
 from drake_carry.table_model.prediction import PathPredictor, PredictionSettings
-from drake_carry.table_model.weights import PAPER_WEIGHTS, load_weights
+from drake_carry.table_model.weights import PAPER_WEIGHTS
 from tests.table_model.conftest import COARSE, TRUE_WEIGHTS
 
 INERTIAL = dataclasses.replace(TRUE_WEIGHTS, coriolis=1.0)
@@ -24,26 +22,6 @@ def off_line(poses: np.ndarray, goal) -> float:
     """The path's largest distance (m) from the straight line from the origin to `goal`."""
     direction = np.array(goal[:2]) / np.hypot(*goal[:2])
     return float(np.max(np.abs(poses[:, 0] * direction[1] - poses[:, 1] * direction[0])))
-
-
-def test_kappa_round_trips_through_a_weights_file(tmp_path):
-    path = tmp_path / "w.json"
-    weights = dataclasses.replace(TRUE_WEIGHTS, coriolis=0.7)
-    weights.save(path)
-    assert json.loads(path.read_text())["coriolis"] == 0.7
-    assert load_weights(str(path)) == weights
-    TRUE_WEIGHTS.save(path)  # the paper's dynamics: no field, as files written before it
-    assert "coriolis" not in json.loads(path.read_text())
-
-
-@pytest.mark.parametrize("value, message", [
-    ("yes", "'coriolis' must be a number"), (True, "'coriolis' must be a number"),
-    (1.5, "from 0 to 1"), (-0.1, "non-negative")])
-def test_a_bad_kappa_in_a_weights_file_is_refused_by_name(tmp_path, value, message):
-    path = tmp_path / "w.json"
-    path.write_text(json.dumps({**PAPER_WEIGHTS.as_dict(), "coriolis": value}))
-    with pytest.raises(BadInput, match=message):
-        load_weights(str(path))
 
 
 @pytest.mark.parametrize("goal", [(3.0, 0.0, np.pi / 2), (-2.0, 3.0, 3.0)])

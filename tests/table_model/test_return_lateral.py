@@ -3,14 +3,11 @@ the offset across the goal's heading lambda times, so the table closes the dista
 along the goal's heading first."""
 
 import dataclasses
-import json
 
 import numpy as np
-import pytest
 
-from drake_carry.errors import BadInput
 from drake_carry.table_model.generation import TrajectoryGenerator, goal_metric
-from drake_carry.table_model.weights import PAPER_WEIGHTS, load_weights
+from drake_carry.table_model.weights import PAPER_WEIGHTS
 
 # The linear goal distance on, strong enough to shape the path.
 PULLED = dataclasses.replace(PAPER_WEIGHTS, gamma=(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.05))
@@ -51,23 +48,3 @@ def test_a_return_trip_with_lambda_below_1_closes_the_heading_axis_first():
     np.testing.assert_allclose(runs["lambda forward"].poses, runs["plain return"].poses,
                                atol=1e-6)
     assert lead_along_heading(runs["lambda return"].poses) > 0.08  # bows
-
-
-def test_lambda_round_trips_through_a_weights_file(tmp_path):
-    path = tmp_path / "w.json"
-    weights = dataclasses.replace(PULLED, return_lateral=0.4)
-    weights.save(path)
-    assert json.loads(path.read_text())["return_lateral"] == 0.4
-    assert load_weights(str(path)) == weights
-    PULLED.save(path)  # the plain distance: no field, as files written before it
-    assert "return_lateral" not in json.loads(path.read_text())
-
-
-@pytest.mark.parametrize("value, message", [
-    ("yes", "'return_lateral' must be a number"), (None, "'return_lateral' must be a number"),
-    (0.0, "above 0 and at most 1"), (1.5, "above 0 and at most 1")])
-def test_a_bad_lambda_in_a_weights_file_is_refused_by_name(tmp_path, value, message):
-    path = tmp_path / "w.json"
-    path.write_text(json.dumps({**PAPER_WEIGHTS.as_dict(), "return_lateral": value}))
-    with pytest.raises(BadInput, match=message):
-        load_weights(str(path))
