@@ -1,5 +1,6 @@
 """kappa (`CostWeights.coriolis`): how much of the table's turn its velocity does not
-follow for free; at 1 the controls are the table's acceleration."""
+follow for free; at 1 the controls are the table's acceleration. And the fit of kappa or
+of lambda (`CostWeights.return_lateral`), both bounded by 1."""
 
 import dataclasses
 
@@ -8,7 +9,14 @@ import pytest
 
 from drake_carry.table_model.dynamics import defects
 from drake_carry.table_model.generation import TrajectoryGenerator
-from drake_carry.table_model.ioc import CORIOLIS_INDEX, CORIOLIS_START, IocSettings, run_config
+from drake_carry.table_model.ioc import (
+    CORIOLIS_INDEX,
+    CORIOLIS_START,
+    RETURN_LATERAL_INDEX,
+    RETURN_LATERAL_START,
+    IocSettings,
+    run_config,
+)
 from drake_carry.table_model.ioc import fit as ioc_fit
 from drake_carry.table_model.ioc_log import EvaluationLog, read_log
 from drake_carry.table_model.prediction import PathPredictor, PredictionSettings
@@ -65,9 +73,12 @@ def test_a_kappa_1_predictor_carries_a_turning_table_on_in_a_straight_line():
     assert sideways(TRUE_WEIGHTS) > 0.05
 
 
-def test_a_coriolis_fit_searches_kappa_within_0_and_1_and_resumes_as_one_run(
-        solver, trajectories, tmp_path):
-    settings = IocSettings(generator=COARSE, criterion="timed", model="coriolis-rest",
+@pytest.mark.parametrize("model, index, start", [
+    ("coriolis-rest", CORIOLIS_INDEX, CORIOLIS_START),
+    ("lateral-rest", RETURN_LATERAL_INDEX, RETURN_LATERAL_START)])
+def test_a_fit_searches_kappa_or_lambda_within_0_and_1_and_resumes_as_one_run(
+        solver, trajectories, tmp_path, model, index, start):
+    settings = IocSettings(generator=COARSE, criterion="timed", model=model,
                            initial_weights=TRUE_WEIGHTS, initial_step=3.0)
     config = run_config(settings, trajectories)
     with EvaluationLog(None, config, False) as log:
@@ -77,6 +88,6 @@ def test_a_coriolis_fit_searches_kappa_within_0_and_1_and_resumes_as_one_run(
     with EvaluationLog(tmp_path / "log.csv", config, True) as log:
         resumed = ioc_fit(trajectories, settings, solver, log, 8)
     assert resumed.weights == straight.weights and resumed.new_evaluations == 4
-    kappas = [row.weights[CORIOLIS_INDEX] for row in read_log(tmp_path / "log.csv", config)]
-    assert kappas[0] == CORIOLIS_START and all(0.0 < k <= 1.0 for k in kappas)
-    assert len(set(kappas)) > 1 and max(kappas) == 1.0  # searched, and held at its bound
+    values = [row.weights[index] for row in read_log(tmp_path / "log.csv", config)]
+    assert values[0] == start and all(0.0 < v <= 1.0 for v in values)
+    assert len(set(values)) > 1 and max(values) == 1.0  # searched, and held at its bound
