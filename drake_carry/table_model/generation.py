@@ -205,7 +205,7 @@ class GoalDistanceTerms:
 
 def goal_metric(goal_heading: float, lateral: float) -> np.ndarray:
     """M = diag(1, lateral) R(goal_heading)^T: a world offset as (along, lateral times
-    `lateral`) in the goal's frame (the identity when `lateral` is 1)."""
+    `lateral`) in the goal's frame (at 1 a rotation: the plain distance)."""
     c, s = np.cos(goal_heading), np.sin(goal_heading)
     return np.array([[c, s], [-lateral * s, lateral * c]])
 

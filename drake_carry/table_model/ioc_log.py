@@ -22,7 +22,7 @@ from drake_carry.errors import BadInput
 from drake_carry.table_model.weights import WEIGHT_NAMES
 
 MAGIC = "# drake-carry ioc "
-WEIGHT_COLUMNS = tuple(name.split()[0] for name in WEIGHT_NAMES)  # a0 .. g6, r0, r1, kappa
+WEIGHT_COLUMNS = tuple(name.split()[0] for name in WEIGHT_NAMES)  # a0 .. g6, r0, r1, kappa, lr
 COLUMNS = ("fold", "evaluation", "criterion", *WEIGHT_COLUMNS, "d_xy_mean", "d_theta_mean",
            "d_xy_time_mean", "duration_abs_error_mean", "failures", "inner_iterations",
            "wall_s")
@@ -37,7 +37,7 @@ class LoggedEvaluation:
     fold: str
     evaluation: int
     criterion: float
-    weights: tuple[float, ...]  # the 16 weights a0..g6, the rests r0, r1, then kappa
+    weights: tuple[float, ...]  # the 16 weights a0..g6, the rests r0, r1, kappa, lambda
     d_xy_mean: float
     d_theta_mean: float
     d_xy_time_mean: float
