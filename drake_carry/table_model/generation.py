@@ -165,8 +165,7 @@ class GoalDistanceTerms:
     As residuals r_k = sqrt(w) e_k q_k^(-1/4), q = |e|^2 + eps^2.
     """
 
-    def __init__(self, offsets: np.ndarray, weight: float,
-                 metric: np.ndarray = np.eye(2)) -> None:
+    def __init__(self, offsets: np.ndarray, weight: float, metric: np.ndarray) -> None:
         self.offsets, self.weight, self.metric = offsets @ metric.T, weight, metric
         self.q = np.sum(self.offsets ** 2, axis=1) + GOAL_DISTANCE_EPSILON ** 2
         self.residuals = np.sqrt(weight) * self.offsets * self.q[:, None] ** -0.25

@@ -17,9 +17,9 @@ START, GOAL = (0.0, 0.0, np.pi / 2), (-3.0, -2.25, np.pi / 2)  # like d1_p4_jaun
 def lead_along_heading(poses: np.ndarray) -> float:
     """The largest lead (fraction of the way) of the progress along the goal's heading
     over the progress across it, over the path."""
-    offset = np.asarray(GOAL[:2]) - np.asarray(START[:2])
-    along, across = goal_metric(GOAL[2], 1.0) @ offset
-    moved = (poses[:, :2] - np.asarray(START[:2])) @ goal_metric(GOAL[2], 1.0).T
+    to_goal_frame = goal_metric(GOAL[2], 1.0)
+    along, across = to_goal_frame @ (np.asarray(GOAL[:2]) - np.asarray(START[:2]))
+    moved = (poses[:, :2] - np.asarray(START[:2])) @ to_goal_frame.T
     return float(np.max(moved[:, 0] / along - moved[:, 1] / across))
 
 
