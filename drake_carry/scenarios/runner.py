@@ -114,6 +114,7 @@ def run(sim: Simulation, duration: float, html: str | None = None, view: View | 
     finally:
         if bar is not None:
             bar.update(simulator.get_context().get_time() - bar.n)
+            bar.refresh()  # drawn at its end even within tqdm's minimum redraw interval
             bar.close()
     result = result_of(sim, simulator.get_context(), time.perf_counter() - start)
     if html is not None:
