@@ -68,7 +68,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_engine_arguments(parser, "inner solves (and, with --cv, the folds' searches)")
     parser.add_argument("--seed", type=int, default=0, help="rotates the initial simplex")
     parser.add_argument("--criterion", choices=CRITERIA, default="paper",
-                        help="paper: d_xy + d_theta; timed: + d_xy_time + duration error")
+                        help="paper: d_xy + d_theta; timed: + d_xy_time + duration error; "
+                             "bars: those four, each divided by its bar (0.045 m, 0.08 rad, "
+                             "0.10 m, 12 %%)")
     parser.add_argument("--model", choices=MODELS, default=IocSettings.model,
                         help="extended (default): also fit the running terms beyond the "
                              "paper (gamma g0-g3); jerk: and g4; trip: g0-g3 and the return "

@@ -6,7 +6,10 @@ from each measured mean trajectory's first pose to its last and scores the resul
 
 Criterion, summed over trajectories (`comparison.py` and `metrics.py` score them):
 - `paper`: d_xy + d_theta (the paper's, Eq. 1);
-- `timed`: also d_xy_time + |T / T_human - 1|, fitting the speed profile and duration.
+- `timed`: also d_xy_time + |T / T_human - 1|, fitting the speed profile and duration;
+- `bars`: the same four scores, each divided by the bar a shipped fit must meet on the
+  mean over the paths (`BARS`: 0.045 m, 0.08 rad, 0.10 m, 12 %), so the sum weighs each
+  score by how much of its bar it uses (d_xy twice as much as in `timed`).
 A failed inner solve scores `FAILURE_PENALTY` instead, and is counted.
 
 Models. `paper` searches the paper's nine weights (alpha, beta); `extended` (the
@@ -83,7 +86,7 @@ from drake_carry.table_model.ioc_evaluation import InnerSolver
 from drake_carry.table_model.ioc_log import EvaluationLog, LoggedEvaluation
 from drake_carry.table_model.weights import MAX_REST_S, PAPER_WEIGHTS, CostWeights
 
-CRITERIA = ("paper", "timed")
+CRITERIA = ("paper", "timed", "bars")
 METHODS = ("nelder-mead", "powell")
 GAMMA_FIRST = 9                      # where gamma starts in the weight vector
 SCALE_INDEX = 1                      # a1, fixed: it sets the scale of the cost
@@ -125,6 +128,9 @@ RETURN_LATERAL_START = 0.5
 LOG_BOUNDS = (math.log(1e-9), math.log(1e4))
 LOG_UNIT_MAX = 0.0                   # ln 1: kappa and lambda are at most 1
 UNIT_INDICES = (CORIOLIS_INDEX, RETURN_LATERAL_INDEX)
+# `bars`: the bar on each score's mean over the paths (d_xy m, d_theta rad, d_xy_time m,
+# mean abs duration error), issue 17's.
+BARS = {"d_xy": 0.045, "d_theta": 0.08, "d_xy_time": 0.10, "duration": 0.12}
 FAILURE_PENALTY = 10.0               # per failed inner solve (typical scores: 0.1-0.5)
 FULL_FOLD = "all"
 T = TypeVar("T")
@@ -206,9 +212,14 @@ def score(comparison: Comparison, criterion: str) -> float:
     """One trajectory's share of the criterion."""
     if not comparison.generated.success:
         return FAILURE_PENALTY
-    value = comparison.d_xy + comparison.d_theta
-    if criterion == "timed":
-        value += comparison.d_xy_time + abs(comparison.duration_error)
+    scores = {"d_xy": comparison.d_xy, "d_theta": comparison.d_theta,
+              "d_xy_time": comparison.d_xy_time, "duration": abs(comparison.duration_error)}
+    if criterion == "paper":
+        value = scores["d_xy"] + scores["d_theta"]
+    elif criterion == "timed":
+        value = sum(scores.values())
+    else:
+        value = sum(scores[name] / bar for name, bar in BARS.items())
     return value if math.isfinite(value) else FAILURE_PENALTY
 
 

@@ -14,6 +14,7 @@ from drake_carry.sweep.engine import PoolEngine
 from drake_carry.table_model.comparison import compare_one
 from drake_carry.table_model.generation import TrajectoryGenerator
 from drake_carry.table_model.ioc import (
+    BARS,
     CORIOLIS_START,
     EXTENSION_START,
     FAILURE_PENALTY,
@@ -22,6 +23,7 @@ from drake_carry.table_model.ioc import (
     cross_validate,
     fit,
     run_config,
+    score,
     searched_indices,
     start_vector,
     weight_vector,
@@ -153,6 +155,19 @@ def test_cli_refuses_to_overwrite_a_log_without_resume(synthetic, logged):
     result = run_cli("--data", str(synthetic), "--out", str(path), "--quiet")
     assert result.returncode == 2
     assert "--resume" in result.stderr
+
+
+def test_each_criterion_sums_its_scores_and_bars_weighs_them_by_their_bars(trajectories):
+    comparison = compare_one(TrajectoryGenerator(PAPER_WEIGHTS, COARSE), trajectories[0])
+    scores = {"d_xy": comparison.d_xy, "d_theta": comparison.d_theta,
+              "d_xy_time": comparison.d_xy_time, "duration": abs(comparison.duration_error)}
+    assert min(scores.values()) > 0  # Eq. 5 does not reproduce these paths
+    assert score(comparison, "paper") == pytest.approx(scores["d_xy"] + scores["d_theta"])
+    assert score(comparison, "timed") == pytest.approx(sum(scores.values()))
+    assert score(comparison, "bars") == pytest.approx(
+        scores["d_xy"] / 0.045 + scores["d_theta"] / 0.08 + scores["d_xy_time"] / 0.10
+        + scores["duration"] / 0.12)
+    assert set(BARS) == set(scores)
 
 
 def test_failed_inner_solves_are_penalised_and_counted(trajectories):

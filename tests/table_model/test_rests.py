@@ -88,11 +88,11 @@ def test_rests_change_the_timed_distances_but_not_the_path(rested):
     assert abs(true.duration_error) < 1e-3 < abs(still.duration_error)
 
 
-@pytest.mark.parametrize("criterion", ["paper", "timed"])
+@pytest.mark.parametrize("criterion", ["paper", "timed", "bars"])
 def test_fitted_rests_recover_the_rests_the_paths_were_made_with(solver, rested, criterion):
     comparisons = solver.solve(TRUE_WEIGHTS, rested)
     rest_s = fitted_rests(comparisons, criterion)
-    tolerance = 0.02 if criterion == "timed" else 0.1  # d_theta alone sees less of them
+    tolerance = 0.1 if criterion == "paper" else 0.02  # d_theta alone sees less of them
     np.testing.assert_allclose(rest_s, TRUE_RESTS, atol=tolerance)
 
 
