@@ -2,7 +2,7 @@
 
     drake-carry ioc [--data D] [--out LOG.csv [--resume]] [--workers N]
                     [--scheduler tcp://HOST:PORT] [--seed S]
-                    [--criterion paper|timed] [--model extended|jerk|trip|full|reduced|paper]
+                    [--criterion paper|timed|bars] [--model extended|...|lateral-rest|paper]
                     [--method nelder-mead|powell]
                     [--max-evals N] [--init paper|fitted|FILE] [--prior LAMBDA] [--cv]
                     [--nested-cv MODEL:LAMBDA,... [--inner-folds K]]
