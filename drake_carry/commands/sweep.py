@@ -6,11 +6,13 @@ combination, on the sweep engine (local cores by default, a Dask cluster with
                       [--data D] [--quiet] [--json]
 
 Each run is `drake-carry <scenario> --set KEY=VALUE ...` with the run's settings; its
-report is appended to RUNS.csv as it finishes (with the settings, a key and the package
-version). Interrupted (Ctrl-C), the same command resumes: runs already in RUNS.csv are
-not run again. A run that fails is a row with its `error`. The summary (RUNS.md, the
-runs grouped by the settings, and RUNS.png) is written beside RUNS.csv. The grid format
-is in `drake_carry/scenarios/grid.py`; an example in diagrams/sweeps/.
+report is appended to RUNS.csv as it finishes (with the settings, a key and the code's
+version: the package's and a digest of its files, `sweep.code_version`). Interrupted
+(Ctrl-C), the same command resumes: runs already in RUNS.csv from the same code are not
+run again (a run of an earlier version of the code is, its new row appended). A run
+that fails is a row with its `error`. The summary (RUNS.md, the runs grouped by the
+settings, and RUNS.png) is written beside RUNS.csv. The grid format is in
+`drake_carry/scenarios/grid.py`; an example in diagrams/sweeps/.
 """
 
 from __future__ import annotations

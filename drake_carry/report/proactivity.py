@@ -4,7 +4,8 @@ and the medians over the runs of the human's effort, the force in TALOS's hands 
 table's lag and pace; the comparison's bars (the human's work per metre of table travel
 against `reactive` and `oracle`, the runs at the humans' pace, the turning goals'
 headings); a Markdown table and a figure. The runs go through the sweep engine, their
-rows to `proactivity.csv` beside the report: a re-run computes only the missing ones."""
+rows to `proactivity.csv` beside the report: a re-run computes only the missing ones
+and those an earlier version of the code computed (`sweep.code_version`)."""
 
 from __future__ import annotations
 

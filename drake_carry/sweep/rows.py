@@ -119,9 +119,11 @@ class RowFile:
                                f"the header {len(self.columns)}")
             self.rows.append(dict(zip(self.columns, cells)))
 
-    def by_key(self) -> dict[str, dict[str, Any]]:
-        """The rows already in the file by key, their cells parsed."""
-        return {row[KEY]: {k: parse_cell(v) for k, v in row.items()} for row in self.rows}
+    def by_key(self, version: str | None = None) -> dict[str, dict[str, Any]]:
+        """The rows already in the file by key (of several, the last), their cells
+        parsed; with `version`, only the rows of that version."""
+        return {row[KEY]: {k: parse_cell(v) for k, v in row.items()} for row in self.rows
+                if version is None or row.get(VERSION) == version}
 
     def append(self, row: Mapping[str, Any]) -> None:
         """Write one row (its keys are columns) as one complete line, flushed."""

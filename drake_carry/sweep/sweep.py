@@ -1,8 +1,10 @@
 """A sweep: run specs mapped to result rows by an engine, written as they arrive, resumable.
 
 `run_sweep(function, specs, engine, out)` calls `function(spec) -> dict` (a report) for
-every spec whose key is not already in the `out` file, on the engine; each result
-becomes a row (`rows.RowFile`) written as soon as it arrives. A run that raises becomes
+every spec whose key is not already in the `out` file from this code (a row's
+`version`, `code_version`: a row an earlier version of the code computed is run again,
+the new row appended after it), on the engine; each result becomes a row
+(`rows.RowFile`) written as soon as it arrives. A run that raises becomes
 a row with its `error` text (its type and message, one line) and no metrics: the sweep
 goes on. The rows come back in spec order, those of earlier runs read from the file.
 """
@@ -16,6 +18,7 @@ from typing import Any, Callable, Sequence
 
 from tqdm import tqdm
 
+from drake_carry.sweep.code_version import code_version
 from drake_carry.sweep.engine import Engine
 from drake_carry.sweep.rows import ERROR, KEY, RUN, VERSION, RowFile, RunSpec, flatten
 
@@ -32,13 +35,11 @@ class SweepResult:
 
 
 def _guarded(function: RunFunction, spec: RunSpec) -> tuple[dict, str, str]:
-    """`function(spec)` flattened, or the error it raised; and this worker's version."""
-    from drake_carry import __version__
-
+    """`function(spec)` flattened, or the error it raised; and this worker's code version."""
     try:
-        return flatten(function(spec)), "", __version__
+        return flatten(function(spec)), "", code_version()
     except Exception as error:  # a failed run is a row, not a lost sweep
-        return {}, f"{type(error).__name__}: {' '.join(str(error).splitlines())}", __version__
+        return {}, f"{type(error).__name__}: {' '.join(str(error).splitlines())}", code_version()
 
 
 def result_row(spec: RunSpec, metrics: dict, error: str, version: str) -> dict[str, Any]:
@@ -54,10 +55,11 @@ def run_sweep(function: RunFunction, specs: Sequence[RunSpec], engine: Engine,
               out: str | os.PathLike | None = None, progress: bool = False,
               description: str = "sweep") -> SweepResult:
     """One row per spec, in spec order; with `out`, the rows are appended to that CSV as
-    they arrive and specs whose key is already there are not run again. `progress`: a
+    they arrive and specs whose key is already there, computed by this code, are not run
+    again. `progress`: a
     bar of runs done / total with the time left, on stderr."""
     file = RowFile(out) if out is not None else None
-    done = file.by_key() if file is not None else {}
+    done = file.by_key(code_version()) if file is not None else {}
     rows = [done.get(spec.key) for spec in specs]
     todo = [i for i, row in enumerate(rows) if row is None]
     bar = tqdm(total=len(specs), initial=len(specs) - len(todo), desc=description,
