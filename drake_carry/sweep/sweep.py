@@ -36,10 +36,11 @@ class SweepResult:
 
 def _guarded(function: RunFunction, spec: RunSpec) -> tuple[dict, str, str]:
     """`function(spec)` flattened, or the error it raised; and this worker's code version."""
+    version = code_version()
     try:
-        return flatten(function(spec)), "", code_version()
+        return flatten(function(spec)), "", version
     except Exception as error:  # a failed run is a row, not a lost sweep
-        return {}, f"{type(error).__name__}: {' '.join(str(error).splitlines())}", code_version()
+        return {}, f"{type(error).__name__}: {' '.join(str(error).splitlines())}", version
 
 
 def result_row(spec: RunSpec, metrics: dict, error: str, version: str) -> dict[str, Any]:
@@ -56,8 +57,7 @@ def run_sweep(function: RunFunction, specs: Sequence[RunSpec], engine: Engine,
               description: str = "sweep") -> SweepResult:
     """One row per spec, in spec order; with `out`, the rows are appended to that CSV as
     they arrive and specs whose key is already there, computed by this code, are not run
-    again. `progress`: a
-    bar of runs done / total with the time left, on stderr."""
+    again. `progress`: a bar of runs done / total with the time left, on stderr."""
     file = RowFile(out) if out is not None else None
     done = file.by_key(code_version()) if file is not None else {}
     rows = [done.get(spec.key) for spec in specs]

@@ -49,11 +49,19 @@ def test_a_row_an_earlier_version_of_the_code_computed_is_run_again(tmp_path):
     assert len(RowFile(out).rows) == 3  # the old row is kept, the new one after it
 
 
-def test_the_code_version_is_the_package_version_and_a_digest_of_its_files():
+def test_the_code_version_is_the_package_version_and_a_digest_of_its_files(monkeypatch):
     from drake_carry import __version__
+    from drake_carry.sweep import code_version as module
 
     version, digest = code_version().split("+")
-    assert version == __version__ and len(digest) == 12 and int(digest, 16) >= 0
+    assert version == __version__ and len(digest) == 12
+
+    def versions_of(content: bytes) -> str:  # the package holding one file of `content`
+        file = type("File", (), {"read_bytes": lambda self: content})()
+        monkeypatch.setattr(module, "_files", lambda folder, prefix: [(prefix + "/f", file)])
+        return module.code_version.__wrapped__()
+
+    assert versions_of(b"a") == versions_of(b"a") != versions_of(b"b")
 
 
 def test_an_interrupted_sweep_resumes_where_it_stopped(tmp_path):
