@@ -41,6 +41,7 @@ from drake_carry.files import atomic_write, json_safe
 from drake_carry.report.ioc_fit import write_fit_report
 from drake_carry.table_model.generation import GeneratorSettings
 from drake_carry.table_model.ioc import (
+    BARS,
     CRITERIA,
     METHODS,
     MODELS,
@@ -69,8 +70,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=int, default=0, help="rotates the initial simplex")
     parser.add_argument("--criterion", choices=CRITERIA, default="paper",
                         help="paper: d_xy + d_theta; timed: + d_xy_time + duration error; "
-                             "bars: those four, each divided by its bar (0.045 m, 0.08 rad, "
-                             "0.10 m, 12 %%)")
+                             "bars: those four, each divided by its bar ("
+                             + ", ".join(f"{name} {bar:g}" for name, bar in BARS.items())
+                             + ")")
     parser.add_argument("--model", choices=MODELS, default=IocSettings.model,
                         help="extended (default): also fit the running terms beyond the "
                              "paper (gamma g0-g3); jerk: and g4; trip: g0-g3 and the return "

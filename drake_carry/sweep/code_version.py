@@ -10,6 +10,8 @@ import hashlib
 from importlib import resources
 from importlib.resources.abc import Traversable
 
+from drake_carry import __version__
+
 CODE_PACKAGES = ("drake_carry", "drake_carry.diagrams", "drake_carry.models")
 DIGEST_LENGTH = 12  # hex digits kept
 
@@ -32,8 +34,6 @@ def code_version() -> str:
     """`<package version>+<digest>`: the digest (sha256, first `DIGEST_LENGTH` hex
     digits) of the paths and bytes of every file of `CODE_PACKAGES`, in sorted order.
     Computed once per process."""
-    from drake_carry import __version__
-
     digest = hashlib.sha256()
     for package in CODE_PACKAGES:
         for name, entry in sorted(_files(resources.files(package), package)):
