@@ -9,14 +9,13 @@ and those an earlier version of the code computed (`sweep.code_version`)."""
 
 from __future__ import annotations
 
-import dataclasses
 import functools
 import statistics
-from typing import Any, Sequence
+from typing import Any, Mapping, Sequence
 
 from drake_carry.report.page import ReportContext, Section, markdown_table
 from drake_carry.scenarios.carry import LEADS, CarryScenario, run_carry
-from drake_carry.scenarios.settings import load_scenario
+from drake_carry.scenarios.settings import load_scenario, with_overrides
 from drake_carry.study.data import Dataset
 from drake_carry.sweep.engine import Engine
 from drake_carry.sweep.rows import ERROR, RunSpec
@@ -41,18 +40,26 @@ FIGURE = (("human_work_per_m_j", "human work per metre of table travel (J/m)"),
           ("table_lag_rmse_m", "table behind the replay, RMSE (m)"))
 
 
-def proactivity_specs(trajectories: Sequence[str], leads: Sequence[str] = LEADS
-                      ) -> list[RunSpec]:
-    """A carry per trajectory, TALOS's end and lead strategy."""
-    return [RunSpec("carry", {"trajectory": name, "robot_side": side, "lead": lead})
+def proactivity_specs(trajectories: Sequence[str], leads: Sequence[str] = LEADS,
+                      settings: Mapping[str, Any] | None = None) -> list[RunSpec]:
+    """A carry per trajectory, TALOS's end and lead strategy, each with the dotted
+    `settings` over the shipped ones (`{"admittance.max_speed_mps": 0.4}`; none: the
+    shipped settings, the report's runs)."""
+    return [RunSpec("carry", {**(settings or {}), "trajectory": name, "robot_side": side,
+                              "lead": lead})
             for name in trajectories for side in (1, 2) for lead in leads]
 
 
+def carry_scenario(spec: RunSpec) -> CarryScenario:
+    """The scenario of the carry `spec` asks for: the shipped `carry.yaml` with the
+    spec's dotted overrides, as `drake-carry carry --set KEY=VALUE` makes it."""
+    return with_overrides(load_scenario(CarryScenario, "carry"), spec.overrides,
+                          f"run {spec.key}").validate()
+
+
 def carry_run(spec: RunSpec, data: Dataset) -> dict:
-    """The report of the carry `spec` asks for: the shipped `carry.yaml` with the spec's
-    top-level overrides, as `drake-carry carry --set KEY=VALUE` runs it."""
-    scenario = dataclasses.replace(load_scenario(CarryScenario, "carry"), **spec.overrides)
-    return run_carry(scenario.validate(), data)[0]
+    """The report of the carry `spec` asks for (`carry_scenario`)."""
+    return run_carry(carry_scenario(spec), data)[0]
 
 
 def proactivity_rows(specs: Sequence[RunSpec], data: Dataset, engine: Engine, out,

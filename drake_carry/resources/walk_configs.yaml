@@ -27,3 +27,18 @@ carry:
   reach_backward_m: 0.3
   reach_outward_m: 0.25
   max_step_yaw_rad: 0.25
+# `stride`: the `carry` gait with 0.4 m steps forward or backward (0.8 m/s at most).
+# Tried as the carry's gait (README, Pro-activity): with the reference capped at 0.8 m/s
+# the oracle kept the humans' pace on the straight d2_p7_jaune_1 (the human 7-13 N), but
+# TALOS fell in 5 of 8 oracle and 1 of 8 predictor carries of bench_proactivity's four
+# trajectories, against 2 and 0 of 8 with `carry` in the same session.
+stride:
+  period_s: 0.1
+  horizon: 16
+  step_duration_s: 0.5
+  double_support_s: 0.1
+  initial_double_support_s: 0.8
+  reach_forward_m: 0.4
+  reach_backward_m: 0.4
+  reach_outward_m: 0.25
+  max_step_yaw_rad: 0.25

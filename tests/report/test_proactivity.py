@@ -1,7 +1,9 @@
 import pytest
 
+from drake_carry.errors import BadInput
 from drake_carry.report.proactivity import (
     at_pace,
+    carry_scenario,
     leads_markdown,
     proactivity_specs,
     summarise_leads,
@@ -23,6 +25,27 @@ def test_every_trajectory_end_and_lead_is_a_run():
     specs = proactivity_specs(["a", "b"], ("predictor", "reactive"))
     assert len(specs) == 8 and len({spec.key for spec in specs}) == 8
     assert {spec.overrides["lead"] for spec in specs} == {"predictor", "reactive"}
+
+
+def test_a_variant_sweep_sets_dotted_settings_over_the_shipped_ones_in_every_run():
+    variant = {"walking_config": "stride", "admittance.max_speed_mps": 0.4}
+    specs = proactivity_specs(["d2_p7_jaune_1"], ("oracle",), settings=variant)
+    shipped = proactivity_specs(["d2_p7_jaune_1"], ("oracle",))
+    assert {s.key for s in specs}.isdisjoint(s.key for s in shipped)  # rows apart
+    scenario = carry_scenario(specs[1])
+    assert (scenario.walking_config, scenario.admittance.max_speed_mps) == ("stride", 0.4)
+    assert (scenario.robot_side, scenario.lead) == (2, "oracle")
+    default = carry_scenario(shipped[1])
+    assert scenario.admittance.damping_n_s_per_m == default.admittance.damping_n_s_per_m
+    assert (default.walking_config, default.lead) == ("carry", "oracle")
+
+
+@pytest.mark.parametrize("settings, key", [({"admittance.max_speed": 0.4}, "max_speed"),
+                                           ({"admittance.max_speed_mps": -1.0}, "max_speed_mps")])
+def test_a_bad_variant_setting_is_refused_naming_its_key(settings, key):
+    spec = proactivity_specs(["d2_p7_jaune_1"], ("oracle",), settings=settings)[0]
+    with pytest.raises(BadInput, match=key):
+        carry_scenario(spec)
 
 
 def test_a_run_is_at_the_pace_with_little_lag_and_the_humans_speed():
