@@ -54,7 +54,7 @@ def carry_scenario(spec: RunSpec) -> CarryScenario:
     """The scenario of the carry `spec` asks for: the shipped `carry.yaml` with the
     spec's dotted overrides, as `drake-carry carry --set KEY=VALUE` makes it."""
     return with_overrides(load_scenario(CarryScenario, "carry"), spec.overrides,
-                          f"run {spec.key}").validate()
+                          "the sweep's settings").validate()
 
 
 def carry_run(spec: RunSpec, data: Dataset) -> dict:
