@@ -33,6 +33,7 @@ from drake_carry.study.data import Dataset
 from drake_carry.sweep.engine import engine_for
 
 QUICK_TRAJECTORY = "d2_p7_jaune_1"
+REPORT_ROWS = f"docs/results/{ROWS_FILE}"  # the shipped settings' rows, the report's
 RUN_COLUMNS = ("trajectory", "side", "lead", "fell", "qp_fail", "pred_fail", "human_f_n",
                "work_j_per_m", "limit_frac", "lag_rmse_m", "speed_mps", "replay_mps",
                "goal_rad")
@@ -49,7 +50,7 @@ def main(argv: list[str] | None = None) -> None:
     parser = sweep_parser(__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help=f"{QUICK_TRAJECTORY} only")
     parser.add_argument("--out", help=f"the rows' CSV (resumed if it exists; default "
-                                      f"docs/results/{ROWS_FILE}, the report's)")
+                                      f"{REPORT_ROWS}, the report's)")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="a setting over the shipped carry.yaml, its value in YAML "
                              "(repeatable; needs --out)")
@@ -63,8 +64,8 @@ def main(argv: list[str] | None = None) -> None:
     except BadInput as error:
         parser.error(str(error))
     with engine_for(args.workers, args.scheduler) as engine:
-        rows, _ = proactivity_rows(specs, Dataset(), engine,
-                                   args.out or f"docs/results/{ROWS_FILE}", progress=True)
+        rows, _ = proactivity_rows(specs, Dataset(), engine, args.out or REPORT_ROWS,
+                                   progress=True)
     print(leads_markdown(summarise_leads(rows)), end="\n\n")
     print_row(RUN_COLUMNS)
     for r in rows:
