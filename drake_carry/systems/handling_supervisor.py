@@ -31,7 +31,7 @@ from drake_carry.handling.phases import (
 UPDATE_PERIOD_S = 0.01
 OUTPUTS = ("phase", "grip", "hold_height", "crouch", "replay_time", "hold_path",
            "stop_walking", "carry_time")
-NOT_YET = -1.0  # the carry's start time before it has started
+NOT_YET = -1.0  # the carry's start time before it has started, its duration before it ends
 
 
 class HandlingSupervisor(LeafSystem):
@@ -39,18 +39,20 @@ class HandlingSupervisor(LeafSystem):
     leg's floor force), `walking` (1: the generator's) and `table_pose` (3: x, y, theta).
     Outputs (1 each): `phase`
     (a `Phase` number), `grip` (0..1), `hold_height` (m, the grasp spots' target),
-    `crouch` (m, the CoM lowered by), `replay_time` (s since the carry started, 0 before),
+    `crouch` (m, the CoM lowered by), `replay_time` (s since the carry started, 0 before,
+    held where the carry phase ended: at the replay's end, or earlier if a leg touched
+    the floor),
     `hold_path` (0 .. 1: from following the predicted path to the felt pull only, over
     the `settle` phase's first `settle_blend_s`), `stop_walking` (1 from the `stop`
     phase on) and `carry_time` (s since the carry phase started, going on after it; -1
     before).
 
     Discrete state [phase, the time it started, the table's last x, y, when the carry
-    started (-1: not yet)], updated every 10 ms. The carry lasts the replayed carriage's
-    `replay_s`; the settling after it lasts until the table is within
-    `schedule.arrive_m` and `arrive_rad` of `goal` (x, y, theta) and slower than
-    `arrive_speed_mps`, or for `settle_s` at most (a leg on the floor while carried ends
-    either at once: `handling.phases`);
+    started (-1: not yet), how long it lasted (-1: not over)], updated every 10 ms. The
+    carry lasts the replayed carriage's `replay_s`; the settling after it lasts until
+    the table is within `schedule.arrive_m` and `arrive_rad` of `goal` (x, y, theta) and
+    slower than `arrive_speed_mps`, or for `settle_s` at most (a leg on the floor while
+    carried ends either at once: `handling.phases`);
     `finished(context)` is true once the stand (or an abort) has lasted `schedule.stand_s`.
     """
 
@@ -66,9 +68,9 @@ class HandlingSupervisor(LeafSystem):
         self._walking = self.DeclareVectorInputPort("walking", 1)
         self._table = self.DeclareVectorInputPort("table_pose", 3)
         # [phase, the time it started, the table's x, y at the last update, the carry's
-        # start]
+        # start, the carry's duration]
         self._state = self.DeclareDiscreteState(
-            np.array([float(Phase.REACH), 0.0, 0.0, 0.0, NOT_YET]))
+            np.array([float(Phase.REACH), 0.0, 0.0, 0.0, NOT_YET, NOT_YET]))
         self.DeclarePeriodicDiscreteUpdateEvent(UPDATE_PERIOD_S, 0.0, self._update)
         # All the outputs at once (`OUTPUTS`' order), once per time or state change.
         self._outputs = self.DeclareCacheEntry(
@@ -90,13 +92,14 @@ class HandlingSupervisor(LeafSystem):
         phase, elapsed = self.phase(context)
         return phase in (Phase.STAND, Phase.ABORTED) and elapsed >= self.schedule.stand_s
 
-    def _carry_clock(self, phase: Phase, elapsed: float) -> float:
-        """Seconds since the carry started (0 before it), `elapsed` into `phase`."""
+    @staticmethod
+    def _carry_clock(phase: Phase, elapsed: float, carry_lasted: float) -> float:
+        """Seconds since the carry started (0 before it), `elapsed` into `phase`; after
+        it, the `carry_lasted` s it took: the replay's end, or where a leg touching the
+        floor stopped it (the human then holds there instead of pulling toward the end)."""
         if phase < Phase.CARRY or phase == Phase.ABORTED:
             return 0.0
-        if phase == Phase.CARRY:
-            return elapsed
-        return self._replay_s  # the replay is over: its clock holds at its end
+        return elapsed if phase == Phase.CARRY else carry_lasted
 
     def _settled(self, context: Context, elapsed: float) -> bool:
         """The table has arrived (near its goal and slow), or the settling time is over."""
@@ -126,14 +129,17 @@ class HandlingSupervisor(LeafSystem):
             value[:2] = float(after), t
             if after == Phase.CARRY:
                 value[4] = t
+            if phase == Phase.CARRY:
+                value[5] = min(elapsed, self._replay_s)
         value[2:4] = self._table.Eval(context)[:2]
         state.get_mutable_vector(self._state).SetFromVector(value)
 
     def _calc_outputs(self, context: Context, value: AbstractValue) -> None:
         phase, elapsed = self.phase(context)
         point = setpoints(phase, elapsed, self.schedule, *self._heights)
-        carry_start = context.get_discrete_state(self._state).get_value()[4]
+        carry_start, carry_lasted = context.get_discrete_state(self._state).get_value()[4:6]
         carry_time = context.get_time() - carry_start if carry_start >= 0 else NOT_YET
         value.set_value(np.array([float(phase), point.grip, point.hold_height_m, point.crouch_m,
-                                  self._carry_clock(phase, elapsed), point.hold_path,
+                                  self._carry_clock(phase, elapsed, carry_lasted),
+                                  point.hold_path,
                                   float(Phase.STOP <= phase), carry_time]))

@@ -2,7 +2,8 @@ import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ConstantVectorSource
+from pydrake.systems.primitives import ConstantVectorSource, TrajectorySource
+from pydrake.trajectories import PiecewisePolynomial
 
 from drake_carry.handling.phases import HandlingSchedule, Phase
 from drake_carry.systems.handling_supervisor import HandlingSupervisor
@@ -20,7 +21,9 @@ def _run(until: float, hold_error=(0.0, 0.0), legs=(40.0,) * 4, walking=1.0,
                                                       0.78, 0.71))
     for name, value in (("hold_error", hold_error), ("leg_forces", legs),
                         ("walking", [walking]), ("table_pose", table)):
-        source = builder.AddSystem(ConstantVectorSource(np.asarray(value, float)))
+        source = builder.AddSystem(
+            TrajectorySource(value) if isinstance(value, PiecewisePolynomial)
+            else ConstantVectorSource(np.asarray(value, float)))
         builder.Connect(source.get_output_port(), supervisor.GetInputPort(name))
     diagram = builder.Build()
     simulator = Simulator(diagram)
@@ -64,6 +67,17 @@ def test_a_table_on_the_floor_while_carried_stops_the_carry():
     assert touching["phase"] == Phase.CARRY
     _, _, stopped = _run(after, legs=(0.0, 0.0, 30.0, 30.0))
     assert stopped["phase"] == Phase.STOP and stopped["stop_walking"] == 1.0
+
+
+def test_the_replay_clock_holds_where_a_table_on_the_floor_stopped_the_carry():
+    """The human then holds where its carriage had got to: toward the replay's end it
+    would drag the stopped TALOS on (it fell so, 4 m short of the goal)."""
+    touchdown = SCHEDULE.carry_start_s() + 0.3
+    legs = PiecewisePolynomial.ZeroOrderHold([0.0, touchdown, touchdown + 10.0],
+                                             np.array([AIRBORNE, (30.0,) * 4, (30.0,) * 4]).T)
+    _, _, stopped = _run(touchdown + 0.5, legs=legs)
+    assert stopped["phase"] == Phase.STOP
+    assert stopped["replay_time"] == pytest.approx(0.3, abs=0.011)  # the replay lasts 1 s
 
 
 def test_hands_away_from_their_holds_abort_the_task():
