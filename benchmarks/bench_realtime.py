@@ -2,8 +2,11 @@
 
     python benchmarks/bench_realtime.py [--quick] [--untimed] [--baseline REV [--repeat N]]
 
-For `stand` (3 s), `walk --speed 0.4` (2 m), `follow` and `carry` (their defaults), one
-run with every LeafSystem's Python callbacks timed (`scenarios.callback_timing`): each
+First the carry's plant alone (TALOS and the table, SAP at 1 ms, TALOS's joints held by
+Drake's C++ `PidController`: no Python in the loop), the ceiling of every scenario's
+real-time factor on this machine. Then, for `stand` (3 s), `walk --speed 0.4` (2 m),
+`follow` and `carry` (their defaults), one run with every LeafSystem's Python callbacks
+timed (`scenarios.callback_timing`): each
 system's exclusive wall time per simulated second (ms/s) and its calls per simulated
 second; `C++ (plant step, Drake systems, framework)` is the run's wall time that no
 Python callback took. `--untimed` also runs each scenario without the switch first (the
@@ -23,10 +26,20 @@ import statistics
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
+import numpy as np
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.controllers import PidController
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource
+
 from drake_carry.commands import carry, follow, stand, walk
+from drake_carry.robot.table import add_table
+from drake_carry.robot.talos import add_talos_world
 from drake_carry.scenarios.callback_timing import CallbackTimes, timed_callbacks
+from drake_carry.scenarios.carry import CarryScenario, layout
 
 REPOSITORY = Path(__file__).resolve().parents[1]
 CASES = (  # name, command module, its arguments
@@ -36,6 +49,40 @@ CASES = (  # name, command module, its arguments
     ("carry", carry, []),
 )
 CPP = "C++ (plant step, Drake systems, framework)"
+
+
+def plant_alone_realtime_factor(seconds: float = 1.0) -> float:
+    """The real-time factor of the carry's plant with no Python in the loop: TALOS and the
+    table standing on the floor before it, SAP at 1 ms, each actuated joint held at
+    half-sitting by Drake's C++ PidController (800 N m/rad, 40 N m s/rad). Raises
+    RuntimeError if TALOS's pelvis dropped more than 0.1 m (the timing would be of a
+    fall)."""
+    builder = DiagramBuilder()
+    plant, _, talos = add_talos_world(builder)
+    table = add_table(plant)
+    plant.SetDefaultFloatingBaseBodyPose(table, layout(1, CarryScenario().hold_forward_m).X_WT)
+    plant.Finalize()
+    joints = [plant.get_joint_actuator(i).joint().index()
+              for i in plant.GetJointActuatorIndices(talos)]  # in the actuation's order
+    selector = plant.MakeStateSelectorMatrix(joints)  # the plant's state -> [q; v] of those
+    n = len(joints)
+    pid = builder.AddSystem(PidController(selector, np.full(n, 800.0), np.zeros(n),
+                                          np.full(n, 40.0)))
+    start = plant.GetPositionsAndVelocities(plant.CreateDefaultContext())
+    held = builder.AddSystem(ConstantVectorSource(selector @ start))
+    builder.Connect(plant.get_state_output_port(), pid.get_input_port_estimated_state())
+    builder.Connect(held.get_output_port(), pid.get_input_port_desired_state())
+    builder.Connect(pid.get_output_port_control(), plant.get_actuation_input_port(talos))
+    simulator = Simulator(builder.Build())
+    simulator.Initialize()
+    began = time.perf_counter()
+    simulator.AdvanceTo(seconds)
+    wall = time.perf_counter() - began
+    context = plant.GetMyContextFromRoot(simulator.get_context())
+    pelvis_z = plant.GetPositions(context, talos)[6]
+    if pelvis_z < plant.GetPositions(plant.CreateDefaultContext(), talos)[6] - 0.1:
+        raise RuntimeError(f"TALOS fell in the plant-alone timing (pelvis at {pelvis_z:.2f} m)")
+    return seconds / wall
 
 
 def run_case(command, argv: list[str]) -> dict:
@@ -122,6 +169,9 @@ def main(argv: list[str] | None = None) -> None:
     if args.baseline:
         compare_with(args.baseline, cases, max(1, args.repeat))
         return
+    ceiling = plant_alone_realtime_factor()
+    print(f"The carry's plant alone (C++ PidController, no Python): real-time factor "
+          f"{ceiling:.3f}, {1e3 / ceiling:.2f} ms a 1 ms step")
     summary = []
     for name, command, case_argv in cases:
         untimed = run_case(command, case_argv)["realtime_factor"] if args.untimed else None
@@ -139,6 +189,7 @@ def main(argv: list[str] | None = None) -> None:
         summary.append((name, rtf, untimed))
     print("\n| scenario | real-time factor (timed) | real-time factor (untimed) |")
     print("|---|---|---|")
+    print(f"| the carry's plant alone (no Python) | {ceiling:.3f} | |")
     for name, rtf, untimed in summary:
         print(f"| `{name}` | {rtf:.3f} | {'' if untimed is None else f'{untimed:.3f}'} |")
 
