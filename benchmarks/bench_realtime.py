@@ -6,15 +6,15 @@ First the carry's plant alone (TALOS and the table, SAP at 1 ms, TALOS's joints 
 Drake's C++ `PidController`: no Python in the loop), the ceiling of every scenario's
 real-time factor on this machine. Then, for `stand` (3 s), `walk --speed 0.4` (2 m),
 `follow` and `carry` (their defaults), one run with every LeafSystem's Python callbacks
-timed (`scenarios.callback_timing`): each
-system's exclusive wall time per simulated second (ms/s) and its calls per simulated
-second; `C++ (plant step, Drake systems, framework)` is the run's wall time that no
-Python callback took. `--untimed` also runs each scenario without the switch first (the
-baseline: what the timing itself costs, in the real-time factor). `--quick`: stand and
-walk only. `--baseline REV`: instead, each scenario untimed by the command line of this
-checkout and of the git revision REV (a temporary worktree), alternately `--repeat`
-times each (3 by default: on this virtual machine one run's factor can move by a third
-with the CPU time its host steals), with the ratio of their median real-time factors.
+timed (`scenarios.callback_timing`): each system's exclusive wall time per simulated
+second (ms/s) and its calls per simulated second; `C++ (plant step, Drake systems,
+framework)` is the run's wall time that no Python callback took. `--untimed` also runs
+each scenario without the switch first (the baseline: what the timing itself costs, in
+the real-time factor). `--quick`: stand and walk only. `--baseline REV`: instead, each
+scenario untimed by the command line of this checkout and of the git revision REV (a
+temporary worktree), alternately `--repeat` times each (3 by default: on this virtual
+machine one run's factor can move by a third with the CPU time its host steals), with
+the ratio of their median real-time factors.
 """
 
 from __future__ import annotations
@@ -68,8 +68,9 @@ def plant_alone_realtime_factor(seconds: float = 1.0) -> float:
     n = len(joints)
     pid = builder.AddSystem(PidController(selector, np.full(n, 800.0), np.zeros(n),
                                           np.full(n, 40.0)))
-    start = plant.GetPositionsAndVelocities(plant.CreateDefaultContext())
-    held = builder.AddSystem(ConstantVectorSource(selector @ start))
+    start = plant.CreateDefaultContext()
+    held = builder.AddSystem(
+        ConstantVectorSource(selector @ plant.GetPositionsAndVelocities(start)))
     builder.Connect(plant.get_state_output_port(), pid.get_input_port_estimated_state())
     builder.Connect(held.get_output_port(), pid.get_input_port_desired_state())
     builder.Connect(pid.get_output_port_control(), plant.get_actuation_input_port(talos))
@@ -80,7 +81,7 @@ def plant_alone_realtime_factor(seconds: float = 1.0) -> float:
     wall = time.perf_counter() - began
     context = plant.GetMyContextFromRoot(simulator.get_context())
     pelvis_z = plant.GetPositions(context, talos)[6]
-    if pelvis_z < plant.GetPositions(plant.CreateDefaultContext(), talos)[6] - 0.1:
+    if pelvis_z < plant.GetPositions(start, talos)[6] - 0.1:
         raise RuntimeError(f"TALOS fell in the plant-alone timing (pelvis at {pelvis_z:.2f} m)")
     return seconds / wall
 

@@ -70,8 +70,8 @@ def test_a_table_on_the_floor_while_carried_stops_the_carry():
 
 
 def test_the_replay_clock_holds_where_a_table_on_the_floor_stopped_the_carry():
-    """The human then holds where its carriage had got to: toward the replay's end it
-    would drag the stopped TALOS on (it fell so, 4 m short of the goal)."""
+    """The human then holds where its carriage had got to, instead of pulling the
+    stopped TALOS toward the replay's end (4 m on, in a carry stopped 1.6 s in)."""
     touchdown = SCHEDULE.carry_start_s() + 0.3
     legs = PiecewisePolynomial.ZeroOrderHold([0.0, touchdown, touchdown + 10.0],
                                              np.array([AIRBORNE, (30.0,) * 4, (30.0,) * 4]).T)
