@@ -5,7 +5,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from pydrake.math import RigidTransform, RotationMatrix
+from numba import njit
+from pydrake.math import RigidTransform
 from pydrake.multibody.math import SpatialVelocity
 
 GRAVITY = 9.81  # m/s^2, downward along the world z axis
@@ -33,21 +34,50 @@ def cross3(a, b) -> np.ndarray:
     return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
 
 
+@njit(cache=True)
 def rotation_error(R_WA: np.ndarray, R_WC: np.ndarray) -> np.ndarray:
     """The rotation vector (rad, world) turning frame A onto frame C, angle * axis of
     R = R_WC R_WA^T (3x3 arrays): with s = (R32 - R23, R13 - R31, R21 - R12) = 2 sin(angle)
     axis, angle = atan2(|s| / 2, (trace R - 1) / 2). Within 0.14 rad of a half turn,
-    where s no longer gives the axis, Drake's angle-axis of R."""
-    R = R_WC @ R_WA.T
+    where s no longer gives the axis, the angle-axis of R's quaternion (as Drake computes
+    it). Compiled (numba): about 1 us a call, where numpy's products cost 12 us."""
+    R = np.empty((3, 3))
+    for i in range(3):
+        for j in range(3):
+            R[i, j] = R_WC[i, 0] * R_WA[j, 0] + R_WC[i, 1] * R_WA[j, 1] + R_WC[i, 2] * R_WA[j, 2]
     cos = 0.5 * (R[0, 0] + R[1, 1] + R[2, 2] - 1.0)
-    if cos < -0.99:
-        angle_axis = RotationMatrix(R).ToAngleAxis()
-        return angle_axis.angle() * angle_axis.axis()
     s = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+    if cos < -0.99:
+        return _half_turn_rotation_vector(R)
     norm = math.sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2])
     if norm < 1e-12:  # no rotation: angle * axis = s / 2 to first order
         return 0.5 * s
     return (math.atan2(0.5 * norm, cos) / norm) * s
+
+
+@njit(cache=True)
+def _half_turn_rotation_vector(R: np.ndarray) -> np.ndarray:
+    """angle * axis of a rotation matrix through its unit quaternion (w, v), taken from the
+    largest of 1 + trace and the diagonal (Shepperd), with w >= 0: angle = 2 atan2(|v|, w)."""
+    trace = R[0, 0] + R[1, 1] + R[2, 2]
+    k = 0
+    for i in range(1, 3):
+        if R[i, i] > R[k, k]:
+            k = i
+    if trace >= R[k, k]:
+        w = 0.5 * math.sqrt(1.0 + trace)
+        v = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]]) / (4.0 * w)
+    else:
+        i, j = (k + 1) % 3, (k + 2) % 3
+        v = np.empty(3)
+        v[k] = 0.5 * math.sqrt(1.0 + R[k, k] - R[i, i] - R[j, j])
+        v[i] = (R[i, k] + R[k, i]) / (4.0 * v[k])
+        v[j] = (R[j, k] + R[k, j]) / (4.0 * v[k])
+        w = (R[j, i] - R[i, j]) / (4.0 * v[k])
+    if w < 0.0:
+        w, v = -w, -v
+    norm = math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+    return (2.0 * math.atan2(norm, w) / norm) * v
 
 
 def body_motion(X_WB: RigidTransform, V_WB: SpatialVelocity) -> BodyMotion:
@@ -65,19 +95,25 @@ def point_motion(body: BodyMotion, p_BQ: np.ndarray) -> tuple[np.ndarray, np.nda
     return p_WB + p_BQ_W, v_WB + cross3(w_WB, p_BQ_W)
 
 
-def free_body_motion(state: np.ndarray) -> BodyMotion:
-    """R_WB (3x3), p_WB (m), w_WB (rad/s) and v_WB (m/s), world, of a free body from its
-    13-vector state in a MultibodyPlant, [qw qx qy qz, p, w, v] (e.g. the plant's state
-    output port for the body's model instance: 3 us, where the body-pose list costs 31).
-    R is Drake's matrix of the quaternion q, not necessarily of unit norm: with
-    s = 2 / |q|^2, R = I + s (w [q_v]x + [q_v]x^2), Drake's formula (equal to an ulp or two)."""
-    w, x, y, z = state[:4]
+def quaternion_matrix(quaternion: np.ndarray) -> np.ndarray:
+    """The rotation matrix of a quaternion [w x y z], not necessarily of unit norm: with
+    s = 2 / |q|^2, R = I + s (w [q_v]x + [q_v]x^2), Drake's formula (equal to an ulp or
+    two to the matrix of the normalised quaternion)."""
+    w, x, y, z = quaternion
     s = 2.0 / (w * w + x * x + y * y + z * z)
     sx, sy, sz = s * x, s * y, s * z
     swx, swy, swz = sx * w, sy * w, sz * w
     sxx, sxy, sxz = sx * x, sy * x, sz * x
     syy, syz, szz = sy * y, sz * y, sz * z
-    R = np.array([[1.0 - syy - szz, sxy - swz, sxz + swy],
-                  [sxy + swz, 1.0 - sxx - szz, syz - swx],
-                  [sxz - swy, syz + swx, 1.0 - sxx - syy]])
+    return np.array([[1.0 - syy - szz, sxy - swz, sxz + swy],
+                     [sxy + swz, 1.0 - sxx - szz, syz - swx],
+                     [sxz - swy, syz + swx, 1.0 - sxx - syy]])
+
+
+def free_body_motion(state: np.ndarray) -> BodyMotion:
+    """R_WB (3x3), p_WB (m), w_WB (rad/s) and v_WB (m/s), world, of a free body from its
+    13-vector state in a MultibodyPlant, [qw qx qy qz, p, w, v] (e.g. the plant's state
+    output port for the body's model instance: 3 us, where the body-pose list costs 31).
+    R is Drake's matrix of the quaternion (`quaternion_matrix`)."""
+    R = quaternion_matrix(state[:4])
     return R, state[4:7], state[7:10], state[10:13]

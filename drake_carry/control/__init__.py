@@ -4,7 +4,7 @@
 - `tasks`: `ComTask` (on the contact forces), `FrameTask` (pose or orientation),
   `PostureTask`; each gives its weighted residual rows, `least_squares` their `(H, c)`.
 - `contacts.FootContact`: four corner forces per sole, friction pyramids, rigid contact.
-- `limits`: `TorqueLimit`, `JointAccelerationLimit` (with joint position limits).
-- `qp.WholeBodyQP.solve`: assembles and solves one tick with daqp.
+- `limits.JointAccelerationLimit`: joint accelerations within bounds and joint position limits.
+- `qp.WholeBodyQP.solve`: assembles (with the torque limits) and solves one tick with daqp.
 - `controller.WholeBodyController`: the TALOS task list fed by `References`.
 """

@@ -5,13 +5,27 @@ normal force non-negative keeps the centre of pressure inside the sole rectangle
 """
 
 import numpy as np
+from numba import njit
 from pydrake.multibody.tree import Frame
 
 from drake_carry.control.model import RobotModel
 
 
-def _skew(r: np.ndarray) -> np.ndarray:
-    return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
+@njit(cache=True)
+def corner_jacobian(J: np.ndarray, R: np.ndarray, corners: np.ndarray) -> np.ndarray:
+    """(3 n, nv) Jacobians of the points at `corners` (n, 3; sole frame) of a sole at
+    rotation R (world) with spatial Jacobian J (6, nv), rows [w; v]:
+    v_corner = v + w x r, so J_corner = J_v - [r]x J_w with r = R c in world."""
+    n, nv = corners.shape[0], J.shape[1]
+    out = np.empty((3 * n, nv))
+    for i in range(n):
+        r = R @ corners[i]
+        for k in range(nv):
+            w0, w1, w2 = J[0, k], J[1, k], J[2, k]
+            out[3 * i, k] = J[3, k] + w1 * r[2] - w2 * r[1]
+            out[3 * i + 1, k] = J[4, k] + w2 * r[0] - w0 * r[2]
+            out[3 * i + 2, k] = J[5, k] + w0 * r[1] - w1 * r[0]
+    return out
 
 
 class FootContact:
@@ -27,16 +41,12 @@ class FootContact:
         rows = np.array([[1, 0, -friction], [-1, 0, -friction], [0, 1, -friction],
                          [0, -1, -friction]])
         self.friction_matrix = np.kron(np.eye(4), rows)
-        self._corner_skews = np.vstack([_skew(c) for c in self.corners])  # (12, 3), sole frame
         self.J = self.bias = self.corner_jacobian = None
 
     def update(self, model: RobotModel) -> None:
         """Sole spatial Jacobian and bias, and the stacked corner point Jacobians (12, nv)."""
-        self.J, self.bias = model.frame_jacobian(self.frame)
-        R = model.frame_pose(self.frame).rotation().matrix()
-        # v_corner = v + w x r = v - [r]x w with r = R c in world, and [R c]x = R [c]x R^T.
-        rotated = R @ (self._corner_skews @ (R.T @ self.J[:3])).reshape(4, 3, -1)
-        self.corner_jacobian = (self.J[3:] - rotated).reshape(12, -1)
+        R, _, self.J, self.bias = model.frame_kinematics(self.frame)
+        self.corner_jacobian = corner_jacobian(self.J, R, self.corners)
 
     def acceleration_constraint(self, model: RobotModel) -> tuple[np.ndarray, np.ndarray]:
         """(A, b) with A vdot = b: the sole's spatial acceleration damps its velocity to zero."""
@@ -45,12 +55,6 @@ class FootContact:
     def generalized_force_matrix(self) -> np.ndarray:
         """(nv, 12) map from corner forces to generalized forces, J_c^T."""
         return self.corner_jacobian.T
-
-    def wrench(self, forces: np.ndarray, model: RobotModel) -> np.ndarray:
-        """Net [torque; force] (6,) at the sole frame origin, world, of corner forces (4, 3)."""
-        R = model.frame_pose(self.frame).rotation().matrix()
-        r = self.corners @ R.T
-        return np.concatenate([np.cross(r, forces).sum(axis=0), forces.sum(axis=0)])
 
     def centre_of_pressure(self, forces: np.ndarray, model: RobotModel) -> np.ndarray:
         """CoP (x, y) in world of corner forces (4, 3) on the floor."""

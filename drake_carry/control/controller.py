@@ -1,28 +1,35 @@
 """The whole-body controller core: tasks, contacts and the QP for TALOS, fed by references."""
 
 import dataclasses
+import math
 
 import numpy as np
-from pydrake.common.eigen_geometry import Quaternion
-from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.plant import MultibodyPlant
 
 from drake_carry.control.config import ControllerConfig
 from drake_carry.control.contacts import FootContact
-from drake_carry.control.limits import JointAccelerationLimit, TorqueLimit
+from drake_carry.control.limits import JointAccelerationLimit
 from drake_carry.control.model import RobotModel
 from drake_carry.control.qp import QpSolution, WholeBodyQP
 from drake_carry.control.tasks import ComTask, FrameTask, PostureTask
+from drake_carry.geometry import quaternion_matrix
 from drake_carry.robot.talos import TalosModelConfig
 
+_ZERO3 = np.zeros(3)
 
-def foot_reference_to_pose(reference: np.ndarray) -> tuple[RigidTransform, np.ndarray, np.ndarray]:
-    """[x y z yaw, vx vy vz yaw_rate, ax ay az yaw_acc] -> X_WS, V [w; v], A [w; v]."""
+
+def z_rotation(yaw: float) -> np.ndarray:
+    """R_z(yaw) (3x3): a turn of `yaw` rad about the world's vertical."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def foot_reference_arrays(reference: np.ndarray) -> tuple[np.ndarray, ...]:
+    """[x y z yaw, vx vy vz yaw_rate, ax ay az yaw_acc] -> R_WS, p_WS, V [w; v], A [w; v]."""
     r = np.asarray(reference, float)
-    pose = RigidTransform(RotationMatrix.MakeZRotation(r[3]), r[:3])
-    velocity = np.array([0.0, 0.0, r[7], *r[4:7]])
-    acceleration = np.array([0.0, 0.0, r[11], *r[8:11]])
-    return pose, velocity, acceleration
+    velocity = np.array([0.0, 0.0, r[7], r[4], r[5], r[6]])
+    acceleration = np.array([0.0, 0.0, r[11], r[8], r[9], r[10]])
+    return z_rotation(r[3]), r[:3], velocity, acceleration
 
 
 @dataclasses.dataclass
@@ -56,7 +63,7 @@ class WholeBodyController:
         self.qp = WholeBodyQP(
             self.model,
             self.contacts,
-            TorqueLimit(self.model.effort_limits),
+            self.model.effort_limits,
             JointAccelerationLimit(self.model, config.max_joint_acceleration),
             config.min_normal_force,
             config.regularization,
@@ -102,24 +109,23 @@ class WholeBodyController:
                           else np.reshape(ref.hand_velocities, (2, 6)))
             for task, pose, velocity in zip(self.hand_tasks, np.reshape(ref.hand_poses, (2, 7)),
                                             velocities):
-                task.set_reference(RigidTransform(Quaternion(pose[3:] / np.linalg.norm(pose[3:])),
-                                                  pose[:3]), velocity)
+                task.set_reference(quaternion_matrix(pose[3:]), pose[:3], velocity)
                 tasks.append(task)
         yaws = []
         for foot_ref, task, in_contact in zip((ref.left_foot, ref.right_foot), self.swing,
                                               ref.contact):
             yaws.append(foot_ref[3])
             if not in_contact:
-                task.set_reference(*foot_reference_to_pose(foot_ref))
+                task.set_reference(*foot_reference_arrays(foot_ref))
                 tasks.append(task)
-        yaw = np.arctan2(np.sin(yaws).sum(), np.cos(yaws).sum())
-        trunk = RigidTransform(RotationMatrix.MakeZRotation(yaw), np.zeros(3))
-        self.waist.set_reference(trunk)
-        self.torso.set_reference(trunk)
+        trunk = z_rotation(math.atan2(math.sin(yaws[0]) + math.sin(yaws[1]),
+                                      math.cos(yaws[0]) + math.cos(yaws[1])))
+        self.waist.set_reference(trunk, _ZERO3)
+        self.torso.set_reference(trunk, _ZERO3)
         self.posture.set_reference(self.default_posture if ref.posture is None else ref.posture)
         external, self.com.external_force = None, np.zeros(3)
         if ref.hand_wrench is not None:
             wrenches = np.reshape(ref.hand_wrench, (2, 6))
-            external = sum(m.frame_jacobian(f)[0].T @ w for f, w in zip(self.hands, wrenches))
+            external = sum(m.frame_kinematics(f).J.T @ w for f, w in zip(self.hands, wrenches))
             self.com.external_force = wrenches[:, 3:].sum(axis=0)
         return self.qp.solve(tasks, list(ref.contact), external)

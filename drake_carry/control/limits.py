@@ -1,24 +1,12 @@
-"""Limits of the whole-body QP: actuator torques and joint accelerations."""
+"""Limits of the whole-body QP on the joint accelerations (the torque limits are rows of
+the QP's dynamics: `qp.fill_dynamics_rows`)."""
 
 import numpy as np
+from numba import njit
 
 from drake_carry.control.model import RobotModel
 
 INFINITY = 1e20  # daqp treats bounds beyond 1e30 as absent; keep far from any real value
-
-
-class TorqueLimit:
-    """|u| <= effort with u = B^T (M vdot + h - J_c^T f), as rows over x = [vdot; f]."""
-
-    def __init__(self, effort: np.ndarray):
-        self.effort = np.asarray(effort, float)
-
-    def constraint(self, model: RobotModel, contact_map: np.ndarray, h: np.ndarray):
-        """(A, lower, upper) with lower <= A [vdot; f] <= upper; `h` as in `M vdot + h`."""
-        rows = model.actuator_rows  # B^T
-        A = np.hstack([model.M[rows], -contact_map[rows]])
-        offset = h[rows]
-        return A, -self.effort - offset, self.effort - offset
 
 
 class JointAccelerationLimit:
@@ -33,14 +21,27 @@ class JointAccelerationLimit:
         self.q_lower = model.plant.GetPositionLowerLimits()[self.joint_q]
         self.q_upper = model.plant.GetPositionUpperLimits()[self.joint_q]
         self.max_acceleration, self.horizon = max_acceleration, horizon_s
-        self.nv = model.nv
 
-    def bounds(self, model: RobotModel) -> tuple[np.ndarray, np.ndarray]:
-        """(lower, upper) simple bounds on vdot at the model's current state."""
-        q, v, T = model.q[self.joint_q], model.v[self.joint_v], self.horizon
-        upper = np.minimum(self.max_acceleration, 2 * (self.q_upper - q - v * T) / T**2)
-        lower = np.maximum(-self.max_acceleration, 2 * (self.q_lower - q - v * T) / T**2)
-        lower = np.minimum(lower, upper)  # past a limit: decelerate as hard as allowed
-        lo, up = np.full(self.nv, -INFINITY), np.full(self.nv, INFINITY)
-        lo[self.joint_v], up[self.joint_v] = lower, upper
-        return lo, up
+    def bounds(self, model: RobotModel, lower: np.ndarray, upper: np.ndarray) -> None:
+        """Writes the bounds on vdot at the model's current state into `lower[:nv]` and
+        `upper[:nv]` (the floating base's at +-INFINITY)."""
+        acceleration_bounds(model.q, model.v, self.joint_q, self.joint_v, self.q_lower,
+                            self.q_upper, self.max_acceleration, self.horizon, lower, upper)
+
+
+@njit(cache=True)
+def acceleration_bounds(q: np.ndarray, v: np.ndarray, joint_q: np.ndarray,
+                        joint_v: np.ndarray, q_lower: np.ndarray, q_upper: np.ndarray,
+                        max_acceleration: float, T: float, lower: np.ndarray,
+                        upper: np.ndarray) -> None:
+    """For each joint, upper = min(max, 2 (q_upper - q - v T) / T^2), lower likewise
+    (max(-max, ...)), lower no more than upper (past a limit: decelerate as hard as
+    allowed); the floating base's entries of lower[:nv], upper[:nv] at -+INFINITY."""
+    nv = len(v)
+    lower[:nv] = -INFINITY
+    upper[:nv] = INFINITY
+    for i in range(len(joint_q)):
+        qi, vi = q[joint_q[i]], v[joint_v[i]]
+        up = min(max_acceleration, 2.0 * (q_upper[i] - qi - vi * T) / T**2)
+        lo = max(-max_acceleration, 2.0 * (q_lower[i] - qi - vi * T) / T**2)
+        lower[joint_v[i]], upper[joint_v[i]] = min(lo, up), up

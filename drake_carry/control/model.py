@@ -1,10 +1,22 @@
 """The controller's view of the robot: floating-base dynamics terms at one state."""
 
+from typing import NamedTuple
+
 import numpy as np
 from pydrake.multibody.plant import MultibodyPlant
-from pydrake.multibody.tree import Frame, JacobianWrtVariable
+from pydrake.multibody.tree import Frame, JacobianWrtVariable, MultibodyForces
 
 _WRT = JacobianWrtVariable.kV
+_ORIGIN = np.zeros(3)
+
+
+class FrameKinematics(NamedTuple):
+    """A frame's pose in world, its spatial Jacobian and bias acceleration (rows [w; v])."""
+
+    R: np.ndarray  # (3, 3) R_WF
+    p: np.ndarray  # (3,) p_WF, m
+    J: np.ndarray  # (6, nv)
+    bias: np.ndarray  # (6,) Jdot v
 
 
 class RobotModel:
@@ -27,15 +39,12 @@ class RobotModel:
         # u[j] drives v[actuator_rows[j]]: B^T y is y[actuator_rows], with no product.
         self.actuator_rows = B.argmax(axis=0)
         self.unactuated = np.flatnonzero(~B.any(axis=1))
-        self.damping = np.zeros(self.nv)
         joint_q, joint_v = [], []
         for i in plant.GetJointIndices():
             joint = plant.get_joint(i)
-            start, size = joint.velocity_start(), joint.num_velocities()
-            self.damping[start : start + size] = joint.default_damping_vector()
-            if size == 1:
+            if joint.num_velocities() == 1:
                 joint_q.append(joint.position_start())
-                joint_v.append(start)
+                joint_v.append(joint.velocity_start())
         # Position and velocity indices of the one-dof joints (all but the floating base).
         self.joint_q, self.joint_v = np.array(joint_q), np.array(joint_v)
         self.effort_limits = np.array(
@@ -45,41 +54,40 @@ class RobotModel:
         self.v = np.zeros(self.nv)
         self.M = np.eye(self.nv)
         self.h = np.zeros(self.nv)
-        self._poses, self._jacobians = {}, {}  # by frame (object), at the current state
+        self._frames: dict[Frame, FrameKinematics] = {}  # at the current state
+        self._force_elements = MultibodyForces(plant)
+        self._zero_vdot = np.zeros(self.nv)
 
     def update(self, q: np.ndarray, v: np.ndarray) -> None:
         """Set the state and recompute the mass matrix and the generalized forces `h`."""
         self.q, self.v = q, v
-        self._poses.clear()
-        self._jacobians.clear()
+        self._frames.clear()
         self.plant.SetPositionsAndVelocities(self.context, np.concatenate([q, v]))
         self.M = self.plant.CalcMassMatrix(self.context)
-        self.h = (
-            self.plant.CalcBiasTerm(self.context)
-            - self.plant.CalcGravityGeneralizedForces(self.context)
-            + self.damping * v
-        )
+        # h = C v - tau_g + D v: the inverse dynamics at vdot = 0 against the force elements
+        # (gravity, joint damping), 20 us where the bias, gravity and damping apart cost 34.
+        self.plant.CalcForceElementsContribution(self.context, self._force_elements)
+        self.h = self.plant.CalcInverseDynamics(self.context, self._zero_vdot,
+                                                self._force_elements)
 
     def frame_pose(self, frame: Frame):
-        """X_WF at the current state (computed once per `update`)."""
-        pose = self._poses.get(frame)
-        if pose is None:
-            pose = self._poses[frame] = frame.CalcPoseInWorld(self.context)
-        return pose
+        """X_WF at the current state, as a `RigidTransform`."""
+        return frame.CalcPoseInWorld(self.context)
 
-    def frame_jacobian(self, frame: Frame) -> tuple[np.ndarray, np.ndarray]:
-        """Spatial Jacobian (6, nv) rows [w; v] of F's origin in world, and its bias Jdot v
-        (computed once per `update`; do not modify them)."""
-        cached = self._jacobians.get(frame)
+    def frame_kinematics(self, frame: Frame) -> FrameKinematics:
+        """F's pose, its spatial Jacobian (6, nv) rows [w; v] of F's origin in world and its
+        bias Jdot v, computed once per `update` (do not modify them)."""
+        cached = self._frames.get(frame)
         if cached is None:
+            X = frame.CalcPoseInWorld(self.context).GetAsMatrix4()
             J = self.plant.CalcJacobianSpatialVelocity(
-                self.context, _WRT, frame, np.zeros(3), self.world, self.world
+                self.context, _WRT, frame, _ORIGIN, self.world, self.world
             )
             bias = self.plant.CalcBiasSpatialAcceleration(
-                self.context, _WRT, frame, np.zeros(3), self.world, self.world
-            )
-            cached = self._jacobians[frame] = (
-                J, np.concatenate([bias.rotational(), bias.translational()]))
+                self.context, _WRT, frame, _ORIGIN, self.world, self.world
+            ).get_coeffs()
+            cached = self._frames[frame] = FrameKinematics(
+                np.ascontiguousarray(X[:3, :3]), X[:3, 3].copy(), J, bias)
         return cached
 
     def com(self) -> tuple[np.ndarray, np.ndarray]:

@@ -9,19 +9,21 @@ world; a swing foot's are zero and not variables), torques eliminated:
              |B^T (M vdot + h - J_c^T f - tau_ext)| <= effort
              |vdot_joint| <= max, and no joint overshoots its position limits
 The tasks' rows are stacked into one weighted least squares (`tasks.least_squares`); the
-constraint rows are rebuilt from the model each tick (daqp refactorises anyway: the
-Hessian changes with the state), those fixed by the stance feet kept (`_Layout`).
+constraint rows that depend on the state are rewritten each tick into buffers kept per
+set of stance feet (`_Layout`, with the friction rows), by compiled loops (numba) where
+numpy's slicing cost more than the arithmetic.
 """
 
 import dataclasses
 
 import daqp
 import numpy as np
+from numba import njit
 
 from drake_carry.control.contacts import FootContact
-from drake_carry.control.limits import INFINITY, JointAccelerationLimit, TorqueLimit
+from drake_carry.control.limits import INFINITY, JointAccelerationLimit
 from drake_carry.control.model import RobotModel
-from drake_carry.control.tasks import Task, least_squares
+from drake_carry.control.tasks import Task, add_weighted_rows, least_squares
 
 _EQUALITY = 5  # daqp sense flag of an equality row
 
@@ -51,14 +53,14 @@ class WholeBodyQP:
         self,
         model: RobotModel,
         contacts: list[FootContact],
-        torque_limit: TorqueLimit,
+        effort: np.ndarray,
         acceleration_limit: JointAccelerationLimit,
         min_normal_force: float,
         regularization: float,
         force_regularization: float,
     ):
         self.model, self.contacts = model, contacts
-        self.torque_limit, self.acceleration_limit = torque_limit, acceleration_limit
+        self.effort, self.acceleration_limit = np.asarray(effort, float), acceleration_limit
         self.min_normal_force = min_normal_force
         self.regularization, self.force_regularization = regularization, force_regularization
         self.nv = model.nv
@@ -70,17 +72,26 @@ class WholeBodyQP:
         if layout is None:
             nv, size = self.nv, FootContact.num_forces
             nf = size * len(stance)
+            n = nv + nf
             friction = [self.contacts[k].friction_matrix for k in stance]
-            friction_rows = np.zeros((sum(len(f) for f in friction), nv + nf))
-            row = 0
+            n_friction = sum(len(f) for f in friction)
+            first_torque = 6 + 6 * len(stance) + n_friction
+            A = np.zeros((first_torque + len(self.model.actuator_rows), n))
+            row = 6 + 6 * len(stance)
             for j, matrix in enumerate(friction):
-                friction_rows[row : row + len(matrix), nv + size * j : nv + size * (j + 1)] = matrix
+                A[row : row + len(matrix), nv + size * j : nv + size * (j + 1)] = matrix
                 row += len(matrix)
+            lower = np.full(n + len(A), -INFINITY)
+            upper = np.full(n + len(A), INFINITY)
+            lower[nv + 2 : n : 3] = self.min_normal_force  # stance corners' normal forces
+            upper[n + first_torque - n_friction : n + first_torque] = 0.0  # A_f f <= 0
+            sense = np.zeros(n + len(A), dtype=np.int32)
+            sense[n : n + 6 + 6 * len(stance)] = _EQUALITY
             layout = self._layouts[stance] = _Layout(
                 force_columns=np.array([size * k + i for k in stance for i in range(size)], int),
                 regularization=np.diag(np.concatenate(
                     [np.full(nv, self.regularization), np.full(nf, self.force_regularization)])),
-                friction_rows=friction_rows)
+                A=A, lower=lower, upper=upper, sense=sense, first_torque_row=first_torque)
         return layout
 
     def solve(
@@ -97,40 +108,30 @@ class WholeBodyQP:
         stance = tuple(k for k, active in enumerate(in_contact) if active)
         layout = self._layout(stance)
         nf = len(layout.force_columns)
-        H, c = layout.regularization.copy(), np.zeros(nv + nf)
         residuals = [task.residual(m) for task in tasks]
-        on_forces = [dataclasses.replace(r, J=r.J[:, layout.force_columns])
-                     for r in residuals if r.over_forces]
-        for block, group in ((slice(0, nv), [r for r in residuals if not r.over_forces]),
-                             (slice(nv, nv + nf), on_forces if nf else [])):
-            if group:
-                H_block, c_block = least_squares(group)
-                H[block, block] += H_block
-                c[block] += c_block
+        H, c = least_squares([r for r in residuals if not r.over_forces], nv + nf)
+        H += layout.regularization
+        for r in residuals:  # the forces' rows (the CoM task's) over the stance feet's forces
+            if r.over_forces and nf:
+                add_weighted_rows(H[nv:, nv:], c[nv:], r.J[:, layout.force_columns], r.target,
+                                  r.weights)
         h = m.h if external_force is None else m.h - external_force
-        # Simple bounds on x: joint accelerations, stance corner forces.
-        lower, upper = np.full(nv + nf, -INFINITY), np.full(nv + nf, INFINITY)
-        lower[:nv], upper[:nv] = self.acceleration_limit.bounds(m)
-        lower[nv + 2 :: 3] = self.min_normal_force
         for k in stance:
             self.contacts[k].update(m)
         # J_c^T: corner forces to generalized forces, (nv, nf).
         contact_map = (np.hstack([self.contacts[k].generalized_force_matrix() for k in stance])
                        if stance else np.zeros((nv, 0)))
-        base = m.unactuated  # Newton-Euler of the floating base: no actuation
-        equalities = [(np.hstack([m.M[base], -contact_map[base]]), -h[base])]
-        for k in stance:  # each stance sole's acceleration
+        A, lower, upper = layout.A, layout.lower, layout.upper
+        self.acceleration_limit.bounds(m, lower, upper)
+        fill_dynamics_rows(A, lower, upper, m.M, h, contact_map, m.unactuated, m.actuator_rows,
+                           self.effort, layout.first_torque_row)
+        n = nv + nf
+        for j, k in enumerate(stance):  # each stance sole's acceleration: A vdot = b
             J, b = self.contacts[k].acceleration_constraint(m)
-            equalities.append((np.hstack([J, np.zeros((6, nf))]), b))
-        A_tau, tau_lo, tau_up = self.torque_limit.constraint(m, contact_map, h)
-        A = np.vstack([a for a, _ in equalities] + [layout.friction_rows, A_tau])
-        b_eq = np.concatenate([b for _, b in equalities])
-        n_friction = len(layout.friction_rows)
-        lo = np.concatenate([lower, b_eq, np.full(n_friction, -INFINITY), tau_lo])
-        up = np.concatenate([upper, b_eq, np.zeros(n_friction), tau_up])
-        sense = np.zeros(len(lo), dtype=np.int32)
-        sense[nv + nf : nv + nf + len(b_eq)] = _EQUALITY
-        x, _, exitflag, _ = daqp.solve(H, c, A, up, lo, sense)
+            rows = slice(6 + 6 * j, 12 + 6 * j)
+            A[rows, :nv] = J
+            lower[n + 6 + 6 * j : n + 12 + 6 * j] = upper[n + 6 + 6 * j : n + 12 + 6 * j] = b
+        x, _, exitflag, _ = daqp.solve(H, c, A, upper, lower, layout.sense)
         ok = exitflag > 0 and bool(np.isfinite(x.sum()))
         forces = np.zeros(FootContact.num_forces * len(self.contacts))
         forces[layout.force_columns] = x[nv:]
@@ -140,10 +141,40 @@ class WholeBodyQP:
                           int(exitflag))
 
 
+@njit(cache=True)
+def fill_dynamics_rows(A: np.ndarray, lower: np.ndarray, upper: np.ndarray, M: np.ndarray,
+                       h: np.ndarray, contact_map: np.ndarray, unactuated: np.ndarray,
+                       actuated: np.ndarray, effort: np.ndarray, first_torque_row: int) -> None:
+    """The rows of M vdot + h - J_c^T f over x = [vdot; f] into A (its first 6 rows, the
+    floating base's, equal to 0: `lower` = `upper` = -h there; from `first_torque_row` on,
+    the actuated joints', within +-effort), with their bounds (`lower`, `upper` index the
+    simple bounds on x first, then A's rows)."""
+    nv, nf = M.shape[0], contact_map.shape[1]
+    n = nv + nf
+    for block, rows, first in ((0, unactuated, 0), (1, actuated, first_torque_row)):
+        for i in range(len(rows)):
+            j, row = rows[i], first + i
+            for k in range(nv):
+                A[row, k] = M[j, k]
+            for k in range(nf):
+                A[row, nv + k] = -contact_map[j, k]
+            if block == 0:
+                lower[n + row] = upper[n + row] = -h[j]
+            else:
+                lower[n + row] = -effort[i] - h[j]
+                upper[n + row] = effort[i] - h[j]
+
+
 @dataclasses.dataclass(frozen=True)
 class _Layout:
-    """The parts of the QP fixed by which feet are in contact."""
+    """The parts of the QP fixed by which feet are in contact, and its buffers: the
+    constraint matrix (friction rows fixed, the rest rewritten each tick), the bounds
+    (simple bounds on x, then A's rows) and daqp's row senses."""
 
     force_columns: np.ndarray  # the stance feet's forces among all the contacts' forces
     regularization: np.ndarray  # (n, n) diagonal
-    friction_rows: np.ndarray  # friction pyramids, A_f f <= 0, over x
+    A: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+    sense: np.ndarray
+    first_torque_row: int  # A's rows: base (6), stance soles (6 each), friction, torques

@@ -1,16 +1,16 @@
 """Tasks of the whole-body QP.
 
 Each task asks `J vdot + Jdot v` to equal a desired acceleration
-`a* = a_ref + kd (v_ref - v) + kp e`: its `Residual` rows `J x - (a* - Jdot v)`, with a
-weight per row, over the generalized accelerations, or over the contact forces for the
-CoM task (see `ComTask`). The QP's cost is the weighted least squares of all the tasks'
-rows at once (`least_squares`).
+`a* = a_ref + kd (v_ref - v) + kp e`, with `e` the reference minus the current value: its
+`Residual` rows `J x - (a* - Jdot v)`, with a weight per row, over the generalized
+accelerations, or over the contact forces for the CoM task (see `ComTask`). The QP's cost
+is the weighted least squares of all the tasks' rows (`least_squares`).
 """
 
 import dataclasses
 
 import numpy as np
-from pydrake.math import RigidTransform
+from numba import njit
 from pydrake.multibody.tree import Frame
 
 from drake_carry.control.config import TaskGains
@@ -30,54 +30,47 @@ class Residual:
     over_forces: bool = False  # True: x is the stacked contact forces, not vdot
 
 
-def least_squares(residuals: list[Residual]) -> tuple[np.ndarray, np.ndarray]:
-    """(H, c) of `0.5 x' H x + c' x = sum_rows w |J x - target|^2` (the factor 2 folded
-    in), from one product of the stacked rows: H = J' W J, c = -J' W target."""
-    J = np.vstack([r.J for r in residuals])
-    WJ = np.concatenate([r.weights for r in residuals])[:, None] * J
-    return J.T @ WJ, -WJ.T @ np.concatenate([r.target for r in residuals])
+def least_squares(residuals: list[Residual], n: int) -> tuple[np.ndarray, np.ndarray]:
+    """(H, c) (n x n, n) of `0.5 x' H x + c' x = sum_rows w |J x - target|^2` (the factor
+    2 folded in): H = sum J' W J, c = -sum J' W target over the residuals' rows."""
+    H, c = np.zeros((n, n)), np.zeros(n)
+    for r in residuals:
+        add_weighted_rows(H, c, r.J, r.target, r.weights)
+    return H, c
+
+
+@njit(cache=True)
+def add_weighted_rows(H: np.ndarray, c: np.ndarray, J: np.ndarray, target: np.ndarray,
+                      weights: np.ndarray) -> None:
+    """H += J' W J and c -= J' W target, W = diag(weights), row by row over the nonzero
+    entries of J (a posture task's rows each have one)."""
+    n = J.shape[1]
+    nonzero = np.empty(n, dtype=np.int64)
+    for row in range(J.shape[0]):
+        count = 0
+        for k in range(n):
+            if J[row, k] != 0.0:
+                nonzero[count] = k
+                count += 1
+        w = weights[row]
+        for a in range(count):
+            i = nonzero[a]
+            wJ = w * J[row, i]
+            c[i] -= wJ * target[row]
+            for b in range(count):
+                j = nonzero[b]
+                H[i, j] += wJ * J[row, j]
 
 
 class Task:
-    """A task: error, Jacobian with bias, desired acceleration, residual rows."""
+    """A task of the QP's cost: its weighted rows at the model's current state."""
 
     def __init__(self, gains: TaskGains):
         self.gains = gains
 
-    def compute_error(self, model: RobotModel) -> np.ndarray:
-        """Reference minus current (position-level)."""
-        raise NotImplementedError
-
-    def compute_velocity_error(self, model: RobotModel) -> np.ndarray:
-        """Reference minus current (velocity-level)."""
-        raise NotImplementedError
-
-    def compute_jacobian(self, model: RobotModel) -> tuple[np.ndarray, np.ndarray]:
-        """Task Jacobian J (m, nv) and bias acceleration Jdot v (m,)."""
-        raise NotImplementedError
-
-    def reference_acceleration(self) -> np.ndarray:
-        """Feed-forward task acceleration."""
-        raise NotImplementedError
-
-    def desired_acceleration(self, model: RobotModel) -> np.ndarray:
-        """a* = a_ref + kd (v_ref - v) + kp (x_ref - x)."""
-        g = self.gains
-        return (
-            self.reference_acceleration()
-            + g.kd * self.compute_velocity_error(model)
-            + g.kp * self.compute_error(model)
-        )
-
-    def row_weights(self, rows: int) -> np.ndarray:
-        """The cost weight of each of the task's `rows`."""
-        return np.full(rows, self.gains.weight)
-
     def residual(self, model: RobotModel) -> Residual:
         """The task's rows at the model's state: J x - (a* - Jdot v)."""
-        J, bias = self.compute_jacobian(model)
-        target = self.desired_acceleration(model) - bias
-        return Residual(J, target, self.row_weights(len(target)))
+        raise NotImplementedError
 
 
 class ComTask(Task):
@@ -92,30 +85,40 @@ class ComTask(Task):
         super().__init__(gains)
         self.mass = mass
         self.S = np.tile(np.eye(3), num_forces // 3) / mass
+        self.weights = np.full(3, gains.weight)
         self.reference = np.zeros(9)
         self.external_force = np.zeros(3)
-        self._p = self._v = None
 
     def set_reference(self, pva: np.ndarray) -> None:
         """[p (3), v (3), a (3)] of the CoM in world."""
         self.reference = np.asarray(pva, dtype=float)
 
-    def compute_jacobian(self, model):
-        """Map from contact forces to CoM acceleration, and the force-free CoM acceleration."""
-        self._p, self._v = model.com()
-        return self.S, GRAVITY_W + self.external_force / self.mass
-
-    def compute_error(self, model):
-        return self.reference[:3] - self._p
-
-    def compute_velocity_error(self, model):
-        return self.reference[3:6] - self._v
-
-    def reference_acceleration(self):
-        return self.reference[6:]
-
     def residual(self, model: RobotModel) -> Residual:
-        return dataclasses.replace(super().residual(model), over_forces=True)
+        """Rows over the contact forces: S f = a* - g - f_ext / m."""
+        p, v = model.com()
+        r, g = self.reference, self.gains
+        target = (r[6:] + g.kd * (r[3:6] - v) + g.kp * (r[:3] - p)
+                  - GRAVITY_W - self.external_force / self.mass)
+        return Residual(self.S, target, self.weights, over_forces=True)
+
+
+@njit(cache=True)
+def frame_task_target(J: np.ndarray, bias: np.ndarray, R: np.ndarray, p: np.ndarray,
+                      v: np.ndarray, R_ref: np.ndarray, p_ref: np.ndarray, V_ref: np.ndarray,
+                      A_ref: np.ndarray, kp: float, kd: float, rows: int) -> np.ndarray:
+    """The first `rows` of `a* - Jdot v` for a frame at (R, p) (world) with Jacobian J (6,
+    nv) and bias Jdot v, rows [w; v]: a* = A_ref + kd (V_ref - J v) + kp e, with e the
+    rotation vector from R to R_ref (`geometry.rotation_error`) above p_ref - p."""
+    e = np.empty(6)
+    e[:3] = rotation_error(R, R_ref)
+    e[3:] = p_ref - p
+    target = np.empty(rows)
+    for i in range(rows):
+        velocity = 0.0
+        for k in range(J.shape[1]):
+            velocity += J[i, k] * v[k]
+        target[i] = A_ref[i] + kd * (V_ref[i] - velocity) + kp * e[i] - bias[i]
+    return target
 
 
 class FrameTask(Task):
@@ -124,43 +127,28 @@ class FrameTask(Task):
     def __init__(self, frame: Frame, gains: TaskGains, orientation_only: bool = False):
         super().__init__(gains)
         self.frame = frame
-        self.rows = slice(0, 3) if orientation_only else slice(0, 6)
-        self.pose = RigidTransform()
-        self.velocity = np.zeros(6)
-        self.acceleration = np.zeros(6)
-        self._X = self._J = self._bias = None
+        self.rows = 3 if orientation_only else 6
+        self.weights = np.full(self.rows, gains.weight)
+        if gains.rotation_weight is not None:
+            self.weights[:3] = gains.rotation_weight  # rows are [rotation; translation]
+        self.set_reference(np.eye(3), np.zeros(3))
 
-    def set_reference(self, pose: RigidTransform, velocity=None, acceleration=None) -> None:
-        """X_WF reference and its spatial velocity/acceleration [w; v] in world."""
-        self.pose = pose
+    def set_reference(self, rotation: np.ndarray, position: np.ndarray,
+                      velocity: np.ndarray | None = None,
+                      acceleration: np.ndarray | None = None) -> None:
+        """R_WF (3x3) and p_WF (m) reference, and its spatial velocity/acceleration [w; v]
+        in world (zero when not given)."""
+        self.rotation = np.asarray(rotation, float)
+        self.position = np.asarray(position, float)
         self.velocity = np.zeros(6) if velocity is None else np.asarray(velocity, float)
         self.acceleration = np.zeros(6) if acceleration is None else np.asarray(acceleration, float)
 
-    def compute_jacobian(self, model):
-        self._X = model.frame_pose(self.frame)
-        J, bias = model.frame_jacobian(self.frame)
-        self._J = J[self.rows]
-        return self._J, bias[self.rows]
-
-    def compute_error(self, model):
-        error = np.concatenate(
-            [rotation_error(self._X.rotation().matrix(), self.pose.rotation().matrix()),
-             self.pose.translation() - self._X.translation()]
-        )
-        return error[self.rows]
-
-    def compute_velocity_error(self, model):
-        return self.velocity[self.rows] - self._J @ model.v
-
-    def reference_acceleration(self):
-        return self.acceleration[self.rows]
-
-    def row_weights(self, rows: int) -> np.ndarray:
-        """`gains.weight`, but `gains.rotation_weight` (when set) on the rotation rows."""
-        weights = super().row_weights(rows)
-        if self.gains.rotation_weight is not None:
-            weights[:3] = self.gains.rotation_weight  # rows are [rotation; translation]
-        return weights
+    def residual(self, model: RobotModel) -> Residual:
+        R, p, J, bias = model.frame_kinematics(self.frame)
+        g = self.gains
+        target = frame_task_target(J, bias, R, p, model.v, self.rotation, self.position,
+                                   self.velocity, self.acceleration, g.kp, g.kd, self.rows)
+        return Residual(J[: self.rows], target, self.weights)
 
 
 class PostureTask(Task):
@@ -168,24 +156,18 @@ class PostureTask(Task):
 
     def __init__(self, model: RobotModel, q_reference: np.ndarray, gains: TaskGains):
         super().__init__(gains)
-        self.joint_q = model.joint_q
+        self.joint_q, self.joint_v = model.joint_q, model.joint_v
         self.set_reference(q_reference)
-        self._J = np.zeros((len(model.joint_v), model.nv))
-        self._J[np.arange(len(model.joint_v)), model.joint_v] = 1.0
-        self._bias = np.zeros(len(model.joint_v))
+        self.J = np.zeros((len(model.joint_v), model.nv))
+        self.J[np.arange(len(model.joint_v)), model.joint_v] = 1.0
+        self.weights = np.full(len(model.joint_v), gains.weight)
 
     def set_reference(self, q_reference: np.ndarray) -> None:
         """A full configuration (nq,) whose one-dof joint positions are tracked."""
         self.q_reference = np.asarray(q_reference, float)[self.joint_q]
 
-    def compute_jacobian(self, model):
-        return self._J, self._bias
-
-    def compute_error(self, model):
-        return self.q_reference - model.q[model.joint_q]
-
-    def compute_velocity_error(self, model):
-        return -model.v[model.joint_v]
-
-    def reference_acceleration(self):
-        return self._bias
+    def residual(self, model: RobotModel) -> Residual:
+        """Rows vdot_joints = kp (q_ref - q) - kd v (the bias of a joint coordinate is 0)."""
+        g = self.gains
+        target = g.kp * (self.q_reference - model.q[self.joint_q]) - g.kd * model.v[self.joint_v]
+        return Residual(self.J, target, self.weights)

@@ -82,14 +82,14 @@ def test_com_task_on_forces_matches_the_kinematic_com_acceleration(core):
 
 def test_infeasible_problem_is_reported_without_torques(core):
     ref = standing_references(core)
-    effort, limit = core.qp.torque_limit.effort, core.qp.acceleration_limit.max_acceleration
+    effort, limit = core.qp.effort, core.qp.acceleration_limit.max_acceleration
     # No torque and rigid joints with both feet fixed: gravity cannot be held.
-    core.qp.torque_limit.effort = np.zeros_like(effort)
+    core.qp.effort = np.zeros_like(effort)
     core.qp.acceleration_limit.max_acceleration = 0.0
     try:
         solution = core.step(core.default_posture, np.zeros(core.model.nv), ref)
     finally:
-        core.qp.torque_limit.effort, core.qp.acceleration_limit.max_acceleration = effort, limit
+        core.qp.effort, core.qp.acceleration_limit.max_acceleration = effort, limit
     assert not solution.ok and solution.torques is None
 
 
@@ -109,7 +109,9 @@ def test_joint_accelerations_stop_joints_before_their_limits(core):
     q[m.joint_q[i]] = limit.q_upper[i] - 0.01  # knee 1 cm below its upper limit, moving up
     v[m.joint_v[i]] = 1.0
     m.update(q, v)
-    lower, upper = limit.bounds(m)
+    lower, upper = np.zeros(m.nv + 3), np.zeros(m.nv + 3)
+    limit.bounds(m, lower, upper)
+    assert not lower[m.nv:].any() and not upper[m.nv:].any()  # the rest of x untouched
     T = limit.horizon
     assert upper[m.joint_v[i]] == pytest.approx(2 * (0.01 - T) / T**2)
     assert lower[m.joint_v[i]] <= upper[m.joint_v[i]]
@@ -128,5 +130,5 @@ def test_hand_pose_task_moves_the_hand_towards_its_reference(core):
     solution = core.step(core.default_posture, np.zeros(m.nv), ref)
     assert solution.ok
     for frame in core.hands:
-        J, bias = m.frame_jacobian(frame)
+        _, _, J, bias = m.frame_kinematics(frame)
         assert (J @ solution.vdot + bias)[5] > 1.0  # the hand accelerates up, m/s^2

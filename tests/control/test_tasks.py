@@ -1,11 +1,11 @@
 import numpy as np
 import pytest
-from pydrake.math import RigidTransform, RollPitchYaw
+from pydrake.math import RollPitchYaw
 
 from drake_carry.control.config import TaskGains
 from drake_carry.control.contacts import FootContact
 from drake_carry.control.model import RobotModel
-from drake_carry.control.tasks import FrameTask, PostureTask, least_squares
+from drake_carry.control.tasks import FrameTask, PostureTask, Residual, least_squares
 from drake_carry.robot import talos
 
 EPS = 1e-6
@@ -39,7 +39,7 @@ def test_frame_jacobian_matches_finite_differences(model):
     frame = model.plant.GetFrameByName("left_sole_link")
     task = FrameTask(frame, TaskGains())
     model.update(q, v)
-    J, _ = task.compute_jacobian(model)
+    J = task.residual(model).J
     numeric = (position_after(model, frame, q, v, np.zeros(3), EPS)
                - position_after(model, frame, q, v, np.zeros(3), -EPS)) / (2 * EPS)
     np.testing.assert_allclose(J[3:] @ v, numeric, atol=1e-6)
@@ -59,20 +59,25 @@ def test_corner_jacobian_matches_finite_differences(model):
                                    atol=1e-6)
 
 
-def test_frame_error_is_the_world_rotation_and_translation_to_the_reference(model):
-    q, _ = perturbed_state(model)
-    model.update(q, np.zeros(model.nv))
+def test_frame_target_is_the_gains_on_the_world_rotation_and_translation_errors(model):
+    q, v = perturbed_state(model)
+    model.update(q, v)
     frame = model.plant.GetFrameByName("torso_2_link")
     X = frame.CalcPoseInWorld(model.context)
-    task = FrameTask(frame, TaskGains())
-    task.set_reference(RigidTransform(RollPitchYaw(0, 0, 0.05).ToRotationMatrix() @ X.rotation(),
-                                      X.translation() + [0.01, 0, 0]))
-    task.compute_jacobian(model)
-    np.testing.assert_allclose(task.compute_error(model), [0, 0, 0.05, 0.01, 0, 0], atol=1e-9)
-    orientation = FrameTask(frame, TaskGains(), orientation_only=True)
-    orientation.set_reference(task.pose)
-    J, bias = orientation.compute_jacobian(model)
-    assert J.shape == (3, model.nv) and bias.shape == (3,)
+    R_ref = RollPitchYaw(0, 0, 0.05).ToRotationMatrix() @ X.rotation()
+    V_ref, A_ref = np.arange(6.0), np.arange(6.0, 12.0)
+    task = FrameTask(frame, TaskGains(kp=10.0, kd=2.0))
+    task.set_reference(R_ref.matrix(), X.translation() + [0.01, 0, 0], V_ref, A_ref)
+    residual = task.residual(model)
+    J, bias = model.frame_kinematics(frame).J, model.frame_kinematics(frame).bias
+    error = np.array([0, 0, 0.05, 0.01, 0, 0])
+    np.testing.assert_allclose(residual.target, A_ref + 2.0 * (V_ref - J @ v) + 10.0 * error
+                               - bias, atol=1e-9)
+    orientation = FrameTask(frame, TaskGains(kp=10.0, kd=2.0), orientation_only=True)
+    orientation.set_reference(R_ref.matrix(), X.translation(), V_ref, A_ref)
+    rows = orientation.residual(model)
+    assert rows.J.shape == (3, model.nv)
+    np.testing.assert_allclose(rows.target, residual.target[:3], atol=1e-12)
 
 
 def test_posture_objective_pulls_joints_towards_the_reference(model):
@@ -80,8 +85,22 @@ def test_posture_objective_pulls_joints_towards_the_reference(model):
     model.update(q, np.zeros(model.nv))
     reference = model.plant.GetPositions(model.plant.CreateDefaultContext())
     task = PostureTask(model, reference, TaskGains(weight=1.0, kp=10.0, kd=0.0))
-    H, c = least_squares([task.residual(model)])
+    H, c = least_squares([task.residual(model)], model.nv)
     # Unconstrained minimiser on the joints: vdot = kp (q_ref - q).
     joints = model.joint_v
     vdot = np.linalg.solve(H[np.ix_(joints, joints)], -c[joints])
     np.testing.assert_allclose(vdot, 10.0 * (reference - q)[model.joint_q], atol=1e-9)
+
+
+def test_least_squares_is_the_stacked_rows_normal_equations(model):
+    rng = np.random.default_rng(5)
+    J = rng.standard_normal((7, 5))
+    J[2, [0, 3]] = 0.0  # zeros skipped, not lost
+    residual = Residual(J, rng.standard_normal(7), rng.uniform(0.5, 2.0, 7))
+    posture = Residual(np.eye(5)[[1, 4]], rng.standard_normal(2), np.array([3.0, 4.0]))
+    H, c = least_squares([residual, posture], 5)
+    stacked = np.vstack([J, posture.J])
+    W = np.diag(np.concatenate([residual.weights, posture.weights]))
+    np.testing.assert_allclose(H, stacked.T @ W @ stacked, atol=1e-12)
+    np.testing.assert_allclose(c, -stacked.T @ W @ np.concatenate([residual.target,
+                                                                   posture.target]), atol=1e-12)
