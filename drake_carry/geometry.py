@@ -26,14 +26,6 @@ def yaw_of(rotation) -> float:
     return float(np.arctan2(R[1, 0], R[0, 0]))
 
 
-def cross3(a, b) -> np.ndarray:
-    """a x b of two 3-vectors, in plain arithmetic (numpy's `cross` costs about 15 us a
-    call on 3-vectors, this about 1 us; the same floating-point operations)."""
-    a0, a1, a2 = a
-    b0, b1, b2 = b
-    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
-
-
 @njit(cache=True)
 def rotation_error(R_WA: np.ndarray, R_WC: np.ndarray) -> np.ndarray:
     """The rotation vector (rad, world) turning frame A onto frame C, angle * axis of
@@ -89,10 +81,21 @@ def body_motion(X_WB: RigidTransform, V_WB: SpatialVelocity) -> BodyMotion:
 def point_motion(body: BodyMotion, p_BQ: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Position and velocity (world, m and m/s) of the point Q fixed at `p_BQ` on body B
     moving as `body` = (R_WB, p_WB, w_WB, v_WB): p_WQ = p_WB + R_WB p_BQ,
-    v_WQ = v_WB + w_WB x (R_WB p_BQ)."""
-    R_WB, p_WB, w_WB, v_WB = body
-    p_BQ_W = R_WB @ p_BQ
-    return p_WB + p_BQ_W, v_WB + cross3(w_WB, p_BQ_W)
+    v_WQ = v_WB + w_WB x (R_WB p_BQ) (compiled: `_point_motion`)."""
+    return _point_motion(*body, np.asarray(p_BQ, float))
+
+
+@njit(cache=True)
+def _point_motion(R_WB: np.ndarray, p_WB: np.ndarray, w_WB: np.ndarray, v_WB: np.ndarray,
+                  p_BQ: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """`point_motion`'s arithmetic, in loops."""
+    r = np.empty(3)
+    for i in range(3):
+        r[i] = R_WB[i, 0] * p_BQ[0] + R_WB[i, 1] * p_BQ[1] + R_WB[i, 2] * p_BQ[2]
+    w = w_WB
+    v = np.array([w[1] * r[2] - w[2] * r[1], w[2] * r[0] - w[0] * r[2],
+                  w[0] * r[1] - w[1] * r[0]])
+    return p_WB + r, v_WB + v
 
 
 def quaternion_matrix(quaternion: np.ndarray) -> np.ndarray:

@@ -1,16 +1,11 @@
 import numpy as np
 from pydrake.common.eigen_geometry import AngleAxis
-from pydrake.math import RollPitchYaw, RotationMatrix
+from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
+from pydrake.multibody.math import SpatialVelocity
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import SpatialInertia
 
-from drake_carry.geometry import cross3, free_body_motion, rotation_error
-
-
-def test_cross3_is_numpys_cross_to_the_bit():
-    rng = np.random.default_rng(0)
-    for a, b in rng.standard_normal((100, 2, 3)):
-        assert np.array_equal(cross3(a, b), np.cross(a, b))
+from drake_carry.geometry import body_motion, free_body_motion, point_motion, rotation_error
 
 
 def test_rotation_error_is_drakes_angle_axis_everywhere():
@@ -43,3 +38,16 @@ def test_free_body_motion_is_the_plants_body_pose_and_velocity():
         np.testing.assert_allclose(R, X_WB.rotation().matrix(), rtol=0, atol=2e-15)  # ulps
         assert np.array_equal(p, X_WB.translation())
         assert np.array_equal(np.concatenate([w, v]), V_WB.get_coeffs())
+
+
+def test_point_motion_is_drakes_shifted_spatial_velocity():
+    rng = np.random.default_rng(3)
+    for _ in range(10):
+        X_WB = RigidTransform(RotationMatrix(RollPitchYaw(rng.uniform(-3, 3, 3))),
+                              rng.standard_normal(3))
+        V_WB = SpatialVelocity(rng.standard_normal(3), rng.standard_normal(3))
+        p_BQ = rng.standard_normal(3)
+        p_WQ, v_WQ = point_motion(body_motion(X_WB, V_WB), p_BQ)
+        np.testing.assert_allclose(p_WQ, X_WB.multiply(p_BQ), atol=1e-12)
+        np.testing.assert_allclose(
+            v_WQ, V_WB.Shift(X_WB.rotation().multiply(p_BQ)).translational(), atol=1e-12)

@@ -9,6 +9,7 @@ import dataclasses
 import math
 
 import numpy as np
+from numba import njit
 
 PULL_TARGETS = ("table", "subject")
 
@@ -63,12 +64,6 @@ def grip_goal(target: np.ndarray, p_TG: np.ndarray) -> np.ndarray:
                      y + s * p_TG[0] + c * p_TG[1]])
 
 
-def _limited(forces: np.ndarray, limit: float) -> np.ndarray:
-    """`forces` (rows) scaled by one factor so that the largest is at most `limit`."""
-    largest = float(np.max(np.linalg.norm(forces, axis=1)))
-    return forces * (limit / largest) if largest > limit else forces
-
-
 def hand_forces(positions: np.ndarray, velocities: np.ndarray, goals_xy: np.ndarray,
                 height: float, weight_share_n: float | np.ndarray, gains: PartnerGains
                 ) -> np.ndarray:
@@ -90,14 +85,42 @@ def hand_forces(positions: np.ndarray, velocities: np.ndarray, goals_xy: np.ndar
     `weight_share_n` = 0 and no limits this is the paper's Eq. 6 per hand."""
     g = gains
     positions, velocities = np.atleast_2d(positions), np.atleast_2d(velocities)
-    horizontal = (g.stiffness_n_per_m * (np.atleast_2d(goals_xy) - positions[:, :2])
-                  - g.damping_n_s_per_m * velocities[:, :2])
-    pull = horizontal.mean(axis=0, keepdims=True)
-    horizontal = (_limited(pull, g.max_force_n)
-                  + _limited(horizontal - pull, g.max_couple_force_n))
-    vertical = (weight_share_n + g.height_stiffness_n_per_m * (height - positions[:, 2])
-                - g.height_damping_n_s_per_m * velocities[:, 2])
-    return np.column_stack([horizontal, vertical])
+    shares = np.broadcast_to(np.asarray(weight_share_n, float), len(positions))
+    return _hand_forces(positions, velocities, np.atleast_2d(goals_xy), float(height),
+                        np.ascontiguousarray(shares), g.stiffness_n_per_m, g.damping_n_s_per_m,
+                        g.max_force_n, g.max_couple_force_n, g.height_stiffness_n_per_m,
+                        g.height_damping_n_s_per_m)
+
+
+@njit(cache=True)
+def _hand_forces(positions: np.ndarray, velocities: np.ndarray, goals_xy: np.ndarray,
+                 height: float, shares: np.ndarray, K: float, mu: float, max_force: float,
+                 max_couple: float, K_z: float, mu_z: float) -> np.ndarray:
+    """`hand_forces`' arithmetic, compiled, with the gains as numbers."""
+    n = len(positions)
+    h = np.empty((n, 2))
+    for k in range(n):
+        for i in range(2):
+            h[k, i] = K * (goals_xy[k, i] - positions[k, i]) - mu * velocities[k, i]
+    pull = np.array([h[:, 0].mean(), h[:, 1].mean()])
+    pull_scale = _limit_scale(math.sqrt(pull[0] ** 2 + pull[1] ** 2), max_force)
+    largest_couple = 0.0
+    for k in range(n):
+        largest_couple = max(largest_couple, math.sqrt((h[k, 0] - pull[0]) ** 2
+                                                       + (h[k, 1] - pull[1]) ** 2))
+    couple_scale = _limit_scale(largest_couple, max_couple)
+    forces = np.empty((n, 3))
+    for k in range(n):
+        for i in range(2):
+            forces[k, i] = pull_scale * pull[i] + couple_scale * (h[k, i] - pull[i])
+        forces[k, 2] = shares[k] + K_z * (height - positions[k, 2]) - mu_z * velocities[k, 2]
+    return forces
+
+
+@njit(cache=True)
+def _limit_scale(largest: float, limit: float) -> float:
+    """The factor that scales forces whose largest is `largest` down to `limit` (1 within)."""
+    return limit / largest if largest > limit else 1.0
 
 
 def hand_goals(table_target: np.ndarray, subject_target: np.ndarray, holds: np.ndarray,

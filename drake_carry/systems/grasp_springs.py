@@ -9,6 +9,8 @@ sensors' readings.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.multibody.math import SpatialForce
@@ -78,7 +80,8 @@ class GraspSprings(LeafSystem):
                                        p_C, v_C, w_WT, R_WT @ self._R_TH[k],
                                        self._compliance, grip)
             rows[k, 6:9], rows[k, 9:12] = p_A, p_C
-            rows[k, 12] = np.linalg.norm(p_C - p_A)
+            gap = p_C - p_A
+            rows[k, 12] = math.sqrt(gap @ gap)
             rows[k, 13:16] = R_WT.T @ (p_A - p_WT)
         value.set_value(rows)
 
