@@ -10,8 +10,10 @@ the CoM's are what `HandlingSupervisor` asks for.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
-from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.math import RigidTransform
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
 from drake_carry.geometry import wrap_angle
@@ -37,10 +39,12 @@ class HandlingReferences(LeafSystem):
     def __init__(self, hands_in_robot: list[RigidTransform], table_yaw_in_robot: float = 0.0,
                  max_turn_rad: float = 0.5) -> None:
         super().__init__()
-        self._hands = [RigidTransform(X) for X in hands_in_robot]
+        hands = [RigidTransform(X) for X in hands_in_robot]
+        # Per hand: its (x, y) in the walking frame and its orientation's quaternion [w x y z].
+        self._hands_planar = [(X.translation()[:2], X.rotation().ToQuaternion().wxyz())
+                              for X in hands]
         self._table_yaw, self._max_turn = float(table_yaw_in_robot), float(max_turn_rad)
-        middle = np.mean([X.translation() for X in self._hands], axis=0)
-        self._middle = np.array([middle[0], middle[1], 0.0])
+        self._middle = np.mean([X.translation()[:2] for X in hands], axis=0)
         self._com = self.DeclareVectorInputPort("com_reference", 9)
         self._feet = [self.DeclareVectorInputPort(f"{side}_foot_reference", 12)
                       for side in ("left", "right")]
@@ -52,46 +56,51 @@ class HandlingReferences(LeafSystem):
         com = self._com.ticket()
         self.DeclareVectorOutputPort("com_reference", 9, self._calc_com,
                                      {com, self._crouch.ticket()})
-        self.DeclareVectorOutputPort("hand_poses", 7 * len(self._hands), self._calc_hands,
+        self.DeclareVectorOutputPort("hand_poses", 7 * len(hands), self._calc_hands,
                                      {self.all_input_ports_ticket()})
-        self.DeclareVectorOutputPort("hand_velocities", 6 * len(self._hands),
+        self.DeclareVectorOutputPort("hand_velocities", 6 * len(hands),
                                      self._calc_hand_velocities, {com})
 
-    def walking_frame(self, context: Context) -> RigidTransform:
-        """The walking frame: on the floor under the CoM reference, facing the feet's mean
-        heading."""
-        yaws = [port.Eval(context)[FOOT_YAW] for port in self._feet]
-        yaw = np.arctan2(np.sin(yaws).sum(), np.cos(yaws).sum())
+    def walking_frame(self, context: Context) -> tuple[float, float, float]:
+        """The walking frame (x, y, yaw; m, m, rad): on the floor under the CoM reference,
+        facing the feet's mean heading."""
+        yaw_left, yaw_right = (port.Eval(context)[FOOT_YAW] for port in self._feet)
         x, y = self._com.Eval(context)[:2]
-        return RigidTransform(RotationMatrix.MakeZRotation(yaw), [x, y, 0.0])
+        return x, y, math.atan2(math.sin(yaw_left) + math.sin(yaw_right),
+                                math.cos(yaw_left) + math.cos(yaw_right))
 
     def _calc_com(self, context: Context, output: BasicVector) -> None:
         com = np.array(self._com.Eval(context))
         com[2] -= self._crouch.Eval(context)[0]
         output.SetFromVector(com)
 
-    def hands_turn(self, context: Context, X_WF: RigidTransform) -> RigidTransform:
-        """The hands' turn about their midpoint (walking frame): the table's heading
-        change in the walking frame, clipped."""
-        frame_yaw = np.arctan2(X_WF.rotation().matrix()[1, 0], X_WF.rotation().matrix()[0, 0])
+    def _hands_turn(self, context: Context, frame_yaw: float) -> float:
+        """The hands' turn about their midpoint (rad, walking frame): the table's heading
+        change in the walking frame, clipped to +-max_turn_rad."""
         change = wrap_angle(self._table.Eval(context)[2] - frame_yaw - self._table_yaw)
-        turn = RotationMatrix.MakeZRotation(float(np.clip(change, -self._max_turn,
-                                                          self._max_turn)))
-        return (RigidTransform(self._middle) @ RigidTransform(turn)
-                @ RigidTransform(-self._middle))
+        return float(np.clip(change, -self._max_turn, self._max_turn))
 
     def _calc_hands(self, context: Context, output: BasicVector) -> None:
-        X_WF = self.walking_frame(context)
-        turn = self.hands_turn(context, X_WF) if self._max_turn > 0 else RigidTransform()
+        """Each hand at X_WF Rz(turn about the midpoint m) X_FH, in the plane: all the turns
+        are about the vertical, so p_W = [x, y] + Rz(yaw) (m + Rz(turn) (p_FH - m)) and
+        q_WH = q_z(yaw + turn) q_FH (w >= 0); the height is `hold_height`."""
+        x, y, yaw = self.walking_frame(context)
+        turn = self._hands_turn(context, yaw) if self._max_turn > 0 else 0.0
         height = self._height.Eval(context)[0]
+        c, s = math.cos(yaw), math.sin(yaw)
+        c_turn, s_turn = math.cos(turn), math.sin(turn)
+        c_half, s_half = math.cos(0.5 * (yaw + turn)), math.sin(0.5 * (yaw + turn))
+        m_x, m_y = self._middle[:2]
         poses = []
-        for X_FH in self._hands:
-            X_WH = X_WF @ turn @ X_FH
-            p = X_WH.translation()
-            q = X_WH.rotation().ToQuaternion()
-            poses.extend([p[0], p[1], height, q.w(), q.x(), q.y(), q.z()])
+        for (p_x, p_y), (w, q_x, q_y, q_z) in self._hands_planar:
+            d_x, d_y = p_x - m_x, p_y - m_y
+            f_x, f_y = m_x + c_turn * d_x - s_turn * d_y, m_y + s_turn * d_x + c_turn * d_y
+            q = np.array([c_half * w - s_half * q_z, c_half * q_x - s_half * q_y,
+                          c_half * q_y + s_half * q_x, c_half * q_z + s_half * w])
+            poses.extend([x + c * f_x - s * f_y, y + s * f_x + c * f_y, height,
+                          *(q if q[0] >= 0 else -q)])
         output.SetFromVector(poses)
 
     def _calc_hand_velocities(self, context: Context, output: BasicVector) -> None:
         v = self._com.Eval(context)[3:5]
-        output.SetFromVector(np.tile([0.0, 0.0, 0.0, v[0], v[1], 0.0], len(self._hands)))
+        output.SetFromVector(np.tile([0.0, 0.0, 0.0, v[0], v[1], 0.0], len(self._hands_planar)))

@@ -48,8 +48,8 @@ def test_the_hands_move_with_the_walking_frame_at_the_asked_height():
 
 def test_the_heading_is_the_feet_mean_across_pi():
     system = HandlingReferences(HANDS)
-    X_WF = system.walking_frame(_context(system, np.zeros(9), 3.1, -3.1))
-    assert abs(np.cos(RollPitchYaw(X_WF.rotation()).yaw_angle())) == pytest.approx(1.0)
+    _, _, yaw = system.walking_frame(_context(system, np.zeros(9), 3.1, -3.1))
+    assert abs(np.cos(yaw)) == pytest.approx(1.0)
 
 
 def test_the_hands_turn_with_the_table_about_their_midpoint_up_to_a_limit():
@@ -70,3 +70,20 @@ def test_the_hands_turn_with_the_table_about_their_midpoint_up_to_a_limit():
     c, s = np.cos(-0.5), np.sin(-0.5)  # clipped
     assert far[0, :2] - middle == pytest.approx([c * arm[0] - s * arm[1],
                                                  s * arm[0] + c * arm[1]])
+
+
+def test_turned_hands_are_turned_about_the_vertical_with_a_nonnegative_w():
+    system = HandlingReferences(HANDS, table_yaw_in_robot=0.0, max_turn_rad=0.5)
+    com = np.array([1.0, -2.0, 0.8, 0, 0, 0, 0, 0, 0])
+    poses = system.GetOutputPort("hand_poses").Eval(
+        _context(system, com, 2.9, 3.1, table_yaw=3.0 + 0.3)).reshape(2, 7)  # frame yaw 3.0
+    middle = np.mean([X.translation() for X in HANDS], axis=0) * [1, 1, 0]
+    turn = (RigidTransform(middle) @ RigidTransform(RotationMatrix.MakeZRotation(0.3))
+            @ RigidTransform(-middle))
+    X_WF = RigidTransform(RotationMatrix.MakeZRotation(3.0), [1.0, -2.0, 0.0])
+    for pose, X_FH in zip(poses, HANDS):
+        expected = X_WF @ turn @ X_FH
+        assert pose[:2] == pytest.approx(expected.translation()[:2], abs=1e-12)
+        assert pose[3] >= 0
+        R = RotationMatrix(Quaternion(pose[3:]))
+        assert R.matrix() == pytest.approx(expected.rotation().matrix(), abs=1e-12)
