@@ -11,7 +11,6 @@ import time
 from pathlib import Path
 
 from pydrake.systems.analysis import Simulator
-from pydrake.systems.framework import EventStatus
 
 from drake_carry.api import (
     CarryScenario,
@@ -31,9 +30,7 @@ scenario.goal = [-2.0, 0.0, 0.0]    # the table's centre 2 m behind TALOS's star
 scenario.partner.max_force_n = 25.0  # each of the human's hands pulls at most 25 N
 sim, human_path, place = build_carry_diagram(scenario, Dataset(), html=True)
 
-simulator = Simulator(sim.diagram)
-simulator.set_monitor(lambda context: EventStatus.ReachedTermination(sim.diagram, "done")
-                      if sim.finished(context) else EventStatus.DidNothing())
+simulator = Simulator(sim.diagram)  # it stops itself once the table is handled
 start_recording(sim)
 began = time.perf_counter()
 simulator.AdvanceTo(float(os.environ.get("EXAMPLE_DURATION_S", sim.duration_s)))

@@ -261,7 +261,6 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
         supervisor = builder.AddSystem(HandlingSupervisor(
             schedule, len(attachments), float(replay_trajectory.t[-1]), scenario.settle_s,
             replay_trajectory.table[-1], place.start_hand_height_m, GRASP_HEIGHT_ON_FLOOR_M))
-        made["supervisor"] = supervisor
         faults = scenario.parsed_faults()
         injector = (add_fault_injector(builder, faults, scenario.fault_sizes, plant, supervisor)
                     if faults else None)
@@ -393,12 +392,10 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
     duration = (h.carry_start_s() + h.gate_timeout_s + carry_s + 3 * config.step_duration_s
                 + h.set_down_s + 2 * h.gate_timeout_s + h.release_s + h.stand_s)
 
-    def finished(root_context) -> bool:
-        supervisor = made["supervisor"]
-        return supervisor.finished(supervisor.GetMyContextFromRoot(root_context))
-
+    # No `finished` monitor: `HandlingSupervisor` ends the simulation itself once the task is
+    # over (a Python monitor, called after every 1 ms step, cost 8 % of the carry's time).
     sim = build_simulation(generator, duration, config.double_support_s, html, False,
-                           feed, finished=finished, add_models=add_models)
+                           feed, add_models=add_models)
     sim.snapshots = {name: made[name] for name in ("predictions", "footsteps") if name in made}
     return sim, replay_trajectory, place
 

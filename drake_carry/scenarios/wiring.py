@@ -39,7 +39,9 @@ class Simulation:
     duration_s: float  # how long the references last (at most, if `finished` is set)
     generator: LeafSystem  # the walking pattern generator feeding the controller
     double_support_s: float  # of the generator's gait (feet settle within it)
-    finished: Callable[[Context], bool] | None = None  # the walk is over (root context)
+    # The walk is over (root context); None: the run lasts `duration_s` unless a system ends
+    # it (the carry's `HandlingSupervisor` does).
+    finished: Callable[[Context], bool] | None = None
     # Sampled abstract signals (e.g. predictions, footstep plans) by name.
     snapshots: dict[str, SnapshotRecorder] = dataclasses.field(default_factory=dict)
 

@@ -15,6 +15,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import (
     Context,
     DiscreteValues,
+    EventStatus,
     LeafSystem,
     ValueProducer,
 )
@@ -89,8 +90,11 @@ class HandlingSupervisor(LeafSystem):
 
     def finished(self, context: Context) -> bool:
         """Whether the task is over (this system's `context`)."""
-        phase, elapsed = self.phase(context)
-        return phase in (Phase.STAND, Phase.ABORTED) and elapsed >= self.schedule.stand_s
+        return self._over(*self.phase(context))
+
+    def _over(self, phase: Phase, elapsed: float) -> bool:
+        """Standing (or aborted) for `stand_s` (to 1 ns: the updates' times are sums)."""
+        return phase in (Phase.STAND, Phase.ABORTED) and elapsed >= self.schedule.stand_s - 1e-9
 
     @staticmethod
     def _carry_clock(phase: Phase, elapsed: float, carry_lasted: float) -> float:
@@ -111,7 +115,9 @@ class HandlingSupervisor(LeafSystem):
                    and np.linalg.norm(table[:2] - last) <= h.arrive_speed_mps * UPDATE_PERIOD_S)
         return arrived or elapsed >= self._settle_s
 
-    def _update(self, context: Context, state: DiscreteValues) -> None:
+    def _update(self, context: Context, state: DiscreteValues) -> EventStatus:
+        """The next phase from the inputs; the simulation's end once the task is over (so
+        that no per-step monitor need ask)."""
         phase, elapsed = self.phase(context)
         value = np.array(context.get_discrete_state(self._state).get_value())
         t = context.get_time()
@@ -133,6 +139,9 @@ class HandlingSupervisor(LeafSystem):
                 value[5] = min(elapsed, self._replay_s)
         value[2:4] = self._table.Eval(context)[:2]
         state.get_mutable_vector(self._state).SetFromVector(value)
+        if self._over(Phase(int(value[0])), t - value[1]):
+            return EventStatus.ReachedTermination(self, "the table is handled: TALOS stands")
+        return EventStatus.Succeeded()
 
     def _calc_outputs(self, context: Context, value: AbstractValue) -> None:
         phase, elapsed = self.phase(context)

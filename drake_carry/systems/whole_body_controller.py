@@ -78,9 +78,9 @@ class WholeBodyController(LeafSystem):
         previous = context.get_discrete_state(self._state).get_value()
         injected = (self.inject_failure.HasValue(context)
                     and self.inject_failure.Eval(context)[0] > 0.5)
-        start = time.perf_counter()
-        solution = None if injected else self.core.step(x[: self.nq], x[self.nq :],
-                                                        self._references(context))
+        references = None if injected else self._references(context)  # upstream systems run
+        start = time.perf_counter()  # the tick: the core's dynamics, tasks and QP only
+        solution = None if injected else self.core.step(x[: self.nq], x[self.nq :], references)
         tick = time.perf_counter() - start
         ok = solution is not None and solution.ok
         failures = previous[self.nu + 1] + (0 if ok else 1)

@@ -1,6 +1,6 @@
 import numpy as np
 import pytest
-from pydrake.systems.analysis import Simulator
+from pydrake.systems.analysis import Simulator, SimulatorStatus
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
@@ -114,3 +114,19 @@ def test_the_set_down_waits_for_the_legs():
     _, _, outputs = _run(SCHEDULE.carry_start_s() + 0.8, walking=0.0,
                          legs=(40.0, 40.0, 40.0, 0.0))
     assert outputs["phase"] == Phase.SET_DOWN
+
+
+def test_the_simulation_stops_itself_once_the_task_is_over():
+    builder = DiagramBuilder()
+    supervisor = builder.AddSystem(HandlingSupervisor(SCHEDULE, 2, 1.0, 2.0, GOAL, 0.78, 0.71))
+    for name, value in (("hold_error", (0.0, 0.0)), ("leg_forces", (40.0,) * 4),
+                        ("walking", [0.0]), ("table_pose", GOAL)):
+        source = builder.AddSystem(ConstantVectorSource(np.asarray(value, float)))
+        builder.Connect(source.get_output_port(), supervisor.GetInputPort(name))
+    simulator = Simulator(builder.Build())
+    status = simulator.AdvanceTo(60.0)
+    assert status.reason() == SimulatorStatus.ReturnReason.kReachedTerminationCondition
+    context = supervisor.GetMyContextFromRoot(simulator.get_context())
+    phase, elapsed = supervisor.phase(context)
+    assert phase == Phase.STAND and supervisor.finished(context)
+    assert elapsed == pytest.approx(SCHEDULE.stand_s, abs=1e-9)  # at its first update there
