@@ -18,8 +18,10 @@ def corner_jacobian(J: np.ndarray, R: np.ndarray, corners: np.ndarray) -> np.nda
     v_corner = v + w x r, so J_corner = J_v - [r]x J_w with r = R c in world."""
     n, nv = corners.shape[0], J.shape[1]
     out = np.empty((3 * n, nv))
+    r = np.empty(3)
     for i in range(n):
-        r = R @ corners[i]
+        for a in range(3):
+            r[a] = R[a, 0] * corners[i, 0] + R[a, 1] * corners[i, 1] + R[a, 2] * corners[i, 2]
         for k in range(nv):
             w0, w1, w2 = J[0, k], J[1, k], J[2, k]
             out[3 * i, k] = J[3, k] + w1 * r[2] - w2 * r[1]

@@ -86,8 +86,7 @@ class RobotModel:
             bias = self.plant.CalcBiasSpatialAcceleration(
                 self.context, _WRT, frame, _ORIGIN, self.world, self.world
             ).get_coeffs()
-            cached = self._frames[frame] = FrameKinematics(
-                np.ascontiguousarray(X[:3, :3]), X[:3, 3].copy(), J, bias)
+            cached = self._frames[frame] = FrameKinematics(X[:3, :3], X[:3, 3], J, bias)
         return cached
 
     def com(self) -> tuple[np.ndarray, np.ndarray]:
