@@ -132,3 +132,26 @@ def test_hand_pose_task_moves_the_hand_towards_its_reference(core):
     for frame in core.hands:
         _, _, J, bias = m.frame_kinematics(frame)
         assert (J @ solution.vdot + bias)[5] > 1.0  # the hand accelerates up, m/s^2
+
+
+def test_the_dynamics_rows_are_the_base_newton_euler_and_the_torques_within_effort():
+    from drake_carry.control.qp import fill_dynamics_rows
+
+    rng = np.random.default_rng(6)
+    nv, nf, first_torque = 8, 6, 9
+    M, h, contact_map = (rng.standard_normal((nv, nv)), rng.standard_normal(nv),
+                         rng.standard_normal((nv, nf)))
+    base, actuated, effort = np.arange(6), np.array([6, 7]), np.array([3.0, 4.0])
+    A = np.full((first_torque + 2, nv + nf), 9.0)  # rows 6..8 (friction, soles) untouched
+    lower, upper = np.full(nv + nf + len(A), 7.0), np.full(nv + nf + len(A), 7.0)
+    fill_dynamics_rows(A, lower, upper, M, h, contact_map, base, actuated, effort, first_torque)
+    full = np.hstack([M, -contact_map])
+    np.testing.assert_array_equal(A[:6], full[base])
+    np.testing.assert_array_equal(A[first_torque:], full[actuated])
+    assert (A[6:first_torque] == 9.0).all()
+    n = nv + nf
+    np.testing.assert_array_equal(lower[n : n + 6], -h[base])
+    np.testing.assert_array_equal(upper[n : n + 6], -h[base])
+    np.testing.assert_array_equal(lower[n + first_torque :], -effort - h[actuated])
+    np.testing.assert_array_equal(upper[n + first_torque :], effort - h[actuated])
+    assert (lower[: n] == 7.0).all() and (lower[n + 6 : n + first_torque] == 7.0).all()
