@@ -2,8 +2,9 @@
 
 The Drake side replays one measured mean trajectory through the assessment Diagram
 (TrajectoryReplay -> TablePredictor -> PredictionRecorder) and times every simulator
-advance over one sample, which runs one predictor update: with the default step (its
-KKT system by banded LU) and, as the baseline, with Clarabel solving the step's QP.
+advance over one sample, which runs one predictor update: with the default step (a
+Riccati recursion) and, as the baselines, with its KKT system solved by banded LU and with
+Clarabel solving the step's QP.
 The peer is Crocoddyl's FDDP on the same problem (same dynamics, costs and free
 initial state), fed the same measurement windows and warm-started the same way, with its
 action models written in Python as the authors' were. Run: `python benchmarks/bench_prediction.py`
@@ -175,10 +176,11 @@ def main(argv: list[str] | None = None) -> None:
     settings = settings_for(trajectory, args.n0, args.noc)
     update_ms, ours = drake_update_times(trajectory, settings, PAPER_WEIGHTS)
     rows = [("drake-carry TablePredictor (in the Diagram)", update_ms, None, 0.0)]
-    clarabel = dataclasses.replace(settings, solver=CollocationSettings(qp_solver="clarabel"))
-    clarabel_ms, clarabel_paths = drake_update_times(trajectory, clarabel, PAPER_WEIGHTS)
-    rows.append(("the same, its step QP by Clarabel", clarabel_ms, None,
-                 max_difference(ours, clarabel_paths)))
+    for label, solver in (("the same, its KKT system by banded LU", "banded"),
+                          ("the same, its step QP by Clarabel", "clarabel")):
+        baseline = dataclasses.replace(settings, solver=CollocationSettings(qp_solver=solver))
+        baseline_ms, baseline_paths = drake_update_times(trajectory, baseline, PAPER_WEIGHTS)
+        rows.append((label, baseline_ms, None, max_difference(ours, baseline_paths)))
     for label, budget in (("Crocoddyl FDDP, warm, <= 10 iterations", 10),
                           ("Crocoddyl FDDP, warm, 1 iteration", 1)):
         times, iterations, paths = crocoddyl_times(trajectory, settings, PAPER_WEIGHTS, budget)

@@ -10,10 +10,12 @@ place. Each step is one equality-constrained QP,
     min_x  x^T D x / 2 + g^T x   s.t.  A x = b,   D = diag(2 J^T J),
 
 whose optimality (KKT) conditions are one linear system, [[D, A^T], [A, 0]] (x, lambda)
-= (-g, b). By default (`banded`) it is solved directly: ordered by stage (X[k], U[k],
-lambda[k]) the system is banded with the bandwidth of one interval, and LAPACK's banded
-LU (`scipy.linalg.solve_banded`) solves it in O(N). `clarabel` and `osqp` solve the same
-QP as a `MathematicalProgram` built once (the baseline of `bench_prediction.py`). With a
+= (-g, b). By default (`riccati`) it is solved stage by stage, by a backward Riccati
+recursion over the Euler dynamics (`riccati.riccati_step`, compiled). `banded` solves the
+KKT system directly instead: ordered by stage (X[k], U[k], lambda[k]) it is banded with
+the bandwidth of one interval, and LAPACK's banded LU (`scipy.linalg.solve_banded`)
+solves it in O(N), at about twice the time. `clarabel` and `osqp` solve the same QP as a
+`MathematicalProgram` built once (the baselines of `bench_prediction.py`). With a
 good warm start one step lands within a small fraction of a millimetre of the converged
 solution.
 
@@ -37,10 +39,12 @@ from drake_carry.table_model.dynamics import (
     defect_jacobian_blocks,
     defects,
 )
+from drake_carry.table_model.riccati import riccati_step
 from drake_carry.table_model.sqp import BlockPattern, Layout, OptimalControlProblem, SolveResult
 
 QP_SOLVERS = {"clarabel": ClarabelSolver, "osqp": OsqpSolver}
-STEP_SOLVERS = ("banded", *QP_SOLVERS)  # the step's KKT system solved directly, or a QP solver
+# The step by Riccati recursion, its KKT system by banded LU, or a QP solver.
+STEP_SOLVERS = ("riccati", "banded", *QP_SOLVERS)
 # The step QPs have only equality constraints: Clarabel solves them with one KKT
 # factorisation, and its equilibration and presolve cost more time than they save.
 DEFAULT_QP_OPTIONS = {"clarabel": (("equilibrate_enable", False), ("presolve_enable", False)),
@@ -52,7 +56,7 @@ class CollocationSettings:
     """Step solver (`STEP_SOLVERS`) and the feasibility tolerance that makes a step a
     success."""
 
-    qp_solver: str = "banded"
+    qp_solver: str = "riccati"
     qp_options: tuple[tuple[str, float | int], ...] | None = None  # None: DEFAULT_QP_OPTIONS
     defect_tolerance: float = 1e-5   # max |Euler defect| (m, rad, m/s, rad/s) of a success
 
@@ -142,11 +146,17 @@ class CollocationGaussNewton:
                                                                             block_cols)),
                                      shape=pattern.shape)
         self._order = self._matrix.data.astype(int) - 1
-        if settings.qp_solver == "banded":
+        if settings.qp_solver == "riccati":
+            if not np.array_equal(self._defect_blocks(probe)[:, :, STATE_SIZE:2 * STATE_SIZE],
+                                  np.broadcast_to(np.eye(STATE_SIZE), (n, STATE_SIZE,
+                                                                        STATE_SIZE))):
+                raise ValueError("the Riccati step needs defects X[k+1] - step(X[k], U[k])")
+            self._stage_diagonals = (diagonal[layout.state_cols], diagonal[layout.control_cols])
+        elif settings.qp_solver == "banded":
             a_cols = np.repeat(np.arange(pattern.shape[1]), np.diff(self._matrix.indptr))
             self._kkt = BandedKkt(layout, diagonal, self._matrix.indices, a_cols)
         else:
-            self._build_program(diagonal, self._defect_matrix(z))
+            self._build_program(diagonal, self._defect_matrix(self._defect_blocks(z)))
 
     def _build_program(self, diagonal: np.ndarray, defect_matrix: sp.csc_matrix) -> None:
         """The step QP as a `MathematicalProgram` for `settings.qp_solver`."""
@@ -167,9 +177,19 @@ class CollocationGaussNewton:
         for name, value in DEFAULT_QP_OPTIONS[settings.qp_solver] if options is None else options:
             self._options.SetOption(self._solver.solver_id(), name, value)
 
-    def _step(self, matrix: sp.csc_matrix, rhs: np.ndarray, gradient: np.ndarray
-              ) -> tuple[np.ndarray | None, str]:
-        """The step QP's solution x (None if it failed) and what failed."""
+    def _step(self, matrix: sp.csc_matrix, blocks: np.ndarray, rhs: np.ndarray,
+              gradient: np.ndarray) -> tuple[np.ndarray | None, str]:
+        """The step QP's solution x (None if it failed) and what failed; `blocks` are the
+        defect Jacobian's (`_defect_blocks`), `matrix` the same on its sparsity."""
+        if self.settings.qp_solver == "riccati":
+            layout = self.problem.layout
+            (Q, R), N = self._stage_diagonals, layout.n_intervals
+            X, U, ok = riccati_step(Q, gradient[layout.state_cols], R,
+                                    gradient[layout.control_cols],
+                                    -blocks[:, :, :STATE_SIZE], -blocks[:, :, 2 * STATE_SIZE:],
+                                    rhs.reshape(N, STATE_SIZE))
+            return ((np.concatenate([X.ravel(), U.ravel()]) if ok else None),
+                    "a stage's Riccati step is not positive definite")
         if self.settings.qp_solver == "banded":
             return self._kkt.solve(matrix.data, gradient, rhs), "singular KKT system"
         self._dynamics.evaluator().UpdateCoefficients(matrix, rhs)
@@ -186,9 +206,10 @@ class CollocationGaussNewton:
                                                          self.problem.coriolis)
         return np.concatenate([d_state, d_next, d_control], axis=2)
 
-    def _defect_matrix(self, z: np.ndarray) -> sp.csc_matrix:
-        """The defect Jacobian w.r.t. z without h, on its fixed sparsity."""
-        self._matrix.data = self._defect_blocks(z)[:, self._mask].ravel()[self._order]
+    def _defect_matrix(self, blocks: np.ndarray) -> sp.csc_matrix:
+        """The defect Jacobian w.r.t. z without h (its `_defect_blocks`), on its fixed
+        sparsity."""
+        self._matrix.data = blocks[:, self._mask].ravel()[self._order]
         return self._matrix
 
     def max_defect(self, z: np.ndarray) -> float:
@@ -213,13 +234,14 @@ class CollocationGaussNewton:
         while iteration < max_iterations:
             iteration += 1
             states, controls, h = self.problem.layout.split(z)
-            matrix = self._defect_matrix(z)
+            blocks = self._defect_blocks(z)
+            matrix = self._defect_matrix(blocks)
             x = z[:-1]
             rhs = matrix @ x - defects(states, controls, h, self.problem.coriolis).ravel()
             r, _ = self.problem.residuals(z)
             offset = r - self._jacobian @ x  # r(z) = J x + offset
             gradient = 2.0 * (self._jacobian.T @ offset) + self.problem.linear_gradient()[:-1]
-            solution, failure = self._step(matrix, rhs, gradient)
+            solution, failure = self._step(matrix, blocks, rhs, gradient)
             if solution is None or not np.all(np.isfinite(solution)):
                 message = failure
                 break

@@ -129,13 +129,13 @@ def test_the_collocation_form_rejects_a_free_step_problem():
 
 
 @pytest.mark.parametrize("coriolis", [0.0, 0.7])
-def test_the_banded_kkt_step_is_the_qp_solvers_step(coriolis):
-    """The default step (the KKT system solved by banded LU) and Clarabel's interior-point
-    solve of the same QP give the same updates, cold and warm."""
+def test_the_riccati_and_banded_kkt_steps_are_the_qp_solvers_step(coriolis):
+    """The default step (a Riccati recursion), the KKT system solved by banded LU and
+    Clarabel's interior-point solve of the same QP give the same updates, cold and warm."""
     states = model_path()
     weights = CostWeights(PAPER_WEIGHTS.alpha, PAPER_WEIGHTS.beta, coriolis=coriolis)
     paths = {}
-    for solver in ("banded", "clarabel"):
+    for solver in ("riccati", "banded", "clarabel"):
         settings = PredictionSettings(n0=N0, n_oc=N_OC, step=STEP,
                                       solver=CollocationSettings(qp_solver=solver))
         predictor = PathPredictor(settings, weights)
@@ -143,12 +143,24 @@ def test_the_banded_kkt_step_is_the_qp_solvers_step(coriolis):
         warm = predictor.update(states[1:N0 + 1, :3], N0 * STEP, update.z)
         assert update.success and warm.success, (solver, update.message, warm.message)
         paths[solver] = np.concatenate([update.path.poses, warm.path.poses])
-    assert PredictionSettings().solver.qp_solver == "banded"
+    assert PredictionSettings().solver.qp_solver == "riccati"
+    np.testing.assert_allclose(paths["riccati"], paths["banded"], atol=1e-9)
     np.testing.assert_allclose(paths["banded"], paths["clarabel"], atol=1e-7)
 
 
+def test_a_step_that_is_not_positive_definite_is_a_failed_step_not_a_nan():
+    from drake_carry.table_model.riccati import riccati_step
+
+    N, n, m = 4, 6, 3
+    F, G = np.tile(np.eye(n), (N, 1, 1)), np.zeros((N, n, m))
+    X, U, ok = riccati_step(np.ones((N + 1, n)), np.zeros((N + 1, n)), np.zeros((N, m)),
+                            np.zeros((N, m)), F, G, np.zeros((N, n)))  # no control cost
+    assert not ok and np.isfinite(X).all() and np.isfinite(U).all()
+
+
 def test_a_singular_kkt_system_is_a_failed_step_not_a_nan():
-    predictor = PathPredictor(PredictionSettings(n0=N0, n_oc=N_OC, step=STEP))
+    predictor = PathPredictor(PredictionSettings(n0=N0, n_oc=N_OC, step=STEP,
+                                                 solver=CollocationSettings(qp_solver="banded")))
     kkt = predictor.solver._kkt
     assert isinstance(kkt, BandedKkt) and kkt.bandwidth < 16  # one interval's coupling
     n_x = predictor.layout.size - 1
@@ -156,7 +168,7 @@ def test_a_singular_kkt_system_is_a_failed_step_not_a_nan():
 
 
 def test_an_unknown_step_solver_is_refused():
-    with pytest.raises(ValueError, match="qp_solver must be one of banded"):
+    with pytest.raises(ValueError, match="qp_solver must be one of riccati, banded"):
         CollocationSettings(qp_solver="gurobi")
 
 
