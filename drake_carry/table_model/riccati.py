@@ -60,41 +60,26 @@ def _cholesky_solve(A: np.ndarray, B: np.ndarray) -> tuple[np.ndarray, bool]:
 
 
 @njit(cache=True)
-def _product(out: np.ndarray, A: np.ndarray, B: np.ndarray, transpose_a: bool) -> np.ndarray:
-    """out = A B, or A' B, of small matrices in loops (a BLAS call costs more at this
-    size); returns out."""
-    if transpose_a:
-        for i in range(A.shape[1]):
-            for j in range(B.shape[1]):
-                total = 0.0
-                for k in range(A.shape[0]):
-                    total += A[k, i] * B[k, j]
-                out[i, j] = total
-    else:
-        for i in range(A.shape[0]):
-            for j in range(B.shape[1]):
-                total = 0.0
-                for k in range(A.shape[1]):
-                    total += A[i, k] * B[k, j]
-                out[i, j] = total
+def _product(out: np.ndarray, A: np.ndarray, B: np.ndarray) -> np.ndarray:
+    """out = A B of small matrices in loops (a BLAS call costs more at this size; A may be
+    a transposed view); returns out."""
+    for i in range(A.shape[0]):
+        for j in range(B.shape[1]):
+            total = 0.0
+            for k in range(A.shape[1]):
+                total += A[i, k] * B[k, j]
+            out[i, j] = total
     return out
 
 
 @njit(cache=True)
-def _apply(out: np.ndarray, A: np.ndarray, x: np.ndarray, transpose_a: bool) -> np.ndarray:
-    """out = A x, or A' x, in loops; returns out."""
-    if transpose_a:
-        for i in range(A.shape[1]):
-            total = 0.0
-            for k in range(A.shape[0]):
-                total += A[k, i] * x[k]
-            out[i] = total
-    else:
-        for i in range(A.shape[0]):
-            total = 0.0
-            for k in range(A.shape[1]):
-                total += A[i, k] * x[k]
-            out[i] = total
+def _apply(out: np.ndarray, A: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """out = A x in loops (A may be a transposed view); returns out."""
+    for i in range(A.shape[0]):
+        total = 0.0
+        for k in range(A.shape[1]):
+            total += A[i, k] * x[k]
+        out[i] = total
     return out
 
 
@@ -114,15 +99,15 @@ def riccati_step(Q: np.ndarray, q: np.ndarray, R: np.ndarray, r: np.ndarray,
     s, q_x, q_u, right = np.empty(n), np.empty(n), np.empty(m), np.empty((m, n + 1))
     for k in range(N - 1, -1, -1):
         Fk, Gk = F[k], G[k]
-        _product(PF, P, Fk, False)
-        _product(PG, P, Gk, False)
-        _product(Q_xx, Fk, PF, True)
-        _product(Q_uu, Gk, PG, True)
-        _product(Q_ux, Gk, PF, True)
-        _apply(s, P, c[k], False)
+        _product(PF, P, Fk)
+        _product(PG, P, Gk)
+        _product(Q_xx, Fk.T, PF)
+        _product(Q_uu, Gk.T, PG)
+        _product(Q_ux, Gk.T, PF)
+        _apply(s, P, c[k])
         s += p
-        _apply(q_x, Fk, s, True)
-        _apply(q_u, Gk, s, True)
+        _apply(q_x, Fk.T, s)
+        _apply(q_u, Gk.T, s)
         q_x += q[k]
         q_u += r[k]
         for i in range(n):
@@ -135,11 +120,11 @@ def riccati_step(Q: np.ndarray, q: np.ndarray, R: np.ndarray, r: np.ndarray,
         if not ok:
             return X, U, False
         K[k], k_ff[k] = gains[:, :n], gains[:, n]
-        _product(correction, Q_ux, K[k], True)
+        _product(correction, Q_ux.T, K[k])
         for i in range(n):
             for j in range(n):
                 P[i, j] = 0.5 * (Q_xx[i, j] + correction[i, j] + Q_xx[j, i] + correction[j, i])
-        _apply(p, Q_ux, k_ff[k], True)
+        _apply(p, Q_ux.T, k_ff[k])
         p += q_x
     start, ok = _cholesky_solve(P, -p.reshape(n, 1))
     if not ok:
@@ -147,9 +132,9 @@ def riccati_step(Q: np.ndarray, q: np.ndarray, R: np.ndarray, r: np.ndarray,
     X[0] = start[:, 0]
     move, push = np.empty(n), np.empty(n)
     for k in range(N):
-        _apply(U[k], K[k], X[k], False)
+        _apply(U[k], K[k], X[k])
         U[k] += k_ff[k]
-        _apply(move, F[k], X[k], False)
-        _apply(push, G[k], U[k], False)
+        _apply(move, F[k], X[k])
+        _apply(push, G[k], U[k])
         X[k + 1] = move + push + c[k]
     return X, U, True
