@@ -54,7 +54,8 @@ class HandlingSupervisor(LeafSystem):
     the table is within `schedule.arrive_m` and `arrive_rad` of `goal` (x, y, theta) and
     slower than `arrive_speed_mps`, or for `settle_s` at most (a leg on the floor while
     carried ends either at once: `handling.phases`);
-    `finished(context)` is true once the stand (or an abort) has lasted `schedule.stand_s`.
+    `finished(context)` is true once the stand (or an abort) has lasted `schedule.stand_s`,
+    and the update that finds it so ends the simulation (`EventStatus.ReachedTermination`).
     """
 
     def __init__(self, schedule: HandlingSchedule, n_hands: int, replay_s: float,
