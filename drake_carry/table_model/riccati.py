@@ -16,7 +16,7 @@ P_N = Q_N, p_N = q_N backward:
     P_k = Q_xx + Q_ux' K,  p_k = q_x + Q_ux' k_ff,
 
 then X_0 = -P_0^{-1} p_0 and the dynamics forward. O(N) small dense products: the same
-solution as the banded LU of the step's KKT system (`collocation.BandedKkt`), in a tenth
+solution as the banded LU of the step's KKT system (`collocation.BandedKkt`), in a third
 of its time. Compiled (numba).
 """
 
