@@ -26,6 +26,12 @@ def yaw_of(rotation) -> float:
     return float(np.arctan2(R[1, 0], R[0, 0]))
 
 
+def mean_heading(a: float, b: float) -> float:
+    """The heading (rad) halfway between headings `a` and `b`, across +-pi:
+    atan2(sin a + sin b, cos a + cos b)."""
+    return math.atan2(math.sin(a) + math.sin(b), math.cos(a) + math.cos(b))
+
+
 @njit(cache=True)
 def rotation_error(R_WA: np.ndarray, R_WC: np.ndarray) -> np.ndarray:
     """The rotation vector (rad, world) turning frame A onto frame C, angle * axis of

@@ -1,11 +1,18 @@
 import numpy as np
+import pytest
 from pydrake.common.eigen_geometry import AngleAxis
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 from pydrake.multibody.math import SpatialVelocity
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import SpatialInertia
 
-from drake_carry.geometry import body_motion, free_body_motion, point_motion, rotation_error
+from drake_carry.geometry import (
+    body_motion,
+    free_body_motion,
+    mean_heading,
+    point_motion,
+    rotation_error,
+)
 
 
 def test_rotation_error_is_drakes_angle_axis_everywhere():
@@ -51,3 +58,8 @@ def test_point_motion_is_drakes_shifted_spatial_velocity():
         np.testing.assert_allclose(p_WQ, X_WB.multiply(p_BQ), atol=1e-12)
         np.testing.assert_allclose(
             v_WQ, V_WB.Shift(X_WB.rotation().multiply(p_BQ)).translational(), atol=1e-12)
+
+
+def test_mean_heading_is_halfway_across_pi():
+    assert mean_heading(0.2, 0.6) == pytest.approx(0.4)
+    assert abs(np.cos(mean_heading(3.1, -3.1))) == pytest.approx(1.0)

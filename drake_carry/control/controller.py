@@ -12,7 +12,7 @@ from drake_carry.control.limits import JointAccelerationLimit
 from drake_carry.control.model import RobotModel
 from drake_carry.control.qp import QpSolution, WholeBodyQP
 from drake_carry.control.tasks import ComTask, FrameTask, PostureTask
-from drake_carry.geometry import quaternion_matrix
+from drake_carry.geometry import mean_heading, quaternion_matrix
 from drake_carry.robot.talos import TalosModelConfig
 
 _ZERO3 = np.zeros(3)
@@ -118,8 +118,7 @@ class WholeBodyController:
             if not in_contact:
                 task.set_reference(*foot_reference_arrays(foot_ref))
                 tasks.append(task)
-        trunk = z_rotation(math.atan2(math.sin(yaws[0]) + math.sin(yaws[1]),
-                                      math.cos(yaws[0]) + math.cos(yaws[1])))
+        trunk = z_rotation(mean_heading(*yaws))
         self.waist.set_reference(trunk, _ZERO3)
         self.torso.set_reference(trunk, _ZERO3)
         self.posture.set_reference(self.default_posture if ref.posture is None else ref.posture)

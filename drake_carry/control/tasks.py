@@ -97,9 +97,19 @@ class ComTask(Task):
         """Rows over the contact forces: S f = a* - g - f_ext / m."""
         p, v = model.com()
         r, g = self.reference, self.gains
-        target = (r[6:] + g.kd * (r[3:6] - v) + g.kp * (r[:3] - p)
-                  - GRAVITY_W - self.external_force / self.mass)
+        target = pd_target(r[6:], r[3:6] - v, r[:3] - p, g.kp, g.kd,
+                           GRAVITY_W + self.external_force / self.mass)
         return Residual(self.S, target, self.weights, over_forces=True)
+
+
+@njit(cache=True)
+def pd_target(a_ref: np.ndarray, velocity_error: np.ndarray, error: np.ndarray, kp: float,
+              kd: float, bias: np.ndarray) -> np.ndarray:
+    """Every task's rows' target a* - bias, a* = a_ref + kd velocity_error + kp error."""
+    target = np.empty(len(a_ref))
+    for i in range(len(a_ref)):
+        target[i] = a_ref[i] + kd * velocity_error[i] + kp * error[i] - bias[i]
+    return target
 
 
 @njit(cache=True)
@@ -112,13 +122,13 @@ def frame_task_target(J: np.ndarray, bias: np.ndarray, R: np.ndarray, p: np.ndar
     e = np.empty(6)
     e[:3] = rotation_error(R, R_ref)
     e[3:] = p_ref - p
-    target = np.empty(rows)
+    velocity_error = np.empty(rows)
     for i in range(rows):
         velocity = 0.0
         for k in range(J.shape[1]):
             velocity += J[i, k] * v[k]
-        target[i] = A_ref[i] + kd * (V_ref[i] - velocity) + kp * e[i] - bias[i]
-    return target
+        velocity_error[i] = V_ref[i] - velocity
+    return pd_target(A_ref[:rows], velocity_error, e[:rows], kp, kd, bias[:rows])
 
 
 class FrameTask(Task):
@@ -161,6 +171,7 @@ class PostureTask(Task):
         self.J = np.zeros((len(model.joint_v), model.nv))
         self.J[np.arange(len(model.joint_v)), model.joint_v] = 1.0
         self.weights = np.full(len(model.joint_v), gains.weight)
+        self._zero = np.zeros(len(model.joint_v))  # no feed-forward, no bias
 
     def set_reference(self, q_reference: np.ndarray) -> None:
         """A full configuration (nq,) whose one-dof joint positions are tracked."""
@@ -169,5 +180,6 @@ class PostureTask(Task):
     def residual(self, model: RobotModel) -> Residual:
         """Rows vdot_joints = kp (q_ref - q) - kd v (the bias of a joint coordinate is 0)."""
         g = self.gains
-        target = g.kp * (self.q_reference - model.q[self.joint_q]) - g.kd * model.v[self.joint_v]
+        target = pd_target(self._zero, -model.v[self.joint_v],
+                           self.q_reference - model.q[self.joint_q], g.kp, g.kd, self._zero)
         return Residual(self.J, target, self.weights)

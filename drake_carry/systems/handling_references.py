@@ -16,7 +16,7 @@ import numpy as np
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
-from drake_carry.geometry import wrap_angle
+from drake_carry.geometry import mean_heading, wrap_angle
 
 FOOT_YAW = 3  # index of the yaw in a foot reference [x y z yaw, rates, accelerations]
 
@@ -66,8 +66,7 @@ class HandlingReferences(LeafSystem):
         facing the feet's mean heading."""
         yaw_left, yaw_right = (port.Eval(context)[FOOT_YAW] for port in self._feet)
         x, y = self._com.Eval(context)[:2]
-        return x, y, math.atan2(math.sin(yaw_left) + math.sin(yaw_right),
-                                math.cos(yaw_left) + math.cos(yaw_right))
+        return x, y, mean_heading(yaw_left, yaw_right)
 
     def _calc_com(self, context: Context, output: BasicVector) -> None:
         com = np.array(self._com.Eval(context))

@@ -151,7 +151,8 @@ class CollocationGaussNewton:
                                   np.broadcast_to(np.eye(STATE_SIZE), (n, STATE_SIZE,
                                                                         STATE_SIZE))):
                 raise ValueError("the Riccati step needs defects X[k+1] - step(X[k], U[k])")
-            self._stage_diagonals = (diagonal[layout.state_cols], diagonal[layout.control_cols])
+            self._stage_cols = (layout.state_cols, layout.control_cols)
+            self._stage_diagonals = tuple(diagonal[cols] for cols in self._stage_cols)
         elif settings.qp_solver == "banded":
             a_cols = np.repeat(np.arange(pattern.shape[1]), np.diff(self._matrix.indptr))
             self._kkt = BandedKkt(layout, diagonal, self._matrix.indices, a_cols)
@@ -182,12 +183,10 @@ class CollocationGaussNewton:
         """The step QP's solution x (None if it failed) and what failed; `blocks` are the
         defect Jacobian's (`_defect_blocks`), `matrix` the same on its sparsity."""
         if self.settings.qp_solver == "riccati":
-            layout = self.problem.layout
-            (Q, R), N = self._stage_diagonals, layout.n_intervals
-            X, U, ok = riccati_step(Q, gradient[layout.state_cols], R,
-                                    gradient[layout.control_cols],
+            (Q, R), (state_cols, control_cols) = self._stage_diagonals, self._stage_cols
+            X, U, ok = riccati_step(Q, gradient[state_cols], R, gradient[control_cols],
                                     -blocks[:, :, :STATE_SIZE], -blocks[:, :, 2 * STATE_SIZE:],
-                                    rhs.reshape(N, STATE_SIZE))
+                                    rhs.reshape(-1, STATE_SIZE))
             return ((np.concatenate([X.ravel(), U.ravel()]) if ok else None),
                     "a stage's Riccati step is not positive definite")
         if self.settings.qp_solver == "banded":
