@@ -310,8 +310,13 @@ class WalkingNmpc:
         ref = reference.poses(sample_t)[:, :2]
         ref_v = reference.velocities(sample_t)[:, :2]
         nominal = np.zeros((nf, 2))
+        # A footstep's nominal place is the reference at its mid-stance, when the CoM
+        # passes over it: the ZMP is on it from its touchdown to the next-but-one liftoff,
+        # T + T_ds. At its touchdown it would sit v (T + T_ds) / 2 behind, and the plan
+        # walked a restarted reference 20 % slow (0.44 m/s for 0.55).
+        mid_stance_s = (c.step_duration_s + c.double_support_s) / 2
         for j in np.flatnonzero(exists):
-            step_t = gait.touchdown(i0 + j)
+            step_t = gait.touchdown(i0 + j) + mid_stance_s
             sign = 1.0 if gait.side(i0 + j) == "left" else -1.0
             nominal[j] = reference.pose(step_t)[:2] + rotation(yaws[j])[:, 1] * sign * \
                 c.foot_separation_m / 2

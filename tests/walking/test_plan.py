@@ -119,3 +119,27 @@ def test_a_heading_given_2_pi_off_asks_for_the_same_turn():
         yaws.append([step.yaw for step in planner.footsteps()])
     assert max(yaws[0]) > 0.5  # it turns left
     assert yaws[1] == pytest.approx(yaws[0], abs=1e-9)
+
+
+@pytest.mark.parametrize("heading", [0.0, np.pi])
+def test_a_reference_restarting_at_the_com_is_walked_at_its_speed(heading):
+    # The carry's reference starts where TALOS is at every update, so no position error
+    # builds up to make up for a plan slower than its reference: the nominal footsteps
+    # must sit where the CoM passes over them (mid-stance), not a quarter stride behind
+    # (which planned 0.44 m/s for 0.55).
+    config = load_walking_config("carry")
+    planner, speed = WalkingPlanner(config), 0.55
+    direction = np.array([np.cos(heading), np.sin(heading)])
+    com, times = np.zeros(2), np.linspace(0.0, 1.8, 10)
+    track = []
+    for k in range(100):
+        t = k * config.period_s
+        if k:
+            com = planner.sample(t).com[0, :2]
+        poses = [[*(com + direction * speed * s), heading] for s in times]
+        planner.update(t, ReferencePath.from_samples(t + times, np.array(poses)))
+        track.append(com)
+    steady = np.array(track[60:])  # 6-10 s: well into the walk
+    walked = np.linalg.norm(steady[-1] - steady[0]) / ((len(steady) - 1) * config.period_s)
+    assert walked == pytest.approx(speed, rel=0.05)
+    assert planner.state.failures == 0
