@@ -8,7 +8,7 @@ first loses nothing of its own optimum; (2) with those yaws fixed the rest is
 exactly convex (no linearisation error, no SQP iterations): a QP in the CoM jerks
 (x, y over the horizon) and
 the footstep positions: velocity and position tracking, ZMP centring, jerk and
-footstep regularisation; ZMP inside the support polygon at several points per
+footstep regularisation (toward the reference at each step's mid-stance); ZMP inside the support polygon at several points per
 period, footsteps inside the reachability box. Both programs are built once; each
 iteration updates their coefficients in place and warm-starts from the shifted
 previous solution, which the caller keeps (`NmpcResult.warm_start`, passed back to the
