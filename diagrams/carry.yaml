@@ -38,6 +38,9 @@ max_walk_speed_mps: 0.55
 # a sideways shove on the table at subject 1's end of d1_p6_gris_2 and d3_p7_gris_2
 # pushed the ZMP out of TALOS's stance foot: it fell).
 walk_with_load: true
+# Each NMPC update starts from TALOS's measured CoM (CenterOfMassSensor) instead of the
+# plan's own: false, the plan runs open loop.
+walk_feedback: false
 # A turn the human leads and TALOS has not made yet is kept, up to this far ahead of the
 # table's measured heading (rad; 0: each update restarts from the measured heading, and
 # TALOS at subject 1's end hardly turned d1_p4_gris_1 while led at the full turn rate).

@@ -42,6 +42,7 @@ from drake_carry.study.data import Dataset, MeanTrajectory
 from drake_carry.sweep.engine import DaskEngine, PoolEngine, SerialEngine, engine_for
 from drake_carry.sweep.rows import RunSpec
 from drake_carry.sweep.sweep import SweepResult, run_sweep
+from drake_carry.systems.center_of_mass_sensor import CenterOfMassSensor
 from drake_carry.systems.force_admittance import ForceAdmittance
 from drake_carry.systems.grasp_springs import GraspSprings
 from drake_carry.systems.hand_load_model import HandLoadModel
@@ -84,5 +85,5 @@ __all__ = [
     "TablePredictor", "PredictorStatus", "WalkingPatternGenerator", "WholeBodyController",
     "HumanPartner", "ForceAdmittance", "RobotPathAdapter", "TablePoseSensor", "TrajectoryReplay",
     "GraspSprings", "HandlingSupervisor", "HandlingReferences", "TableLegForces", "HandLoadModel",
-    "SnapshotRecorder", "HeldPosePath", "ReplayFuturePath",
+    "SnapshotRecorder", "HeldPosePath", "ReplayFuturePath", "CenterOfMassSensor",
 ]

@@ -25,8 +25,10 @@ def documented_ports() -> dict[str, tuple[set[str], set[str]]]:
 
 def built_systems(study_data) -> dict:
     """One instance of every LeafSystem, from the Diagrams that use them (the last
-    carry's `HandLoadModel` walks with the load: it has the `zmp_shift` ports)."""
+    carry's `HandLoadModel` walks with the load: it has the `zmp_shift` ports; its walk
+    has the measured CoM's feedback)."""
     carries = [build_carry_diagram(CarryScenario(lead=lead, walk_with_load=lead != "reactive",
+                                                 walk_feedback=lead == "oracle",
                                                  faults=["noisy-pose@1"] if lead == "reactive"
                                                  else []),
                                    study_data)[0] for lead in ("predictor", "reactive", "oracle")]
@@ -52,7 +54,7 @@ def test_every_listed_name_is_in_the_api():
 def test_the_leafsystem_table_lists_every_port(study_data):
     systems = built_systems(study_data)
     documented = documented_ports()
-    assert len(documented) == 24
+    assert len(documented) == 25
     for name, (inputs, outputs) in documented.items():
         assert name in systems, f"{name} is documented but no Diagram here builds it"
         assert ports(systems[name]) == (inputs, outputs), name

@@ -65,6 +65,7 @@ from drake_carry.scenarios.wiring import (
     robot_walking_config,
 )
 from drake_carry.study.data import N_SAMPLES, Dataset, MeanTrajectory
+from drake_carry.systems.center_of_mass_sensor import CenterOfMassSensor
 from drake_carry.systems.force_admittance import ForceAdmittance
 from drake_carry.systems.grasp_springs import GraspSprings
 from drake_carry.systems.hand_load_model import HandLoadModel
@@ -115,6 +116,7 @@ class CarryScenario(ReplayedRole):
     hand_turn_max_rad: float = 0.0  # the hands turn with the table by this much at most
     max_walk_speed_mps: float = 0.55  # TALOS's reference at most this fast
     walk_with_load: bool = True  # the walking plan leans against the load on the hands
+    walk_feedback: bool = False  # each NMPC update starts from TALOS's measured CoM
     max_heading_ahead_rad: float = 0.3  # the led reference's heading kept this far ahead
     replay_max_speed_mps: float = 0.0  # > 0: the carriage slowed to this peak table speed
     faults: list[str] = dataclasses.field(default_factory=list)  # NAME@T (handling.faults)
@@ -242,8 +244,10 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
     attachments: list[HandAttachment] = []
     legs: list = []
     made: dict[str, LeafSystem] = {}  # systems the run's readers need
+    robot: list[ModelInstanceIndex] = []  # TALOS's model instance, once added
 
     def add_models(plant: MultibodyPlant, talos: ModelInstanceIndex) -> None:
+        robot.append(talos)
         table = add_table(plant)
         legs.extend(leg_geometries(plant, table))
         for name, X_TH in zip((model.left_hand_frame, model.right_hand_frame),
@@ -319,6 +323,10 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
             builder.Connect(generator.GetOutputPort("com_reference"),
                             load.GetInputPort("com_reference"))
             builder.Connect(load.GetOutputPort("zmp_shift"), generator.GetInputPort("zmp_shift"))
+        if scenario.walk_feedback:  # the NMPC restarts from the measured CoM
+            com = builder.AddSystem(CenterOfMassSensor(build_control_plant(model)))
+            builder.Connect(plant.get_state_output_port(robot[0]), com.get_input_port())
+            builder.Connect(com.get_output_port(), generator.GetInputPort("com_state_measured"))
         sensor = builder.AddSystem(TablePoseSensor())
         builder.Connect(table_state, sensor.get_input_port(0))
         measured = measured_pose(builder, sensor.get_output_port(0), injector,

@@ -1,22 +1,21 @@
 """One NMPC iteration after Naveau et al. (RA-L 2017), as two QPs built once.
 
 The problem is nonlinear only through the footstep yaws, which rotate the ZMP and
-reachability constraints. We solve the orientations first, then the positions:
-(1) a small QP for the yaws of the free footsteps (track the reference heading,
-limit the yaw change per step); it does not depend on the positions, so solving it
-first loses nothing of its own optimum; (2) with those yaws fixed the rest is
-exactly convex (no linearisation error, no SQP iterations): a QP in the CoM jerks
-(x, y over the horizon) and
-the footstep positions: velocity and position tracking, ZMP centring, jerk and
-footstep regularisation (toward the reference at each step's mid-stance); ZMP inside the support polygon at several points per
-period, footsteps inside the reachability box. Both programs are built once; each
-iteration updates their coefficients in place and warm-starts from the shifted
-previous solution, which the caller keeps (`NmpcResult.warm_start`, passed back to the
-next `solve`; the walking pattern generator keeps it in its Drake Context): the programs
-are only a workspace, re-set in full by every solve. Footsteps landing within the next
-period are frozen. A terminal constraint keeps the capture point at the horizon end
-`capture_margin_m` inside the support polygon then, so that the next iteration stays
-feasible.
+reachability constraints. We solve the orientations first, then the positions: (1) a
+small QP for the yaws of the free footsteps (track the reference heading, limit the
+yaw change per step); it does not depend on the positions, so solving it first loses
+nothing of its own optimum; (2) with those yaws fixed the rest is exactly convex (no
+linearisation error, no SQP iterations): a QP in the CoM jerks (x, y over the horizon)
+and the footstep positions: velocity and position tracking, ZMP centring, jerk and
+footstep regularisation (toward the reference at each step's mid-stance); ZMP inside
+the support polygon at several points per period, footsteps inside the reachability
+box. Both programs are built once; each iteration updates their coefficients in place
+and warm-starts from the shifted previous solution, which the caller keeps
+(`NmpcResult.warm_start`, passed back to the next `solve`; the walking pattern
+generator keeps it in its Drake Context): the programs are only a workspace, re-set in
+full by every solve. Footsteps landing within the next period are frozen. A terminal
+constraint keeps the capture point at the horizon end `capture_margin_m` inside the
+support polygon then, so that the next iteration stays feasible.
 
 ZMP polygon: a single sole in single support. In double support the ZMP is kept in
 c(s) + K, with c(s) the centre blended from the old to the new sole by the phase

@@ -19,6 +19,7 @@ from drake_carry.scenarios.carry import (
     run_carry,
     world_goal,
 )
+from drake_carry.scenarios.settings import load_scenario
 from drake_carry.study.data import MeanTrajectory
 from drake_carry.table_model.weights import PAPER_WEIGHTS
 
@@ -137,7 +138,10 @@ def test_a_short_lift_leaves_the_floor_and_comes_back_down():
 
 
 def _carry(study_data, **changes) -> dict:
-    return run_carry(dataclasses.replace(CarryScenario(), **changes), study_data)[0]
+    """A carry with the shipped settings (diagrams/carry.yaml: the dataclass's own
+    `settle_s`, 2 s, sets the table down before the human has led it to its goal)."""
+    return run_carry(dataclasses.replace(load_scenario(CarryScenario, "carry"), **changes),
+                     study_data)[0]
 
 
 def _assert_the_task_done(report: dict) -> None:
@@ -182,3 +186,19 @@ def test_a_turning_goal(study_data):
 def test_a_turning_carriage_at_subject_1s_end(study_data):
     # the humans turn the table a quarter turn while carrying it sideways to TALOS
     _assert_the_task_done(_carry(study_data, trajectory="d1_p4_gris_1", robot_side=1))
+
+
+def test_walking_with_feedback_feeds_the_generator_talos_s_measured_com():
+    sim, _, _ = build_carry_diagram(CarryScenario(trajectory="still", walk_feedback=True),
+                                    StillCarriage())
+    context = sim.diagram.CreateDefaultContext()
+    port = sim.generator.GetInputPort("com_state_measured")
+    com = port.Eval(sim.generator.GetMyContextFromRoot(context))
+    plant_context = sim.plant.GetMyContextFromRoot(context)
+    talos = sim.plant.GetModelInstanceByName("talos::talos")
+    np.testing.assert_allclose(com[:3], sim.plant.CalcCenterOfMassPositionInWorld(
+        plant_context, [talos]), atol=1e-9)  # TALOS's own, not the table's
+    np.testing.assert_allclose(com[3:], 0.0, atol=1e-12)  # standing still
+    open_loop, _, _ = build_carry_diagram(CarryScenario(trajectory="still"), StillCarriage())
+    assert not open_loop.generator.GetInputPort("com_state_measured").HasValue(
+        open_loop.generator.GetMyContextFromRoot(open_loop.diagram.CreateDefaultContext()))
