@@ -9,3 +9,7 @@ walking_config: carry
 settle_s: 2.0
 # The robot turns toward its direction of travel by up to this (rad), as the humans do.
 turn_to_travel_rad: 1.0
+# TALOS's reference at most this fast (m/s): the carry gait's reach. Uncapped, the
+# walking plan (since it walks its reference at full speed) went after the table at
+# 0.9 m/s on d3_p7_gris_2 as subject 2, and TALOS fell.
+max_walk_speed_mps: 0.6

@@ -114,7 +114,6 @@ class CarryScenario(ReplayedRole):
     predict_from: str = "simulated"  # or "replay": the predictor reads the measured table
     hold_forward_m: float = 0.26  # TALOS's hands ahead of its feet, holding the table
     hand_turn_max_rad: float = 0.0  # the hands turn with the table by this much at most
-    max_walk_speed_mps: float = 0.55  # TALOS's reference at most this fast
     walk_with_load: bool = True  # the walking plan leans against the load on the hands
     walk_feedback: bool = False  # each NMPC update starts from TALOS's measured CoM
     max_heading_ahead_rad: float = 0.3  # the led reference's heading kept this far ahead
@@ -142,9 +141,6 @@ class CarryScenario(ReplayedRole):
         if not 0 <= self.hand_turn_max_rad <= 1.0:
             raise BadInput(f"hand_turn_max_rad must be in [0, 1] rad, got "
                            f"{self.hand_turn_max_rad}")
-        if not (math.isfinite(self.max_walk_speed_mps) and self.max_walk_speed_mps > 0):
-            raise BadInput(f"max_walk_speed_mps must be a finite speed > 0 m/s, got "
-                           f"{self.max_walk_speed_mps}")
         if not 0 <= self.max_heading_ahead_rad <= 1.0:
             raise BadInput(f"max_heading_ahead_rad must be in [0, 1] rad, got "
                            f"{self.max_heading_ahead_rad}")

@@ -69,8 +69,9 @@ def build_follow_diagram(scenario: FollowScenario, data: Dataset, html: bool = F
         replay = builder.AddSystem(TrajectoryReplay(moved))
         predictor = add_predictor_lead(builder, replay.GetOutputPort("table_pose"), generator,
                                        TablePredictor(settings, weights, moved.table[0]),
-                                       RobotPathAdapter(offset, turn_to_travel_rad=
-                                                        scenario.turn_to_travel_rad))
+                                       RobotPathAdapter(
+                                           offset, turn_to_travel_rad=scenario.turn_to_travel_rad,
+                                           max_speed_mps=scenario.max_walk_speed_mps))
         return {"table_pose": log_port(builder, replay.GetOutputPort("table_pose")),
                 "partner_pose": log_port(
                     builder, replay.GetOutputPort(f"subject{scenario.robot_side}_pose")),

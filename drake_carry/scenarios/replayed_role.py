@@ -32,6 +32,7 @@ class ReplayedRole:
     weights: str = "paper"
     walking_config: str = "carry"
     settle_s: float = 2.0      # simulated after the replay has ended
+    max_walk_speed_mps: float = 0.55  # TALOS's reference at most this fast
 
     def validate(self):
         """Raise `BadInput` on settings the scenario cannot run with (any NaN or infinity
@@ -43,6 +44,9 @@ class ReplayedRole:
             raise BadInput(f"need 2 <= n0 < n_oc, got n0={self.n0}, n_oc={self.n_oc}")
         if self.settle_s < 0:
             raise BadInput(f"settle_s must be >= 0 s, got {self.settle_s}")
+        if not self.max_walk_speed_mps > 0:  # finite: check_numbers
+            raise BadInput(f"max_walk_speed_mps must be a finite speed > 0 m/s, got "
+                           f"{self.max_walk_speed_mps}")
         return self
 
     def prediction_settings(self, trajectory: MeanTrajectory) -> PredictionSettings:
