@@ -45,6 +45,7 @@ class FollowScenario(ReplayedRole):
     """TALOS walks its subject's side of the replayed carriage (no physical table)."""
 
     turn_to_travel_rad: float = 1.0  # the robot turns toward its travel by up to this
+    max_walk_speed_mps: float = 0.6  # the carry gait's reach, as diagrams/follow.yaml
 
     def validate(self) -> "FollowScenario":
         """Raise `BadInput` on settings the scenario cannot run with; returns self."""
