@@ -2,9 +2,8 @@
 
 import time
 
-import numpy as np
 from pydrake.multibody.plant import MultibodyPlant
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import LeafSystem
 
 from drake_carry.control.config import ControllerConfig, load_controller_config
 from drake_carry.control.controller import References
@@ -49,11 +48,13 @@ class WholeBodyController(LeafSystem):
         self.hand_poses = self.DeclareVectorInputPort("hand_poses", 14)
         self.hand_velocities = self.DeclareVectorInputPort("hand_velocities", 12)
         self.inject_failure = self.DeclareVectorInputPort("inject_failure", 1)
-        self._state = self.DeclareDiscreteState(self.nu + STATUS_SIZE)
+        # Two state groups, so that both outputs are the state itself (no Python call).
+        self._torques = self.DeclareDiscreteState(self.nu)
+        self._status = self.DeclareDiscreteState(STATUS_SIZE)
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
         self.DeclareInitializationDiscreteUpdateEvent(self._update)
-        self.DeclareVectorOutputPort("actuation", self.nu, self._actuation, {self.xd_ticket()})
-        self.DeclareVectorOutputPort("status", STATUS_SIZE, self._status, {self.xd_ticket()})
+        self.DeclareStateOutputPort("actuation", self._torques)
+        self.DeclareStateOutputPort("status", self._status)
 
     def _references(self, context) -> References:
         optional = [
@@ -75,7 +76,8 @@ class WholeBodyController(LeafSystem):
 
     def _update(self, context, discrete_state) -> None:
         x = self.plant_state.Eval(context)
-        previous = context.get_discrete_state(self._state).get_value()
+        previous_torques = context.get_discrete_state(self._torques).get_value()
+        previous_failures = context.get_discrete_state(self._status).get_value()[1]
         injected = (self.inject_failure.HasValue(context)
                     and self.inject_failure.Eval(context)[0] > 0.5)
         references = None if injected else self._references(context)  # upstream systems run
@@ -83,14 +85,7 @@ class WholeBodyController(LeafSystem):
         solution = None if injected else self.core.step(x[: self.nq], x[self.nq :], references)
         tick = time.perf_counter() - start
         ok = solution is not None and solution.ok
-        failures = previous[self.nu + 1] + (0 if ok else 1)
-        torques = solution.torques if ok else previous[: self.nu]
-        discrete_state.get_mutable_vector(self._state).SetFromVector(
-            np.concatenate([torques, [float(ok), failures, tick]])
-        )
-
-    def _actuation(self, context, output: BasicVector) -> None:
-        output.SetFromVector(context.get_discrete_state(self._state).get_value()[: self.nu])
-
-    def _status(self, context, output: BasicVector) -> None:
-        output.SetFromVector(context.get_discrete_state(self._state).get_value()[self.nu :])
+        failures = previous_failures + (0 if ok else 1)
+        discrete_state.get_mutable_vector(self._torques).SetFromVector(
+            solution.torques if ok else previous_torques)
+        discrete_state.get_mutable_vector(self._status).SetFromVector([float(ok), failures, tick])

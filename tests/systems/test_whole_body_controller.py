@@ -47,8 +47,7 @@ def test_failed_solve_keeps_previous_torques_and_counts_it(controller):
     context = controller.CreateDefaultContext()
     state = np.concatenate([controller.core.default_posture, np.zeros(controller.nv)])
     fix_standing_inputs(controller, context, state)
-    good = controller.EvalUniquePeriodicDiscreteUpdate(context).get_vector().CopyToVector()
-    context.SetDiscreteState(good)
+    context.SetDiscreteState(controller.EvalUniquePeriodicDiscreteUpdate(context))
     torques = controller.GetOutputPort("actuation").Eval(context)
     assert np.all(np.isfinite(torques)) and np.abs(torques).max() > 10.0
     np.testing.assert_array_equal(controller.GetOutputPort("status").Eval(context)[:2], [1.0, 0.0])
@@ -56,7 +55,7 @@ def test_failed_solve_keeps_previous_torques_and_counts_it(controller):
     bad = state.copy()
     bad[controller.nq + 3] = np.nan  # a NaN velocity makes the QP data invalid
     controller.GetInputPort("plant_state").FixValue(context, bad)
-    context.SetDiscreteState(controller.EvalUniquePeriodicDiscreteUpdate(context).get_vector().CopyToVector())
+    context.SetDiscreteState(controller.EvalUniquePeriodicDiscreteUpdate(context))
     np.testing.assert_array_equal(controller.GetOutputPort("actuation").Eval(context), torques)
     ok, failures, tick_time = controller.GetOutputPort("status").Eval(context)
     assert ok == 0.0 and failures == 1.0 and np.isfinite(tick_time)
@@ -67,19 +66,16 @@ def test_an_injected_failure_skips_the_solve_and_keeps_the_torques(controller):
     state = np.concatenate([controller.core.default_posture, np.zeros(controller.nv)])
     fix_standing_inputs(controller, context, state)
     controller.GetInputPort("inject_failure").FixValue(context, [0.0])
-    context.SetDiscreteState(controller.EvalUniquePeriodicDiscreteUpdate(context).get_vector()
-                             .CopyToVector())
+    context.SetDiscreteState(controller.EvalUniquePeriodicDiscreteUpdate(context))
     torques = controller.GetOutputPort("actuation").Eval(context).copy()
     controller.GetInputPort("plant_state").FixValue(context, state + 0.01)  # other torques
     controller.GetInputPort("inject_failure").FixValue(context, [1.0])
     for _ in range(3):
-        context.SetDiscreteState(controller.EvalUniquePeriodicDiscreteUpdate(context)
-                                 .get_vector().CopyToVector())
+        context.SetDiscreteState(controller.EvalUniquePeriodicDiscreteUpdate(context))
     np.testing.assert_array_equal(controller.GetOutputPort("actuation").Eval(context), torques)
     ok, failures, _ = controller.GetOutputPort("status").Eval(context)
     assert ok == 0.0 and failures == 3.0
     controller.GetInputPort("inject_failure").FixValue(context, [0.0])
-    context.SetDiscreteState(controller.EvalUniquePeriodicDiscreteUpdate(context).get_vector()
-                             .CopyToVector())
+    context.SetDiscreteState(controller.EvalUniquePeriodicDiscreteUpdate(context))
     assert controller.GetOutputPort("status").Eval(context)[0] == 1.0
     assert not np.array_equal(controller.GetOutputPort("actuation").Eval(context), torques)
