@@ -268,7 +268,7 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
         human_clock = (supervisor if injector is None else injector).GetOutputPort("replay_time")
         grasps = builder.AddSystem(GraspSprings(plant, plant.GetBodyByName("table").index(),
                                                 attachments, scenario.grasp))
-        leg_forces = builder.AddSystem(TableLegForces(legs))
+        leg_forces = builder.AddSystem(TableLegForces(legs, plant.GetBodyByName("table").index()))
         replay = builder.AddSystem(TrajectoryReplay(replay_trajectory))
         human = builder.AddSystem(HumanPartner(plant, "table", place.human_holds,
                                                TABLE_MASS_KG, scenario.partner))

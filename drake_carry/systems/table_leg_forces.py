@@ -3,17 +3,20 @@
 from pydrake.common.value import AbstractValue
 from pydrake.geometry import GeometryId
 from pydrake.multibody.plant import ContactResults
+from pydrake.multibody.tree import BodyIndex
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
 
 class TableLegForces(LeafSystem):
     """Input `contact_results` (the plant's); output `leg_forces` (one per geometry of
-    `legs`: N, the world-z contact force on that leg, positive when it presses on what
-    it stands on)."""
+    `legs`, all on the body `table`: N, the world-z contact force on that leg, positive
+    when it presses on what it stands on). Only the table's contacts are read
+    (a pair's geometries cost 5 us to read, its bodies 1)."""
 
-    def __init__(self, legs: list[GeometryId]) -> None:
+    def __init__(self, legs: list[GeometryId], table: BodyIndex) -> None:
         super().__init__()
         self._legs = {leg: k for k, leg in enumerate(legs)}
+        self._table = table
         self.DeclareAbstractInputPort("contact_results", AbstractValue.Make(ContactResults()))
         self.DeclareVectorOutputPort("leg_forces", len(legs), self._calc,
                                      {self.all_input_ports_ticket()})
@@ -23,6 +26,8 @@ class TableLegForces(LeafSystem):
         forces = [0.0] * len(self._legs)
         for i in range(results.num_point_pair_contacts()):
             info = results.point_pair_contact_info(i)
+            if self._table != info.bodyA_index() and self._table != info.bodyB_index():
+                continue
             pair = info.point_pair()
             force_on_b = info.contact_force()[2]
             if pair.id_B in self._legs:

@@ -1,6 +1,12 @@
 import pytest
+from pydrake.geometry import Box
 from pydrake.math import RigidTransform
-from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, DiscreteContactApproximation
+from pydrake.multibody.plant import (
+    AddMultibodyPlantSceneGraph,
+    CoulombFriction,
+    DiscreteContactApproximation,
+)
+from pydrake.multibody.tree import SpatialInertia
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
@@ -20,15 +26,22 @@ from drake_carry.systems.table_leg_forces import TableLegForces
 
 
 def _table_on_the_floor(drop_m: float = 0.0):
+    """The table on the floor, and a 10 kg box on the floor beside it (its contact is not a
+    leg's)."""
     builder = DiagramBuilder()
     plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 1e-3)
     plant.set_discrete_contact_approximation(DiscreteContactApproximation.kSap)
     table = add_table(plant)
+    box = plant.AddRigidBody("box", plant.AddModelInstance("box"),
+                             SpatialInertia.SolidBoxWithMass(10.0, 0.2, 0.2, 0.2))
+    plant.RegisterCollisionGeometry(box, RigidTransform(), Box(0.2, 0.2, 0.2), "box",
+                                    CoulombFriction(1.0, 1.0))
     add_floor(plant)
     plant.Finalize()
     plant.SetDefaultFloatingBaseBodyPose(
         table, RigidTransform([0.3, -0.2, TABLE_HEIGHT_M + drop_m]))
-    legs = builder.AddSystem(TableLegForces(leg_geometries(plant, table)))
+    plant.SetDefaultFloatingBaseBodyPose(box, RigidTransform([2.0, 0.0, 0.1]))
+    legs = builder.AddSystem(TableLegForces(leg_geometries(plant, table), table.index()))
     builder.Connect(plant.get_contact_results_output_port(), legs.get_input_port())
     return builder.Build(), plant, table, legs, scene_graph
 
@@ -36,7 +49,7 @@ def _table_on_the_floor(drop_m: float = 0.0):
 def test_the_mass_is_spread_over_the_top_and_legs():
     _, plant, table, _, _ = _table_on_the_floor()
     context = plant.CreateDefaultContext()
-    assert plant.CalcTotalMass(context) == pytest.approx(TABLE_MASS_KG)
+    assert plant.CalcTotalMass(context, [table.model_instance()]) == pytest.approx(TABLE_MASS_KG)
     com = table.CalcCenterOfMassInBodyFrame(context)
     assert com[:2] == pytest.approx([0, 0], abs=1e-12)
     assert -0.25 < com[2] < -0.05  # lower than a solid top's: the legs weigh
@@ -51,13 +64,15 @@ def test_the_legs_are_registered_in_order():
     assert leg_centres()[0] == pytest.approx([-LEG_X_M, -0.35])
 
 
-def test_the_table_stands_on_its_four_legs():
+def test_the_table_stands_on_its_four_legs_and_only_its_legs_count():
     diagram, plant, table, legs, _ = _table_on_the_floor(drop_m=0.002)
     simulator = Simulator(diagram)
     simulator.AdvanceTo(0.5)
     context = simulator.get_context()
     forces = legs.get_output_port().Eval(legs.GetMyContextFromRoot(context))
-    assert forces.sum() == pytest.approx(TABLE_MASS_KG * GRAVITY, rel=0.02)
+    assert forces.sum() == pytest.approx(TABLE_MASS_KG * GRAVITY, rel=0.02)  # not the box's
+    results = plant.get_contact_results_output_port().Eval(plant.GetMyContextFromRoot(context))
+    assert results.num_point_pair_contacts() > 4  # the box's contacts are there too
     assert all(0.15 < f / forces.sum() < 0.35 for f in forces)  # each leg its part
     z = plant.EvalBodyPoseInWorld(plant.GetMyContextFromRoot(context), table).translation()[2]
     assert z == pytest.approx(TABLE_HEIGHT_M, abs=2e-3)
