@@ -7,6 +7,7 @@ exact cubic in time, and the ZMP is z = c - (h / g) c_ddot.
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 from drake_carry.geometry import GRAVITY
 
@@ -31,9 +32,27 @@ def zmp_coefficients(tau: float, com_height: float) -> tuple[np.ndarray, float]:
 
 
 def step(x: np.ndarray, jerk: float | np.ndarray, tau: float) -> np.ndarray:
-    """The state(s) `tau` after x under constant jerk (x: (3,) or (3, m))."""
-    rows = [_coefficients(tau, d) for d in range(3)]
-    return np.array([c @ x + cu * np.asarray(jerk) for c, cu in rows])
+    """The state(s) `tau` after x under constant jerk u (x: (3,) or (3, m), u one or m):
+    c + tau c' + tau^2/2 c'' + tau^3/6 u, c' + tau c'' + tau^2/2 u, c'' + tau u
+    (compiled: the walking plan is sampled at 1 kHz)."""
+    x = np.asarray(x, dtype=float)
+    columns = x.reshape(3, -1)
+    jerks = np.broadcast_to(np.asarray(jerk, dtype=float), columns.shape[1:])
+    stepped = step_columns(np.ascontiguousarray(columns), np.ascontiguousarray(jerks), float(tau))
+    return stepped.reshape(x.shape)
+
+
+@njit(cache=True)
+def step_columns(x: np.ndarray, jerk: np.ndarray, tau: float) -> np.ndarray:
+    """`step` of (3, m) states under m jerks (float arrays), compiled."""
+    half_square, sixth_cube = tau * tau / 2, tau**3 / 6
+    out = np.empty_like(x)
+    for j in range(x.shape[1]):
+        c, c_dot, c_ddot, u = x[0, j], x[1, j], x[2, j], jerk[j]
+        out[0, j] = c + tau * c_dot + half_square * c_ddot + sixth_cube * u
+        out[1, j] = c_dot + tau * c_ddot + half_square * u
+        out[2, j] = c_ddot + tau * u
+    return out
 
 
 class Preview:

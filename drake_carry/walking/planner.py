@@ -23,7 +23,7 @@ from drake_carry.walking.config import WalkingConfig
 from drake_carry.walking.footsteps import Footstep, rotation
 from drake_carry.walking.gait import Gait
 from drake_carry.walking.interpolation import Quintic, lift_profile
-from drake_carry.walking.lipm import step as lipm_step
+from drake_carry.walking.lipm import step_columns
 from drake_carry.walking.nmpc import NmpcResult, WalkingNmpc
 from drake_carry.walking.reference_paths import ReferencePath
 
@@ -88,13 +88,13 @@ class PlanView:
     def _com_state(self, t: float) -> np.ndarray:
         """CoM state (3, 2) at t, integrating the planned jerks from the last update."""
         period = self.config.period_s
-        x, t0 = self.state.com_state.copy(), self.state.t_update
+        x, t0 = self.state.com_state, self.state.t_update  # each step makes a new array
         k = 0
         while t - t0 > period + 1e-12 and k < len(self.state.jerk):
-            x = lipm_step(x, self.state.jerk[k], period)
+            x = step_columns(x, self.state.jerk[k], period)
             t0, k = t0 + period, k + 1
         jerk = self.state.jerk[k] if k < len(self.state.jerk) else np.zeros(2)
-        return lipm_step(x, jerk, max(t - t0, 0.0))
+        return step_columns(x, jerk, max(t - t0, 0.0))
 
     def _swing_state(self, step: int, t: float) -> np.ndarray:
         """(3, 3): pos, vel, acc of (x, y, yaw) of the foot in the air for `step`."""
@@ -130,7 +130,8 @@ class PlanView:
                 [self._pose(self.state.steps[j]), np.zeros(3), np.zeros(3)])
             z = lift_profile(t, self.gait.liftoff(j), self.gait.touchdown(j),
                              self.config.swing_height_m) if in_air else (0.0, 0.0, 0.0)
-            feet[side] = np.column_stack([planar[:, :2], z, planar[:, 2]])
+            foot = feet[side] = np.empty((3, 4))  # rows p, v, a; columns x, y, z, yaw
+            foot[:, :2], foot[:, 2], foot[:, 3] = planar[:, :2], z, planar[:, 2]
             contact[side] = not in_air
         return WalkSample(com, zmp, feet, contact)
 
