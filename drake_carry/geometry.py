@@ -14,6 +14,12 @@ GRAVITY = 9.81  # m/s^2, downward along the world z axis
 BodyMotion = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
 
 
+def clamp(x: float, low: float, high: float) -> float:
+    """x limited to [low, high] (NaN stays NaN), in plain arithmetic: numpy's `clip`
+    costs 5 us a call on a number."""
+    return min(max(x, low), high)
+
+
 def wrap_angle(angle: np.ndarray | float) -> np.ndarray | float:
     """Angles mapped to [-pi, pi) (rad)."""
     return (np.asarray(angle) + np.pi) % (2.0 * np.pi) - np.pi
@@ -79,9 +85,10 @@ def _half_turn_rotation_vector(R: np.ndarray) -> np.ndarray:
 
 
 def body_motion(X_WB: RigidTransform, V_WB: SpatialVelocity) -> BodyMotion:
-    """A body's pose and spatial velocity as plain arrays (`BodyMotion`)."""
-    return (X_WB.rotation().matrix(), X_WB.translation(), V_WB.rotational(),
-            V_WB.translational())
+    """A body's pose and spatial velocity as plain arrays (`BodyMotion`), from one matrix
+    and one vector (two calls into Drake where the four parts cost four)."""
+    X, V = X_WB.GetAsMatrix4(), V_WB.get_coeffs()
+    return X[:3, :3], X[:3, 3], V[:3], V[3:]
 
 
 def point_motion(body: BodyMotion, p_BQ: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

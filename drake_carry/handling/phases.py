@@ -25,9 +25,8 @@ on the legs just under the top), metres above the floor; times in seconds.
 import dataclasses
 import enum
 
-import numpy as np
-
 from drake_carry.errors import require_nonnegative
+from drake_carry.geometry import clamp
 
 
 class Phase(enum.IntEnum):
@@ -129,7 +128,7 @@ def next_phase(phase: Phase, s: Signals, schedule: HandlingSchedule) -> Phase:
 
 def smooth_step(x: float) -> float:
     """0 -> 1 with zero slope at both ends (3x^2 - 2x^3), clipped outside [0, 1]."""
-    x = float(np.clip(x, 0.0, 1.0))
+    x = clamp(float(x), 0.0, 1.0)
     return x * x * (3.0 - 2.0 * x)
 
 

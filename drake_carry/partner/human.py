@@ -59,7 +59,7 @@ def grip_goal(target: np.ndarray, p_TG: np.ndarray) -> np.ndarray:
     """Where (x, y, m, world) the point `p_TG` (m, table frame) is when the table is at
     `target` = (x, y, theta) (m, m, rad): [x, y] + R(theta) p_TG[:2]."""
     x, y, theta = target
-    c, s = np.cos(theta), np.sin(theta)
+    c, s = math.cos(theta), math.sin(theta)
     return np.array([x + c * p_TG[0] - s * p_TG[1],
                      y + s * p_TG[0] + c * p_TG[1]])
 
@@ -85,7 +85,9 @@ def hand_forces(positions: np.ndarray, velocities: np.ndarray, goals_xy: np.ndar
     `weight_share_n` = 0 and no limits this is the paper's Eq. 6 per hand."""
     g = gains
     positions, velocities = np.atleast_2d(positions), np.atleast_2d(velocities)
-    shares = np.broadcast_to(np.asarray(weight_share_n, float), len(positions))
+    shares = np.asarray(weight_share_n, float)
+    if shares.ndim == 0:  # one share for every hand
+        shares = np.full(len(positions), float(shares))
     return _hand_forces(positions, velocities, np.atleast_2d(goals_xy), float(height),
                         np.ascontiguousarray(shares), g.stiffness_n_per_m, g.damping_n_s_per_m,
                         g.max_force_n, g.max_couple_force_n, g.height_stiffness_n_per_m,

@@ -18,7 +18,7 @@ from pydrake.multibody.plant import ExternallyAppliedSpatialForce, MultibodyPlan
 from pydrake.multibody.tree import BodyIndex
 from pydrake.systems.framework import BasicVector, Context, LeafSystem, ValueProducer
 
-from drake_carry.geometry import body_motion, point_motion
+from drake_carry.geometry import body_motion, clamp, point_motion
 from drake_carry.robot.grasp import grasp_wrench
 from drake_carry.robot.table import GraspCompliance, HandAttachment
 
@@ -70,7 +70,7 @@ class GraspSprings(LeafSystem):
         *hands, table = [body_motion(plant.EvalBodyPoseInWorld(kinematics, body),
                                      plant.EvalBodySpatialVelocityInWorld(kinematics, body))
                          for body in self._bodies]
-        grip = min(max(self._grip.Eval(context)[0], 0.0), 1.0)
+        grip = clamp(self._grip.Eval(context)[0], 0.0, 1.0)
         R_WT, p_WT, w_WT, _ = table
         rows = np.empty((len(self._hands), 16))
         for k, hand in enumerate(hands):

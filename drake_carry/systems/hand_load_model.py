@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
-from drake_carry.geometry import GRAVITY
+from drake_carry.geometry import GRAVITY, clamp
 from drake_carry.walking.load import zmp_shift
 
 
@@ -50,8 +50,8 @@ class HandLoadModel(LeafSystem):
                                        self._com.Eval(context)[:2], self._robot_mass))
 
     def _calc(self, context: Context, output: BasicVector) -> None:
-        on_floor = float(np.clip(np.sum(self._legs.Eval(context)), 0.0, self._weight))
-        grip = float(np.clip(self._grip.Eval(context)[0], 0.0, 1.0))
+        on_floor = clamp(float(np.sum(self._legs.Eval(context))), 0.0, self._weight)
+        grip = clamp(float(self._grip.Eval(context)[0]), 0.0, 1.0)
         wrench = np.zeros((self._n, 6))
         wrench[:, 5] = -grip * (self._weight - on_floor) / (2 * self._n)
         if self._pull.HasValue(context):

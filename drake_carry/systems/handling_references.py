@@ -16,7 +16,7 @@ import numpy as np
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
-from drake_carry.geometry import mean_heading, wrap_angle
+from drake_carry.geometry import clamp, mean_heading, wrap_angle
 
 FOOT_YAW = 3  # index of the yaw in a foot reference [x y z yaw, rates, accelerations]
 
@@ -77,7 +77,7 @@ class HandlingReferences(LeafSystem):
         """The hands' turn about their midpoint (rad, walking frame): the table's heading
         change in the walking frame, clipped to +-max_turn_rad."""
         change = wrap_angle(self._table.Eval(context)[2] - frame_yaw - self._table_yaw)
-        return float(np.clip(change, -self._max_turn, self._max_turn))
+        return clamp(float(change), -self._max_turn, self._max_turn)
 
     def _calc_hands(self, context: Context, output: BasicVector) -> None:
         """Each hand at X_WF Rz(turn about the midpoint m) X_FH, in the plane: all the turns
@@ -102,4 +102,4 @@ class HandlingReferences(LeafSystem):
 
     def _calc_hand_velocities(self, context: Context, output: BasicVector) -> None:
         v = self._com.Eval(context)[3:5]
-        output.SetFromVector(np.tile([0.0, 0.0, 0.0, v[0], v[1], 0.0], len(self._hands_planar)))
+        output.SetFromVector([0.0, 0.0, 0.0, v[0], v[1], 0.0] * len(self._hands_planar))

@@ -13,7 +13,7 @@ from pydrake.systems.framework import (
     ValueProducer,
 )
 
-from drake_carry.geometry import GRAVITY, free_body_motion, point_motion
+from drake_carry.geometry import GRAVITY, clamp, free_body_motion, point_motion
 from drake_carry.partner.human import PartnerGains, hand_forces, hand_goals
 
 HELD_PERIOD_S = 0.01  # the held loads' update period
@@ -82,7 +82,7 @@ class HumanPartner(LeafSystem):
         goals = hand_goals(self._table_target.Eval(context), self._subject_target.Eval(context),
                            self._holds, self.gains)
         height = self._height.Eval(context)[0]
-        grip = float(np.clip(self._grip.Eval(context)[0], 0.0, 1.0))
+        grip = clamp(float(self._grip.Eval(context)[0]), 0.0, 1.0)
         if self._holding.HasValue(context):  # a hand let go holds nothing
             grip = grip * np.clip(self._holding.Eval(context), 0.0, 1.0)[:, None]
         motion = [point_motion(table, hold) for hold in self._holds]
