@@ -94,14 +94,14 @@ def body_motion(X_WB: RigidTransform, V_WB: SpatialVelocity) -> BodyMotion:
 def point_motion(body: BodyMotion, p_BQ: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Position and velocity (world, m and m/s) of the point Q fixed at `p_BQ` on body B
     moving as `body` = (R_WB, p_WB, w_WB, v_WB): p_WQ = p_WB + R_WB p_BQ,
-    v_WQ = v_WB + w_WB x (R_WB p_BQ) (compiled: `_point_motion`)."""
-    return _point_motion(*body, np.asarray(p_BQ, float))
+    v_WQ = v_WB + w_WB x (R_WB p_BQ) (compiled: `moving_point`)."""
+    return moving_point(*body, np.asarray(p_BQ, float))
 
 
 @njit(cache=True)
-def _point_motion(R_WB: np.ndarray, p_WB: np.ndarray, w_WB: np.ndarray, v_WB: np.ndarray,
-                  p_BQ: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """`point_motion`'s arithmetic, in loops."""
+def moving_point(R_WB: np.ndarray, p_WB: np.ndarray, w_WB: np.ndarray, v_WB: np.ndarray,
+                 p_BQ: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """`point_motion`'s arithmetic, in loops (callable from compiled code)."""
     r = np.empty(3)
     for i in range(3):
         r[i] = R_WB[i, 0] * p_BQ[0] + R_WB[i, 1] * p_BQ[1] + R_WB[i, 2] * p_BQ[2]
@@ -111,11 +111,12 @@ def _point_motion(R_WB: np.ndarray, p_WB: np.ndarray, w_WB: np.ndarray, v_WB: np
     return p_WB + r, v_WB + v
 
 
+@njit(cache=True)
 def quaternion_matrix(quaternion: np.ndarray) -> np.ndarray:
     """The rotation matrix of a quaternion [w x y z], not necessarily of unit norm: with
     s = 2 / |q|^2, R = I + s (w [q_v]x + [q_v]x^2), Drake's formula (equal to an ulp or
-    two to the matrix of the normalised quaternion)."""
-    w, x, y, z = quaternion
+    two to the matrix of the normalised quaternion). Compiled."""
+    w, x, y, z = quaternion[0], quaternion[1], quaternion[2], quaternion[3]
     s = 2.0 / (w * w + x * x + y * y + z * z)
     sx, sy, sz = s * x, s * y, s * z
     swx, swy, swz = sx * w, sy * w, sz * w
@@ -126,10 +127,11 @@ def quaternion_matrix(quaternion: np.ndarray) -> np.ndarray:
                      [sxz - swy, syz + swx, 1.0 - sxx - syy]])
 
 
+@njit(cache=True)
 def free_body_motion(state: np.ndarray) -> BodyMotion:
     """R_WB (3x3), p_WB (m), w_WB (rad/s) and v_WB (m/s), world, of a free body from its
     13-vector state in a MultibodyPlant, [qw qx qy qz, p, w, v] (e.g. the plant's state
     output port for the body's model instance: 3 us, where the body-pose list costs 31).
-    R is Drake's matrix of the quaternion (`quaternion_matrix`)."""
+    R is Drake's matrix of the quaternion (`quaternion_matrix`). Compiled."""
     R = quaternion_matrix(state[:4])
     return R, state[4:7], state[7:10], state[10:13]

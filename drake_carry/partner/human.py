@@ -11,6 +11,8 @@ import math
 import numpy as np
 from numba import njit
 
+from drake_carry.geometry import free_body_motion, moving_point
+
 PULL_TARGETS = ("table", "subject")
 
 
@@ -92,6 +94,36 @@ def hand_forces(positions: np.ndarray, velocities: np.ndarray, goals_xy: np.ndar
                         np.ascontiguousarray(shares), g.stiffness_n_per_m, g.damping_n_s_per_m,
                         g.max_force_n, g.max_couple_force_n, g.height_stiffness_n_per_m,
                         g.height_damping_n_s_per_m)
+
+
+def hands_on_table(table_state: np.ndarray, holds: np.ndarray, goals_xy: np.ndarray,
+                   height: float, weight_share_n: np.ndarray, gains: PartnerGains
+                   ) -> np.ndarray:
+    """(hands, 6): each hand's force (N, world; `hand_forces`) and its hold's position
+    (m, world), the holds `holds` (hands, 3; table frame) on a table whose free-body state
+    is `table_state` (13: `geometry.free_body_motion`), in one compiled call."""
+    g = gains
+    return _hands_on_table(table_state, holds, goals_xy, float(height), weight_share_n,
+                           g.stiffness_n_per_m, g.damping_n_s_per_m, g.max_force_n,
+                           g.max_couple_force_n, g.height_stiffness_n_per_m,
+                           g.height_damping_n_s_per_m)
+
+
+@njit(cache=True)
+def _hands_on_table(table_state: np.ndarray, holds: np.ndarray, goals_xy: np.ndarray,
+                    height: float, shares: np.ndarray, K: float, mu: float, max_force: float,
+                    max_couple: float, K_z: float, mu_z: float) -> np.ndarray:
+    """`hands_on_table`'s arithmetic, with the gains as numbers."""
+    R, p, w, v = free_body_motion(table_state)
+    n = len(holds)
+    positions, velocities = np.empty((n, 3)), np.empty((n, 3))
+    for k in range(n):
+        positions[k], velocities[k] = moving_point(R, p, w, v, holds[k])
+    rows = np.empty((n, 6))
+    rows[:, :3] = _hand_forces(positions, velocities, goals_xy, height, shares, K, mu,
+                               max_force, max_couple, K_z, mu_z)
+    rows[:, 3:] = positions
+    return rows
 
 
 @njit(cache=True)

@@ -5,39 +5,80 @@ Pure functions of plain numpy arrays (world frame, SI units); `systems.GraspSpri
 evaluates the plant's poses and velocities and applies what they return.
 """
 
+import math
+
 import numpy as np
 from numba import njit
 
-from drake_carry.geometry import rotation_error
+from drake_carry.geometry import moving_point, rotation_error
 from drake_carry.robot.table import GraspCompliance
 
+GRASP_ROW_SIZE = 16  # grasp_rows' columns
 
-def grasp_wrench(p_A: np.ndarray, v_A: np.ndarray, w_A: np.ndarray, R_WA: np.ndarray,
-                 p_C: np.ndarray, v_C: np.ndarray, w_C: np.ndarray, R_WC: np.ndarray,
-                 compliance: GraspCompliance, grip: float) -> np.ndarray:
-    """[torque (3), force (3)] (N m, N; world) on the hand frame A from its hold C on the
-    table, from the frames' origins' positions `p` (m) and velocities `v` (m/s), their
-    bodies' angular velocities `w` (rad/s) and orientations `R` (3x3):
+
+def grasp_rows(X_WB: np.ndarray, V_WB: np.ndarray, p_BH: np.ndarray, R_BH: np.ndarray,
+               p_TH: np.ndarray, R_TH: np.ndarray, compliance: GraspCompliance,
+               grip: float) -> np.ndarray:
+    """Every hand's grasp of the table at once (compiled: one call a tick where a hand's
+    parts cost seven). From the poses `X_WB` (n + 1, 4, 4) and the spatial velocities
+    `V_WB` (n + 1, 6: [w; v] at the origin, world) of the n hands' bodies then the
+    table's, hand j's frame A at (`p_BH[j]`, `R_BH[j]`) on its body and its hold C at
+    (`p_TH[j]`, `R_TH[j]`) on the table: rows (n, 16) of [torque (3), force (3)] (N m, N;
+    world) on A from C, p_A, p_C (m, world), |p_C - p_A| and p_A in the table's frame,
 
         f = grip (k (p_C - p_A) + d (v_C - v_A)),
         tau = grip (k_r rotation_error(R_WA, R_WC) + d_r (w_C - w_A)),
 
+    with the frames' origins' velocities v and their bodies' angular velocities w
     (`geometry.rotation_error`), `grip` in [0, 1] (0: open hand, 1: a linear bushing of
     `compliance`'s gains). The table feels the opposite wrench at the same point."""
     c = compliance
-    return _bushing_wrench(p_A, v_A, w_A, R_WA, p_C, v_C, w_C, R_WC, c.force_stiffness_n_per_m,
-                           c.force_damping_n_s_per_m, c.torque_stiffness_n_m_per_rad,
-                           c.torque_damping_n_m_s_per_rad, grip)
+    return _grasp_rows(X_WB, V_WB, p_BH, R_BH, p_TH, R_TH, c.force_stiffness_n_per_m,
+                       c.force_damping_n_s_per_m, c.torque_stiffness_n_m_per_rad,
+                       c.torque_damping_n_m_s_per_rad, grip)
 
 
 @njit(cache=True)
 def _bushing_wrench(p_A: np.ndarray, v_A: np.ndarray, w_A: np.ndarray, R_WA: np.ndarray,
                     p_C: np.ndarray, v_C: np.ndarray, w_C: np.ndarray, R_WC: np.ndarray,
                     k: float, d: float, k_r: float, d_r: float, grip: float) -> np.ndarray:
-    """`grasp_wrench`'s arithmetic, compiled: [torque; force] with the gains as numbers."""
+    """One hand's [torque; force] (`grasp_rows`' law) with the gains as numbers."""
     e = rotation_error(R_WA, R_WC)
     wrench = np.empty(6)
     for i in range(3):
         wrench[i] = grip * (k_r * e[i] + d_r * (w_C[i] - w_A[i]))
         wrench[3 + i] = grip * (k * (p_C[i] - p_A[i]) + d * (v_C[i] - v_A[i]))
     return wrench
+
+
+@njit(cache=True)
+def _grasp_rows(X_WB: np.ndarray, V_WB: np.ndarray, p_BH: np.ndarray, R_BH: np.ndarray,
+                p_TH: np.ndarray, R_TH: np.ndarray, k: float, d: float, k_r: float,
+                d_r: float, grip: float) -> np.ndarray:
+    """`grasp_rows`' arithmetic, with the gains as numbers."""
+    n = len(p_BH)
+    rows = np.empty((n, GRASP_ROW_SIZE))
+    R_WT, p_WT, w_WT, v_WT = X_WB[n, :3, :3], X_WB[n, :3, 3], V_WB[n, :3], V_WB[n, 3:]
+    for j in range(n):
+        R_WB, w_WB = X_WB[j, :3, :3], V_WB[j, :3]
+        p_A, v_A = moving_point(R_WB, X_WB[j, :3, 3], w_WB, V_WB[j, 3:], p_BH[j])
+        p_C, v_C = moving_point(R_WT, p_WT, w_WT, v_WT, p_TH[j])
+        rows[j, :6] = _bushing_wrench(p_A, v_A, w_WB, _product(R_WB, R_BH[j]), p_C, v_C, w_WT,
+                                      _product(R_WT, R_TH[j]), k, d, k_r, d_r, grip)
+        rows[j, 6:9], rows[j, 9:12] = p_A, p_C
+        gap = p_C - p_A
+        rows[j, 12] = math.sqrt(gap[0] * gap[0] + gap[1] * gap[1] + gap[2] * gap[2])
+        for i in range(3):  # R_WT^T (p_A - p_WT)
+            rows[j, 13 + i] = (R_WT[0, i] * (p_A[0] - p_WT[0]) + R_WT[1, i] * (p_A[1] - p_WT[1])
+                               + R_WT[2, i] * (p_A[2] - p_WT[2]))
+    return rows
+
+
+@njit(cache=True)
+def _product(A: np.ndarray, B: np.ndarray) -> np.ndarray:
+    """A B of two 3x3 matrices, in loops (strided views welcome)."""
+    out = np.empty((3, 3))
+    for i in range(3):
+        for j in range(3):
+            out[i, j] = A[i, 0] * B[0, j] + A[i, 1] * B[1, j] + A[i, 2] * B[2, j]
+    return out

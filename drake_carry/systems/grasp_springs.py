@@ -9,8 +9,6 @@ sensors' readings.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.multibody.math import SpatialForce
@@ -18,8 +16,8 @@ from pydrake.multibody.plant import ExternallyAppliedSpatialForce, MultibodyPlan
 from pydrake.multibody.tree import BodyIndex
 from pydrake.systems.framework import BasicVector, Context, LeafSystem, ValueProducer
 
-from drake_carry.geometry import body_motion, clamp, point_motion
-from drake_carry.robot.grasp import grasp_wrench
+from drake_carry.geometry import clamp
+from drake_carry.robot.grasp import GRASP_ROW_SIZE, grasp_rows
 from drake_carry.robot.table import GraspCompliance, HandAttachment
 
 
@@ -42,18 +40,23 @@ class GraspSprings(LeafSystem):
         self._bodies = [plant.get_body(hand.hand) for hand in hands] + [plant.get_body(table)]
         n = len(hands)
         # Per hand: the hand frame's origin and orientation on its body, its hold's on the table.
-        self._p_BH = [hand.X_BH.translation() for hand in hands]
-        self._R_BH = [hand.X_BH.rotation().matrix() for hand in hands]
-        self._p_TH = [hand.X_TH.translation() for hand in hands]
-        self._R_TH = [hand.X_TH.rotation().matrix() for hand in hands]
+        self._p_BH = np.array([hand.X_BH.translation() for hand in hands])
+        self._R_BH = np.array([hand.X_BH.rotation().matrix() for hand in hands])
+        self._p_TH = np.array([hand.X_TH.translation() for hand in hands])
+        self._R_TH = np.array([hand.X_TH.rotation().matrix() for hand in hands])
+        # Scratch for the bodies' poses and velocities (hands, then the table), overwritten
+        # by each computation: nothing carries over from one to the next.
+        self._poses = np.empty((len(self._bodies), 4, 4))
+        self._velocities = np.empty((len(self._bodies), 6))
         self._state = self.DeclareVectorInputPort(
             "plant_state", plant.num_positions() + plant.num_velocities())
         self._grip = self.DeclareVectorInputPort("grip", 1)
-        # Per hand: [torque, force, p_A, p_C, |p_C - p_A|, p_A in the table's frame] (16),
-        # once per input change.
+        # Per hand: [torque, force, p_A, p_C, |p_C - p_A|, p_A in the table's frame]
+        # (`robot.grasp.grasp_rows`), once per input change.
         self._grasps = self.DeclareCacheEntry(
             "grasp wrenches", ValueProducer(
-                allocate=lambda: AbstractValue.Make(np.zeros((n, 16))), calc=self._calc_grasps),
+                allocate=lambda: AbstractValue.Make(np.zeros((n, GRASP_ROW_SIZE))),
+                calc=self._calc_grasps),
             {self.all_input_ports_ticket()})
         self.DeclareAbstractOutputPort(
             "applied_force", lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
@@ -67,23 +70,13 @@ class GraspSprings(LeafSystem):
     def _calc_grasps(self, context: Context, value: AbstractValue) -> None:
         plant, kinematics = self._plant, self._kinematics
         plant.SetPositionsAndVelocities(kinematics, self._state.Eval(context))
-        *hands, table = [body_motion(plant.EvalBodyPoseInWorld(kinematics, body),
-                                     plant.EvalBodySpatialVelocityInWorld(kinematics, body))
-                         for body in self._bodies]
-        grip = clamp(self._grip.Eval(context)[0], 0.0, 1.0)
-        R_WT, p_WT, w_WT, _ = table
-        rows = np.empty((len(self._hands), 16))
-        for k, hand in enumerate(hands):
-            p_A, v_A = point_motion(hand, self._p_BH[k])
-            p_C, v_C = point_motion(table, self._p_TH[k])
-            rows[k, :6] = grasp_wrench(p_A, v_A, hand[2], hand[0] @ self._R_BH[k],
-                                       p_C, v_C, w_WT, R_WT @ self._R_TH[k],
-                                       self._compliance, grip)
-            rows[k, 6:9], rows[k, 9:12] = p_A, p_C
-            gap = p_C - p_A
-            rows[k, 12] = math.sqrt(gap @ gap)
-            rows[k, 13:16] = R_WT.T @ (p_A - p_WT)
-        value.set_value(rows)
+        poses, velocities = self._poses, self._velocities
+        for i, body in enumerate(self._bodies):
+            poses[i] = plant.EvalBodyPoseInWorld(kinematics, body).GetAsMatrix4()
+            velocities[i] = plant.EvalBodySpatialVelocityInWorld(kinematics, body).get_coeffs()
+        value.set_value(grasp_rows(poses, velocities, self._p_BH, self._R_BH, self._p_TH,
+                                   self._R_TH, self._compliance,
+                                   clamp(self._grip.Eval(context)[0], 0.0, 1.0)))
 
     def _output(self, context: Context, output: BasicVector, columns) -> None:
         output.SetFromVector(np.ravel(self._grasps.Eval(context)[:, columns]))

@@ -13,8 +13,8 @@ from pydrake.systems.framework import (
     ValueProducer,
 )
 
-from drake_carry.geometry import GRAVITY, clamp, free_body_motion, point_motion
-from drake_carry.partner.human import PartnerGains, hand_forces, hand_goals
+from drake_carry.geometry import GRAVITY, clamp
+from drake_carry.partner.human import PartnerGains, hand_goals, hands_on_table
 
 HELD_PERIOD_S = 0.01  # the held loads' update period
 HELD_FADE_S = 0.2     # their time constant of fading while the grip is not closed
@@ -78,18 +78,16 @@ class HumanPartner(LeafSystem):
             -self._held_limit, self._held_limit))
 
     def _calc_hands(self, context: Context, value: AbstractValue) -> None:
-        table = free_body_motion(self._table.Eval(context))
         goals = hand_goals(self._table_target.Eval(context), self._subject_target.Eval(context),
                            self._holds, self.gains)
-        height = self._height.Eval(context)[0]
         grip = clamp(float(self._grip.Eval(context)[0]), 0.0, 1.0)
         if self._holding.HasValue(context):  # a hand let go holds nothing
             grip = grip * np.clip(self._holding.Eval(context), 0.0, 1.0)[:, None]
-        motion = [point_motion(table, hold) for hold in self._holds]
-        positions, velocities = (np.array([m[k] for m in motion]) for k in (0, 1))
         held = self._weight_share + context.get_discrete_state(self._held).value()
-        forces = grip * hand_forces(positions, velocities, goals, height, held, self.gains)
-        value.set_value(np.hstack([forces, positions]))
+        rows = hands_on_table(self._table.Eval(context), self._holds, goals,
+                              self._height.Eval(context)[0], held, self.gains)
+        rows[:, :3] *= grip
+        value.set_value(rows)
 
     def _output(self, context: Context, output: BasicVector, columns: slice) -> None:
         output.SetFromVector(np.ravel(self._hands.Eval(context)[:, columns]))
