@@ -6,8 +6,6 @@ import math
 
 import numpy as np
 from numba import njit
-from pydrake.math import RigidTransform
-from pydrake.multibody.math import SpatialVelocity
 
 GRAVITY = 9.81  # m/s^2, downward along the world z axis
 # A body's motion in world as plain arrays: R_WB (3x3), p_WB (m), w_WB (rad/s), v_WB (m/s).
@@ -82,13 +80,6 @@ def _half_turn_rotation_vector(R: np.ndarray) -> np.ndarray:
         w, v = -w, -v
     norm = math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
     return (2.0 * math.atan2(norm, w) / norm) * v
-
-
-def body_motion(X_WB: RigidTransform, V_WB: SpatialVelocity) -> BodyMotion:
-    """A body's pose and spatial velocity as plain arrays (`BodyMotion`), from one matrix
-    and one vector (two calls into Drake where the four parts cost four)."""
-    X, V = X_WB.GetAsMatrix4(), V_WB.get_coeffs()
-    return X[:3, :3], X[:3, 3], V[:3], V[3:]
 
 
 def point_motion(body: BodyMotion, p_BQ: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -117,3 +117,9 @@ def interrupted_cli(args: list[str], log: Path, lines: int, timeout_s: float = 6
     status = process.wait(timeout_s)
     assert status == 130, process.stderr.read()
     return status
+
+
+def motion_of(X_WB, V_WB) -> tuple:
+    """A body's pose and spatial velocity (Drake's) as `geometry.BodyMotion` arrays."""
+    return (X_WB.rotation().matrix(), X_WB.translation(), V_WB.rotational(),
+            V_WB.translational())

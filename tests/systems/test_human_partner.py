@@ -6,10 +6,11 @@ from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
-from drake_carry.geometry import GRAVITY, body_motion, point_motion
+from drake_carry.geometry import GRAVITY, point_motion
 from drake_carry.partner.human import PartnerGains, hand_forces, hand_goals
 from drake_carry.robot.table import TABLE_MASS_KG, add_table, grasp_spots
 from drake_carry.systems.human_partner import HumanPartner
+from tests.conftest import motion_of
 
 HOLDS = grasp_spots(-1)
 HEIGHT = 0.9
@@ -66,7 +67,7 @@ def test_each_hand_applies_the_force_law_at_its_hold(setup, seed, grip):
     positions = partner.GetOutputPort("hand_positions").Eval(context).reshape(2, 3)
     applied = partner.GetOutputPort("applied_force").Eval(context)
     share = 0.5 * TABLE_MASS_KG * GRAVITY / 2
-    motion = [point_motion(body_motion(X_WT, V_WT), hold) for hold in HOLDS]
+    motion = [point_motion(motion_of(X_WT, V_WT), hold) for hold in HOLDS]
     expected = grip * hand_forces(np.array([m[0] for m in motion]),
                                   np.array([m[1] for m in motion]), goals, HEIGHT, share,
                                   partner.gains)
