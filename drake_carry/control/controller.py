@@ -99,7 +99,7 @@ class WholeBodyController:
         """Update the dynamics and the references, then solve the QP (a failure if the state is
         not finite)."""
         m = self.model
-        if not np.isfinite(q.sum() + v.sum()):  # any NaN or infinity
+        if not math.isfinite(q.sum() + v.sum()):  # any NaN or infinity
             return QpSolution.failure(m.nv, len(self.contacts))
         m.update(q, v)
         self.com.set_reference(ref.com)

@@ -15,6 +15,7 @@ numpy's slicing cost more than the arithmetic.
 """
 
 import dataclasses
+import math
 
 import daqp
 import numpy as np
@@ -132,7 +133,7 @@ class WholeBodyQP:
             A[rows, :nv] = J
             lower[n + 6 + 6 * j : n + 12 + 6 * j] = upper[n + 6 + 6 * j : n + 12 + 6 * j] = b
         x, _, exitflag, _ = daqp.solve(H, c, A, upper, lower, layout.sense)
-        ok = exitflag > 0 and bool(np.isfinite(x.sum()))
+        ok = exitflag > 0 and math.isfinite(x.sum())  # no NaN or infinity in x
         forces = np.zeros(FootContact.num_forces * len(self.contacts))
         forces[layout.force_columns] = x[nv:]
         vdot = x[:nv]
