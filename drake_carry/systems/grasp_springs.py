@@ -44,10 +44,6 @@ class GraspSprings(LeafSystem):
         self._R_BH = np.array([hand.X_BH.rotation().matrix() for hand in hands])
         self._p_TH = np.array([hand.X_TH.translation() for hand in hands])
         self._R_TH = np.array([hand.X_TH.rotation().matrix() for hand in hands])
-        # Scratch for the bodies' poses and velocities (hands, then the table), overwritten
-        # by each computation: nothing carries over from one to the next.
-        self._poses = np.empty((len(self._bodies), 4, 4))
-        self._velocities = np.empty((len(self._bodies), 6))
         self._state = self.DeclareVectorInputPort(
             "plant_state", plant.num_positions() + plant.num_velocities())
         self._grip = self.DeclareVectorInputPort("grip", 1)
@@ -70,10 +66,10 @@ class GraspSprings(LeafSystem):
     def _calc_grasps(self, context: Context, value: AbstractValue) -> None:
         plant, kinematics = self._plant, self._kinematics
         plant.SetPositionsAndVelocities(kinematics, self._state.Eval(context))
-        poses, velocities = self._poses, self._velocities
-        for i, body in enumerate(self._bodies):
-            poses[i] = plant.EvalBodyPoseInWorld(kinematics, body).GetAsMatrix4()
-            velocities[i] = plant.EvalBodySpatialVelocityInWorld(kinematics, body).get_coeffs()
+        poses = np.array([plant.EvalBodyPoseInWorld(kinematics, body).GetAsMatrix4()
+                          for body in self._bodies])  # the hands', then the table's
+        velocities = np.array([plant.EvalBodySpatialVelocityInWorld(kinematics, body)
+                               .get_coeffs() for body in self._bodies])
         value.set_value(grasp_rows(poses, velocities, self._p_BH, self._R_BH, self._p_TH,
                                    self._R_TH, self._compliance,
                                    clamp(self._grip.Eval(context)[0], 0.0, 1.0)))
