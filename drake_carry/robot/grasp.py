@@ -19,12 +19,12 @@ GRASP_ROW_SIZE = 16  # grasp_rows' columns
 def grasp_rows(X_WB: np.ndarray, V_WB: np.ndarray, p_BH: np.ndarray, R_BH: np.ndarray,
                p_TH: np.ndarray, R_TH: np.ndarray, compliance: GraspCompliance,
                grip: float) -> np.ndarray:
-    """Every hand's grasp of the table at once (compiled: one call a tick where a hand's
-    parts cost seven). From the poses `X_WB` (n + 1, 4, 4) and the spatial velocities
-    `V_WB` (n + 1, 6: [w; v] at the origin, world) of the n hands' bodies then the
-    table's, hand j's frame A at (`p_BH[j]`, `R_BH[j]`) on its body and its hold C at
-    (`p_TH[j]`, `R_TH[j]`) on the table: rows (n, 16) of [torque (3), force (3)] (N m, N;
-    world) on A from C, p_A, p_C (m, world), |p_C - p_A| and p_A in the table's frame,
+    """Every hand's grasp of the table at once, in one compiled call. From the poses
+    `X_WB` (n + 1, 4, 4) and the spatial velocities `V_WB` (n + 1, 6: [w; v] at the
+    origin, world) of the n hands' bodies then the table's, with hand j's frame A at
+    (`p_BH[j]`, `R_BH[j]`) on its body and its hold C at (`p_TH[j]`, `R_TH[j]`) on the
+    table: rows (n, 16) of [torque (3), force (3)] (N m, N; world) on A from C, p_A and
+    p_C (m, world), |p_C - p_A|, and p_A in the table's frame, where
 
         f = grip (k (p_C - p_A) + d (v_C - v_A)),
         tau = grip (k_r rotation_error(R_WA, R_WC) + d_r (w_C - w_A)),
