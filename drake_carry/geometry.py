@@ -82,17 +82,12 @@ def _half_turn_rotation_vector(R: np.ndarray) -> np.ndarray:
     return (2.0 * math.atan2(norm, w) / norm) * v
 
 
-def point_motion(body: BodyMotion, p_BQ: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Position and velocity (world, m and m/s) of the point Q fixed at `p_BQ` on body B
-    moving as `body` = (R_WB, p_WB, w_WB, v_WB): p_WQ = p_WB + R_WB p_BQ,
-    v_WQ = v_WB + w_WB x (R_WB p_BQ) (compiled: `moving_point`)."""
-    return moving_point(*body, np.asarray(p_BQ, float))
-
-
 @njit(cache=True)
-def moving_point(R_WB: np.ndarray, p_WB: np.ndarray, w_WB: np.ndarray, v_WB: np.ndarray,
+def point_motion(R_WB: np.ndarray, p_WB: np.ndarray, w_WB: np.ndarray, v_WB: np.ndarray,
                  p_BQ: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """`point_motion`'s arithmetic, in loops (callable from compiled code)."""
+    """Position and velocity (world, m and m/s) of the point Q fixed at `p_BQ` on body B
+    moving as (R_WB, p_WB, w_WB, v_WB) (float arrays, a `BodyMotion`):
+    p_WQ = p_WB + R_WB p_BQ, v_WQ = v_WB + w_WB x (R_WB p_BQ). Compiled, in loops."""
     r = np.empty(3)
     for i in range(3):
         r[i] = R_WB[i, 0] * p_BQ[0] + R_WB[i, 1] * p_BQ[1] + R_WB[i, 2] * p_BQ[2]

@@ -54,7 +54,7 @@ def test_point_motion_is_drakes_shifted_spatial_velocity():
                               rng.standard_normal(3))
         V_WB = SpatialVelocity(rng.standard_normal(3), rng.standard_normal(3))
         p_BQ = rng.standard_normal(3)
-        p_WQ, v_WQ = point_motion(motion_of(X_WB, V_WB), p_BQ)
+        p_WQ, v_WQ = point_motion(*motion_of(X_WB, V_WB), p_BQ)
         np.testing.assert_allclose(p_WQ, X_WB.multiply(p_BQ), atol=1e-12)
         np.testing.assert_allclose(
             v_WQ, V_WB.Shift(X_WB.rotation().multiply(p_BQ)).translational(), atol=1e-12)

@@ -11,7 +11,7 @@ import math
 import numpy as np
 from numba import njit
 
-from drake_carry.geometry import free_body_motion, moving_point
+from drake_carry.geometry import free_body_motion, point_motion
 
 PULL_TARGETS = ("table", "subject")
 
@@ -118,7 +118,7 @@ def _hands_on_table(table_state: np.ndarray, holds: np.ndarray, goals_xy: np.nda
     n = len(holds)
     positions, velocities = np.empty((n, 3)), np.empty((n, 3))
     for k in range(n):
-        positions[k], velocities[k] = moving_point(R, p, w, v, holds[k])
+        positions[k], velocities[k] = point_motion(R, p, w, v, holds[k])
     rows = np.empty((n, 6))
     rows[:, :3] = _hand_forces(positions, velocities, goals_xy, height, shares, K, mu,
                                max_force, max_couple, K_z, mu_z)

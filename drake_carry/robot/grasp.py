@@ -10,7 +10,7 @@ import math
 import numpy as np
 from numba import njit
 
-from drake_carry.geometry import moving_point, rotation_error
+from drake_carry.geometry import point_motion, rotation_error
 from drake_carry.robot.table import GraspCompliance
 
 GRASP_ROW_SIZE = 16  # grasp_rows' columns
@@ -61,8 +61,8 @@ def _grasp_rows(X_WB: np.ndarray, V_WB: np.ndarray, p_BH: np.ndarray, R_BH: np.n
     R_WT, p_WT, w_WT, v_WT = X_WB[n, :3, :3], X_WB[n, :3, 3], V_WB[n, :3], V_WB[n, 3:]
     for j in range(n):
         R_WB, w_WB = X_WB[j, :3, :3], V_WB[j, :3]
-        p_A, v_A = moving_point(R_WB, X_WB[j, :3, 3], w_WB, V_WB[j, 3:], p_BH[j])
-        p_C, v_C = moving_point(R_WT, p_WT, w_WT, v_WT, p_TH[j])
+        p_A, v_A = point_motion(R_WB, X_WB[j, :3, 3], w_WB, V_WB[j, 3:], p_BH[j])
+        p_C, v_C = point_motion(R_WT, p_WT, w_WT, v_WT, p_TH[j])
         rows[j, :6] = _bushing_wrench(p_A, v_A, w_WB, _product(R_WB, R_BH[j]), p_C, v_C, w_WT,
                                       _product(R_WT, R_TH[j]), k, d, k_r, d_r, grip)
         rows[j, 6:9], rows[j, 9:12] = p_A, p_C

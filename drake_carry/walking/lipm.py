@@ -31,20 +31,11 @@ def zmp_coefficients(tau: float, com_height: float) -> tuple[np.ndarray, float]:
     return p - k * a, pu - k * au
 
 
-def step(x: np.ndarray, jerk: float | np.ndarray, tau: float) -> np.ndarray:
-    """The state(s) `tau` after x under constant jerk u (x: (3,) or (3, m), u one or m):
-    c + tau c' + tau^2/2 c'' + tau^3/6 u, c' + tau c'' + tau^2/2 u, c'' + tau u
-    (compiled: the walking plan is sampled at 1 kHz)."""
-    x = np.asarray(x, dtype=float)
-    columns = x.reshape(3, -1)
-    jerks = np.broadcast_to(np.asarray(jerk, dtype=float), columns.shape[1:])
-    stepped = step_columns(np.ascontiguousarray(columns), np.ascontiguousarray(jerks), float(tau))
-    return stepped.reshape(x.shape)
-
-
 @njit(cache=True)
-def step_columns(x: np.ndarray, jerk: np.ndarray, tau: float) -> np.ndarray:
-    """`step` of (3, m) states under m jerks (float arrays), compiled."""
+def step(x: np.ndarray, jerk: np.ndarray, tau: float) -> np.ndarray:
+    """The states (3, m) `tau` after the states x (3, m: c, c', c'' per column) under the
+    constant jerks u (m,), float arrays: c + tau c' + tau^2/2 c'' + tau^3/6 u,
+    c' + tau c'' + tau^2/2 u, c'' + tau u (compiled: the walking plan is sampled at 1 kHz)."""
     half_square, sixth_cube = tau * tau / 2, tau**3 / 6
     out = np.empty_like(x)
     for j in range(x.shape[1]):

@@ -23,7 +23,7 @@ from drake_carry.walking.config import WalkingConfig
 from drake_carry.walking.footsteps import Footstep, rotation
 from drake_carry.walking.gait import Gait
 from drake_carry.walking.interpolation import Quintic, lift_profile
-from drake_carry.walking.lipm import step_columns
+from drake_carry.walking.lipm import step as lipm_step
 from drake_carry.walking.nmpc import NmpcResult, WalkingNmpc
 from drake_carry.walking.reference_paths import ReferencePath
 
@@ -91,10 +91,10 @@ class PlanView:
         x, t0 = self.state.com_state, self.state.t_update  # each step makes a new array
         k = 0
         while t - t0 > period + 1e-12 and k < len(self.state.jerk):
-            x = step_columns(x, self.state.jerk[k], period)
+            x = lipm_step(x, self.state.jerk[k], period)
             t0, k = t0 + period, k + 1
         jerk = self.state.jerk[k] if k < len(self.state.jerk) else np.zeros(2)
-        return step_columns(x, jerk, max(t - t0, 0.0))
+        return lipm_step(x, jerk, max(t - t0, 0.0))
 
     def _swing_state(self, step: int, t: float) -> np.ndarray:
         """(3, 3): pos, vel, acc of (x, y, yaw) of the foot in the air for `step`."""

@@ -67,7 +67,7 @@ def test_each_hand_applies_the_force_law_at_its_hold(setup, seed, grip):
     positions = partner.GetOutputPort("hand_positions").Eval(context).reshape(2, 3)
     applied = partner.GetOutputPort("applied_force").Eval(context)
     share = 0.5 * TABLE_MASS_KG * GRAVITY / 2
-    motion = [point_motion(motion_of(X_WT, V_WT), hold) for hold in HOLDS]
+    motion = [point_motion(*motion_of(X_WT, V_WT), hold) for hold in HOLDS]
     expected = grip * hand_forces(np.array([m[0] for m in motion]),
                                   np.array([m[1] for m in motion]), goals, HEIGHT, share,
                                   partner.gains)

@@ -5,6 +5,11 @@ from drake_carry.geometry import GRAVITY
 from drake_carry.walking.lipm import Preview, step
 
 
+def step_one(x: np.ndarray, jerk: float, tau: float) -> np.ndarray:
+    """`step` of one state (3,) under one jerk."""
+    return step(np.reshape(x, (3, 1)), np.array([jerk]), tau)[:, 0]
+
+
 def test_preview_rows_match_step_by_step_integration():
     period, horizon, height = 0.1, 16, 0.87
     preview = Preview(period, horizon, height)
@@ -13,17 +18,17 @@ def test_preview_rows_match_step_by_step_integration():
     x = x0.copy()
     for k in range(horizon):
         for tau in (0.03, period):
-            p, v, a = step(x, jerks[k], tau)
+            p, v, a = step_one(x, jerks[k], tau)
             for quantity, expected in (("pos", p), ("vel", v), ("acc", a),
                                        ("zmp", p - height / GRAVITY * a)):
                 row_x, row_u = preview.rows(k, tau, quantity)
                 assert row_x @ x0 + row_u @ jerks == pytest.approx(expected, abs=1e-12)
-        x = step(x, jerks[k], period)
+        x = step_one(x, jerks[k], period)
 
 
 def test_constant_jerk_is_a_cubic():
     x = np.array([0.1, 0.2, 0.3])
-    p, v, a = step(x, 2.0, 0.5)
+    p, v, a = step_one(x, 2.0, 0.5)
     assert p == pytest.approx(0.1 + 0.2 * 0.5 + 0.3 * 0.125 + 2.0 * 0.125 / 6)
     assert v == pytest.approx(0.2 + 0.3 * 0.5 + 2.0 * 0.125)
     assert a == pytest.approx(0.3 + 1.0)
