@@ -29,6 +29,7 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 import scipy.linalg as sla
 import scipy.sparse as sp
 from pydrake.solvers import ClarabelSolver, MathematicalProgram, OsqpSolver, SolverOptions
@@ -37,7 +38,9 @@ from drake_carry.table_model.dynamics import (
     CONTROL_SIZE,
     STATE_SIZE,
     defect_jacobian_blocks,
+    defect_jacobians_compiled,
     defects,
+    defects_compiled,
 )
 from drake_carry.table_model.riccati import riccati_step
 from drake_carry.table_model.sqp import BlockPattern, Layout, OptimalControlProblem, SolveResult
@@ -64,6 +67,32 @@ class CollocationSettings:
         if self.qp_solver not in STEP_SOLVERS:
             raise ValueError(f"qp_solver must be one of {', '.join(STEP_SOLVERS)}, "
                              f"got {self.qp_solver!r}")
+
+
+@njit(cache=True)
+def riccati_gauss_newton_step(states: np.ndarray, controls: np.ndarray, h: float,
+                              coriolis: float, Q: np.ndarray, q: np.ndarray, R: np.ndarray,
+                              r: np.ndarray) -> tuple[np.ndarray, np.ndarray, bool, float]:
+    """One step by `riccati_step`, the dynamics linearised at (states (N+1, 6), controls
+    (N, 3)): X[k+1] = F X[k] + G U[k] + c with F = -dD/dX[k], G = -dD/dU[k] and
+    c = X[k+1] - D_k - F X[k] - G U[k] (D_k the defect). Q, q, R, r: the stage
+    diagonals and gradients. Returns (X, U, True, the new iterate's max |defect|), or
+    False and an infinite defect when the recursion fails."""
+    n = controls.shape[0]
+    steps = np.full(n, h)
+    d_state, d_control, _ = defect_jacobians_compiled(states, controls, steps, coriolis)
+    defect = defects_compiled(states, controls, steps, coriolis)
+    c = states[1:] - defect
+    for k in range(n):
+        for i in range(STATE_SIZE):
+            for j in range(STATE_SIZE):
+                c[k, i] += d_state[k, i, j] * states[k, j]
+            for j in range(CONTROL_SIZE):
+                c[k, i] += d_control[k, i, j] * controls[k, j]
+    X, U, ok = riccati_step(Q, q, R, r, -d_state, -d_control, c)
+    if not ok:
+        return X, U, False, np.inf
+    return X, U, True, np.max(np.abs(defects_compiled(X, U, steps, coriolis)))
 
 
 class BandedKkt:
@@ -123,11 +152,14 @@ class CollocationGaussNewton:
         z = layout.join(np.zeros((n + 1, STATE_SIZE)), np.zeros((n, CONTROL_SIZE)), self.step)
         _, jacobian = problem.residuals(z)
         self._jacobian = sp.csc_matrix(jacobian)[:, :-1]
+        self._jacobian_transposed = self._jacobian.T.tocsr()
         hessian = 2.0 * (self._jacobian.T @ self._jacobian).tocoo()
         if np.any(hessian.row != hessian.col):
             raise ValueError("collocation form needs a diagonal Gauss-Newton Hessian")
         diagonal = np.zeros(layout.size - 1)
         np.add.at(diagonal, hessian.row, hessian.data)
+        self._origin = np.zeros(layout.size)  # x = 0 at the fixed step
+        self._origin[-1] = self.step
         if problem.residual_curvature(z).any():
             raise ValueError("collocation form needs residuals affine in z")
 
@@ -178,19 +210,30 @@ class CollocationGaussNewton:
         for name, value in DEFAULT_QP_OPTIONS[settings.qp_solver] if options is None else options:
             self._options.SetOption(self._solver.solver_id(), name, value)
 
-    def _step(self, matrix: sp.csc_matrix, blocks: np.ndarray, rhs: np.ndarray,
-              gradient: np.ndarray) -> tuple[np.ndarray | None, str]:
-        """The step QP's solution x (None if it failed) and what failed; `blocks` are the
-        defect Jacobian's (`_defect_blocks`), `matrix` the same on its sparsity."""
+    def _step(self, z: np.ndarray, gradient: np.ndarray
+              ) -> tuple[np.ndarray | None, float, str]:
+        """The step QP's solution x at the iterate z (None if it failed), its max |defect|
+        and what failed."""
+        states, controls, h = self.problem.layout.split(z)
+        coriolis = self.problem.coriolis
         if self.settings.qp_solver == "riccati":
             (Q, R), (state_cols, control_cols) = self._stage_diagonals, self._stage_cols
-            X, U, ok = riccati_step(Q, gradient[state_cols], R, gradient[control_cols],
-                                    -blocks[:, :, :STATE_SIZE], -blocks[:, :, 2 * STATE_SIZE:],
-                                    rhs.reshape(-1, STATE_SIZE))
-            return ((np.concatenate([X.ravel(), U.ravel()]) if ok else None),
+            X, U, ok, worst = riccati_gauss_newton_step(
+                states, controls, h, coriolis, Q, gradient[state_cols], R,
+                gradient[control_cols])
+            return ((np.concatenate([X.ravel(), U.ravel()]) if ok else None), worst,
                     "a stage's Riccati step is not positive definite")
+        matrix = self._defect_matrix(self._defect_blocks(z))
+        rhs = matrix @ z[:-1] - defects(states, controls, h, coriolis).ravel()
         if self.settings.qp_solver == "banded":
-            return self._kkt.solve(matrix.data, gradient, rhs), "singular KKT system"
+            x, failure = self._kkt.solve(matrix.data, gradient, rhs), "singular KKT system"
+        else:
+            x, failure = self._qp_step(matrix, rhs, gradient)
+        return x, (np.inf if x is None else self.max_defect(np.append(x, h))), failure
+
+    def _qp_step(self, matrix: sp.csc_matrix, rhs: np.ndarray, gradient: np.ndarray
+                 ) -> tuple[np.ndarray | None, str]:
+        """The step QP by `settings.qp_solver`'s `MathematicalProgram`."""
         self._dynamics.evaluator().UpdateCoefficients(matrix, rhs)
         self._linear.evaluator().UpdateCoefficients(gradient, 0.0)
         result = self._solver.Solve(self._prog, None, self._options)
@@ -219,34 +262,36 @@ class CollocationGaussNewton:
         r, _ = self.problem.residuals(z)
         return float(r @ r + self.problem.linear_gradient() @ z)
 
+    def _cost(self, x: np.ndarray, offset: np.ndarray, linear: np.ndarray) -> float:
+        """|J x + offset|^2 + linear . z for z = (x, the fixed step)."""
+        r = self._jacobian @ x + offset
+        return float(r @ r + linear[:-1] @ x + linear[-1] * self.step)
+
     def solve(self, z0: np.ndarray, max_iterations: int = 1) -> SolveResult:
         """Gauss-Newton steps from `z0` (its h replaced by the fixed step) until the
         defects are within tolerance or `max_iterations` steps are taken."""
         began = time.perf_counter()
         z = np.array(z0, dtype=float)
         z[-1] = self.step
-        history = [self.cost(z)]
+        # The residuals are affine, r(z) = J x + offset, their offset r at x = 0 (the
+        # data): the step's gradient is the same for every step of one solve.
+        offset, _ = self.problem.residuals(self._origin)
+        linear = self.problem.linear_gradient()
+        history = [self._cost(z[:-1], offset, linear)]
         success, message, iteration = False, "iteration limit", 0
         if not np.all(np.isfinite(z)) or not np.isfinite(history[0]):
             return SolveResult(z, False, 0, history[0], "non-finite initial guess",
                                time.perf_counter() - began, history)
+        gradient = 2.0 * (self._jacobian_transposed @ offset) + linear[:-1]
         while iteration < max_iterations:
             iteration += 1
-            states, controls, h = self.problem.layout.split(z)
-            blocks = self._defect_blocks(z)
-            matrix = self._defect_matrix(blocks)
-            x = z[:-1]
-            rhs = matrix @ x - defects(states, controls, h, self.problem.coriolis).ravel()
-            r, _ = self.problem.residuals(z)
-            offset = r - self._jacobian @ x  # r(z) = J x + offset
-            gradient = 2.0 * (self._jacobian.T @ offset) + self.problem.linear_gradient()[:-1]
-            solution, failure = self._step(matrix, blocks, rhs, gradient)
+            solution, worst, failure = self._step(z, gradient)
             if solution is None or not np.all(np.isfinite(solution)):
                 message = failure
                 break
             z = np.append(solution, self.step)
-            history.append(self.cost(z))
-            if self.max_defect(z) <= self.settings.defect_tolerance:
+            history.append(self._cost(solution, offset, linear))
+            if worst <= self.settings.defect_tolerance:
                 success, message = True, "converged"
                 break
         return SolveResult(z=z, success=success, iterations=iteration, cost=history[-1],

@@ -24,6 +24,7 @@ share rho = (exp(-i h kappa omega) - 1) w.
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 STATE_SIZE = 6
 CONTROL_SIZE = 3
@@ -52,61 +53,49 @@ def state_jacobian(states: np.ndarray) -> np.ndarray:
     return jac
 
 
-def _velocities(start: np.ndarray, controls: np.ndarray, h: float, coriolis: float
-                ) -> np.ndarray:
-    """(v_f, v_o, omega) at every node, (len(controls) + 1, 3)."""
-    velocities = np.asarray(start[3:], dtype=float) + h * np.vstack(
-        [np.zeros(CONTROL_SIZE), np.cumsum(controls, axis=0)])
-    if coriolis:  # omega as in the paper's model; w' = exp(-i h kappa omega) w + h u
-        turns = np.exp(-1j * h * coriolis * velocities[:-1, 2])
-        pushes = h * (controls[:, 0] + 1j * controls[:, 1])
-        w = complex(start[3], start[4])
-        for k in range(len(controls)):
-            w = turns[k] * w + pushes[k]
-            velocities[k + 1, :2] = w.real, w.imag
-    return velocities
+@njit(cache=True)
+def rollout_compiled(start: np.ndarray, controls: np.ndarray, h: float, coriolis: float
+                     ) -> np.ndarray:
+    """`rollout`'s steps, one at a time: X[k+1] = X[k] + h f(X[k], U[k]) with the frame
+    velocity turned exactly, w' = exp(-i h kappa omega) w + h (u_vf + i u_vo)."""
+    states = np.empty((controls.shape[0] + 1, STATE_SIZE))
+    states[0] = start
+    for k in range(controls.shape[0]):
+        x, y, theta, v_f, v_o, omega = states[k]
+        c, s = np.cos(theta), np.sin(theta)
+        turn = h * coriolis * omega
+        c_turn, s_turn = np.cos(turn), np.sin(turn)
+        states[k + 1, 0] = x + h * (c * v_f - s * v_o)
+        states[k + 1, 1] = y + h * (s * v_f + c * v_o)
+        states[k + 1, 2] = theta + h * omega
+        states[k + 1, 3] = c_turn * v_f + s_turn * v_o + h * controls[k, 0]
+        states[k + 1, 4] = c_turn * v_o - s_turn * v_f + h * controls[k, 1]
+        states[k + 1, 5] = omega + h * controls[k, 2]
+    return states
 
 
 def rollout(start: np.ndarray, controls: np.ndarray, h: float, coriolis: float = 0.0
             ) -> np.ndarray:
     """States (len(controls) + 1, 6) from `start` under `controls` with steps `h`."""
-    controls = np.asarray(controls, dtype=float)
-    # The velocities do not depend on the poses: integrate them first, then the poses.
-    velocities = _velocities(start, controls, h, coriolis)
-    theta = start[2] + h * np.concatenate([[0.0], np.cumsum(velocities[:-1, 2])])
-    c, s = np.cos(theta[:-1]), np.sin(theta[:-1])
-    v_f, v_o = velocities[:-1, 0], velocities[:-1, 1]
-    x = start[0] + h * np.concatenate([[0.0], np.cumsum(c * v_f - s * v_o)])
-    y = start[1] + h * np.concatenate([[0.0], np.cumsum(s * v_f + c * v_o)])
-    return np.column_stack([x, y, theta, velocities])
+    return rollout_compiled(np.asarray(start, dtype=float),
+                            np.asarray(controls, dtype=float).reshape(-1, CONTROL_SIZE),
+                            float(h), float(coriolis))
 
 
 class _RotationShare:
-    """rho = (exp(-i h r) - 1) w of the intervals' start states, r = kappa omega, as
-    (rho_f, rho_o), and its derivatives; with c = cos(h r), s = sin(h r):
+    """The curvature of the rotation share rho = (exp(-i h r) - 1) w of the intervals'
+    start states, r = kappa omega; with c = cos(h r), s = sin(h r):
     rho_f = (c - 1) v_f + s v_o, rho_o = (c - 1) v_o - s v_f, and
     A = -s v_f + c v_o = d rho_f / d(h r), B = -s v_o - c v_f = d rho_o / d(h r)."""
 
     def __init__(self, states: np.ndarray, h: np.ndarray, coriolis: float) -> None:
-        self.kappa = coriolis
-        self.v_f, self.v_o, self.h = states[:, 3], states[:, 4], h
+        self.kappa, self.h = coriolis, h
+        v_f, v_o = states[:, 3], states[:, 4]
         self.rate = coriolis * states[:, 5]
         angle = h * self.rate
         self.c, self.s = np.cos(angle), np.sin(angle)
-        self.values = np.stack([(self.c - 1) * self.v_f + self.s * self.v_o,
-                                (self.c - 1) * self.v_o - self.s * self.v_f], axis=-1)
-        self.a = -self.s * self.v_f + self.c * self.v_o
-        self.b = -self.s * self.v_o - self.c * self.v_f
-
-    def state_jacobian(self) -> np.ndarray:
-        """d(rho_f, rho_o) / d(v_f, v_o, omega), (N, 2, 3)."""
-        c, s, h = self.c, self.s, self.h * self.kappa
-        return np.stack([np.stack([c - 1, s, h * self.a], axis=-1),
-                         np.stack([-s, c - 1, h * self.b], axis=-1)], axis=1)
-
-    def step_derivative(self) -> np.ndarray:
-        """d(rho_f, rho_o) / dh, (N, 2)."""
-        return self.rate[:, None] * np.stack([self.a, self.b], axis=-1)
+        self.a = -self.s * v_f + self.c * v_o
+        self.b = -self.s * v_o - self.c * v_f
 
     def curvature(self, weights: np.ndarray) -> np.ndarray:
         """The Hessian of weights . rho over (v_f, v_o, omega, h), (N, 4, 4): over
@@ -132,33 +121,85 @@ ROTATED = np.array([3, 4])           # v_f, v_o: the rows the exact turn changes
 ROTATION_INPUTS = np.array([3, 4, 5])  # v_f, v_o, omega
 
 
+@njit(cache=True)
+def defects_compiled(states: np.ndarray, controls: np.ndarray, h: np.ndarray, coriolis: float
+                     ) -> np.ndarray:
+    """`defects` with h (N,): X[k+1] less `rollout_compiled`'s step from X[k]."""
+    out = np.empty((controls.shape[0], STATE_SIZE))
+    for k in range(controls.shape[0]):
+        step = rollout_compiled(states[k], controls[k:k + 1], h[k], coriolis)[1]
+        out[k] = states[k + 1] - step
+    return out
+
+
+@njit(cache=True)
+def defect_jacobians_compiled(states: np.ndarray, controls: np.ndarray, h: np.ndarray,
+                              coriolis: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """`defect_jacobian_blocks` with h (N,), without the identity d/dX[k+1]: d/dX[k]
+    (N, 6, 6), d/dU[k] (N, 6, 3), d/dh (N, 6). The exact turn's rows (v_f, v_o) carry
+    rho's derivatives: with c, s of the turn h kappa omega, A = -s v_f + c v_o and
+    B = -s v_o - c v_f, d rho / d(v_f, v_o, omega) = [[c - 1, s, h kappa A],
+    [-s, c - 1, h kappa B]] and d rho / dh = kappa omega (A, B)."""
+    n = controls.shape[0]
+    d_state = np.zeros((n, STATE_SIZE, STATE_SIZE))
+    d_control = np.zeros((n, STATE_SIZE, CONTROL_SIZE))
+    d_step = np.empty((n, STATE_SIZE))
+    for k in range(n):
+        theta, v_f, v_o, omega = states[k, 2], states[k, 3], states[k, 4], states[k, 5]
+        hk, rate = h[k], coriolis * states[k, 5]
+        c, s = np.cos(theta), np.sin(theta)
+        c_turn, s_turn = np.cos(hk * rate), np.sin(hk * rate)
+        a = -s_turn * v_f + c_turn * v_o
+        b = -s_turn * v_o - c_turn * v_f
+        for i in range(STATE_SIZE):
+            d_state[k, i, i] = -1.0
+        d_state[k, 0, 2] = -hk * (-s * v_f - c * v_o)
+        d_state[k, 0, 3] = -hk * c
+        d_state[k, 0, 4] = hk * s
+        d_state[k, 1, 2] = -hk * (c * v_f - s * v_o)
+        d_state[k, 1, 3] = -hk * s
+        d_state[k, 1, 4] = -hk * c
+        d_state[k, 2, 5] = -hk
+        d_state[k, 3, 3] = -c_turn
+        d_state[k, 3, 4] = -s_turn
+        d_state[k, 3, 5] = -hk * coriolis * a
+        d_state[k, 4, 3] = s_turn
+        d_state[k, 4, 4] = -c_turn
+        d_state[k, 4, 5] = -hk * coriolis * b
+        for i in range(CONTROL_SIZE):
+            d_control[k, 3 + i, i] = -hk
+        d_step[k, 0] = -(c * v_f - s * v_o)
+        d_step[k, 1] = -(s * v_f + c * v_o)
+        d_step[k, 2] = -omega
+        d_step[k, 3] = -controls[k, 0] - rate * a
+        d_step[k, 4] = -controls[k, 1] - rate * b
+        d_step[k, 5] = -controls[k, 2]
+    return d_state, d_control, d_step
+
+
+def _steps(h: np.ndarray | float, n: int) -> np.ndarray:
+    return np.ascontiguousarray(np.broadcast_to(np.asarray(h, dtype=float), (n,)))
+
+
 def defects(states: np.ndarray, controls: np.ndarray, h: np.ndarray | float,
             coriolis: float = 0.0) -> np.ndarray:
     """The step defects X[k+1] - step(X[k], U[k]), shape (N, 6); `h` scalar or (N,).
     Euler's X[k+1] - X[k] - h f(X[k], U[k]), less the rotation share when kappa > 0."""
-    h = np.broadcast_to(np.asarray(h, dtype=float), (len(controls),))
-    euler = states[1:] - states[:-1] - h[:, None] * state_derivative(states[:-1], controls)
-    if coriolis:
-        euler[:, ROTATED] -= _RotationShare(states[:-1], h, coriolis).values
-    return euler
+    controls = np.asarray(controls, dtype=float)
+    return defects_compiled(np.asarray(states, dtype=float), controls,
+                            _steps(h, len(controls)), float(coriolis))
 
 
 def defect_jacobian_blocks(states: np.ndarray, controls: np.ndarray, h: np.ndarray | float,
                            coriolis: float = 0.0
                            ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Jacobians of defect k w.r.t. X[k], X[k+1], U[k] and h: (N,6,6), (N,6,6), (N,6,3), (N,6)."""
+    controls = np.asarray(controls, dtype=float)
     n = len(controls)
-    h = np.broadcast_to(np.asarray(h, dtype=float), (n,))
-    d_state = -np.eye(STATE_SIZE) - h[:, None, None] * state_jacobian(states[:-1])
-    d_next = np.broadcast_to(np.eye(STATE_SIZE), (n, STATE_SIZE, STATE_SIZE))
-    d_control = np.zeros((n, STATE_SIZE, CONTROL_SIZE))
-    d_control[:, 3:, :] = -h[:, None, None] * np.eye(CONTROL_SIZE)
-    d_step = -state_derivative(states[:-1], controls)
-    if coriolis:
-        share = _RotationShare(states[:-1], h, coriolis)
-        d_state[np.ix_(np.arange(n), ROTATED, ROTATION_INPUTS)] -= share.state_jacobian()
-        d_step[:, ROTATED] -= share.step_derivative()
-    return d_state, d_next, d_control, d_step
+    d_state, d_control, d_step = defect_jacobians_compiled(
+        np.asarray(states, dtype=float), controls, _steps(h, n), float(coriolis))
+    return (d_state, np.broadcast_to(np.eye(STATE_SIZE), (n, STATE_SIZE, STATE_SIZE)),
+            d_control, d_step)
 
 
 def defect_curvature_blocks(states: np.ndarray, controls: np.ndarray, h: float,

@@ -29,7 +29,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from drake_carry.table_model.collocation import CollocationGaussNewton, CollocationSettings
-from drake_carry.table_model.dynamics import CONTROL_SIZE, STATE_SIZE, rollout
+from drake_carry.table_model.dynamics import CONTROL_SIZE, STATE_SIZE, rollout, rollout_compiled
 from drake_carry.table_model.generation import DT_REF, running_linear_map
 from drake_carry.table_model.sqp import Layout, SolveResult
 from drake_carry.table_model.weights import PAPER_WEIGHTS, CostWeights
@@ -149,10 +149,14 @@ class PredictionUpdate:
 
 def shift_solution(layout: Layout, z: np.ndarray, coriolis: float = 0.0) -> np.ndarray:
     """The solution one sample later: drop the first node, append a zero-control step."""
-    states, controls, h = layout.split(z)
-    last = rollout(states[-1], np.zeros((1, CONTROL_SIZE)), h, coriolis)[-1]
-    return layout.join(np.vstack([states[1:], last]),
-                       np.vstack([controls[1:], np.zeros(CONTROL_SIZE)]), h)
+    n_states = (layout.n_intervals + 1) * STATE_SIZE
+    shifted = np.empty_like(z)
+    shifted[:n_states - STATE_SIZE] = z[STATE_SIZE:n_states]
+    shifted[n_states - STATE_SIZE:n_states] = rollout_compiled(
+        z[n_states - STATE_SIZE:n_states], np.zeros((1, CONTROL_SIZE)), z[-1], coriolis)[1]
+    shifted[n_states:-1 - CONTROL_SIZE] = z[n_states + CONTROL_SIZE:-1]
+    shifted[-1 - CONTROL_SIZE:] = 0.0, 0.0, 0.0, z[-1]
+    return shifted
 
 
 def guess_from_measurements(layout: Layout, measured: np.ndarray, h: float,
@@ -172,11 +176,13 @@ def guess_from_measurements(layout: Layout, measured: np.ndarray, h: float,
 
 
 def unwrap_measurements(poses: np.ndarray, reference_heading: float | None) -> np.ndarray:
-    """Poses with theta unwrapped, on the 2*pi branch nearest `reference_heading`."""
+    """Poses with theta unwrapped (each step taken modulo 2*pi into [-pi, pi], as
+    `numpy.unwrap`), on the 2*pi branch nearest `reference_heading`."""
     measured = np.array(poses, dtype=float)
-    measured[:, 2] = np.unwrap(measured[:, 2])
+    steps = np.diff(measured[:, 2])
+    measured[1:, 2] -= TWO_PI * np.cumsum(np.round(steps / TWO_PI))
     if reference_heading is not None:
-        measured[:, 2] += TWO_PI * np.round((reference_heading - measured[0, 2]) / TWO_PI)
+        measured[:, 2] += TWO_PI * round((reference_heading - measured[0, 2]) / TWO_PI)
     return measured
 
 
@@ -225,6 +231,6 @@ class PathPredictor:
             return PredictionUpdate(None, None, False, result.iterations, result.message, elapsed)
         n0 = self.settings.n0
         poses = self.layout.split(result.z)[0][n0 - 1:, :3].copy()
-        poses[:, 2] += TWO_PI * np.round((heading - poses[0, 2]) / TWO_PI)
+        poses[:, 2] += TWO_PI * round((heading - poses[0, 2]) / TWO_PI)
         path = PredictedPath(t=t_last + self.settings.step * np.arange(len(poses)), poses=poses)
         return PredictionUpdate(path, result.z, True, result.iterations, result.message, elapsed)
