@@ -29,9 +29,9 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 import scipy.linalg as sla
 import scipy.sparse as sp
+from numba import njit
 from pydrake.solvers import ClarabelSolver, MathematicalProgram, OsqpSolver, SolverOptions
 
 from drake_carry.table_model.dynamics import (
