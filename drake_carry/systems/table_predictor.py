@@ -70,24 +70,23 @@ class TablePredictor(LeafSystem):
         return self.settings.step
 
     def _update(self, context: Context, state: DiscreteValues) -> None:
-        pose = np.array(self.get_input_port(0).Eval(context), dtype=float)
+        pose = self.get_input_port(0).Eval(context)
         n0 = self.settings.n0
-        window = np.vstack([context.get_discrete_state(self._window).value().reshape(n0, 3)[1:],
-                            pose])
+        window = np.concatenate([context.get_discrete_state(self._window).value()[3:], pose])
         received, _, failures, _, warm, path_start = context.get_discrete_state(
             self._counters).value()
         received = min(received + 1, n0)
         t = context.get_time()
-        state.get_mutable_vector(self._window).SetFromVector(window.ravel())
+        state.get_mutable_vector(self._window).SetFromVector(window)
         status, solve_ms = PredictorStatus.WARMING_UP, 0.0
         if received < n0:
-            if np.all(np.isfinite(pose)):
+            if np.isfinite(pose).all():
                 state.get_mutable_vector(self._path).SetFromVector(np.tile(pose, self.n_points))
                 path_start = t
         else:
             previous = context.get_discrete_state(self._solution).value() if warm else None
             update = None if self._failure_injected(context) else self.predictor.update(
-                window, t, previous)
+                window.reshape(n0, 3), t, previous)
             solve_ms = 0.0 if update is None else 1e3 * update.solve_time_s
             if update is not None and update.success:
                 status, warm, path_start = PredictorStatus.OK, 1.0, t

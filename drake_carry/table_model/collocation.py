@@ -70,6 +70,25 @@ class CollocationSettings:
 
 
 @njit(cache=True)
+def sparse_product(indptr: np.ndarray, indices: np.ndarray, data: np.ndarray, x: np.ndarray
+                   ) -> np.ndarray:
+    """A x for A in CSR form (scipy's `indptr`, `indices`, `data`): scipy's own product
+    costs 5-8 us of dispatch at the prediction's size, this one about 1."""
+    out = np.zeros(len(indptr) - 1)
+    for row in range(len(indptr) - 1):
+        for at in range(indptr[row], indptr[row + 1]):
+            out[row] += data[at] * x[indices[at]]
+    return out
+
+
+def csr_arrays(matrix: sp.spmatrix) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """`matrix`'s CSR arrays (indptr, indices, data), for `sparse_product`."""
+    csr = sp.csr_matrix(matrix)
+    csr.sort_indices()
+    return csr.indptr, csr.indices, csr.data
+
+
+@njit(cache=True)
 def riccati_gauss_newton_step(states: np.ndarray, controls: np.ndarray, h: float,
                               coriolis: float, Q: np.ndarray, q: np.ndarray, R: np.ndarray,
                               r: np.ndarray) -> tuple[np.ndarray, np.ndarray, bool, float]:
@@ -152,7 +171,8 @@ class CollocationGaussNewton:
         z = layout.join(np.zeros((n + 1, STATE_SIZE)), np.zeros((n, CONTROL_SIZE)), self.step)
         _, jacobian = problem.residuals(z)
         self._jacobian = sp.csc_matrix(jacobian)[:, :-1]
-        self._jacobian_transposed = self._jacobian.T.tocsr()
+        self._jacobian_rows = csr_arrays(self._jacobian)
+        self._jacobian_transposed_rows = csr_arrays(self._jacobian.T)
         hessian = 2.0 * (self._jacobian.T @ self._jacobian).tocoo()
         if np.any(hessian.row != hessian.col):
             raise ValueError("collocation form needs a diagonal Gauss-Newton Hessian")
@@ -264,7 +284,7 @@ class CollocationGaussNewton:
 
     def _cost(self, x: np.ndarray, offset: np.ndarray, linear: np.ndarray) -> float:
         """|J x + offset|^2 + linear . z for z = (x, the fixed step)."""
-        r = self._jacobian @ x + offset
+        r = sparse_product(*self._jacobian_rows, x) + offset
         return float(r @ r + linear[:-1] @ x + linear[-1] * self.step)
 
     def solve(self, z0: np.ndarray, max_iterations: int = 1) -> SolveResult:
@@ -279,14 +299,14 @@ class CollocationGaussNewton:
         linear = self.problem.linear_gradient()
         history = [self._cost(z[:-1], offset, linear)]
         success, message, iteration = False, "iteration limit", 0
-        if not np.all(np.isfinite(z)) or not np.isfinite(history[0]):
+        if not np.isfinite(z).all() or not np.isfinite(history[0]):
             return SolveResult(z, False, 0, history[0], "non-finite initial guess",
                                time.perf_counter() - began, history)
-        gradient = 2.0 * (self._jacobian_transposed @ offset) + linear[:-1]
+        gradient = 2.0 * sparse_product(*self._jacobian_transposed_rows, offset) + linear[:-1]
         while iteration < max_iterations:
             iteration += 1
             solution, worst, failure = self._step(z, gradient)
-            if solution is None or not np.all(np.isfinite(solution)):
+            if solution is None or not np.isfinite(solution).all():
                 message = failure
                 break
             z = np.append(solution, self.step)

@@ -209,7 +209,7 @@ class PathPredictor:
         began = time.perf_counter()
         poses = np.asarray(poses, dtype=float)
         settings = self.settings
-        if poses.shape != (settings.n0, 3) or not np.all(np.isfinite(poses)):
+        if poses.shape != (settings.n0, 3) or not np.isfinite(poses).all():
             return PredictionUpdate(None, None, False, 0, "non-finite or mis-shaped poses",
                                     time.perf_counter() - began)
         if previous is not None:
