@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
 from scipy.spatial import ConvexHull
@@ -32,13 +33,6 @@ def rotation(yaw: float) -> np.ndarray:
     return np.array([[c, -s], [s, c]])
 
 
-def sole_halfspaces(yaw: float, length: float, width: float) -> tuple[np.ndarray, np.ndarray]:
-    """(normals (4, 2), offsets (4,)): the sole is {p : normals @ (p - centre) <= offsets}."""
-    r = rotation(yaw)
-    normals = np.array([r[:, 0], -r[:, 0], r[:, 1], -r[:, 1]])
-    return normals, np.array([length, length, width, width]) / 2
-
-
 def sole_corners(step: Footstep, length: float, width: float) -> np.ndarray:
     """The 4 corners (4, 2) of a sole rectangle, counter-clockwise."""
     local = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]]) * [length / 2, width / 2]
@@ -66,6 +60,7 @@ def polygon_margin(points: np.ndarray, vertices: np.ndarray) -> np.ndarray:
 def step_offset(support: Footstep, step: Footstep) -> tuple[float, float]:
     """(forward, outward) position of `step` in the `support` sole frame; outward is
     the lateral distance towards `step`'s own side (positive when the feet are apart)."""
-    local = rotation(support.yaw).T @ (step.position - support.position)
+    c, s = math.cos(support.yaw), math.sin(support.yaw)
+    dx, dy = step.x - support.x, step.y - support.y
     sign = 1.0 if step.side == "left" else -1.0
-    return float(local[0]), float(sign * local[1])
+    return c * dx + s * dy, sign * (c * dy - s * dx)

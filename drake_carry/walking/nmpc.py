@@ -35,11 +35,12 @@ import time
 
 import daqp
 import numpy as np
+from numba import njit
 from pydrake.solvers import ClarabelSolver, MathematicalProgram, OsqpSolver, SolverOptions
 
 from drake_carry.geometry import GRAVITY
 from drake_carry.walking.config import WalkingConfig
-from drake_carry.walking.footsteps import Footstep, rotation, sole_halfspaces, step_offset
+from drake_carry.walking.footsteps import Footstep, step_offset
 from drake_carry.walking.gait import Gait
 from drake_carry.walking.lipm import Preview
 from drake_carry.walking.reference_paths import ReferencePath
@@ -123,7 +124,25 @@ class WalkingNmpc:
         self.vel_x, self.vel_u = self._rows(samples, np.full(n, t), "vel")
         self.pos_x, self.pos_u = self._rows(samples, np.full(n, t), "pos")
         self.sample_checks = np.arange(m - 1, n * m, m)  # checks at the samples
+        self.check_offsets = self.check_k * t + self.check_tau
+        self.sample_offsets = (samples + 1) * t
+        self._build_cost_constants()
         self._build_programs()
+
+    def _build_cost_constants(self) -> None:
+        """The cost's parts that do not change between iterations: the yaw QP's Hessian,
+        and, on one axis's (U, F), the Hessian of the velocity, position and jerk terms
+        with the maps 2 w R' of those terms' residuals to the gradient."""
+        c, n, nf = self.config, self.n, self.nf
+        self.yaw_diff = np.eye(nf) - np.eye(nf, k=-1)
+        self.yaw_hessian = 2 * (c.w_yaw * np.eye(nf)
+                                + c.w_yaw_smooth * self.yaw_diff.T @ self.yaw_diff)
+        zero_f = np.zeros((n, nf))
+        terms = ((c.w_velocity, np.hstack([self.vel_u, zero_f])),
+                 (c.w_position, np.hstack([self.pos_u, zero_f])),
+                 (c.w_jerk, np.hstack([np.eye(n), zero_f])))
+        self.tracking_hessian = sum(2 * w * rows.T @ rows for w, rows in terms)
+        self.velocity_gradient, self.position_gradient = (2 * w * rows.T for w, rows in terms[:2])
 
     def _rows(self, ks, taus, quantity):
         rows = [self.preview.rows(int(k), float(tau), quantity) for k, tau in zip(ks, taus)]
@@ -135,7 +154,6 @@ class WalkingNmpc:
         n, nf = self.n, self.nf
         self.yaw_prog = MathematicalProgram()
         self.yaw_vars = self.yaw_prog.NewContinuousVariables(nf, "yaw")
-        self.yaw_diff = np.eye(nf) - np.eye(nf, k=-1)
         self.yaw_cost = self.yaw_prog.AddQuadraticCost(
             np.eye(nf), np.zeros(nf), self.yaw_vars, is_convex=True).evaluator()
         self.yaw_limit = self.yaw_prog.AddLinearConstraint(
@@ -185,15 +203,24 @@ class WalkingNmpc:
         (the programs are a workspace that every solve re-sets in full): the result
         depends only on the arguments and on the gait's `n_steps` at the call."""
         start, start_cpu = time.perf_counter(), time.process_time()
+        c, nf = self.config, self.nf
         i0 = self.first_free_step(t0)
-        exists = np.array([self.gait.exists(i0 + j) for j in range(self.nf)])
-        yaws, ok = self._solve_yaws(i0, exists, steps, reference)
+        exists = np.array([self.gait.exists(i0 + j) for j in range(nf)])
+        # The reference where the plan reads it, in one query: at the free footsteps'
+        # touchdowns (their headings), at their mid-stance (their places) and at the samples.
+        touchdowns = np.array([self.gait.touchdown(i0 + j) for j in range(nf)])
+        mid_stance_s = (c.step_duration_s + c.double_support_s) / 2
+        sample_t = t0 + self.sample_offsets
+        poses = reference.poses(np.concatenate([touchdowns, touchdowns + mid_stance_s,
+                                                sample_t]))
+        yaws, ok = self._solve_yaws(i0, exists, steps, poses[:nf, 2])
         if not ok:
             return NmpcResult(False, np.zeros((self.n, 2)), i0, [], time.perf_counter() - start,
                               time.process_time() - start_cpu)
         load_shift = np.zeros(2) if zmp_shift is None else np.asarray(zmp_shift, dtype=float)
-        solution, ok = self._solve_positions(t0, i0, exists, yaws, com_state, steps, reference,
-                                             warm_start, load_shift)
+        tracked = (poses[2 * nf:, :2], reference.velocities(sample_t)[:, :2])
+        solution, ok = self._solve_positions(t0, i0, exists, yaws, com_state, steps, tracked,
+                                             poses[nf:2 * nf, :2], warm_start, load_shift)
         footsteps = []
         if ok:
             fx = solution[self.n:self.nv_axis]
@@ -206,17 +233,18 @@ class WalkingNmpc:
         return NmpcResult(ok, jerk, i0, footsteps, time.perf_counter() - start,
                           time.process_time() - start_cpu, solution if ok else None)
 
-    def _solve_yaws(self, i0, exists, steps, reference):
+    def _solve_yaws(self, i0, exists, steps, target):
+        """The free footsteps' yaws toward the reference's headings `target` (nf,) at
+        their touchdowns."""
         c, nf = self.config, self.nf
         last = i0 - 1 if self.gait.exists(i0 - 1) else self.gait.n_steps - 1
         previous_yaw = steps[last].yaw
-        target = reference.poses([self.gait.touchdown(i0 + j) for j in range(nf)])[:, 2]
         # The reference's headings on the feet's 2 pi branch: a path whose theta is pi + a
         # off by 2 pi (a wrapped measurement) asks for the same turn, not a full turn back.
         target = target + 2 * math.pi * round((previous_yaw - target[0]) / (2 * math.pi))
         anchor = np.zeros(nf)
         anchor[0] = previous_yaw
-        q = 2 * (c.w_yaw * np.eye(nf) + c.w_yaw_smooth * self.yaw_diff.T @ self.yaw_diff)
+        q = self.yaw_hessian
         b = -2 * (c.w_yaw * target + c.w_yaw_smooth * self.yaw_diff.T @ anchor)
         limit = np.where(exists, c.max_step_yaw_rad, _INF)
         fixed = self._fixed_slots(i0, lambda step: step.yaw, previous_yaw, exists)
@@ -225,131 +253,81 @@ class WalkingNmpc:
         return self._solve(qp, (self.yaw_prog, self.yaw_vars, self.yaw_cost, self.yaw_limit,
                                 self.yaw_pin), lambda: target)
 
-    def _solve_positions(self, t0, i0, exists, yaws, com_state, steps, reference, warm_start,
-                         load_shift):
+    def _solve_positions(self, t0, i0, exists, yaws, com_state, steps, tracked, mid_stance,
+                         warm_start, load_shift):
+        """The CoM jerks and the free footsteps' positions; `tracked`: the reference's
+        positions and velocities (n, 2) at the samples, `mid_stance`: its positions (nf, 2)
+        at the free footsteps' mid-stance."""
         c, n, nf, nva = self.config, self.n, self.nf, self.nv_axis
         gait = self.gait
+        # The footsteps the checks and the reach boxes involve, indices lo .. lo + len - 1:
+        # each known (a position, slot -1) or free (its slot), with its yaw. (Past the
+        # walk's last step, indices that are no footstep stay zero: nothing reads them.)
+        from_step, to_step, blend, _ = gait.phases(t0 + self.check_offsets)
+        lo = min(int(from_step.min()), i0 - 1)
+        count = max(int(to_step.max()), i0 + nf - 1) - lo + 1
+        known_xy, slot, yaw = np.zeros((count, 2)), np.full(count, -1), np.zeros(count)
+        for u in range(count):
+            if lo + u >= i0:
+                slot[u], yaw[u] = lo + u - i0, yaws[lo + u - i0]
+            elif lo + u in steps:
+                step = steps[lo + u]
+                known_xy[u], yaw[u] = (step.x, step.y), step.yaw
+        a_zmp, ub_zmp, centre_const, centre_coef = zmp_polygon_rows(
+            from_step - lo, to_step - lo, blend, known_xy, slot, yaw, c.sole_length_m / 2,
+            c.sole_width_m / 2, c.zmp_inset_m, c.capture_margin_m,
+            self.zmp_u, self.zmp_x @ com_state, load_shift, nf)
+        a_reach, lb_reach, ub_reach = self._reach_rows(i0, exists, known_xy, slot, yaw, lo)
+        a_rows = np.vstack([a_zmp, a_reach])
+        lb_rows = np.concatenate([np.full(len(ub_zmp), -_INF), lb_reach])
+        ub_rows = np.concatenate([ub_zmp, ub_reach])
 
-        def source(index):
-            """(known position or None, slot or None, yaw) of footstep `index`."""
-            if index < i0:
-                return steps[index].position, None, steps[index].yaw
-            return None, index - i0, float(yaws[index - i0])
-
-        # ZMP polygon at each check: centre = const + coef @ F, normals of both soles
-        # (the second sole's rows only where its yaw differs from the first's).
-        times = t0 + self.check_k * c.period_s + self.check_tau
-        m = len(times)
-        from_step, to_step, blend, _ = gait.phases(times)
-        parts = np.stack([from_step, to_step], axis=1)  # (m, 2) footstep indices
-        weights = np.stack([1 - blend, blend], axis=1)
-        indices, where = np.unique(parts, return_inverse=True)
-        where = where.reshape(m, 2)
-        known_xy, slots, index_yaw = np.zeros((len(indices), 2)), [], []
-        for u, index in enumerate(indices):
-            known, slot, yaw = source(int(index))
-            if known is not None:
-                known_xy[u] = known
-            slots.append(-1 if slot is None else slot)
-            index_yaw.append(yaw)
-        slots, index_yaw = np.array(slots), np.array(index_yaw)
-        halfspaces = [sole_halfspaces(yaw, c.sole_length_m, c.sole_width_m) for yaw in index_yaw]
-        index_normals = np.array([h[0] for h in halfspaces])
-        index_offsets = np.array([h[1] for h in halfspaces])
-        part_slots = slots[where]
-        centre_const = np.einsum("mp,mpk->mk", weights * (part_slots < 0), known_xy[where])
-        centre_coef = np.zeros((m, nf))
-        for p in range(2):
-            free = part_slots[:, p] >= 0
-            np.add.at(centre_coef, (np.flatnonzero(free), part_slots[free, p]), weights[free, p])
-        normals = index_normals[where].reshape(m, 8, 2)
-        offsets = index_offsets[where].reshape(m, 8)
-        keep = np.ones((m, 8), dtype=bool)
-        keep[:, 4:] = (np.abs(index_yaw[where[:, 1]] - index_yaw[where[:, 0]]) > 1e-9)[:, None]
-
-        offsets[:-1] -= c.zmp_inset_m  # covers the ZMP's excursions between checks
-        offsets[-1] -= c.capture_margin_m  # slack for the next iteration's feasibility
-        x0x, x0y = com_state[:, 0], com_state[:, 1]
-        nx, ny = normals[..., 0, None], normals[..., 1, None]
-        zu, cf = self.zmp_u[:, None, :], centre_coef[:, None, :]
-        a_zmp = np.concatenate([nx * zu, -nx * cf, ny * zu, -ny * cf], axis=2)[keep]
-        free_x = self.zmp_x @ x0x + load_shift[0] - centre_const[:, 0]
-        free_y = self.zmp_x @ x0y + load_shift[1] - centre_const[:, 1]
-        ub_zmp = (offsets - normals[..., 0] * free_x[:, None]
-                  - normals[..., 1] * free_y[:, None])[keep]
-
-        # Reachability box of each free footstep in its support sole's frame.
-        a_reach = np.zeros((2 * nf, 2 * nva))
-        lb_reach = np.full(2 * nf, -_INF)
-        ub_reach = np.full(2 * nf, _INF)
-        for j in np.flatnonzero(exists):
-            known, slot, yaw = source(i0 + j - 1)
-            r = rotation(yaw)
-            sign = 1.0 if gait.side(i0 + j) == "left" else -1.0
-            axes = (r[:, 0], sign * r[:, 1])
-            bounds = ((-c.reach_backward_m, c.reach_forward_m),
-                      (c.min_separation_m, c.foot_separation_m + c.reach_outward_m))
-            for a, (u, (low, high)) in enumerate(zip(axes, bounds)):
-                row = 2 * j + a
-                a_reach[row, n + j], a_reach[row, nva + n + j] = u
-                shift = 0.0
-                if known is not None:
-                    shift = u @ known
-                else:
-                    a_reach[row, n + slot], a_reach[row, nva + n + slot] = -u
-                lb_reach[row] = low + shift + _REACH_INSET_M
-                ub_reach[row] = high + shift - _REACH_INSET_M
-        used = np.repeat(exists, 2)
-        a_rows = np.vstack([a_zmp, a_reach[used]])
-        lb_rows = np.concatenate([np.full(len(ub_zmp), -_INF), lb_reach[used]])
-        ub_rows = np.concatenate([ub_zmp, ub_reach[used]])
-
-        # Cost: the same rows on (U, F) for both axes, different targets.
-        sample_t = t0 + (np.arange(n) + 1) * c.period_s
-        ref = reference.poses(sample_t)[:, :2]
-        ref_v = reference.velocities(sample_t)[:, :2]
-        nominal = np.zeros((nf, 2))
+        # Cost, the same Hessian on both axes' (U, F): the tracking terms (constant), the ZMP
+        # centring at the samples and the footsteps toward their nominal places.
+        ref, ref_v = tracked
         # A footstep's nominal place is the reference at its mid-stance, when the CoM
         # passes over it: the ZMP is on it from its touchdown to the next-but-one liftoff,
         # T + T_ds. At its touchdown it would sit v (T + T_ds) / 2 behind, and the plan
         # walked a restarted reference 20 % slow (0.44 m/s for 0.55).
-        mid_stance_s = (c.step_duration_s + c.double_support_s) / 2
-        for j in np.flatnonzero(exists):
-            step_t = gait.touchdown(i0 + j) + mid_stance_s
-            sign = 1.0 if gait.side(i0 + j) == "left" else -1.0
-            nominal[j] = reference.pose(step_t)[:2] + rotation(yaws[j])[:, 1] * sign * \
-                c.foot_separation_m / 2
-        zero_f = np.zeros((n, nf))
+        slots = np.flatnonzero(exists)
+        sign = np.array([1.0 if gait.side(i0 + j) == "left" else -1.0 for j in slots])
+        lateral = np.column_stack([-np.sin(yaws[slots]), np.cos(yaws[slots])])
+        nominal = np.zeros((nf, 2))
+        nominal[slots] = mid_stance[slots] + lateral * (sign * c.foot_separation_m / 2)[:, None]
         s = self.sample_checks
-        blocks = [
-            (c.w_velocity, np.hstack([self.vel_u, zero_f]), ref_v, self.vel_x),
-            (c.w_position, np.hstack([self.pos_u, zero_f]), ref, self.pos_x),
-            (c.w_zmp, np.hstack([self.zmp_u[s], -centre_coef[s]]), centre_const[s] - load_shift,
-             self.zmp_x[s]),
-            (c.w_jerk, np.hstack([np.eye(n), zero_f]), np.zeros((n, 2)), np.zeros((n, 3))),
-            (c.w_footstep, np.hstack([np.zeros((nf, n)), np.diag(exists.astype(float))]),
-             nominal, np.zeros((nf, 3))),
-        ]
-        q_axis = np.zeros((nva, nva))
-        b_axes = np.zeros((2, nva))
-        for weight, rows, target, state_rows in blocks:
-            q_axis += 2 * weight * rows.T @ rows
-            for axis, x0 in enumerate((x0x, x0y)):
-                b_axes[axis] -= 2 * weight * rows.T @ (target[:, axis] - state_rows @ x0)
+        zmp_rows = np.hstack([self.zmp_u[s], -centre_coef[s]])
+        q_axis = self.tracking_hessian + 2 * c.w_zmp * zmp_rows.T @ zmp_rows
+        q_axis[n:, n:] += np.diag(2 * c.w_footstep * exists)
+        b_axes = -(self.velocity_gradient @ (ref_v - self.vel_x @ com_state)
+                   + self.position_gradient @ (ref - self.pos_x @ com_state)
+                   + 2 * c.w_zmp * zmp_rows.T @ (centre_const[s] - load_shift
+                                                 - self.zmp_x[s] @ com_state))
+        b_axes[n:] -= 2 * c.w_footstep * nominal * exists[:, None]
         q = 1e-9 * np.eye(2 * nva)
-        q[:nva, :nva] += q_axis  # the same on both axes
+        q[:nva, :nva] += q_axis
         q[nva:, nva:] += q_axis
 
         free_u = np.full(n, np.nan)
         pin = np.concatenate([free_u, self._fixed_slots(i0, lambda f: f.x, 0.0, exists),
                               free_u, self._fixed_slots(i0, lambda f: f.y, 0.0, exists)])
         free = np.isnan(pin)
-        qp = _Qp(q, b_axes.reshape(-1), a_rows, lb_rows, ub_rows,
+        qp = _Qp(q, b_axes.T.reshape(-1), a_rows, lb_rows, ub_rows,
                  np.where(free, -_INF, pin), np.where(free, _INF, pin))
         solution, ok = self._solve(
             qp, (self.prog, self.vars, self.cost, self.constraint, self.pin),
             lambda: self._warm_start(i0, nominal, warm_start))
         return solution, ok and bool(np.all(np.isfinite(solution)))
+
+    def _reach_rows(self, i0, exists, known_xy, slot, yaw, lo):
+        """(A, lower, upper): each existing free footstep inside the reachability box of
+        its support sole (the footstep before it; the indices as `_solve_positions`')."""
+        c = self.config
+        steps = np.flatnonzero(exists)
+        sign = np.array([1.0 if self.gait.side(i0 + j) == "left" else -1.0 for j in steps])
+        box = np.array([-c.reach_backward_m, c.reach_forward_m, c.min_separation_m,
+                        c.foot_separation_m + c.reach_outward_m])
+        return reach_rows(steps, i0 + steps - 1 - lo, sign, known_xy, slot, yaw, box,
+                          _REACH_INSET_M, self.n, self.nf)
 
     def _fixed_slots(self, i0, value, unused, exists) -> np.ndarray:
         """Per slot: the pinned value (fixed footsteps; `unused` for steps that do not
@@ -407,7 +385,8 @@ class WalkingNmpc:
             limits = (forward - c.reach_forward_m, -c.reach_backward_m - forward,
                       outward - c.foot_separation_m - c.reach_outward_m)
             at_limit = max(limits) > -_REACH_FLAG_TOL
-            flagged.append(dataclasses.replace(step, at_reach_limit=bool(at_limit)))
+            flagged.append(Footstep(step.side, step.x, step.y, step.yaw, step.touchdown_s,
+                                    at_limit))
         return flagged
 
 
@@ -431,3 +410,79 @@ class _Qp:
         sense = np.where(lower == upper, _DAQP_EQUALITY, 0).astype(np.int32)
         x, _, exitflag, _ = daqp.solve(self.Q, self.b, self.A, upper, lower, sense)
         return np.asarray(x), exitflag > 0
+
+
+@njit(cache=True)
+def zmp_polygon_rows(from_u, to_u, blend, known_xy, slot, yaw, half_length, half_width,
+                     inset, capture_margin, zmp_u, zmp_free, load_shift, nf):
+    """The ZMP-in-polygon rows A [U_x, F_x, U_y, F_y] <= ub at each check, and the
+    polygon centres c = const + coef F. At check i the ZMP is zmp_free[i] (the LIPM's
+    from the initial state, (m, 2)) + zmp_u[i] U + the load's shift; the centre blends
+    the soles `from_u`, `to_u` (indices into the footsteps `known_xy` (known, slot -1) or
+    `slot` (free), with their `yaw`) by `blend`; the polygon is the `from` sole's four
+    half-planes n . (zmp - c) <= h (h = half length or width, less `inset`; less
+    `capture_margin` at the last check, the capture point), and the `to` sole's four
+    too where its yaw differs."""
+    m, n = zmp_u.shape
+    nva = n + nf
+    centre_const, centre_coef = np.zeros((m, 2)), np.zeros((m, nf))
+    rows = 0
+    for i in range(m):
+        for p in range(2):
+            u = from_u[i] if p == 0 else to_u[i]
+            weight = 1.0 - blend[i] if p == 0 else blend[i]
+            if slot[u] < 0:
+                centre_const[i, 0] += weight * known_xy[u, 0]
+                centre_const[i, 1] += weight * known_xy[u, 1]
+            else:
+                centre_coef[i, slot[u]] += weight
+        rows += 4 if abs(yaw[to_u[i]] - yaw[from_u[i]]) <= 1e-9 else 8
+    a = np.zeros((rows, 2 * nva))
+    ub = np.empty(rows)
+    row = 0
+    for i in range(m):
+        free_x = zmp_free[i, 0] + load_shift[0] - centre_const[i, 0]
+        free_y = zmp_free[i, 1] + load_shift[1] - centre_const[i, 1]
+        margin = capture_margin if i == m - 1 else inset
+        both = abs(yaw[to_u[i]] - yaw[from_u[i]]) > 1e-9
+        for p in range(2 if both else 1):
+            u = from_u[i] if p == 0 else to_u[i]
+            c, s = math.cos(yaw[u]), math.sin(yaw[u])
+            for nx, ny, h in ((c, s, half_length), (-c, -s, half_length),
+                              (-s, c, half_width), (s, -c, half_width)):
+                for k in range(n):
+                    a[row, k] = nx * zmp_u[i, k]
+                    a[row, nva + k] = ny * zmp_u[i, k]
+                for j in range(nf):
+                    a[row, n + j] = -nx * centre_coef[i, j]
+                    a[row, nva + n + j] = -ny * centre_coef[i, j]
+                ub[row] = h - margin - nx * free_x - ny * free_y
+                row += 1
+    return a, ub, centre_const, centre_coef
+
+
+@njit(cache=True)
+def reach_rows(steps, support, sign, known_xy, slot, yaw, box, inset, n, nf):
+    """The rows low <= u . (F_j - F_support) <= high of each free footstep j in `steps`,
+    for u the support sole's forward axis (cos, sin)(yaw) and its outward axis toward
+    j's side, sign (-sin, cos) (`sign` +1 for a left foot), the box (backward, forward,
+    inner, outer) moved `inset` inside; a known support (slot -1) moves the bounds."""
+    nva = n + nf
+    rows = 2 * len(steps)
+    a, lower, upper = np.zeros((rows, 2 * nva)), np.empty(rows), np.empty(rows)
+    for r in range(len(steps)):
+        j, u = steps[r], support[r]
+        c, s = math.cos(yaw[u]), math.sin(yaw[u])
+        for axis in range(2):
+            ux, uy = (c, s) if axis == 0 else (-sign[r] * s, sign[r] * c)
+            row = 2 * r + axis
+            a[row, n + j], a[row, nva + n + j] = ux, uy
+            shift = 0.0
+            if slot[u] < 0:
+                shift = ux * known_xy[u, 0] + uy * known_xy[u, 1]
+            else:
+                a[row, n + slot[u]] = -ux
+                a[row, nva + n + slot[u]] = -uy
+            lower[row] = box[2 * axis] + shift + inset
+            upper[row] = box[2 * axis + 1] + shift - inset
+    return a, lower, upper

@@ -4,7 +4,6 @@ import pytest
 from drake_carry.walking.footsteps import (
     Footstep,
     polygon_margin,
-    sole_halfspaces,
     step_offset,
     support_polygon,
 )
@@ -22,10 +21,7 @@ def test_double_support_polygon_is_the_hull_of_both_soles():
     assert polygon_margin(np.array([[0.0, 0.0]]), hull)[0] == pytest.approx(0.1)
 
 
-def test_halfspaces_and_step_offset_use_the_sole_frame():
-    normals, offsets = sole_halfspaces(np.pi / 2, 0.2, 0.1)
-    assert normals[0] == pytest.approx([0.0, 1.0])
-    assert offsets == pytest.approx([0.1, 0.1, 0.05, 0.05])
+def test_step_offset_uses_the_sole_frame():
     support = Footstep("right", 0.0, 0.0, np.pi / 2, 0.0)
     step = Footstep("left", -0.2, 0.3, np.pi / 2, 1.0)
     assert step_offset(support, step) == pytest.approx((0.3, 0.2))
