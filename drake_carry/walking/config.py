@@ -52,8 +52,9 @@ class WalkingConfig:
     w_footstep: float = 10.0
     w_yaw: float = 1.0
     w_yaw_smooth: float = 0.1
-    # daqp (dense active set) or osqp (warm-started), Clarabel when it fails; or clarabel
-    solver: str = "osqp"
+    # daqp (dense active set, exact; the default since 2026-12-23) or osqp (warm-started,
+    # to 1e-4), Clarabel when it fails; or clarabel
+    solver: str = "daqp"
 
     def validate(self) -> "WalkingConfig":
         """Raise `BadInput` for settings the generator cannot run with."""
