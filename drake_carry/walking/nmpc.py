@@ -9,11 +9,13 @@ linearisation error, no SQP iterations): a QP in the CoM jerks (x, y over the ho
 and the footstep positions: velocity and position tracking, ZMP centring, jerk and
 footstep regularisation (toward the reference at each step's mid-stance); ZMP inside
 the support polygon at several points per period, footsteps inside the reachability
-box. Both programs are built once; each iteration updates their coefficients in place
-and warm-starts from the shifted previous solution, which the caller keeps
-(`NmpcResult.warm_start`, passed back to the next `solve`; the walking pattern
-generator keeps it in its Drake Context): the programs are only a workspace, re-set in
-full by every solve. Footsteps landing within the next period are frozen. A terminal
+box. Both QPs are dense and solved exactly by daqp (the default); their constant cost
+terms are built once, the ZMP-polygon and reach rows by compiled loops. With
+`solver: osqp` they go to OSQP through two programs built once, whose coefficients each
+iteration updates in place, warm-started from the shifted previous solution, which the
+caller keeps (`NmpcResult.warm_start`, passed back to the next `solve`; the walking
+pattern generator keeps it in its Drake Context): the programs are only a workspace,
+re-set in full by every solve. Footsteps landing within the next period are frozen. A terminal
 constraint keeps the capture point at the horizon end `capture_margin_m` inside the
 support polygon then, so that the next iteration stays feasible.
 
