@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+import scipy.sparse as sp
 
 from drake_carry.geometry import wrap_angle
 from drake_carry.table_model.collocation import (
@@ -188,3 +189,15 @@ def test_the_extension_velocity_terms_slow_the_predicted_future():
     assert np.abs(fitted - states[:N0, :2]).max() < 0.01
     shooting = NewtonShooting(slowing.problem).solve(slow.z, max_iterations=5)
     assert shooting.cost == pytest.approx(slowing.solver.cost(slow.z), rel=1e-4)
+
+
+
+def test_the_compiled_sparse_product_is_scipys():
+    from drake_carry.table_model.collocation import csr_arrays, sparse_product
+
+    rng = np.random.default_rng(3)
+    matrix = sp.random(40, 30, density=0.1, random_state=4, format="csc")
+    x, y = rng.standard_normal(30), rng.standard_normal(40)
+    np.testing.assert_allclose(sparse_product(*csr_arrays(matrix), x), matrix @ x, atol=1e-14)
+    np.testing.assert_allclose(sparse_product(*csr_arrays(matrix.T), y), matrix.T @ y,
+                               atol=1e-14)
