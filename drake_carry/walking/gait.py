@@ -14,6 +14,7 @@ import dataclasses
 import math
 
 import numpy as np
+from numba import njit
 
 from drake_carry.walking.config import WalkingConfig
 
@@ -69,10 +70,6 @@ class Gait:
             return None
         return i if t - self.liftoff(i) < self.config.single_support_s - _EPS else None
 
-    def _step_indices(self, times: np.ndarray) -> np.ndarray:
-        cycles = np.floor((times - self.start) / self.config.step_duration_s + _EPS)
-        return np.where(times < self.start - _EPS, -1, cycles).astype(int)
-
     def phase(self, t: float) -> Phase:
         """The support phase at time t."""
         from_step, to_step, blend, swing = (a[0] for a in self.phases(np.array([t])))
@@ -83,24 +80,37 @@ class Gait:
         """`phase` at many times: arrays (from_step, to_step, blend, swing_step), with
         NO_SWING where no foot is in the air."""
         c = self.config
-        i = self._step_indices(times)
-        local = times - (self.start + i * c.step_duration_s)
-        single = local < c.single_support_s - _EPS
-        blend = np.where(single, 0.0,
-                         np.clip((local - c.single_support_s) / c.double_support_s, 0.0, 1.0))
-        from_step, to_step = i - 1, np.where(single, i - 1, i)
-        swing = np.where(single, i, NO_SWING)
-        if self.n_steps is not None:
-            n = self.n_steps
-            blend = np.where(i == n - 1, 0.5 * blend, blend)  # the last transfer: half-way
-            standing = i >= n
-            from_step = np.where(standing, n - 2, from_step)
-            to_step = np.where(standing, n - 1, to_step)
-            blend = np.where(standing, 0.5, blend)
-            swing = np.where(standing, NO_SWING, swing)
-        before = i < 0
-        from_step, to_step = np.where(before, -2, from_step), np.where(before, -1, to_step)
-        transfer = np.clip((times - self.standing) / (self.start - self.standing), 0.0, 1.0)
-        blend = np.where(before, 0.5 + 0.5 * transfer, blend)
-        swing = np.where(before, NO_SWING, swing)
-        return from_step, to_step, blend, swing
+        return _phases(np.asarray(times, dtype=float), self.start, self.standing,
+                       c.step_duration_s, c.single_support_s, c.double_support_s,
+                       -1 if self.n_steps is None else self.n_steps)
+
+
+@njit(cache=True)
+def _phases(times: np.ndarray, start: float, standing: float, step_duration: float,
+            single_support: float, double_support: float, n_steps: int
+            ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """`Gait.phases` (n_steps -1: unbounded). Step i's cycle starts at start + i T:
+    single support (step i swings, the ZMP on step i - 1) for `single_support`, then
+    the ZMP moves to step i over `double_support`; the last transfer stops half-way,
+    after it and before the first step the ZMP rests between the two feet."""
+    m = len(times)
+    from_step, to_step = np.empty(m, dtype=np.int64), np.empty(m, dtype=np.int64)
+    blend, swing = np.empty(m), np.empty(m, dtype=np.int64)
+    for k in range(m):
+        t = times[k]
+        i = -1 if t < start - _EPS else int(math.floor((t - start) / step_duration + _EPS))
+        if i < 0:
+            transfer = min(max((t - standing) / (start - standing), 0.0), 1.0)
+            from_step[k], to_step[k], blend[k], swing[k] = -2, -1, 0.5 + 0.5 * transfer, NO_SWING
+            continue
+        local = t - (start + i * step_duration)
+        if local < single_support - _EPS:
+            from_step[k], to_step[k], blend[k], swing[k] = i - 1, i - 1, 0.0, i
+        else:
+            fraction = min(max((local - single_support) / double_support, 0.0), 1.0)
+            from_step[k], to_step[k], blend[k], swing[k] = i - 1, i, fraction, NO_SWING
+        if n_steps >= 0 and i == n_steps - 1:
+            blend[k] *= 0.5  # the last transfer: half-way
+        if n_steps >= 0 and i >= n_steps:
+            from_step[k], to_step[k], blend[k], swing[k] = n_steps - 2, n_steps - 1, 0.5, NO_SWING
+    return from_step, to_step, blend, swing

@@ -1,4 +1,3 @@
-import numpy as np
 import pytest
 
 from drake_carry.walking.config import WalkingConfig
@@ -36,4 +35,8 @@ def test_swing_step_and_step_index_agree_with_the_phases(n_steps):
     for k in range(6000):  # 1 ms ticks over 6 s, the cycles' edges included
         t = k * 1e-3
         assert gait.swing_step(t) == gait.phase(t).swing_step
-        assert gait.step_index(t) == int(gait._step_indices(np.array([t]))[0])
+        i = gait.step_index(t)  # the cycle from liftoff(i) to liftoff(i + 1)
+        if i < 0:
+            assert t < gait.liftoff(0) + 1e-9
+        else:
+            assert gait.liftoff(i) - 1e-9 <= t < gait.liftoff(i + 1) + 1e-9
