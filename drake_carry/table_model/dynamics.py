@@ -53,24 +53,31 @@ def state_jacobian(states: np.ndarray) -> np.ndarray:
     return jac
 
 
+@njit(cache=True, inline="always")
+def _step_into(out: np.ndarray, state: np.ndarray, control: np.ndarray, h: float,
+               coriolis: float) -> None:
+    """out = one step from `state`: X + h f(X, U) with the frame velocity turned exactly,
+    w' = exp(-i h kappa omega) w + h (u_vf + i u_vo)."""
+    x, y, theta, v_f, v_o, omega = state[0], state[1], state[2], state[3], state[4], state[5]
+    c, s = np.cos(theta), np.sin(theta)
+    turn = h * coriolis * omega
+    c_turn, s_turn = np.cos(turn), np.sin(turn)
+    out[0] = x + h * (c * v_f - s * v_o)
+    out[1] = y + h * (s * v_f + c * v_o)
+    out[2] = theta + h * omega
+    out[3] = c_turn * v_f + s_turn * v_o + h * control[0]
+    out[4] = c_turn * v_o - s_turn * v_f + h * control[1]
+    out[5] = omega + h * control[2]
+
+
 @njit(cache=True)
 def rollout_compiled(start: np.ndarray, controls: np.ndarray, h: float, coriolis: float
                      ) -> np.ndarray:
-    """`rollout`'s steps, one at a time: X[k+1] = X[k] + h f(X[k], U[k]) with the frame
-    velocity turned exactly, w' = exp(-i h kappa omega) w + h (u_vf + i u_vo)."""
+    """`rollout`'s steps, one at a time (`_step_into`)."""
     states = np.empty((controls.shape[0] + 1, STATE_SIZE))
     states[0] = start
     for k in range(controls.shape[0]):
-        x, y, theta, v_f, v_o, omega = states[k]
-        c, s = np.cos(theta), np.sin(theta)
-        turn = h * coriolis * omega
-        c_turn, s_turn = np.cos(turn), np.sin(turn)
-        states[k + 1, 0] = x + h * (c * v_f - s * v_o)
-        states[k + 1, 1] = y + h * (s * v_f + c * v_o)
-        states[k + 1, 2] = theta + h * omega
-        states[k + 1, 3] = c_turn * v_f + s_turn * v_o + h * controls[k, 0]
-        states[k + 1, 4] = c_turn * v_o - s_turn * v_f + h * controls[k, 1]
-        states[k + 1, 5] = omega + h * controls[k, 2]
+        _step_into(states[k + 1], states[k], controls[k], h, coriolis)
     return states
 
 
@@ -124,11 +131,12 @@ ROTATION_INPUTS = np.array([3, 4, 5])  # v_f, v_o, omega
 @njit(cache=True)
 def defects_compiled(states: np.ndarray, controls: np.ndarray, h: np.ndarray, coriolis: float
                      ) -> np.ndarray:
-    """`defects` with h (N,): X[k+1] less `rollout_compiled`'s step from X[k]."""
+    """`defects` with h (N,): X[k+1] less the step from X[k] (`_step_into`)."""
     out = np.empty((controls.shape[0], STATE_SIZE))
     for k in range(controls.shape[0]):
-        step = rollout_compiled(states[k], controls[k:k + 1], h[k], coriolis)[1]
-        out[k] = states[k + 1] - step
+        _step_into(out[k], states[k], controls[k], h[k], coriolis)
+        for i in range(STATE_SIZE):
+            out[k, i] = states[k + 1, i] - out[k, i]
     return out
 
 

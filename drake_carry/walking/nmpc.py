@@ -279,7 +279,9 @@ class WalkingNmpc:
             from_step - lo, to_step - lo, blend, known_xy, slot, yaw, c.sole_length_m / 2,
             c.sole_width_m / 2, c.zmp_inset_m, c.capture_margin_m,
             self.zmp_u, self.zmp_x @ com_state, load_shift, nf)
-        a_reach, lb_reach, ub_reach = self._reach_rows(i0, exists, known_xy, slot, yaw, lo)
+        slots = np.flatnonzero(exists)
+        sign = np.array([1.0 if gait.side(i0 + j) == "left" else -1.0 for j in slots])
+        a_reach, lb_reach, ub_reach = self._reach_rows(i0, slots, sign, known_xy, slot, yaw, lo)
         a_rows = np.vstack([a_zmp, a_reach])
         lb_rows = np.concatenate([np.full(len(ub_zmp), -_INF), lb_reach])
         ub_rows = np.concatenate([ub_zmp, ub_reach])
@@ -291,8 +293,6 @@ class WalkingNmpc:
         # passes over it: the ZMP is on it from its touchdown to the next-but-one liftoff,
         # T + T_ds. At its touchdown it would sit v (T + T_ds) / 2 behind, and the plan
         # walked a restarted reference 20 % slow (0.44 m/s for 0.55).
-        slots = np.flatnonzero(exists)
-        sign = np.array([1.0 if gait.side(i0 + j) == "left" else -1.0 for j in slots])
         lateral = np.column_stack([-np.sin(yaws[slots]), np.cos(yaws[slots])])
         nominal = np.zeros((nf, 2))
         nominal[slots] = mid_stance[slots] + lateral * (sign * c.foot_separation_m / 2)[:, None]
@@ -320,12 +320,11 @@ class WalkingNmpc:
             lambda: self._warm_start(i0, nominal, warm_start))
         return solution, ok and bool(np.all(np.isfinite(solution)))
 
-    def _reach_rows(self, i0, exists, known_xy, slot, yaw, lo):
-        """(A, lower, upper): each existing free footstep inside the reachability box of
-        its support sole (the footstep before it; the indices as `_solve_positions`')."""
+    def _reach_rows(self, i0, steps, sign, known_xy, slot, yaw, lo):
+        """(A, lower, upper): each existing free footstep (its slot in `steps`, `sign` +1
+        for a left foot) inside the reachability box of its support sole (the footstep
+        before it; the indices as `_solve_positions`')."""
         c = self.config
-        steps = np.flatnonzero(exists)
-        sign = np.array([1.0 if self.gait.side(i0 + j) == "left" else -1.0 for j in steps])
         box = np.array([-c.reach_backward_m, c.reach_forward_m, c.min_separation_m,
                         c.foot_separation_m + c.reach_outward_m])
         return reach_rows(steps, i0 + steps - 1 - lo, sign, known_xy, slot, yaw, box,
@@ -428,7 +427,7 @@ def zmp_polygon_rows(from_u, to_u, blend, known_xy, slot, yaw, half_length, half
     m, n = zmp_u.shape
     nva = n + nf
     centre_const, centre_coef = np.zeros((m, 2)), np.zeros((m, nf))
-    rows = 0
+    both = np.empty(m, dtype=np.bool_)  # the `to` sole's yaw differs: its rows too
     for i in range(m):
         for p in range(2):
             u = from_u[i] if p == 0 else to_u[i]
@@ -438,7 +437,8 @@ def zmp_polygon_rows(from_u, to_u, blend, known_xy, slot, yaw, half_length, half
                 centre_const[i, 1] += weight * known_xy[u, 1]
             else:
                 centre_coef[i, slot[u]] += weight
-        rows += 4 if abs(yaw[to_u[i]] - yaw[from_u[i]]) <= 1e-9 else 8
+        both[i] = abs(yaw[to_u[i]] - yaw[from_u[i]]) > 1e-9
+    rows = 4 * m + 4 * int(both.sum())
     a = np.zeros((rows, 2 * nva))
     ub = np.empty(rows)
     row = 0
@@ -446,8 +446,7 @@ def zmp_polygon_rows(from_u, to_u, blend, known_xy, slot, yaw, half_length, half
         free_x = zmp_free[i, 0] + load_shift[0] - centre_const[i, 0]
         free_y = zmp_free[i, 1] + load_shift[1] - centre_const[i, 1]
         margin = capture_margin if i == m - 1 else inset
-        both = abs(yaw[to_u[i]] - yaw[from_u[i]]) > 1e-9
-        for p in range(2 if both else 1):
+        for p in range(2 if both[i] else 1):
             u = from_u[i] if p == 0 else to_u[i]
             c, s = math.cos(yaw[u]), math.sin(yaw[u])
             for nx, ny, h in ((c, s, half_length), (-c, -s, half_length),
