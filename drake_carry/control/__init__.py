@@ -1,6 +1,7 @@
 """Whole-body inverse-dynamics QP core (no Drake systems code).
 
-- `model.RobotModel`: M, h (Coriolis, gravity, joint damping), Jacobians at one state.
+- `model.RobotModel`: M, h (Coriolis, gravity, joint damping), Jacobians at one state,
+  computed by Pinocchio on the plant's URDF, in the plant's coordinates.
 - `tasks`: `ComTask` (on the contact forces), `FrameTask` (pose or orientation),
   `PostureTask`; each gives its weighted residual rows, `least_squares` their `(H, c)`.
 - `contacts.FootContact`: four corner forces per sole, friction pyramids, rigid contact.

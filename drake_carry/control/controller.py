@@ -52,7 +52,7 @@ class WholeBodyController:
     """Builds the task list and QP once; `step(q, v, references)` solves one tick."""
 
     def __init__(self, plant: MultibodyPlant, model: TalosModelConfig, config: ControllerConfig):
-        self.model = RobotModel(plant)
+        self.model = RobotModel(plant, model)
         frame = plant.GetFrameByName
         self.soles = [frame(model.left_sole_frame), frame(model.right_sole_frame)]
         self.hands = [frame(model.left_hand_frame), frame(model.right_hand_frame)]
@@ -69,8 +69,7 @@ class WholeBodyController:
             config.regularization,
             config.force_regularization,
         )
-        mass = plant.CalcTotalMass(self.model.context)
-        self.com = ComTask(config.com, mass, FootContact.num_forces * len(self.contacts))
+        self.com = ComTask(config.com, self.model.mass, FootContact.num_forces * len(self.contacts))
         self.swing = [FrameTask(f, config.swing_foot) for f in self.soles]
         self.waist = FrameTask(frame(model.base_body), config.waist, orientation_only=True)
         self.torso = FrameTask(frame(model.torso_body), config.torso, orientation_only=True)

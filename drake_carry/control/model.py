@@ -1,13 +1,33 @@
-"""The controller's view of the robot: floating-base dynamics terms at one state."""
+"""The controller's view of the robot: floating-base dynamics terms at one state.
+
+The terms come from Pinocchio's compiled algorithms (CRBA, RNEA, joint Jacobians) on the
+URDF text the plant parsed, mapped into the plant's coordinates: about 30 us a tick for
+M, h, the CoM and six frames, where MultibodyPlant's queries from Python take about
+250 us. Construction checks M, h and the CoM against the plant's at a random state.
+
+Coordinates. The plant's floating base has q = [qw qx qy qz, x y z], v = [w_WB; v_WB] (world);
+Pinocchio's free flyer q = [x y z, qx qy qz qw], v = [v_B; w_B] = [R' v_WB; R' w_WB] (base
+frame, R = R_WB). So v_p = T v, T = [[0, R'], [R', 0]] on the base and a permutation P on the
+joints, and vdot_p = T vdot + a_b with a_b = [v_B x w_B; 0] (since d/dt R' = -[w_B]x R'):
+  M = T' M_p T,   h = T' RNEA_p(q, v_p, a_b) + D v,
+  J_F = S J_F,p T,   Jdot_F v = S a_F,p(q, v_p, a_b)   (frame origin, world-aligned),
+with S swapping Pinocchio's [linear; angular] rows into Drake's [angular; linear].
+"""
 
 from typing import NamedTuple
 
 import numpy as np
+import pinocchio
+from numba import njit
+from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.plant import MultibodyPlant
-from pydrake.multibody.tree import Frame, JacobianWrtVariable, MultibodyForces
+from pydrake.multibody.tree import Frame
 
-_WRT = JacobianWrtVariable.kV
-_ORIGIN = np.zeros(3)
+from drake_carry.geometry import quaternion_matrix
+from drake_carry.robot.talos import TalosModelConfig, talos_urdf
+
+_WORLD_ALIGNED = pinocchio.ReferenceFrame.LOCAL_WORLD_ALIGNED
+_CHECK_TOLERANCE = 1e-9  # relative, of the check against the plant at construction
 
 
 class FrameKinematics(NamedTuple):
@@ -23,14 +43,12 @@ class RobotModel:
     """Dynamics of a finalized robot-only plant, recomputed by `update(q, v)`.
 
     The equation of motion is `M vdot + h = B u + sum J_i^T F_i`, where `h` gathers
-    Coriolis, gravity and joint damping (Drake applies URDF joint damping; its bias
-    term includes neither gravity nor damping).
+    Coriolis, gravity and joint damping, and M includes the rotors' reflected inertia,
+    as the plant's do. `config` names the URDF the plant was built from (`add_talos`).
     """
 
-    def __init__(self, plant: MultibodyPlant):
+    def __init__(self, plant: MultibodyPlant, config: TalosModelConfig | None = None):
         self.plant = plant
-        self.context = plant.CreateDefaultContext()
-        self.world = plant.world_frame()
         self.nq, self.nv = plant.num_positions(), plant.num_velocities()
         B = plant.MakeActuationMatrix()
         if not (np.isin(B, (0.0, 1.0)).all() and (B.sum(axis=0) == 1).all()
@@ -39,58 +57,164 @@ class RobotModel:
         # u[j] drives v[actuator_rows[j]]: B^T y is y[actuator_rows], with no product.
         self.actuator_rows = B.argmax(axis=0)
         self.unactuated = np.flatnonzero(~B.any(axis=1))
-        joint_q, joint_v = [], []
-        for i in plant.GetJointIndices():
-            joint = plant.get_joint(i)
-            if joint.num_velocities() == 1:
-                joint_q.append(joint.position_start())
-                joint_v.append(joint.velocity_start())
+        self._pin = pinocchio.buildModelFromXML(talos_urdf(config), pinocchio.JointModelFreeFlyer())
+        self._data = self._pin.createData()
+        joints = [plant.get_joint(i) for i in plant.GetJointIndices()]
+        joints = [joint for joint in joints if joint.num_velocities() == 1]
         # Position and velocity indices of the one-dof joints (all but the floating base).
-        self.joint_q, self.joint_v = np.array(joint_q), np.array(joint_v)
+        self.joint_q = np.array([joint.position_start() for joint in joints])
+        self.joint_v = np.array([joint.velocity_start() for joint in joints])
+        # The Pinocchio index of each joint coordinate (-1 on the floating base's).
+        self._pin_q, self._pin_v = np.full(self.nq, -1), np.full(self.nv, -1)
+        self._damping = np.zeros(self.nv)
+        for joint in joints:
+            pin_joint = self._pin.joints[self._pin.getJointId(joint.name())]
+            self._pin_q[joint.position_start()] = pin_joint.idx_q
+            self._pin_v[joint.velocity_start()] = pin_joint.idx_v
+            self._damping[joint.velocity_start()] = joint.default_damping()
+        for i in plant.GetJointActuatorIndices():
+            actuator = plant.get_joint_actuator(i)
+            self._pin.armature[self._pin_v[actuator.joint().velocity_start()]] = (
+                actuator.default_rotor_inertia() * actuator.default_gear_ratio() ** 2)
         self.effort_limits = np.array(
             [plant.get_joint_actuator(i).effort_limit() for i in plant.GetJointActuatorIndices()]
         )
-        self.q = plant.GetPositions(self.context)
-        self.v = np.zeros(self.nv)
-        self.M = np.eye(self.nv)
-        self.h = np.zeros(self.nv)
-        self._frames: dict[Frame, FrameKinematics] = {}  # at the current state
-        self._force_elements = MultibodyForces(plant)
-        self._zero_vdot = np.zeros(self.nv)
+        self.mass = pinocchio.computeTotalMass(self._pin)
+        self._frame_ids: dict[str, int] = {}
+        self._frames: dict[str, FrameKinematics] = {}  # at the current state
+        self._check_against_plant()
+        self.update(plant.GetPositions(plant.CreateDefaultContext()), np.zeros(self.nv))
 
     def update(self, q: np.ndarray, v: np.ndarray) -> None:
-        """Set the state and recompute the mass matrix and the generalized forces `h`."""
+        """Set the state and recompute the mass matrix, `h`, the joint Jacobians and the CoM."""
         self.q, self.v = q, v
         self._frames.clear()
-        self.plant.SetPositionsAndVelocities(self.context, np.concatenate([q, v]))
-        self.M = self.plant.CalcMassMatrix(self.context)
-        # h = C v - tau_g + D v: the inverse dynamics at vdot = 0 against the force elements
-        # (gravity, joint damping), 20 us where the bias, gravity and damping apart cost 34.
-        self.plant.CalcForceElementsContribution(self.context, self._force_elements)
-        self.h = self.plant.CalcInverseDynamics(self.context, self._zero_vdot,
-                                                self._force_elements)
-
-    def frame_pose(self, frame: Frame):
-        """X_WF at the current state, as a `RigidTransform`."""
-        return frame.CalcPoseInWorld(self.context)
+        model, data = self._pin, self._data
+        q_p, v_p, a_b, self._R = pinocchio_state(q, v, self._pin_q, self._pin_v)
+        pinocchio.crba(model, data, q_p)
+        h_p = pinocchio.rnea(model, data, q_p, v_p, a_b)
+        pinocchio.computeJointJacobians(model, data, q_p)
+        self.M, self.h = plant_dynamics(data.M, h_p, v, self._R, self._pin_v, self._damping)
+        # Forward kinematics at (q_p, v_p, a_b) too, for the frames' bias accelerations.
+        self._com = pinocchio.centerOfMass(model, data, q_p, v_p, a_b, False).copy()
+        self._com_velocity = data.vcom[0].copy()
 
     def frame_kinematics(self, frame: Frame) -> FrameKinematics:
         """F's pose, its spatial Jacobian (6, nv) rows [w; v] of F's origin in world and its
         bias Jdot v, computed once per `update` (do not modify them)."""
-        cached = self._frames.get(frame)
+        cached = self._frames.get(frame.name())
         if cached is None:
-            X = frame.CalcPoseInWorld(self.context).GetAsMatrix4()
-            J = self.plant.CalcJacobianSpatialVelocity(
-                self.context, _WRT, frame, _ORIGIN, self.world, self.world
-            )
-            bias = self.plant.CalcBiasSpatialAcceleration(
-                self.context, _WRT, frame, _ORIGIN, self.world, self.world
-            ).get_coeffs()
-            cached = self._frames[frame] = FrameKinematics(X[:3, :3], X[:3, 3], J, bias)
+            model, data, index = self._pin, self._data, self._frame_id(frame)
+            X = pinocchio.updateFramePlacement(model, data, index)
+            J_p = pinocchio.getFrameJacobian(model, data, index, _WORLD_ALIGNED)
+            a_p = pinocchio.getFrameClassicalAcceleration(model, data, index, _WORLD_ALIGNED)
+            J, bias = plant_frame_terms(J_p, a_p.vector, self._R, self._pin_v)
+            cached = FrameKinematics(X.rotation.copy(), X.translation.copy(), J, bias)
+            self._frames[frame.name()] = cached
         return cached
+
+    def frame_pose(self, frame: Frame) -> RigidTransform:
+        """X_WF at the current state."""
+        R, p, _, _ = self.frame_kinematics(frame)
+        return RigidTransform(RotationMatrix(R), p)
 
     def com(self) -> tuple[np.ndarray, np.ndarray]:
         """CoM position and velocity in world."""
-        p = self.plant.CalcCenterOfMassPositionInWorld(self.context)
-        v = self.plant.CalcCenterOfMassTranslationalVelocityInWorld(self.context)
-        return p, v
+        return self._com, self._com_velocity
+
+    def _frame_id(self, frame: Frame) -> int:
+        index = self._frame_ids.get(frame.name())
+        if index is None:
+            index = self._pin.getFrameId(frame.name())
+            if index == len(self._pin.frames):
+                raise KeyError(f"the controller's model has no frame named {frame.name()!r}")
+            self._frame_ids[frame.name()] = index
+        return index
+
+    def _check_against_plant(self) -> None:
+        """Raise if M, h or the CoM differ from the plant's at a random state."""
+        plant, context = self.plant, self.plant.CreateDefaultContext()
+        rng = np.random.default_rng(0)
+        q, v = plant.GetPositions(context), rng.standard_normal(self.nv)
+        q[self.joint_q] += 0.1 * rng.standard_normal(len(self.joint_q))
+        self.update(q, v)
+        plant.SetPositionsAndVelocities(context, np.concatenate([q, v]))
+        forces = plant.CalcBiasTerm(context) - plant.CalcGravityGeneralizedForces(context)
+        terms = {
+            "mass matrix": (self.M, plant.CalcMassMatrix(context)),
+            "generalized forces h": (self.h, forces + self._damping * v),
+            "CoM": (self._com, plant.CalcCenterOfMassPositionInWorld(context)),
+        }
+        for name, (mine, plants) in terms.items():
+            if not np.abs(mine - plants).max() <= _CHECK_TOLERANCE * np.abs(plants).max():
+                raise ValueError(f"the controller's Pinocchio model and the plant disagree on "
+                                 f"the {name}: was the plant built from another URDF or "
+                                 f"with another floating base?")
+
+
+@njit(cache=True)
+def pinocchio_state(q: np.ndarray, v: np.ndarray, pin_q: np.ndarray, pin_v: np.ndarray):
+    """(q_p, v_p, a_b, R_WB) from the plant's state (see the module's docstring); the
+    quaternion is normalised, as the plant does."""
+    R = quaternion_matrix(q[:4])
+    q_p, v_p, a_b = np.empty(len(q)), np.empty(len(v)), np.zeros(len(v))
+    norm = np.sqrt(q[0] ** 2 + q[1] ** 2 + q[2] ** 2 + q[3] ** 2)
+    q_p[:3] = q[4:7]
+    q_p[3], q_p[4], q_p[5], q_p[6] = q[1] / norm, q[2] / norm, q[3] / norm, q[0] / norm
+    for j in range(7, len(q)):
+        q_p[pin_q[j]] = q[j]
+    for j in range(6, len(v)):
+        v_p[pin_v[j]] = v[j]
+    for a in range(3):  # v_B = R' v_WB, w_B = R' w_WB
+        v_p[a] = R[0, a] * v[3] + R[1, a] * v[4] + R[2, a] * v[5]
+        v_p[3 + a] = R[0, a] * v[0] + R[1, a] * v[1] + R[2, a] * v[2]
+    a_b[0] = v_p[1] * v_p[5] - v_p[2] * v_p[4]  # v_B x w_B
+    a_b[1] = v_p[2] * v_p[3] - v_p[0] * v_p[5]
+    a_b[2] = v_p[0] * v_p[4] - v_p[1] * v_p[3]
+    return q_p, v_p, a_b, R
+
+
+@njit(cache=True)
+def _apply_T(X: np.ndarray, R: np.ndarray, pin_v: np.ndarray) -> np.ndarray:
+    """X T (rows kept): the columns of X (m, nv) over Pinocchio's velocities, over the plant's."""
+    out = np.empty(X.shape)
+    for i in range(X.shape[0]):
+        for j in range(6, X.shape[1]):
+            out[i, j] = X[i, pin_v[j]]
+        for a in range(3):  # [w | v] columns: X[:, 3:6] R' and X[:, 0:3] R'
+            out[i, a] = X[i, 3] * R[a, 0] + X[i, 4] * R[a, 1] + X[i, 5] * R[a, 2]
+            out[i, 3 + a] = X[i, 0] * R[a, 0] + X[i, 1] * R[a, 1] + X[i, 2] * R[a, 2]
+    return out
+
+
+@njit(cache=True)
+def plant_dynamics(M_upper: np.ndarray, h_p: np.ndarray, v: np.ndarray, R: np.ndarray,
+                   pin_v: np.ndarray, damping: np.ndarray):
+    """(M, h) = (T' M_p T, T' h_p + D v), M_p symmetric from its upper triangle (CRBA's)."""
+    n = len(v)
+    M_p = np.empty((n, n))
+    for i in range(n):
+        for j in range(i, n):
+            M_p[i, j] = M_p[j, i] = M_upper[i, j]
+    MT = _apply_T(M_p, R, pin_v)  # M_p T, then T' (M_p T) row by row
+    M, h = np.empty((n, n)), np.empty(n)
+    for i in range(6, n):
+        M[i, :] = MT[pin_v[i], :]
+        h[i] = h_p[pin_v[i]] + damping[i] * v[i]
+    for a in range(3):
+        for j in range(n):
+            M[a, j] = R[a, 0] * MT[3, j] + R[a, 1] * MT[4, j] + R[a, 2] * MT[5, j]
+            M[3 + a, j] = R[a, 0] * MT[0, j] + R[a, 1] * MT[1, j] + R[a, 2] * MT[2, j]
+        h[a] = R[a, 0] * h_p[3] + R[a, 1] * h_p[4] + R[a, 2] * h_p[5]
+        h[3 + a] = R[a, 0] * h_p[0] + R[a, 1] * h_p[1] + R[a, 2] * h_p[2]
+    return M, h
+
+
+@njit(cache=True)
+def plant_frame_terms(J_p: np.ndarray, a_p: np.ndarray, R: np.ndarray, pin_v: np.ndarray):
+    """(J, Jdot v) = (S J_p T, S a_p) of a frame (rows [v; w] -> [w; v])."""
+    J_T = _apply_T(J_p, R, pin_v)
+    J, bias = np.empty(J_T.shape), np.empty(6)
+    J[:3], J[3:] = J_T[3:], J_T[:3]
+    bias[:3], bias[3:] = a_p[3:], a_p[:3]
+    return J, bias

@@ -131,6 +131,11 @@ def _adapted_urdf(urdf: Path) -> tuple[str, tuple[tuple[str, float], ...]]:
     return ET.tostring(root, encoding="unicode"), tuple(efforts)
 
 
+def talos_urdf(config: TalosModelConfig | None = None) -> str:
+    """The adapted URDF text that `add_talos` parses (OBJ visuals, no collisions, no mimic)."""
+    return _adapted_urdf(robots_dir() / (config or load_model_config()).urdf)[0]
+
+
 def add_talos(plant: MultibodyPlant, config: TalosModelConfig | None = None) -> ModelInstanceIndex:
     """Add the adapted TALOS to an unfinalized plant; returns its model instance."""
     config = config or load_model_config()

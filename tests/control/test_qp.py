@@ -30,7 +30,7 @@ def test_standing_forces_balance_gravity_with_cop_inside_soles(core):
     ref = standing_references(core)
     solution = core.step(core.default_posture, np.zeros(core.model.nv), ref)
     assert solution.ok
-    mass = core.model.plant.CalcTotalMass(core.model.context)
+    mass = core.model.mass
     assert solution.forces[:, :, 2].sum() == pytest.approx(mass * G, rel=0.02)
     for k, contact in enumerate(core.contacts):
         assert inside_sole(core, k, contact.centre_of_pressure(solution.forces[k], core.model))
@@ -43,7 +43,7 @@ def test_single_support_loads_only_the_stance_foot(core):
     solution = core.step(core.default_posture, np.zeros(core.model.nv), ref)
     assert solution.ok
     np.testing.assert_allclose(solution.forces[1], 0.0, atol=1e-6)
-    mass = core.model.plant.CalcTotalMass(core.model.context)
+    mass = core.model.mass
     # The CoM is accelerated towards the left sole, so the vertical force is only near m g.
     assert solution.forces[0, :, 2].sum() == pytest.approx(mass * G, rel=0.05)
     assert inside_sole(core, 0, core.contacts[0].centre_of_pressure(solution.forces[0], core.model))
@@ -57,7 +57,7 @@ def test_hand_wrench_feed_forward_is_carried_by_the_feet(core):
     ref.hand_wrench = np.array([0, 0, 0, 0, 0, -50.0, 0, 0, 0, 0, 0, -50.0])
     solution = core.step(core.default_posture, np.zeros(core.model.nv), ref)
     assert solution.ok
-    mass = core.model.plant.CalcTotalMass(core.model.context)
+    mass = core.model.mass
     assert solution.forces[:, :, 2].sum() == pytest.approx(mass * G + 100.0, rel=0.02)
 
 
@@ -72,10 +72,12 @@ def test_com_task_on_forces_matches_the_kinematic_com_acceleration(core):
     solution = core.step(core.default_posture, v, ref)
     assert solution.ok
     plant, world, wrt = m.plant, m.plant.world_frame(), JacobianWrtVariable.kV
-    J = plant.CalcJacobianCenterOfMassTranslationalVelocity(m.context, wrt, world, world)
-    bias = plant.CalcBiasCenterOfMassTranslationalAcceleration(m.context, wrt, world, world)
+    context = plant.CreateDefaultContext()  # the plant's own kinematics at the same state
+    plant.SetPositionsAndVelocities(context, np.concatenate([core.default_posture, v]))
+    J = plant.CalcJacobianCenterOfMassTranslationalVelocity(context, wrt, world, world)
+    bias = plant.CalcBiasCenterOfMassTranslationalAcceleration(context, wrt, world, world)
     kinematic = J @ solution.vdot + bias
-    mass = plant.CalcTotalMass(m.context)
+    mass = plant.CalcTotalMass(context)
     newton = solution.forces.reshape(-1, 3).sum(axis=0) / mass + np.array([0, 0, -G])
     np.testing.assert_allclose(kinematic, newton, atol=1e-6)
 

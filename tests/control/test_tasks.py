@@ -25,7 +25,8 @@ def perturbed_state(model, seed=1):
 
 def position_after(model, frame, q, v, point, dt):
     """World position of `point` (in frame) after integrating v for dt from q."""
-    plant, context = model.plant, model.context
+    plant = model.plant
+    context = plant.CreateDefaultContext()
     plant.SetPositions(context, q)
     qdot = plant.MapVelocityToQDot(context, v)
     plant.SetPositions(context, q + dt * qdot)
@@ -63,7 +64,7 @@ def test_frame_target_is_the_gains_on_the_world_rotation_and_translation_errors(
     q, v = perturbed_state(model)
     model.update(q, v)
     frame = model.plant.GetFrameByName("torso_2_link")
-    X = frame.CalcPoseInWorld(model.context)
+    X = model.frame_pose(frame)
     R_ref = RollPitchYaw(0, 0, 0.05).ToRotationMatrix() @ X.rotation()
     V_ref, A_ref = np.arange(6.0), np.arange(6.0, 12.0)
     task = FrameTask(frame, TaskGains(kp=10.0, kd=2.0))
