@@ -34,11 +34,12 @@ def test_the_wheel_installed_elsewhere_runs_with_the_embedded_data(tmp_path):
     python = env_dir / "bin" / "python"
     # The dependencies: those already installed for this run (no download); the package
     # itself only from the wheel (a .pth folder's own .pth files, the editable hook among
-    # them, are not read).
+    # them, are not read; cmeel's, which puts Pinocchio's prefix on the path, is run).
     site = subprocess.run([str(python), "-c",
                            "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
                           check=True, capture_output=True, text=True).stdout.strip()
-    Path(site, "dependencies.pth").write_text(sysconfig.get_paths()["purelib"] + "\n")
+    Path(site, "dependencies.pth").write_text(sysconfig.get_paths()["purelib"]
+                                              + "\nimport cmeel_pth\n")
     subprocess.run([str(python), "-m", "pip", "install", "-q", "--no-deps", str(wheel)], check=True)
     outside = tmp_path / "elsewhere"
     outside.mkdir()
