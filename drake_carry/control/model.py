@@ -80,15 +80,18 @@ class RobotModel:
             [plant.get_joint_actuator(i).effort_limit() for i in plant.GetJointActuatorIndices()]
         )
         self.mass = pinocchio.computeTotalMass(self._pin)
-        self._frame_ids: dict[str, int] = {}
-        self._frames: dict[str, FrameKinematics] = {}  # at the current state
+        self._frames: dict[str, FrameKinematics] = {}  # by name: views of the buffers below
+        self._frame_ids: list[int] = []  # Pinocchio's index of each frame
+        # Per frame: Pinocchio's pose (4, 4), Jacobian (6, nv) and acceleration (6) in, and
+        # the plant's R (3, 3), p (3), J (6, nv) and bias (6) out, rewritten by `update`.
+        self._pin_frames = self._plant_frames = ()
         self._check_against_plant()
         self.update(plant.GetPositions(plant.CreateDefaultContext()), np.zeros(self.nv))
 
     def update(self, q: np.ndarray, v: np.ndarray) -> None:
-        """Set the state and recompute the mass matrix, `h`, the joint Jacobians and the CoM."""
+        """Set the state and recompute the mass matrix, `h`, the CoM and the kinematics of
+        every frame asked for so far."""
         self.q, self.v = q, v
-        self._frames.clear()
         model, data = self._pin, self._data
         q_p, v_p, a_b, self._R = pinocchio_state(q, v, self._pin_q, self._pin_v)
         pinocchio.crba(model, data, q_p)
@@ -98,20 +101,43 @@ class RobotModel:
         # Forward kinematics at (q_p, v_p, a_b) too, for the frames' bias accelerations.
         self._com = pinocchio.centerOfMass(model, data, q_p, v_p, a_b, False).copy()
         self._com_velocity = data.vcom[0].copy()
+        if self._frame_ids:
+            self._update_frames()
 
     def frame_kinematics(self, frame: Frame) -> FrameKinematics:
         """F's pose, its spatial Jacobian (6, nv) rows [w; v] of F's origin in world and its
-        bias Jdot v, computed once per `update` (do not modify them)."""
-        cached = self._frames.get(frame.name())
-        if cached is None:
-            model, data, index = self._pin, self._data, self._frame_id(frame)
-            X = pinocchio.updateFramePlacement(model, data, index)
-            J_p = pinocchio.getFrameJacobian(model, data, index, _WORLD_ALIGNED)
-            a_p = pinocchio.getFrameClassicalAcceleration(model, data, index, _WORLD_ALIGNED)
-            J, bias = plant_frame_terms(J_p, a_p.vector, self._R, self._pin_v)
-            cached = FrameKinematics(X.rotation.copy(), X.translation.copy(), J, bias)
-            self._frames[frame.name()] = cached
-        return cached
+        bias Jdot v at the current state: views of buffers that every `update` rewrites
+        (copy them to keep them; do not modify them)."""
+        kinematics = self._frames.get(frame.name())
+        if kinematics is None:
+            self._add_frame(frame.name())
+            kinematics = self._frames[frame.name()]
+        return kinematics
+
+    def _add_frame(self, name: str) -> None:
+        """Compute the kinematics of the frame `name` from now on, with the frames before it."""
+        index = self._pin.getFrameId(name)
+        if index == len(self._pin.frames):
+            raise KeyError(f"the controller's model has no frame named {name!r}")
+        self._frame_ids.append(index)
+        k, nv = len(self._frame_ids), self.nv
+        self._pin_frames = (np.zeros((k, 4, 4)), np.zeros((k, 6, nv)), np.zeros((k, 6)))
+        self._plant_frames = (np.zeros((k, 3, 3)), np.zeros((k, 3)), np.zeros((k, 6, nv)),
+                              np.zeros((k, 6)))
+        self._frames = {f: FrameKinematics(*(array[i] for array in self._plant_frames))
+                        for i, f in enumerate([*self._frames, name])}
+        self._update_frames()
+
+    def _update_frames(self) -> None:
+        model, data = self._pin, self._data
+        poses, jacobians, accelerations = self._pin_frames
+        for i, index in enumerate(self._frame_ids):
+            poses[i] = pinocchio.updateFramePlacement(model, data, index).homogeneous
+            jacobians[i] = pinocchio.getFrameJacobian(model, data, index, _WORLD_ALIGNED)
+            accelerations[i] = pinocchio.getFrameClassicalAcceleration(
+                model, data, index, _WORLD_ALIGNED).vector
+        plant_frame_terms(poses, jacobians, accelerations, self._R, self._pin_v,
+                          *self._plant_frames)
 
     def frame_pose(self, frame: Frame) -> RigidTransform:
         """X_WF at the current state."""
@@ -121,15 +147,6 @@ class RobotModel:
     def com(self) -> tuple[np.ndarray, np.ndarray]:
         """CoM position and velocity in world."""
         return self._com, self._com_velocity
-
-    def _frame_id(self, frame: Frame) -> int:
-        index = self._frame_ids.get(frame.name())
-        if index is None:
-            index = self._pin.getFrameId(frame.name())
-            if index == len(self._pin.frames):
-                raise KeyError(f"the controller's model has no frame named {frame.name()!r}")
-            self._frame_ids[frame.name()] = index
-        return index
 
     def _check_against_plant(self) -> None:
         """Raise if M, h or the CoM differ from the plant's at a random state."""
@@ -211,10 +228,14 @@ def plant_dynamics(M_upper: np.ndarray, h_p: np.ndarray, v: np.ndarray, R: np.nd
 
 
 @njit(cache=True)
-def plant_frame_terms(J_p: np.ndarray, a_p: np.ndarray, R: np.ndarray, pin_v: np.ndarray):
-    """(J, Jdot v) = (S J_p T, S a_p) of a frame (rows [v; w] -> [w; v])."""
-    J_T = _apply_T(J_p, R, pin_v)
-    J, bias = np.empty(J_T.shape), np.empty(6)
-    J[:3], J[3:] = J_T[3:], J_T[:3]
-    bias[:3], bias[3:] = a_p[3:], a_p[:3]
-    return J, bias
+def plant_frame_terms(poses: np.ndarray, jacobians: np.ndarray, accelerations: np.ndarray,
+                      R_WB: np.ndarray, pin_v: np.ndarray, R: np.ndarray, p: np.ndarray,
+                      J: np.ndarray, bias: np.ndarray) -> None:
+    """Into R, p, J, bias (one per frame): the frames' (R, p) from their poses (4, 4) and
+    (J, Jdot v) = (S J_p T, S a_p) from Pinocchio's (rows [v; w] -> [w; v])."""
+    for k in range(len(poses)):
+        R[k] = poses[k, :3, :3]
+        p[k] = poses[k, :3, 3]
+        J_T = _apply_T(jacobians[k], R_WB, pin_v)
+        J[k, :3], J[k, 3:] = J_T[3:], J_T[:3]
+        bias[k, :3], bias[k, 3:] = accelerations[k, 3:], accelerations[k, :3]
