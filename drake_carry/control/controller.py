@@ -4,6 +4,7 @@ import dataclasses
 import math
 
 import numpy as np
+from numba import njit
 from pydrake.multibody.plant import MultibodyPlant
 
 from drake_carry.control.config import ControllerConfig
@@ -30,6 +31,21 @@ def foot_reference_arrays(reference: np.ndarray) -> tuple[np.ndarray, ...]:
     velocity = np.array([0.0, 0.0, r[7], r[4], r[5], r[6]])
     acceleration = np.array([0.0, 0.0, r[11], r[8], r[9], r[10]])
     return z_rotation(r[3]), r[:3], velocity, acceleration
+
+
+@njit(cache=True)
+def hand_wrench_terms(J_left: np.ndarray, J_right: np.ndarray,
+                      wrench: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The hands' wrench [torque, force] (12: left, right; world) as a generalized force
+    J_l' w_l + J_r' w_r (nv) and its total force f_l + f_r (3, N)."""
+    nv = J_left.shape[1]
+    generalized = np.empty(nv)
+    for k in range(nv):
+        total = 0.0
+        for i in range(6):
+            total += J_left[i, k] * wrench[i] + J_right[i, k] * wrench[6 + i]
+        generalized[k] = total
+    return generalized, wrench[3:6] + wrench[9:12]
 
 
 @dataclasses.dataclass
@@ -123,7 +139,6 @@ class WholeBodyController:
         self.posture.set_reference(self.default_posture if ref.posture is None else ref.posture)
         external, self.com.external_force = None, np.zeros(3)
         if ref.hand_wrench is not None:
-            wrenches = np.reshape(ref.hand_wrench, (2, 6))
-            external = sum(m.frame_kinematics(f).J.T @ w for f, w in zip(self.hands, wrenches))
-            self.com.external_force = wrenches[:, 3:].sum(axis=0)
+            external, self.com.external_force = hand_wrench_terms(
+                *(m.frame_kinematics(f).J for f in self.hands), ref.hand_wrench)
         return self.qp.solve(tasks, list(ref.contact), external)

@@ -90,8 +90,8 @@ class WholeBodyQP:
             sense[n : n + 6 + 6 * len(stance)] = _EQUALITY
             layout = self._layouts[stance] = _Layout(
                 force_columns=np.array([size * k + i for k in stance for i in range(size)], int),
-                regularization=np.diag(np.concatenate(
-                    [np.full(nv, self.regularization), np.full(nf, self.force_regularization)])),
+                regularization=np.concatenate(
+                    [np.full(nv, self.regularization), np.full(nf, self.force_regularization)]),
                 A=A, lower=lower, upper=upper, sense=sense, first_torque_row=first_torque)
         return layout
 
@@ -109,9 +109,10 @@ class WholeBodyQP:
         stance = tuple(k for k, active in enumerate(in_contact) if active)
         layout = self._layout(stance)
         nf = len(layout.force_columns)
+        n = nv + nf
         residuals = [task.residual(m) for task in tasks]
-        H, c = least_squares([r for r in residuals if not r.over_forces], nv + nf)
-        H += layout.regularization
+        H, c = least_squares([r for r in residuals if not r.over_forces], n)
+        H.flat[:: n + 1] += layout.regularization  # its diagonal
         for r in residuals:  # the forces' rows (the CoM task's) over the stance feet's forces
             if r.over_forces and nf:
                 add_weighted_rows(H[nv:, nv:], c[nv:], r.J[:, layout.force_columns], r.target,
@@ -126,7 +127,6 @@ class WholeBodyQP:
         self.acceleration_limit.bounds(m, lower, upper)
         fill_dynamics_rows(A, lower, upper, m.M, h, contact_map, m.unactuated, m.actuator_rows,
                            self.effort, layout.first_torque_row)
-        n = nv + nf
         for j, k in enumerate(stance):  # each stance sole's acceleration: A vdot = b
             J, b = self.contacts[k].acceleration_constraint(m)
             rows = slice(6 + 6 * j, 12 + 6 * j)
@@ -137,9 +137,26 @@ class WholeBodyQP:
         forces = np.zeros(FootContact.num_forces * len(self.contacts))
         forces[layout.force_columns] = x[nv:]
         vdot = x[:nv]
-        torques = (m.M @ vdot + h - contact_map @ x[nv:])[m.actuator_rows] if ok else None
+        torques = actuated_torques(m.M, h, contact_map, x, m.actuator_rows) if ok else None
         return QpSolution(ok, torques, vdot, forces.reshape(len(self.contacts), 4, 3),
                           int(exitflag))
+
+
+@njit(cache=True)
+def actuated_torques(M: np.ndarray, h: np.ndarray, contact_map: np.ndarray, x: np.ndarray,
+                     actuated: np.ndarray) -> np.ndarray:
+    """The actuated joints' torques (M vdot + h - J_c^T f)[actuated] at x = [vdot; f]."""
+    nv, nf = M.shape[0], contact_map.shape[1]
+    torques = np.empty(len(actuated))
+    for i in range(len(actuated)):
+        j = actuated[i]
+        total = h[j]
+        for k in range(nv):
+            total += M[j, k] * x[k]
+        for k in range(nf):
+            total -= contact_map[j, k] * x[nv + k]
+        torques[i] = total
+    return torques
 
 
 @njit(cache=True)
@@ -173,7 +190,7 @@ class _Layout:
     (simple bounds on x, then A's rows) and daqp's row senses."""
 
     force_columns: np.ndarray  # the stance feet's forces among all the contacts' forces
-    regularization: np.ndarray  # (n, n) diagonal
+    regularization: np.ndarray  # (n,) the cost's diagonal
     A: np.ndarray
     lower: np.ndarray
     upper: np.ndarray

@@ -7,7 +7,7 @@ accelerations, or over the contact forces for the CoM task (see `ComTask`). The 
 is the weighted least squares of all the tasks' rows (`least_squares`).
 """
 
-import dataclasses
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
@@ -20,8 +20,7 @@ from drake_carry.geometry import GRAVITY, rotation_error
 GRAVITY_W = np.array([0.0, 0.0, -GRAVITY])  # m/s^2, world frame
 
 
-@dataclasses.dataclass(frozen=True)
-class Residual:
+class Residual(NamedTuple):
     """Rows `J x - target` of a task, weighted by `weights` (one per row) in the cost."""
 
     J: np.ndarray  # (m, n)
