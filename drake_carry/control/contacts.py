@@ -12,12 +12,11 @@ from drake_carry.control.model import RobotModel
 
 
 @njit(cache=True)
-def corner_jacobian(J: np.ndarray, R: np.ndarray, corners: np.ndarray) -> np.ndarray:
-    """(3 n, nv) Jacobians of the points at `corners` (n, 3; sole frame) of a sole at
-    rotation R (world) with spatial Jacobian J (6, nv), rows [w; v]:
+def corner_jacobian(J: np.ndarray, R: np.ndarray, corners: np.ndarray, out: np.ndarray) -> None:
+    """Into `out` (3 n, nv): the Jacobians of the points at `corners` (n, 3; sole frame) of
+    a sole at rotation R (world) with spatial Jacobian J (6, nv), rows [w; v]:
     v_corner = v + w x r, so J_corner = J_v - [r]x J_w with r = R c in world."""
     n, nv = corners.shape[0], J.shape[1]
-    out = np.empty((3 * n, nv))
     r = np.empty(3)
     for i in range(n):
         for a in range(3):
@@ -27,7 +26,21 @@ def corner_jacobian(J: np.ndarray, R: np.ndarray, corners: np.ndarray) -> np.nda
             out[3 * i, k] = J[3, k] + w1 * r[2] - w2 * r[1]
             out[3 * i + 1, k] = J[4, k] + w2 * r[0] - w0 * r[2]
             out[3 * i + 2, k] = J[5, k] + w0 * r[1] - w1 * r[0]
-    return out
+
+
+@njit(cache=True)
+def sole_acceleration_rows(J: np.ndarray, bias: np.ndarray, v: np.ndarray, damping: float,
+                           A: np.ndarray, lower: np.ndarray, upper: np.ndarray, row: int,
+                           bound: int) -> None:
+    """A[row : row + 6, :nv] = J and lower = upper = b from `bound` on: the sole's spatial
+    acceleration J vdot + Jdot v = -damping J v (its velocity damped to zero)."""
+    nv = J.shape[1]
+    for i in range(6):
+        velocity = 0.0
+        for k in range(nv):
+            A[row + i, k] = J[i, k]
+            velocity += J[i, k] * v[k]
+        lower[bound + i] = upper[bound + i] = -bias[i] - damping * velocity
 
 
 class FootContact:
@@ -45,18 +58,19 @@ class FootContact:
         self.friction_matrix = np.kron(np.eye(4), rows)
         self.J = self.bias = self.corner_jacobian = None
 
-    def update(self, model: RobotModel) -> None:
-        """Sole spatial Jacobian and bias, and the stacked corner point Jacobians (12, nv)."""
+    def update(self, model: RobotModel, corner_rows: np.ndarray) -> None:
+        """The sole's spatial Jacobian and bias, and its corners' point Jacobians (12, nv),
+        written into `corner_rows` (kept as `corner_jacobian`)."""
         R, _, self.J, self.bias = model.frame_kinematics(self.frame)
-        self.corner_jacobian = corner_jacobian(self.J, R, self.corners)
+        corner_jacobian(self.J, R, self.corners, corner_rows)
+        self.corner_jacobian = corner_rows
 
-    def acceleration_constraint(self, model: RobotModel) -> tuple[np.ndarray, np.ndarray]:
-        """(A, b) with A vdot = b: the sole's spatial acceleration damps its velocity to zero."""
-        return self.J, -self.bias - self.damping * (self.J @ model.v)
-
-    def generalized_force_matrix(self) -> np.ndarray:
-        """(nv, 12) map from corner forces to generalized forces, J_c^T."""
-        return self.corner_jacobian.T
+    def write_acceleration_rows(self, model: RobotModel, A: np.ndarray, lower: np.ndarray,
+                                upper: np.ndarray, row: int, bound: int) -> None:
+        """A vdot = b at A's rows `row` to `row + 6` (bounds from index `bound`): the sole's
+        spatial acceleration damps its velocity to zero (after `update`)."""
+        sole_acceleration_rows(self.J, self.bias, model.v, self.damping, A, lower, upper, row,
+                               bound)
 
     def centre_of_pressure(self, forces: np.ndarray, model: RobotModel) -> np.ndarray:
         """CoP (x, y) in world of corner forces (4, 3) on the floor."""

@@ -92,7 +92,8 @@ class WholeBodyQP:
                 force_columns=np.array([size * k + i for k in stance for i in range(size)], int),
                 regularization=np.concatenate(
                     [np.full(nv, self.regularization), np.full(nf, self.force_regularization)]),
-                A=A, lower=lower, upper=upper, sense=sense, first_torque_row=first_torque)
+                A=A, lower=lower, upper=upper, sense=sense, first_torque_row=first_torque,
+                corner_rows=np.zeros((nf, nv)))
         return layout
 
     def solve(
@@ -118,35 +119,31 @@ class WholeBodyQP:
                 add_weighted_rows(H[nv:, nv:], c[nv:], r.J[:, layout.force_columns], r.target,
                                   r.weights)
         h = m.h if external_force is None else m.h - external_force
-        for k in stance:
-            self.contacts[k].update(m)
-        # J_c^T: corner forces to generalized forces, (nv, nf).
-        contact_map = (np.hstack([self.contacts[k].generalized_force_matrix() for k in stance])
-                       if stance else np.zeros((nv, 0)))
         A, lower, upper = layout.A, layout.lower, layout.upper
-        self.acceleration_limit.bounds(m, lower, upper)
-        fill_dynamics_rows(A, lower, upper, m.M, h, contact_map, m.unactuated, m.actuator_rows,
-                           self.effort, layout.first_torque_row)
+        size = FootContact.num_forces
         for j, k in enumerate(stance):  # each stance sole's acceleration: A vdot = b
-            J, b = self.contacts[k].acceleration_constraint(m)
-            rows = slice(6 + 6 * j, 12 + 6 * j)
-            A[rows, :nv] = J
-            lower[n + 6 + 6 * j : n + 12 + 6 * j] = upper[n + 6 + 6 * j : n + 12 + 6 * j] = b
+            self.contacts[k].update(m, layout.corner_rows[size * j : size * (j + 1)])
+            self.contacts[k].write_acceleration_rows(m, A, lower, upper, 6 + 6 * j,
+                                                     n + 6 + 6 * j)
+        self.acceleration_limit.bounds(m, lower, upper)
+        fill_dynamics_rows(A, lower, upper, m.M, h, layout.corner_rows, m.unactuated,
+                           m.actuator_rows, self.effort, layout.first_torque_row)
         x, _, exitflag, _ = daqp.solve(H, c, A, upper, lower, layout.sense)
         ok = exitflag > 0 and math.isfinite(x.sum())  # no NaN or infinity in x
         forces = np.zeros(FootContact.num_forces * len(self.contacts))
         forces[layout.force_columns] = x[nv:]
         vdot = x[:nv]
-        torques = actuated_torques(m.M, h, contact_map, x, m.actuator_rows) if ok else None
+        torques = actuated_torques(m.M, h, layout.corner_rows, x, m.actuator_rows) if ok else None
         return QpSolution(ok, torques, vdot, forces.reshape(len(self.contacts), 4, 3),
                           int(exitflag))
 
 
 @njit(cache=True)
-def actuated_torques(M: np.ndarray, h: np.ndarray, contact_map: np.ndarray, x: np.ndarray,
+def actuated_torques(M: np.ndarray, h: np.ndarray, corner_rows: np.ndarray, x: np.ndarray,
                      actuated: np.ndarray) -> np.ndarray:
-    """The actuated joints' torques (M vdot + h - J_c^T f)[actuated] at x = [vdot; f]."""
-    nv, nf = M.shape[0], contact_map.shape[1]
+    """The actuated joints' torques (M vdot + h - J_c^T f)[actuated] at x = [vdot; f], J_c
+    the corners' Jacobians (nf, nv)."""
+    nv, nf = M.shape[0], corner_rows.shape[0]
     torques = np.empty(len(actuated))
     for i in range(len(actuated)):
         j = actuated[i]
@@ -154,20 +151,20 @@ def actuated_torques(M: np.ndarray, h: np.ndarray, contact_map: np.ndarray, x: n
         for k in range(nv):
             total += M[j, k] * x[k]
         for k in range(nf):
-            total -= contact_map[j, k] * x[nv + k]
+            total -= corner_rows[k, j] * x[nv + k]
         torques[i] = total
     return torques
 
 
 @njit(cache=True)
 def fill_dynamics_rows(A: np.ndarray, lower: np.ndarray, upper: np.ndarray, M: np.ndarray,
-                       h: np.ndarray, contact_map: np.ndarray, unactuated: np.ndarray,
+                       h: np.ndarray, corner_rows: np.ndarray, unactuated: np.ndarray,
                        actuated: np.ndarray, effort: np.ndarray, first_torque_row: int) -> None:
     """The rows of M vdot + h - J_c^T f over x = [vdot; f] into A (its first 6 rows, the
     floating base's, equal to 0: `lower` = `upper` = -h there; from `first_torque_row` on,
     the actuated joints', within +-effort), with their bounds (`lower`, `upper` index the
     simple bounds on x first, then A's rows)."""
-    nv, nf = M.shape[0], contact_map.shape[1]
+    nv, nf = M.shape[0], corner_rows.shape[0]
     n = nv + nf
     for block, rows, first in ((0, unactuated, 0), (1, actuated, first_torque_row)):
         for i in range(len(rows)):
@@ -175,7 +172,7 @@ def fill_dynamics_rows(A: np.ndarray, lower: np.ndarray, upper: np.ndarray, M: n
             for k in range(nv):
                 A[row, k] = M[j, k]
             for k in range(nf):
-                A[row, nv + k] = -contact_map[j, k]
+                A[row, nv + k] = -corner_rows[k, j]
             if block == 0:
                 lower[n + row] = upper[n + row] = -h[j]
             else:
@@ -196,3 +193,4 @@ class _Layout:
     upper: np.ndarray
     sense: np.ndarray
     first_torque_row: int  # A's rows: base (6), stance soles (6 each), friction, torques
+    corner_rows: np.ndarray  # (nf, nv) the stance corners' point Jacobians J_c

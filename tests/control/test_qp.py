@@ -82,6 +82,18 @@ def test_com_task_on_forces_matches_the_kinematic_com_acceleration(core):
     np.testing.assert_allclose(kinematic, newton, atol=1e-6)
 
 
+def test_stance_soles_accelerate_so_as_to_damp_their_velocity(core):
+    m = core.model
+    v = 0.3 * np.random.default_rng(1).standard_normal(m.nv)
+    solution = core.step(core.default_posture, v, standing_references(core))
+    assert solution.ok
+    for contact in core.contacts:
+        _, _, J, bias = m.frame_kinematics(contact.frame)
+        assert contact.damping > 0
+        np.testing.assert_allclose(J @ solution.vdot + bias, -contact.damping * (J @ v),
+                                   atol=1e-6)
+
+
 def test_infeasible_problem_is_reported_without_torques(core):
     ref = standing_references(core)
     effort, limit = core.qp.effort, core.qp.acceleration_limit.max_acceleration
@@ -146,7 +158,8 @@ def test_the_dynamics_rows_are_the_base_newton_euler_and_the_torques_within_effo
     base, actuated, effort = np.arange(6), np.array([6, 7]), np.array([3.0, 4.0])
     A = np.full((first_torque + 2, nv + nf), 9.0)  # rows 6..8 (friction, soles) untouched
     lower, upper = np.full(nv + nf + len(A), 7.0), np.full(nv + nf + len(A), 7.0)
-    fill_dynamics_rows(A, lower, upper, M, h, contact_map, base, actuated, effort, first_torque)
+    fill_dynamics_rows(A, lower, upper, M, h, contact_map.T.copy(), base, actuated, effort,
+                       first_torque)
     full = np.hstack([M, -contact_map])
     np.testing.assert_array_equal(A[:6], full[base])
     np.testing.assert_array_equal(A[first_torque:], full[actuated])

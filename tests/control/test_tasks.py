@@ -52,7 +52,7 @@ def test_corner_jacobian_matches_finite_differences(model):
     frame = model.plant.GetFrameByName(config.right_sole_frame)
     contact = FootContact(frame, config.sole_corners(), friction=0.7, damping=0.0)
     model.update(q, v)
-    contact.update(model)
+    contact.update(model, np.zeros((12, model.nv)))
     for i, corner in enumerate(config.sole_corners()):
         numeric = (position_after(model, frame, q, v, corner, EPS)
                    - position_after(model, frame, q, v, corner, -EPS)) / (2 * EPS)
