@@ -12,11 +12,13 @@ from drake_carry.control.contacts import FootContact
 from drake_carry.control.limits import JointAccelerationLimit
 from drake_carry.control.model import RobotModel
 from drake_carry.control.qp import QpSolution, WholeBodyQP
-from drake_carry.control.tasks import ComTask, FrameTask, PostureTask
+from drake_carry.control.tasks import ComTask, FrameTasks, PostureTask
 from drake_carry.geometry import mean_heading, quaternion_matrix
 from drake_carry.robot.talos import TalosModelConfig
 
 _ZERO3 = np.zeros(3)
+_WAIST, _TORSO, _SWING_FEET, _HANDS = 0, 1, (2, 3), (4, 5)  # rows of the frame tasks
+_ALWAYS_ON = np.array([True, True, False, False, False, False])
 
 
 def z_rotation(yaw: float) -> np.ndarray:
@@ -85,13 +87,17 @@ class WholeBodyController:
             config.regularization,
             config.force_regularization,
         )
-        self.com = ComTask(config.com, self.model.mass, FootContact.num_forces * len(self.contacts))
-        self.swing = [FrameTask(f, config.swing_foot) for f in self.soles]
-        self.waist = FrameTask(frame(model.base_body), config.waist, orientation_only=True)
-        self.torso = FrameTask(frame(model.torso_body), config.torso, orientation_only=True)
+        self.com = ComTask(config.com, self.model.mass)
+        # The frame tasks, rows `_WAIST`, `_TORSO`, `_SWING_FEET`, `_HANDS`: the waist's and
+        # the torso's orientation (always on), the swing feet (off in stance) and the hands
+        # (on with hand_poses).
+        self.frame_tasks = FrameTasks(
+            [frame(model.base_body), frame(model.torso_body), *self.soles, *self.hands],
+            [config.waist, config.torso, config.swing_foot, config.swing_foot, config.hand,
+             config.hand],
+            [True, True, False, False, False, False])
         self.default_posture = plant.GetPositions(plant.CreateDefaultContext())
         self.posture = PostureTask(self.model, self.default_posture, config.posture)
-        self.hand_tasks = [FrameTask(f, config.hand) for f in self.hands]  # active with hand_poses
 
     def standing_references(self, contact: tuple[bool, bool] = (True, True),
                             swing_lift_m: float = 0.0) -> References:
@@ -118,27 +124,25 @@ class WholeBodyController:
             return QpSolution.failure(m.nv, len(self.contacts))
         m.update(q, v)
         self.com.set_reference(ref.com)
-        tasks = [self.com, self.waist, self.torso, self.posture]
+        frames = self.frame_tasks
+        frames.active[:] = _ALWAYS_ON
         if ref.hand_poses is not None:
             velocities = (np.zeros((2, 6)) if ref.hand_velocities is None
                           else np.reshape(ref.hand_velocities, (2, 6)))
-            for task, pose, velocity in zip(self.hand_tasks, np.reshape(ref.hand_poses, (2, 7)),
-                                            velocities):
-                task.set_reference(quaternion_matrix(pose[3:]), pose[:3], velocity)
-                tasks.append(task)
-        yaws = []
-        for foot_ref, task, in_contact in zip((ref.left_foot, ref.right_foot), self.swing,
-                                              ref.contact):
-            yaws.append(foot_ref[3])
+            for i, pose, velocity in zip(_HANDS, np.reshape(ref.hand_poses, (2, 7)), velocities):
+                frames.set_reference(i, quaternion_matrix(pose[3:]), pose[:3], velocity)
+                frames.active[i] = True
+        for i, foot_ref, in_contact in zip(_SWING_FEET, (ref.left_foot, ref.right_foot),
+                                           ref.contact):
             if not in_contact:
-                task.set_reference(*foot_reference_arrays(foot_ref))
-                tasks.append(task)
-        trunk = z_rotation(mean_heading(*yaws))
-        self.waist.set_reference(trunk, _ZERO3)
-        self.torso.set_reference(trunk, _ZERO3)
+                frames.set_reference(i, *foot_reference_arrays(foot_ref))
+                frames.active[i] = True
+        trunk = z_rotation(mean_heading(ref.left_foot[3], ref.right_foot[3]))
+        frames.set_reference(_WAIST, trunk, _ZERO3)
+        frames.set_reference(_TORSO, trunk, _ZERO3)
         self.posture.set_reference(self.default_posture if ref.posture is None else ref.posture)
         external, self.com.external_force = None, np.zeros(3)
         if ref.hand_wrench is not None:
             external, self.com.external_force = hand_wrench_terms(
                 *(m.frame_kinematics(f).J for f in self.hands), ref.hand_wrench)
-        return self.qp.solve(tasks, list(ref.contact), external)
+        return self.qp.solve([frames, self.posture, self.com], list(ref.contact), external)

@@ -80,8 +80,9 @@ class RobotModel:
             [plant.get_joint_actuator(i).effort_limit() for i in plant.GetJointActuatorIndices()]
         )
         self.mass = pinocchio.computeTotalMass(self._pin)
-        self._frames: dict[str, FrameKinematics] = {}  # by name: views of the buffers below
-        self._frame_ids: list[int] = []  # Pinocchio's index of each frame
+        self._frame_rows: dict[str, int] = {}  # by name: the frame's row in the buffers
+        self._frame_ids: list[int] = []  # by row: Pinocchio's index of the frame
+        self._frames: list[FrameKinematics] = []  # by row: views of the buffers below
         # Per frame: Pinocchio's pose (4, 4), Jacobian (6, nv) and acceleration (6) in, and
         # the plant's R (3, 3), p (3), J (6, nv) and bias (6) out, rewritten by `update`.
         self._pin_frames = self._plant_frames = ()
@@ -108,25 +109,38 @@ class RobotModel:
         """F's pose, its spatial Jacobian (6, nv) rows [w; v] of F's origin in world and its
         bias Jdot v at the current state: views of buffers that every `update` rewrites
         (copy them to keep them; do not modify them)."""
-        kinematics = self._frames.get(frame.name())
-        if kinematics is None:
-            self._add_frame(frame.name())
-            kinematics = self._frames[frame.name()]
-        return kinematics
+        row = self.frame_row(frame)  # first: it may rebuild `_frames`
+        return self._frames[row]
 
-    def _add_frame(self, name: str) -> None:
-        """Compute the kinematics of the frame `name` from now on, with the frames before it."""
+    def frame_row(self, frame: Frame) -> int:
+        """F's index in `frame_buffers()`, fixed from the first time it is asked for (its
+        kinematics are computed from then on, by every `update`)."""
+        row = self._frame_rows.get(frame.name())
+        if row is None:
+            row = self._add_frame(frame.name())
+        return row
+
+    def frame_buffers(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """R (k, 3, 3), p (k, 3), J (k, 6, nv) and Jdot v (k, 6) of the k frames asked for
+        so far, at the current state (rewritten by `update`; do not modify them)."""
+        return self._plant_frames
+
+    def _add_frame(self, name: str) -> int:
+        """Compute the kinematics of the frame `name` from now on, with the frames before
+        it; its row in the buffers."""
         index = self._pin.getFrameId(name)
         if index == len(self._pin.frames):
             raise KeyError(f"the controller's model has no frame named {name!r}")
+        self._frame_rows[name] = row = len(self._frame_ids)
         self._frame_ids.append(index)
         k, nv = len(self._frame_ids), self.nv
         self._pin_frames = (np.zeros((k, 4, 4)), np.zeros((k, 6, nv)), np.zeros((k, 6)))
         self._plant_frames = (np.zeros((k, 3, 3)), np.zeros((k, 3)), np.zeros((k, 6, nv)),
                               np.zeros((k, 6)))
-        self._frames = {f: FrameKinematics(*(array[i] for array in self._plant_frames))
-                        for i, f in enumerate([*self._frames, name])}
+        self._frames = [FrameKinematics(*(array[i] for array in self._plant_frames))
+                        for i in range(k)]
         self._update_frames()
+        return row
 
     def _update_frames(self) -> None:
         model, data = self._pin, self._data

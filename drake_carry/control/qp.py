@@ -8,7 +8,7 @@ world; a swing foot's are zero and not variables), torques eliminated:
              friction pyramids and f_z >= f_min on stance corners
              |B^T (M vdot + h - J_c^T f - tau_ext)| <= effort
              |vdot_joint| <= max, and no joint overshoots its position limits
-The tasks' rows are stacked into one weighted least squares (`tasks.least_squares`); the
+The tasks' rows are stacked into one weighted least squares (each task's `add_cost`); the
 constraint rows that depend on the state are rewritten each tick into buffers kept per
 set of stance feet (`_Layout`, with the friction rows), by compiled loops (numba) where
 numpy's slicing cost more than the arithmetic.
@@ -24,7 +24,7 @@ from numba import njit
 from drake_carry.control.contacts import FootContact
 from drake_carry.control.limits import INFINITY, JointAccelerationLimit
 from drake_carry.control.model import RobotModel
-from drake_carry.control.tasks import Task, add_weighted_rows, least_squares
+from drake_carry.control.tasks import Task
 
 _EQUALITY = 5  # daqp sense flag of an equality row
 
@@ -111,13 +111,10 @@ class WholeBodyQP:
         layout = self._layout(stance)
         nf = len(layout.force_columns)
         n = nv + nf
-        residuals = [task.residual(m) for task in tasks]
-        H, c = least_squares([r for r in residuals if not r.over_forces], n)
+        H, c = np.zeros((n, n)), np.zeros(n)
+        for task in tasks:
+            task.add_cost(m, H, c)
         H.flat[:: n + 1] += layout.regularization  # its diagonal
-        for r in residuals:  # the forces' rows (the CoM task's) over the stance feet's forces
-            if r.over_forces and nf:
-                add_weighted_rows(H[nv:, nv:], c[nv:], r.J[:, layout.force_columns], r.target,
-                                  r.weights)
         h = m.h if external_force is None else m.h - external_force
         A, lower, upper = layout.A, layout.lower, layout.upper
         size = FootContact.num_forces

@@ -2,12 +2,13 @@
 
 Each task asks `J vdot + Jdot v` to equal a desired acceleration
 `a* = a_ref + kd (v_ref - v) + kp e`, with `e` the reference minus the current value: its
-`Residual` rows `J x - (a* - Jdot v)`, with a weight per row, over the generalized
-accelerations, or over the contact forces for the CoM task (see `ComTask`). The QP's cost
-is the weighted least squares of all the tasks' rows (`least_squares`).
+rows `J x - (a* - Jdot v)`, with a weight per row, over the generalized accelerations, or
+over the contact forces for the CoM task (see `ComTask`). The QP's cost is the weighted
+least squares of all the tasks' rows: each task adds its rows' `J' W J` and `-J' W target`
+to the cost's `(H, c)` (`add_cost`, through `add_weighted_rows`).
 """
 
-from typing import NamedTuple
+from typing import Protocol
 
 import numpy as np
 from numba import njit
@@ -20,29 +21,19 @@ from drake_carry.geometry import GRAVITY, rotation_error
 GRAVITY_W = np.array([0.0, 0.0, -GRAVITY])  # m/s^2, world frame
 
 
-class Residual(NamedTuple):
-    """Rows `J x - target` of a task, weighted by `weights` (one per row) in the cost."""
+class Task(Protocol):
+    """A term of the QP's cost: its weighted rows at the model's current state."""
 
-    J: np.ndarray  # (m, n)
-    target: np.ndarray  # (m,)
-    weights: np.ndarray  # (m,)
-    over_forces: bool = False  # True: x is the stacked contact forces, not vdot
-
-
-def least_squares(residuals: list[Residual], n: int) -> tuple[np.ndarray, np.ndarray]:
-    """(H, c) (n x n, n) of `0.5 x' H x + c' x = sum_rows w |J x - target|^2` (the factor
-    2 folded in): H = sum J' W J, c = -sum J' W target over the residuals' rows."""
-    H, c = np.zeros((n, n)), np.zeros(n)
-    for r in residuals:
-        add_weighted_rows(H, c, r.J, r.target, r.weights)
-    return H, c
+    def add_cost(self, model: RobotModel, H: np.ndarray, c: np.ndarray) -> None:
+        """Add its rows to (H, c), over the QP's x = [vdot (nv); f] (its size from c)."""
 
 
 @njit(cache=True)
 def add_weighted_rows(H: np.ndarray, c: np.ndarray, J: np.ndarray, target: np.ndarray,
                       weights: np.ndarray) -> None:
-    """H += J' W J and c -= J' W target, W = diag(weights), row by row over the nonzero
-    entries of J (a posture task's rows each have one)."""
+    """H += J' W J and c -= J' W target, W = diag(weights): the rows J x - target in the
+    cost `0.5 x' H x + c' x = sum_rows w |J x - target|^2` (the factor 2 folded in), row by
+    row over the nonzero entries of J (a posture task's rows each have one)."""
     n = J.shape[1]
     nonzero = np.empty(n, dtype=np.int64)
     for row in range(J.shape[0]):
@@ -61,46 +52,6 @@ def add_weighted_rows(H: np.ndarray, c: np.ndarray, J: np.ndarray, target: np.nd
                 H[i, j] += wJ * J[row, j]
 
 
-class Task:
-    """A task of the QP's cost: its weighted rows at the model's current state."""
-
-    def __init__(self, gains: TaskGains):
-        self.gains = gains
-
-    def residual(self, model: RobotModel) -> Residual:
-        """The task's rows at the model's state: J x - (a* - Jdot v)."""
-        raise NotImplementedError
-
-
-class ComTask(Task):
-    """Centre-of-mass position, velocity and acceleration in world.
-
-    Newton's law for the whole robot gives the CoM acceleration exactly and linearly in
-    the contact forces, `a_com = (S f + f_ext) / m + g` with S summing the corner forces,
-    so the task is posed on the forces (Drake's CoM bias acceleration costs about 0.3 ms).
-    """
-
-    def __init__(self, gains: TaskGains, mass: float, num_forces: int):
-        super().__init__(gains)
-        self.mass = mass
-        self.S = np.tile(np.eye(3), num_forces // 3) / mass
-        self.weights = np.full(3, gains.weight)
-        self.reference = np.zeros(9)
-        self.external_force = np.zeros(3)
-
-    def set_reference(self, pva: np.ndarray) -> None:
-        """[p (3), v (3), a (3)] of the CoM in world."""
-        self.reference = np.asarray(pva, dtype=float)
-
-    def residual(self, model: RobotModel) -> Residual:
-        """Rows over the contact forces: S f = a* - g - f_ext / m."""
-        p, v = model.com()
-        r, g = self.reference, self.gains
-        target = pd_target(r[6:], r[3:6] - v, r[:3] - p, g.kp, g.kd,
-                           GRAVITY_W + self.external_force / self.mass)
-        return Residual(self.S, target, self.weights, over_forces=True)
-
-
 @njit(cache=True)
 def pd_target(a_ref: np.ndarray, velocity_error: np.ndarray, error: np.ndarray, kp: float,
               kd: float, bias: np.ndarray) -> np.ndarray:
@@ -109,6 +60,44 @@ def pd_target(a_ref: np.ndarray, velocity_error: np.ndarray, error: np.ndarray, 
     for i in range(len(a_ref)):
         target[i] = a_ref[i] + kd * velocity_error[i] + kp * error[i] - bias[i]
     return target
+
+
+class ComTask:
+    """Centre-of-mass position, velocity and acceleration in world.
+
+    Newton's law for the whole robot gives the CoM acceleration exactly and linearly in
+    the contact forces, `a_com = (S f + f_ext) / m + g` with S summing the corner forces,
+    so the task is posed on the forces (Drake's CoM bias acceleration costs about 0.3 ms).
+    """
+
+    def __init__(self, gains: TaskGains, mass: float):
+        self.gains, self.mass = gains, mass
+        self.weights = np.full(3, gains.weight)
+        self.reference = np.zeros(9)
+        self.external_force = np.zeros(3)
+        self._S: dict[int, np.ndarray] = {}  # by number of force variables
+
+    def set_reference(self, pva: np.ndarray) -> None:
+        """[p (3), v (3), a (3)] of the CoM in world."""
+        self.reference = np.asarray(pva, dtype=float)
+
+    def target(self, model: RobotModel) -> np.ndarray:
+        """The rows' target a* - g - f_ext / m, for S f (m/s^2)."""
+        p, v = model.com()
+        r, g = self.reference, self.gains
+        return pd_target(r[6:], r[3:6] - v, r[:3] - p, g.kp, g.kd,
+                         GRAVITY_W + self.external_force / self.mass)
+
+    def add_cost(self, model: RobotModel, H: np.ndarray, c: np.ndarray) -> None:
+        """Its rows over the forces: x[nv:] of the QP's x = [vdot; f] (H, c over x)."""
+        nf = len(c) - model.nv
+        if nf == 0:
+            return
+        S = self._S.get(nf)
+        if S is None:
+            S = self._S[nf] = np.tile(np.eye(3), nf // 3) / self.mass
+        add_weighted_rows(H[model.nv:, model.nv:], c[model.nv:], S, self.target(model),
+                          self.weights)
 
 
 @njit(cache=True)
@@ -130,41 +119,67 @@ def frame_task_target(J: np.ndarray, bias: np.ndarray, R: np.ndarray, p: np.ndar
     return pd_target(A_ref[:rows], velocity_error, e[:rows], kp, kd, bias[:rows])
 
 
-class FrameTask(Task):
-    """Pose (6D) or orientation (3D) of a frame in world; rows ordered [rotation; translation]."""
+@njit(cache=True)
+def add_frame_tasks(H: np.ndarray, c: np.ndarray, R: np.ndarray, p: np.ndarray,
+                    J: np.ndarray, bias: np.ndarray, v: np.ndarray, frame_rows: np.ndarray,
+                    active: np.ndarray, rows: np.ndarray, kp: np.ndarray, kd: np.ndarray,
+                    weights: np.ndarray, R_ref: np.ndarray, p_ref: np.ndarray,
+                    V_ref: np.ndarray, A_ref: np.ndarray) -> None:
+    """Every active task i's rows J_f[:rows_i] vdot = target_i (`frame_task_target`) into
+    (H, c) over vdot, f = frame_rows[i] indexing the frames' R, p, J, bias."""
+    for i in range(len(active)):
+        if active[i]:
+            f, m = frame_rows[i], rows[i]
+            target = frame_task_target(J[f], bias[f], R[f], p[f], v, R_ref[i], p_ref[i],
+                                       V_ref[i], A_ref[i], kp[i], kd[i], m)
+            add_weighted_rows(H, c, J[f, :m], target, weights[i, :m])
 
-    def __init__(self, frame: Frame, gains: TaskGains, orientation_only: bool = False):
-        super().__init__(gains)
-        self.frame = frame
-        self.rows = 3 if orientation_only else 6
-        self.weights = np.full(self.rows, gains.weight)
-        if gains.rotation_weight is not None:
-            self.weights[:3] = gains.rotation_weight  # rows are [rotation; translation]
-        self.set_reference(np.eye(3), np.zeros(3))
 
-    def set_reference(self, rotation: np.ndarray, position: np.ndarray,
+class FrameTasks:
+    """Pose (6 rows) or orientation (3 rows) tasks of frames in world, rows ordered
+    [rotation; translation]; task i is row i of stacked references and gains, and only the
+    `active` ones enter the cost, in one compiled call."""
+
+    def __init__(self, frames: list[Frame], gains: list[TaskGains],
+                 orientation_only: list[bool]):
+        count = len(frames)
+        self.frames = frames
+        self.rows = np.array([3 if only else 6 for only in orientation_only])
+        self.kp = np.array([g.kp for g in gains], float)
+        self.kd = np.array([g.kd for g in gains], float)
+        self.weights = np.array([[g.weight] * 6 for g in gains], float)
+        for i, g in enumerate(gains):
+            if g.rotation_weight is not None:
+                self.weights[i, :3] = g.rotation_weight  # rows are [rotation; translation]
+        self.rotation = np.tile(np.eye(3), (count, 1, 1))
+        self.position, self.velocity = np.zeros((count, 3)), np.zeros((count, 6))
+        self.acceleration = np.zeros((count, 6))
+        self.active = np.zeros(count, dtype=bool)
+        self._frame_rows: np.ndarray | None = None  # the frames' rows in the model's buffers
+
+    def set_reference(self, i: int, rotation: np.ndarray, position: np.ndarray,
                       velocity: np.ndarray | None = None,
                       acceleration: np.ndarray | None = None) -> None:
-        """R_WF (3x3) and p_WF (m) reference, and its spatial velocity/acceleration [w; v]
-        in world (zero when not given)."""
-        self.rotation = np.asarray(rotation, float)
-        self.position = np.asarray(position, float)
-        self.velocity = np.zeros(6) if velocity is None else np.asarray(velocity, float)
-        self.acceleration = np.zeros(6) if acceleration is None else np.asarray(acceleration, float)
+        """Task i's R_WF (3x3) and p_WF (m) reference, and its spatial velocity and
+        acceleration [w; v] in world (zero when not given)."""
+        self.rotation[i], self.position[i] = rotation, position
+        self.velocity[i] = 0.0 if velocity is None else velocity
+        self.acceleration[i] = 0.0 if acceleration is None else acceleration
 
-    def residual(self, model: RobotModel) -> Residual:
-        R, p, J, bias = model.frame_kinematics(self.frame)
-        g = self.gains
-        target = frame_task_target(J, bias, R, p, model.v, self.rotation, self.position,
-                                   self.velocity, self.acceleration, g.kp, g.kd, self.rows)
-        return Residual(J[: self.rows], target, self.weights)
+    def add_cost(self, model: RobotModel, H: np.ndarray, c: np.ndarray) -> None:
+        """The active tasks' rows over vdot, x[:nv] of the QP's x (H, c over x)."""
+        if self._frame_rows is None:
+            self._frame_rows = np.array([model.frame_row(f) for f in self.frames])
+        add_frame_tasks(H, c, *model.frame_buffers(), model.v, self._frame_rows, self.active,
+                        self.rows, self.kp, self.kd, self.weights, self.rotation,
+                        self.position, self.velocity, self.acceleration)
 
 
-class PostureTask(Task):
+class PostureTask:
     """Joint positions (all one-dof joints) towards a reference posture."""
 
     def __init__(self, model: RobotModel, q_reference: np.ndarray, gains: TaskGains):
-        super().__init__(gains)
+        self.gains = gains
         self.joint_q, self.joint_v = model.joint_q, model.joint_v
         self.set_reference(q_reference)
         self.J = np.zeros((len(model.joint_v), model.nv))
@@ -176,9 +191,12 @@ class PostureTask(Task):
         """A full configuration (nq,) whose one-dof joint positions are tracked."""
         self.q_reference = np.asarray(q_reference, float)[self.joint_q]
 
-    def residual(self, model: RobotModel) -> Residual:
-        """Rows vdot_joints = kp (q_ref - q) - kd v (the bias of a joint coordinate is 0)."""
+    def target(self, model: RobotModel) -> np.ndarray:
+        """vdot_joints = kp (q_ref - q) - kd v (the bias of a joint coordinate is 0)."""
         g = self.gains
-        target = pd_target(self._zero, -model.v[self.joint_v],
-                           self.q_reference - model.q[self.joint_q], g.kp, g.kd, self._zero)
-        return Residual(self.J, target, self.weights)
+        return pd_target(self._zero, -model.v[self.joint_v],
+                         self.q_reference - model.q[self.joint_q], g.kp, g.kd, self._zero)
+
+    def add_cost(self, model: RobotModel, H: np.ndarray, c: np.ndarray) -> None:
+        """Its rows over vdot, x[:nv] of the QP's x (H, c over x)."""
+        add_weighted_rows(H, c, self.J, self.target(model), self.weights)
