@@ -45,6 +45,7 @@ class RobotModel:
     The equation of motion is `M vdot + h = B u + sum J_i^T F_i`, where `h` gathers
     Coriolis, gravity and joint damping, and M includes the rotors' reflected inertia,
     as the plant's do. `config` names the URDF the plant was built from (`add_talos`).
+    `M`, `h` and the frames' kinematics are buffers that every `update` rewrites.
     """
 
     def __init__(self, plant: MultibodyPlant, config: TalosModelConfig | None = None):
@@ -86,6 +87,10 @@ class RobotModel:
         # Per frame: Pinocchio's pose (4, 4), Jacobian (6, nv) and acceleration (6) in, and
         # the plant's R (3, 3), p (3), J (6, nv) and bias (6) out, rewritten by `update`.
         self._pin_frames = self._plant_frames = ()
+        # The state in Pinocchio's coordinates, R_WB, and M and h: rewritten by `update`.
+        self._q_p, self._v_p, self._a_b = np.zeros(self.nq), np.zeros(self.nv), np.zeros(self.nv)
+        self._R = np.eye(3)
+        self.M, self.h = np.zeros((self.nv, self.nv)), np.zeros(self.nv)
         self._check_against_plant()
         self.update(plant.GetPositions(plant.CreateDefaultContext()), np.zeros(self.nv))
 
@@ -94,11 +99,12 @@ class RobotModel:
         every frame asked for so far."""
         self.q, self.v = q, v
         model, data = self._pin, self._data
-        q_p, v_p, a_b, self._R = pinocchio_state(q, v, self._pin_q, self._pin_v)
+        q_p, v_p, a_b = self._q_p, self._v_p, self._a_b
+        pinocchio_state(q, v, self._pin_q, self._pin_v, q_p, v_p, a_b, self._R)
         pinocchio.crba(model, data, q_p)
         h_p = pinocchio.rnea(model, data, q_p, v_p, a_b)
         pinocchio.computeJointJacobians(model, data, q_p)
-        self.M, self.h = plant_dynamics(data.M, h_p, v, self._R, self._pin_v, self._damping)
+        plant_dynamics(data.M, h_p, v, self._R, self._pin_v, self._damping, self.M, self.h)
         # Forward kinematics at (q_p, v_p, a_b) too, for the frames' bias accelerations.
         self._com = pinocchio.centerOfMass(model, data, q_p, v_p, a_b, False).copy()
         self._com_velocity = data.vcom[0].copy()
@@ -184,11 +190,12 @@ class RobotModel:
 
 
 @njit(cache=True)
-def pinocchio_state(q: np.ndarray, v: np.ndarray, pin_q: np.ndarray, pin_v: np.ndarray):
-    """(q_p, v_p, a_b, R_WB) from the plant's state (see the module's docstring); the
-    quaternion is normalised, as the plant does."""
-    R = quaternion_matrix(q[:4])
-    q_p, v_p, a_b = np.empty(len(q)), np.empty(len(v)), np.zeros(len(v))
+def pinocchio_state(q: np.ndarray, v: np.ndarray, pin_q: np.ndarray, pin_v: np.ndarray,
+                    q_p: np.ndarray, v_p: np.ndarray, a_b: np.ndarray, R: np.ndarray) -> None:
+    """Into q_p, v_p, a_b and R = R_WB: Pinocchio's state and the base's acceleration
+    term from the plant's state (see the module's docstring); the quaternion is
+    normalised, as the plant does."""
+    R[:] = quaternion_matrix(q[:4])
     norm = np.sqrt(q[0] ** 2 + q[1] ** 2 + q[2] ** 2 + q[3] ** 2)
     q_p[:3] = q[4:7]
     q_p[3], q_p[4], q_p[5], q_p[6] = q[1] / norm, q[2] / norm, q[3] / norm, q[0] / norm
@@ -202,7 +209,6 @@ def pinocchio_state(q: np.ndarray, v: np.ndarray, pin_q: np.ndarray, pin_v: np.n
     a_b[0] = v_p[1] * v_p[5] - v_p[2] * v_p[4]  # v_B x w_B
     a_b[1] = v_p[2] * v_p[3] - v_p[0] * v_p[5]
     a_b[2] = v_p[0] * v_p[4] - v_p[1] * v_p[3]
-    return q_p, v_p, a_b, R
 
 
 @njit(cache=True)
@@ -220,15 +226,15 @@ def _apply_T(X: np.ndarray, R: np.ndarray, pin_v: np.ndarray) -> np.ndarray:
 
 @njit(cache=True)
 def plant_dynamics(M_upper: np.ndarray, h_p: np.ndarray, v: np.ndarray, R: np.ndarray,
-                   pin_v: np.ndarray, damping: np.ndarray):
-    """(M, h) = (T' M_p T, T' h_p + D v), M_p symmetric from its upper triangle (CRBA's)."""
+                   pin_v: np.ndarray, damping: np.ndarray, M: np.ndarray, h: np.ndarray) -> None:
+    """Into M and h: T' M_p T and T' h_p + D v, M_p symmetric from its upper triangle
+    (CRBA's)."""
     n = len(v)
     M_p = np.empty((n, n))
     for i in range(n):
         for j in range(i, n):
             M_p[i, j] = M_p[j, i] = M_upper[i, j]
     MT = _apply_T(M_p, R, pin_v)  # M_p T, then T' (M_p T) row by row
-    M, h = np.empty((n, n)), np.empty(n)
     for i in range(6, n):
         M[i, :] = MT[pin_v[i], :]
         h[i] = h_p[pin_v[i]] + damping[i] * v[i]
@@ -238,7 +244,6 @@ def plant_dynamics(M_upper: np.ndarray, h_p: np.ndarray, v: np.ndarray, R: np.nd
             M[3 + a, j] = R[a, 0] * MT[0, j] + R[a, 1] * MT[1, j] + R[a, 2] * MT[2, j]
         h[a] = R[a, 0] * h_p[3] + R[a, 1] * h_p[4] + R[a, 2] * h_p[5]
         h[3 + a] = R[a, 0] * h_p[0] + R[a, 1] * h_p[1] + R[a, 2] * h_p[2]
-    return M, h
 
 
 @njit(cache=True)

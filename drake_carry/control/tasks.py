@@ -72,10 +72,8 @@ class ComTask:
 
     def __init__(self, gains: TaskGains, mass: float):
         self.gains, self.mass = gains, mass
-        self.weights = np.full(3, gains.weight)
         self.reference = np.zeros(9)
         self.external_force = np.zeros(3)
-        self._S: dict[int, np.ndarray] = {}  # by number of force variables
 
     def set_reference(self, pva: np.ndarray) -> None:
         """[p (3), v (3), a (3)] of the CoM in world."""
@@ -84,20 +82,37 @@ class ComTask:
     def target(self, model: RobotModel) -> np.ndarray:
         """The rows' target a* - g - f_ext / m, for S f (m/s^2)."""
         p, v = model.com()
-        r, g = self.reference, self.gains
-        return pd_target(r[6:], r[3:6] - v, r[:3] - p, g.kp, g.kd,
-                         GRAVITY_W + self.external_force / self.mass)
+        return com_target(self.reference, p, v, self.gains.kp, self.gains.kd,
+                          self.external_force, self.mass)
 
     def add_cost(self, model: RobotModel, H: np.ndarray, c: np.ndarray) -> None:
         """Its rows over the forces: x[nv:] of the QP's x = [vdot; f] (H, c over x)."""
-        nf = len(c) - model.nv
-        if nf == 0:
-            return
-        S = self._S.get(nf)
-        if S is None:
-            S = self._S[nf] = np.tile(np.eye(3), nf // 3) / self.mass
-        add_weighted_rows(H[model.nv:, model.nv:], c[model.nv:], S, self.target(model),
-                          self.weights)
+        add_com_rows(H, c, model.nv, self.target(model), self.gains.weight, self.mass)
+
+
+@njit(cache=True)
+def com_target(reference: np.ndarray, p: np.ndarray, v: np.ndarray, kp: float, kd: float,
+               external_force: np.ndarray, mass: float) -> np.ndarray:
+    """a* - g - f_ext / m with a* = a_ref + kd (v_ref - v) + kp (p_ref - p), the reference
+    [p v a] (9) and the CoM at p (m), v (m/s)."""
+    return pd_target(reference[6:], reference[3:6] - v, reference[:3] - p, kp, kd,
+                     GRAVITY_W + external_force / mass)
+
+
+@njit(cache=True)
+def add_com_rows(H: np.ndarray, c: np.ndarray, nv: int, target: np.ndarray, weight: float,
+                 mass: float) -> None:
+    """The rows S f = target, S = [I I ... I] / m summing the corner forces f = x[nv:], with
+    weight w: H_ff += w S' S and c_f -= w S' target."""
+    share = 1.0 / mass
+    corners = (len(c) - nv) // 3
+    for axis in range(3):
+        w_share = weight * share
+        for a in range(corners):
+            i = nv + 3 * a + axis
+            c[i] -= w_share * target[axis]
+            for b in range(corners):
+                H[i, nv + 3 * b + axis] += w_share * share
 
 
 @njit(cache=True)
@@ -182,21 +197,27 @@ class PostureTask:
         self.gains = gains
         self.joint_q, self.joint_v = model.joint_q, model.joint_v
         self.set_reference(q_reference)
-        self.J = np.zeros((len(model.joint_v), model.nv))
-        self.J[np.arange(len(model.joint_v)), model.joint_v] = 1.0
-        self.weights = np.full(len(model.joint_v), gains.weight)
-        self._zero = np.zeros(len(model.joint_v))  # no feed-forward, no bias
 
     def set_reference(self, q_reference: np.ndarray) -> None:
         """A full configuration (nq,) whose one-dof joint positions are tracked."""
-        self.q_reference = np.asarray(q_reference, float)[self.joint_q]
-
-    def target(self, model: RobotModel) -> np.ndarray:
-        """vdot_joints = kp (q_ref - q) - kd v (the bias of a joint coordinate is 0)."""
-        g = self.gains
-        return pd_target(self._zero, -model.v[self.joint_v],
-                         self.q_reference - model.q[self.joint_q], g.kp, g.kd, self._zero)
+        self.q_reference = np.asarray(q_reference, float)
 
     def add_cost(self, model: RobotModel, H: np.ndarray, c: np.ndarray) -> None:
         """Its rows over vdot, x[:nv] of the QP's x (H, c over x)."""
-        add_weighted_rows(H, c, self.J, self.target(model), self.weights)
+        g = self.gains
+        add_posture_rows(H, c, model.q, model.v, self.joint_q, self.joint_v, self.q_reference,
+                         g.kp, g.kd, g.weight)
+
+
+@njit(cache=True)
+def add_posture_rows(H: np.ndarray, c: np.ndarray, q: np.ndarray, v: np.ndarray,
+                     joint_q: np.ndarray, joint_v: np.ndarray, q_reference: np.ndarray,
+                     kp: float, kd: float, weight: float) -> None:
+    """Each one-dof joint's row vdot_j = kp (q_ref - q)_j - kd v_j (a joint coordinate has
+    no bias), with weight w: H[j, j] += w and c[j] -= w target_j."""
+    zero = np.zeros(len(joint_v))
+    target = pd_target(zero, -v[joint_v], q_reference[joint_q] - q[joint_q], kp, kd, zero)
+    for i in range(len(joint_v)):
+        j = joint_v[i]
+        c[j] -= weight * target[i]
+        H[j, j] += weight
