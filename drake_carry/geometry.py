@@ -30,6 +30,7 @@ def yaw_of(rotation) -> float:
     return float(np.arctan2(R[1, 0], R[0, 0]))
 
 
+@njit(cache=True)
 def mean_heading(a: float, b: float) -> float:
     """The heading (rad) halfway between headings `a` and `b`, across +-pi:
     atan2(sin a + sin b, cos a + cos b)."""

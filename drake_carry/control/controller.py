@@ -16,23 +16,51 @@ from drake_carry.control.tasks import ComTask, FrameTasks, PostureTask
 from drake_carry.geometry import mean_heading, quaternion_matrix
 from drake_carry.robot.talos import TalosModelConfig
 
-_ZERO3 = np.zeros(3)
 _WAIST, _TORSO, _SWING_FEET, _HANDS = 0, 1, (2, 3), (4, 5)  # rows of the frame tasks
-_ALWAYS_ON = np.array([True, True, False, False, False, False])
+_NO_HANDS, _ZERO12 = np.zeros(0), np.zeros(12)
 
 
+@njit(cache=True)
+def write_frame_references(left_foot: np.ndarray, right_foot: np.ndarray, left_contact: bool,
+                           right_contact: bool, hand_poses: np.ndarray,
+                           hand_velocities: np.ndarray, rotation: np.ndarray,
+                           position: np.ndarray, velocity: np.ndarray, acceleration: np.ndarray,
+                           active: np.ndarray) -> None:
+    """One tick's references into the frame tasks' rows (`_WAIST`, `_TORSO`, `_SWING_FEET`,
+    `_HANDS`) and which tasks are on:
+    - the waist and the torso turned to the soles' mean heading (`geometry.mean_heading`);
+    - a foot out of contact tracks its [x y z yaw, vx vy vz yaw_rate, ax ay az yaw_acc]
+      (12) as R_z(yaw), p, V = [0 0 yaw_rate v], A = [0 0 yaw_acc a];
+    - the hands, when `hand_poses` (14: [x y z qw qx qy qz] each) is not empty, their
+      poses and velocities [w; v] (12), at zero acceleration."""
+    yaw = mean_heading(left_foot[3], right_foot[3])
+    active[:] = False
+    for i in (_WAIST, _TORSO):
+        rotation[i] = z_rotation(yaw)
+        position[i], velocity[i], acceleration[i] = 0.0, 0.0, 0.0
+        active[i] = True
+    for i, foot, in_contact in ((_SWING_FEET[0], left_foot, left_contact),
+                                (_SWING_FEET[1], right_foot, right_contact)):
+        if not in_contact:
+            rotation[i], position[i] = z_rotation(foot[3]), foot[:3]
+            velocity[i, :2], velocity[i, 2], velocity[i, 3:] = 0.0, foot[7], foot[4:7]
+            acceleration[i, :2], acceleration[i, 2] = 0.0, foot[11]
+            acceleration[i, 3:] = foot[8:11]
+            active[i] = True
+    if len(hand_poses):
+        for k in range(2):
+            i = _HANDS[k]
+            rotation[i] = quaternion_matrix(hand_poses[7 * k + 3 : 7 * k + 7])
+            position[i] = hand_poses[7 * k : 7 * k + 3]
+            velocity[i], acceleration[i] = hand_velocities[6 * k : 6 * k + 6], 0.0
+            active[i] = True
+
+
+@njit(cache=True)
 def z_rotation(yaw: float) -> np.ndarray:
     """R_z(yaw) (3x3): a turn of `yaw` rad about the world's vertical."""
     c, s = math.cos(yaw), math.sin(yaw)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
-def foot_reference_arrays(reference: np.ndarray) -> tuple[np.ndarray, ...]:
-    """[x y z yaw, vx vy vz yaw_rate, ax ay az yaw_acc] -> R_WS, p_WS, V [w; v], A [w; v]."""
-    r = np.asarray(reference, float)
-    velocity = np.array([0.0, 0.0, r[7], r[4], r[5], r[6]])
-    acceleration = np.array([0.0, 0.0, r[11], r[8], r[9], r[10]])
-    return z_rotation(r[3]), r[:3], velocity, acceleration
 
 
 @njit(cache=True)
@@ -125,21 +153,12 @@ class WholeBodyController:
         m.update(q, v)
         self.com.set_reference(ref.com)
         frames = self.frame_tasks
-        frames.active[:] = _ALWAYS_ON
-        if ref.hand_poses is not None:
-            velocities = (np.zeros((2, 6)) if ref.hand_velocities is None
-                          else np.reshape(ref.hand_velocities, (2, 6)))
-            for i, pose, velocity in zip(_HANDS, np.reshape(ref.hand_poses, (2, 7)), velocities):
-                frames.set_reference(i, quaternion_matrix(pose[3:]), pose[:3], velocity)
-                frames.active[i] = True
-        for i, foot_ref, in_contact in zip(_SWING_FEET, (ref.left_foot, ref.right_foot),
-                                           ref.contact):
-            if not in_contact:
-                frames.set_reference(i, *foot_reference_arrays(foot_ref))
-                frames.active[i] = True
-        trunk = z_rotation(mean_heading(ref.left_foot[3], ref.right_foot[3]))
-        frames.set_reference(_WAIST, trunk, _ZERO3)
-        frames.set_reference(_TORSO, trunk, _ZERO3)
+        write_frame_references(
+            ref.left_foot, ref.right_foot, ref.contact[0], ref.contact[1],
+            _NO_HANDS if ref.hand_poses is None else ref.hand_poses,
+            _ZERO12 if ref.hand_velocities is None else ref.hand_velocities,
+            frames.rotation, frames.position, frames.velocity, frames.acceleration,
+            frames.active)
         self.posture.set_reference(self.default_posture if ref.posture is None else ref.posture)
         external, self.com.external_force = None, np.zeros(3)
         if ref.hand_wrench is not None:

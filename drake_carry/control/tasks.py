@@ -152,8 +152,9 @@ def add_frame_tasks(H: np.ndarray, c: np.ndarray, R: np.ndarray, p: np.ndarray,
 
 class FrameTasks:
     """Pose (6 rows) or orientation (3 rows) tasks of frames in world, rows ordered
-    [rotation; translation]; task i is row i of stacked references and gains, and only the
-    `active` ones enter the cost, in one compiled call."""
+    [rotation; translation]; task i is row i of stacked references (R_WF `rotation`, p_WF
+    `position`, spatial velocity and acceleration [w; v] in world, set by their user) and
+    gains, and only the `active` ones enter the cost, in one compiled call."""
 
     def __init__(self, frames: list[Frame], gains: list[TaskGains],
                  orientation_only: list[bool]):
@@ -171,15 +172,6 @@ class FrameTasks:
         self.acceleration = np.zeros((count, 6))
         self.active = np.zeros(count, dtype=bool)
         self._frame_rows: np.ndarray | None = None  # the frames' rows in the model's buffers
-
-    def set_reference(self, i: int, rotation: np.ndarray, position: np.ndarray,
-                      velocity: np.ndarray | None = None,
-                      acceleration: np.ndarray | None = None) -> None:
-        """Task i's R_WF (3x3) and p_WF (m) reference, and its spatial velocity and
-        acceleration [w; v] in world (zero when not given)."""
-        self.rotation[i], self.position[i] = rotation, position
-        self.velocity[i] = 0.0 if velocity is None else velocity
-        self.acceleration[i] = 0.0 if acceleration is None else acceleration
 
     def add_cost(self, model: RobotModel, H: np.ndarray, c: np.ndarray) -> None:
         """The active tasks' rows over vdot, x[:nv] of the QP's x (H, c over x)."""

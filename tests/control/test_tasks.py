@@ -92,8 +92,9 @@ def test_frame_tasks_add_their_active_rows_weighted(model):
     tasks = FrameTasks(frames, gains, [True, False, False])
     rng = np.random.default_rng(8)
     for i in range(3):
-        tasks.set_reference(i, RollPitchYaw(*(0.1 * rng.standard_normal(3))).ToRotationMatrix()
-                            .matrix(), rng.standard_normal(3), rng.standard_normal(6))
+        turn = RollPitchYaw(*(0.1 * rng.standard_normal(3)))
+        tasks.rotation[i] = turn.ToRotationMatrix().matrix()
+        tasks.position[i], tasks.velocity[i] = rng.standard_normal(3), rng.standard_normal(6)
     tasks.active[:] = [True, True, False]  # the hand's task is off
     H, c = np.zeros((n, n)), np.zeros(n)
     tasks.add_cost(model, H, c)
