@@ -164,4 +164,4 @@ class WholeBodyController:
         if ref.hand_wrench is not None:
             external, self.com.external_force = hand_wrench_terms(
                 *(m.frame_kinematics(f).J for f in self.hands), ref.hand_wrench)
-        return self.qp.solve([frames, self.posture, self.com], list(ref.contact), external)
+        return self.qp.solve([frames, self.posture, self.com], ref.contact, external)

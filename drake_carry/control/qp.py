@@ -16,6 +16,7 @@ numpy's slicing cost more than the arithmetic.
 
 import dataclasses
 import math
+from typing import NamedTuple
 
 import daqp
 import numpy as np
@@ -29,8 +30,7 @@ from drake_carry.control.tasks import Task
 _EQUALITY = 5  # daqp sense flag of an equality row
 
 
-@dataclasses.dataclass(frozen=True)
-class QpSolution:
+class QpSolution(NamedTuple):
     """Result of one tick; on failure `torques` is None."""
 
     ok: bool
@@ -65,12 +65,13 @@ class WholeBodyQP:
         self.min_normal_force = min_normal_force
         self.regularization, self.force_regularization = regularization, force_regularization
         self.nv = model.nv
-        self._layouts: dict[tuple[int, ...], _Layout] = {}
+        self._layouts: dict[tuple[bool, ...], _Layout] = {}  # by the feet in contact
 
-    def _layout(self, stance: tuple[int, ...]) -> "_Layout":
-        """What does not change with the state for the stance feet `stance` (kept)."""
-        layout = self._layouts.get(stance)
+    def _layout(self, in_contact: tuple[bool, ...]) -> "_Layout":
+        """What does not change with the state for the feet `in_contact` (kept)."""
+        layout = self._layouts.get(in_contact)
         if layout is None:
+            stance = tuple(k for k, active in enumerate(in_contact) if active)
             nv, size = self.nv, FootContact.num_forces
             nf = size * len(stance)
             n = nv + nf
@@ -88,7 +89,8 @@ class WholeBodyQP:
             upper[n + first_torque - n_friction : n + first_torque] = 0.0  # A_f f <= 0
             sense = np.zeros(n + len(A), dtype=np.int32)
             sense[n : n + 6 + 6 * len(stance)] = _EQUALITY
-            layout = self._layouts[stance] = _Layout(
+            layout = self._layouts[in_contact] = _Layout(
+                stance=stance,
                 force_columns=np.array([size * k + i for k in stance for i in range(size)], int),
                 regularization=np.concatenate(
                     [np.full(nv, self.regularization), np.full(nf, self.force_regularization)]),
@@ -99,7 +101,7 @@ class WholeBodyQP:
     def solve(
         self,
         tasks: list[Task],
-        in_contact: list[bool],
+        in_contact: tuple[bool, ...],
         external_force: np.ndarray | None = None,
     ) -> QpSolution:
         """Solve for the model's current state (call `model.update` and set task references first).
@@ -107,8 +109,8 @@ class WholeBodyQP:
         `external_force` (nv) is a known generalized force on the robot, e.g. J^T of a hand wrench.
         """
         m, nv = self.model, self.nv
-        stance = tuple(k for k, active in enumerate(in_contact) if active)
-        layout = self._layout(stance)
+        layout = self._layout(tuple(in_contact))
+        stance = layout.stance
         nf = len(layout.force_columns)
         n = nv + nf
         H, c = np.zeros((n, n)), np.zeros(n)
@@ -183,6 +185,7 @@ class _Layout:
     constraint matrix (friction rows fixed, the rest rewritten each tick), the bounds
     (simple bounds on x, then A's rows) and daqp's row senses."""
 
+    stance: tuple[int, ...]  # the feet in contact
     force_columns: np.ndarray  # the stance feet's forces among all the contacts' forces
     regularization: np.ndarray  # (n,) the cost's diagonal
     A: np.ndarray
