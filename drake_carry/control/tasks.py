@@ -171,13 +171,18 @@ class FrameTasks:
         self.position, self.velocity = np.zeros((count, 3)), np.zeros((count, 6))
         self.acceleration = np.zeros((count, 6))
         self.active = np.zeros(count, dtype=bool)
-        self._frame_rows: np.ndarray | None = None  # the frames' rows in the model's buffers
+        # The frames' rows in the model's buffers, asked for when their task is first on
+        # (the model computes the kinematics of those frames only).
+        self._frame_rows = np.full(count, -1)
 
     def add_cost(self, model: RobotModel, H: np.ndarray, c: np.ndarray) -> None:
         """The active tasks' rows over vdot, x[:nv] of the QP's x (H, c over x)."""
-        if self._frame_rows is None:
-            self._frame_rows = np.array([model.frame_row(f) for f in self.frames])
-        add_frame_tasks(H, c, *model.frame_buffers(), model.v, self._frame_rows, self.active,
+        rows = self._frame_rows
+        missing = self.active & (rows < 0)
+        if missing.any():  # a frame whose task is on for the first time
+            for i in np.flatnonzero(missing):
+                rows[i] = model.frame_row(self.frames[i])
+        add_frame_tasks(H, c, *model.frame_buffers(), model.v, rows, self.active,
                         self.rows, self.kp, self.kd, self.weights, self.rotation,
                         self.position, self.velocity, self.acceleration)
 

@@ -159,3 +159,16 @@ def test_weighted_rows_are_the_stacked_rows_normal_equations():
     np.testing.assert_allclose(H, stacked.T @ W @ stacked, atol=1e-12)
     np.testing.assert_allclose(c, -stacked.T @ W @ np.concatenate([target, posture_target]),
                                atol=1e-12)
+
+
+def test_a_frame_tasks_frame_is_computed_once_its_task_is_first_on(model):
+    plant = model.plant
+    tasks = FrameTasks([plant.GetFrameByName("arm_left_7_link")], [TaskGains()], [False])
+    n = model.nv
+    H, c = np.zeros((n, n)), np.zeros(n)
+    before = len(model.frame_buffers()[0])
+    tasks.add_cost(model, H, c)  # off: nothing added, the frame not asked for
+    assert len(model.frame_buffers()[0]) == before and not H.any()
+    tasks.active[0] = True
+    tasks.add_cost(model, H, c)
+    assert len(model.frame_buffers()[0]) == before + 1 and H.any()
