@@ -69,7 +69,11 @@ class RobotModel:
         self._pin_q, self._pin_v = np.full(self.nq, -1), np.full(self.nv, -1)
         self._damping = np.zeros(self.nv)
         for joint in joints:
-            pin_joint = self._pin.joints[self._pin.getJointId(joint.name())]
+            index = self._pin.getJointId(joint.name())
+            if index == self._pin.njoints:
+                raise ValueError(f"the plant's joint {joint.name()!r} is not in the controller's "
+                                 f"URDF: was the plant built from another one?")
+            pin_joint = self._pin.joints[index]
             self._pin_q[joint.position_start()] = pin_joint.idx_q
             self._pin_v[joint.velocity_start()] = pin_joint.idx_v
             self._damping[joint.velocity_start()] = joint.default_damping()

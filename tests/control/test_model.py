@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 from pydrake.math import RigidTransform
 from pydrake.multibody.plant import MultibodyPlant
-from pydrake.multibody.tree import JacobianWrtVariable, SpatialInertia
+from pydrake.multibody.tree import JacobianWrtVariable, RevoluteJoint, SpatialInertia
 
 from drake_carry.control.model import RobotModel
 from drake_carry.robot import talos
@@ -113,6 +113,18 @@ def test_a_plant_that_is_not_the_urdfs_is_refused():
                      RigidTransform([0.2, 0.0, 0.0]))
     plant.Finalize()
     with pytest.raises(ValueError, match="Pinocchio model and the plant disagree on the mass"):
+        RobotModel(plant)
+
+
+def test_a_joint_unknown_to_the_urdf_is_named():
+    plant = MultibodyPlant(talos.TIME_STEP)
+    talos_instance = talos.add_talos(plant)
+    weight = plant.AddRigidBody("weight", talos_instance,
+                                SpatialInertia.SolidSphereWithMass(2.0, 0.05))
+    plant.AddJoint(RevoluteJoint("extra_joint", plant.GetFrameByName("torso_2_link"),
+                                 weight.body_frame(), [0.0, 0.0, 1.0]))
+    plant.Finalize()
+    with pytest.raises(ValueError, match="joint 'extra_joint' is not in the controller's URDF"):
         RobotModel(plant)
 
 
