@@ -33,7 +33,8 @@ def add_weighted_rows(H: np.ndarray, c: np.ndarray, J: np.ndarray, target: np.nd
                       weights: np.ndarray) -> None:
     """H += J' W J and c -= J' W target, W = diag(weights): the rows J x - target in the
     cost `0.5 x' H x + c' x = sum_rows w |J x - target|^2` (the factor 2 folded in), row by
-    row over the nonzero entries of J (a posture task's rows each have one)."""
+    row over the nonzero entries of J (a frame's Jacobian is zero on the joints that do not
+    move it)."""
     n = J.shape[1]
     nonzero = np.empty(n, dtype=np.int64)
     for row in range(J.shape[0]):
@@ -105,9 +106,8 @@ def add_com_rows(H: np.ndarray, c: np.ndarray, nv: int, target: np.ndarray, weig
     """The rows S f = target, S = [I I ... I] / m summing the corner forces f = x[nv:], with
     weight w: H_ff += w S' S and c_f -= w S' target."""
     share = 1.0 / mass
-    corners = (len(c) - nv) // 3
+    w_share, corners = weight * share, (len(c) - nv) // 3
     for axis in range(3):
-        w_share = weight * share
         for a in range(corners):
             i = nv + 3 * a + axis
             c[i] -= w_share * target[axis]
