@@ -129,7 +129,7 @@ class WholeBodyQP:
                            m.actuator_rows, self.effort, layout.first_torque_row)
         x, _, exitflag, _ = daqp.solve(H, c, A, upper, lower, layout.sense)
         ok = exitflag > 0 and math.isfinite(x.sum())  # no NaN or infinity in x
-        forces = np.zeros(FootContact.num_forces * len(self.contacts))
+        forces = np.zeros(size * len(self.contacts))
         forces[layout.force_columns] = x[nv:]
         vdot = x[:nv]
         torques = actuated_torques(m.M, h, layout.corner_rows, x, m.actuator_rows) if ok else None
