@@ -74,6 +74,6 @@ class FootContact:
 
     def centre_of_pressure(self, forces: np.ndarray, model: RobotModel) -> np.ndarray:
         """CoP (x, y) in world of corner forces (4, 3) on the floor."""
-        p = model.frame_pose(self.frame).translation()
-        r = self.corners @ model.frame_pose(self.frame).rotation().matrix().T
+        R, p, _, _ = model.frame_kinematics(self.frame)
+        r = self.corners @ R.T
         return p[:2] + (forces[:, 2] @ r[:, :2]) / forces[:, 2].sum()

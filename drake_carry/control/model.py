@@ -87,10 +87,7 @@ class RobotModel:
         self.mass = pinocchio.computeTotalMass(self._pin)
         self._frame_rows: dict[str, int] = {}  # by name: the frame's row in the buffers
         self._frame_ids: list[int] = []  # by row: Pinocchio's index of the frame
-        self._frames: list[FrameKinematics] = []  # by row: views of the buffers below
-        # Per frame: Pinocchio's pose (4, 4), Jacobian (6, nv) and acceleration (6) in, and
-        # the plant's R (3, 3), p (3), J (6, nv) and bias (6) out, rewritten by `update`.
-        self._pin_frames = self._plant_frames = ()
+        self._allocate_frames(0)
         # The state in Pinocchio's coordinates, R_WB, and M and h: rewritten by `update`.
         self._q_p, self._v_p, self._a_b = np.zeros(self.nq), np.zeros(self.nv), np.zeros(self.nv)
         self._R = np.eye(3)
@@ -143,14 +140,20 @@ class RobotModel:
             raise KeyError(f"the controller's model has no frame named {name!r}")
         self._frame_rows[name] = row = len(self._frame_ids)
         self._frame_ids.append(index)
-        k, nv = len(self._frame_ids), self.nv
+        self._allocate_frames(len(self._frame_ids))
+        self._update_frames()
+        return row
+
+    def _allocate_frames(self, k: int) -> None:
+        """Buffers for k frames: per frame, Pinocchio's pose (4, 4), Jacobian (6, nv) and
+        acceleration (6) in, and the plant's R (3, 3), p (3), J (6, nv) and bias (6) out
+        (`_frames` holds views of those), rewritten by `update`."""
+        nv = self.nv
         self._pin_frames = (np.zeros((k, 4, 4)), np.zeros((k, 6, nv)), np.zeros((k, 6)))
         self._plant_frames = (np.zeros((k, 3, 3)), np.zeros((k, 3)), np.zeros((k, 6, nv)),
                               np.zeros((k, 6)))
         self._frames = [FrameKinematics(*(array[i] for array in self._plant_frames))
                         for i in range(k)]
-        self._update_frames()
-        return row
 
     def _update_frames(self) -> None:
         model, data = self._pin, self._data

@@ -139,15 +139,20 @@ def add_frame_tasks(H: np.ndarray, c: np.ndarray, R: np.ndarray, p: np.ndarray,
                     J: np.ndarray, bias: np.ndarray, v: np.ndarray, frame_rows: np.ndarray,
                     active: np.ndarray, rows: np.ndarray, kp: np.ndarray, kd: np.ndarray,
                     weights: np.ndarray, R_ref: np.ndarray, p_ref: np.ndarray,
-                    V_ref: np.ndarray, A_ref: np.ndarray) -> None:
+                    V_ref: np.ndarray, A_ref: np.ndarray) -> int:
     """Every active task i's rows J_f[:rows_i] vdot = target_i (`frame_task_target`) into
-    (H, c) over vdot, f = frame_rows[i] indexing the frames' R, p, J, bias."""
+    (H, c) over vdot, f = frame_rows[i] indexing the frames' R, p, J, bias, and -1; or,
+    if an active task has no frame row yet (-1), nothing added and that task's index."""
+    for i in range(len(active)):
+        if active[i] and frame_rows[i] < 0:
+            return i
     for i in range(len(active)):
         if active[i]:
             f, m = frame_rows[i], rows[i]
             target = frame_task_target(J[f], bias[f], R[f], p[f], v, R_ref[i], p_ref[i],
                                        V_ref[i], A_ref[i], kp[i], kd[i], m)
             add_weighted_rows(H, c, J[f, :m], target, weights[i, :m])
+    return -1
 
 
 class FrameTasks:
@@ -177,14 +182,14 @@ class FrameTasks:
 
     def add_cost(self, model: RobotModel, H: np.ndarray, c: np.ndarray) -> None:
         """The active tasks' rows over vdot, x[:nv] of the QP's x (H, c over x)."""
-        rows = self._frame_rows
-        missing = self.active & (rows < 0)
-        if missing.any():  # a frame whose task is on for the first time
-            for i in np.flatnonzero(missing):
-                rows[i] = model.frame_row(self.frames[i])
-        add_frame_tasks(H, c, *model.frame_buffers(), model.v, rows, self.active,
-                        self.rows, self.kp, self.kd, self.weights, self.rotation,
-                        self.position, self.velocity, self.acceleration)
+        missing = 0
+        while missing >= 0:  # until every active task's frame has its row in the model
+            missing = add_frame_tasks(H, c, *model.frame_buffers(), model.v, self._frame_rows,
+                                      self.active, self.rows, self.kp, self.kd, self.weights,
+                                      self.rotation, self.position, self.velocity,
+                                      self.acceleration)
+            if missing >= 0:  # a task on for the first time
+                self._frame_rows[missing] = model.frame_row(self.frames[missing])
 
 
 class PostureTask:

@@ -161,8 +161,10 @@ def test_weighted_rows_are_the_stacked_rows_normal_equations():
                                atol=1e-12)
 
 
-def test_a_frame_tasks_frame_is_computed_once_its_task_is_first_on(model):
+@pytest.mark.parametrize("fresh", [False, True])  # True: a model asked for no frame yet
+def test_a_frame_tasks_frame_is_computed_once_its_task_is_first_on(model, fresh):
     plant = model.plant
+    model = RobotModel(plant) if fresh else model
     tasks = FrameTasks([plant.GetFrameByName("arm_left_7_link")], [TaskGains()], [False])
     n = model.nv
     H, c = np.zeros((n, n)), np.zeros(n)
