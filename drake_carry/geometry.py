@@ -122,3 +122,32 @@ def free_body_motion(state: np.ndarray) -> BodyMotion:
     R is Drake's matrix of the quaternion (`quaternion_matrix`). Compiled."""
     R = quaternion_matrix(state[:4])
     return R, state[4:7], state[7:10], state[10:13]
+
+
+@njit(cache=True)
+def add_wrench_at_origin(torque: np.ndarray, force: np.ndarray, p_WQ: np.ndarray,
+                         p_WBo: np.ndarray, scale: float, out: np.ndarray) -> None:
+    """out += scale [tau + (p_WQ - p_WBo) x f; f]: the wrench (N m, N; world) applied at the
+    point Q, shifted to the body origin Bo, as the generalized force on a free body's
+    velocities [w_WB; v_WB] (world), or as what a Jacobian J_Bo (rows [w; v]) turns into
+    J_Bo^T W. Compiled, in loops."""
+    r0, r1, r2 = p_WQ[0] - p_WBo[0], p_WQ[1] - p_WBo[1], p_WQ[2] - p_WBo[2]
+    out[0] += scale * (torque[0] + r1 * force[2] - r2 * force[1])
+    out[1] += scale * (torque[1] + r2 * force[0] - r0 * force[2])
+    out[2] += scale * (torque[2] + r0 * force[1] - r1 * force[0])
+    for i in range(3):
+        out[3 + i] += scale * force[i]
+
+
+@njit(cache=True)
+def forces_on_free_body(forces: np.ndarray, points: np.ndarray, p_WBo: np.ndarray,
+                        velocity_start: int, nv: int) -> np.ndarray:
+    """The plant's generalized force (nv) of the forces f_k (N, world) applied at the
+    points p_k (m, world) on a free body whose origin is at p_WBo and whose velocities
+    [w_WB; v_WB] start at `velocity_start`: sum_k [(p_k - p_WBo) x f_k; f_k] there, zero
+    elsewhere (`add_wrench_at_origin`)."""
+    out, wrench, no_torque = np.zeros(nv), np.zeros(6), np.zeros(3)
+    for k in range(len(forces)):
+        add_wrench_at_origin(no_torque, forces[k], points[k], p_WBo, 1.0, wrench)
+    out[velocity_start:velocity_start + 6] = wrench
+    return out

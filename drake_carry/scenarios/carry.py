@@ -25,9 +25,10 @@ import math
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RotationMatrix
-from pydrake.multibody.plant import ExternallyAppliedSpatialForceMultiplexer, MultibodyPlant
+from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import ModelInstanceIndex
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
+from pydrake.systems.primitives import Adder
 
 from drake_carry.errors import BadInput
 from drake_carry.handling.faults import Fault, FaultSizes, parse_fault
@@ -266,16 +267,18 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
                     if faults else None)
         # The clock the human follows its carriage by (a fault's, stopped or reversed).
         human_clock = (supervisor if injector is None else injector).GetOutputPort("replay_time")
-        grasps = builder.AddSystem(GraspSprings(plant, plant.GetBodyByName("table").index(),
-                                                attachments, scenario.grasp))
-        leg_forces = builder.AddSystem(TableLegForces(legs, plant.GetBodyByName("table").index()))
+        table = plant.GetBodyByName("table").index()
+        grasps = builder.AddSystem(GraspSprings(plant, robot[0], table, attachments,
+                                                scenario.grasp, model))
+        leg_forces = builder.AddSystem(TableLegForces(legs, table))
         replay = builder.AddSystem(TrajectoryReplay(replay_trajectory))
         human = builder.AddSystem(HumanPartner(plant, "table", place.human_holds,
                                                TABLE_MASS_KG, scenario.partner))
         references = builder.AddSystem(HandlingReferences(
             place.hands_in_robot, place.planar[2], scenario.hand_turn_max_rad))
-        builder.Connect(plant.get_state_output_port(), grasps.GetInputPort("plant_state"))
-        builder.Connect(table_state, human.GetInputPort("table_state"))
+        builder.Connect(plant.get_state_output_port(robot[0]), grasps.GetInputPort("robot_state"))
+        for system in (grasps, human):
+            builder.Connect(table_state, system.GetInputPort("table_state"))
         for system in (grasps, human):
             builder.Connect(supervisor.GetOutputPort("grip"), system.GetInputPort("grip"))
         builder.Connect(plant.get_contact_results_output_port(), leg_forces.get_input_port())
@@ -290,17 +293,17 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
         builder.Connect(replay.GetOutputPort(f"subject{subject}_pose"),
                         human.GetInputPort("subject_target"))
         builder.Connect(supervisor.GetOutputPort("hold_height"), human.GetInputPort("hold_height"))
-        applied = [grasps.GetOutputPort("applied_force"), human.GetOutputPort("applied_force")]
+        forces = builder.AddSystem(Adder(2, plant.num_velocities()))  # the grasp's, the human's
+        for k, system in enumerate((grasps, human)):
+            builder.Connect(system.GetOutputPort("generalized_force"), forces.get_input_port(k))
+        builder.Connect(forces.get_output_port(), plant.get_applied_generalized_force_input_port())
         if injector is not None:
-            applied.append(injector.GetOutputPort("applied_force"))
+            builder.Connect(injector.GetOutputPort("applied_force"),
+                            plant.get_applied_spatial_force_input_port())
             builder.Connect(injector.GetOutputPort("human_holding"),
                             human.GetInputPort("hands_holding"))
             builder.Connect(injector.GetOutputPort("qp_failure"),
                             controller.GetInputPort("inject_failure"))
-        forces = builder.AddSystem(ExternallyAppliedSpatialForceMultiplexer(len(applied)))
-        for k, port in enumerate(applied):
-            builder.Connect(port, forces.get_input_port(k))
-        builder.Connect(forces.get_output_port(), plant.get_applied_spatial_force_input_port())
         for name in ("com_reference", "left_foot_reference", "right_foot_reference"):
             builder.Connect(generator.GetOutputPort(name), references.GetInputPort(name))
         for name in ("hold_height", "crouch"):

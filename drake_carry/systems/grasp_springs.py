@@ -10,53 +10,64 @@ sensors' readings.
 from __future__ import annotations
 
 import numpy as np
+import pinocchio
 from pydrake.common.value import AbstractValue
-from pydrake.multibody.math import SpatialForce
-from pydrake.multibody.plant import ExternallyAppliedSpatialForce, MultibodyPlant
-from pydrake.multibody.tree import BodyIndex
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.multibody.tree import BodyIndex, ModelInstanceIndex
 from pydrake.systems.framework import BasicVector, Context, LeafSystem, ValueProducer
 
 from drake_carry.geometry import clamp
-from drake_carry.robot.grasp import GRASP_ROW_SIZE, grasp_rows
+from drake_carry.robot.grasp import GRASP_ROW_SIZE, grasp_forces
+from drake_carry.robot.pinocchio_talos import WORLD_ALIGNED, PinocchioTalos
 from drake_carry.robot.table import GraspCompliance, HandAttachment
+from drake_carry.robot.talos import TalosModelConfig
 
 
 class GraspSprings(LeafSystem):
-    """Inputs `plant_state` (the plant's whole state: the hands' and the table's motion
-    come from its kinematics, in a Context of the plant's own, 23 us a tick where the
-    body-pose and body-velocity lists cost 62) and `grip` (1: 0 open to 1 closed, e.g.
-    `HandlingSupervisor`'s). Outputs `applied_force` (for the plant's
-    applied spatial force input: each hand's wrench on its body and the opposite on
-    the table, at the hand frame's origin), `hand_wrench` (6 per hand: [torque, force]
-    on each hand from the table, world, as the controller's `hand_wrench` input),
-    `hold_error` (1 per hand: m, from the hand frame to its hold, whatever the grip) and
-    `hold_positions` (3 per hand: the holds on the table, world)."""
+    """Inputs `robot_state` (TALOS's state in the plant: its model instance's state output
+    port; the hands' motion comes from Pinocchio's kinematics of it, `PinocchioTalos`,
+    about 10 us where the plant's kinematics from Python cost 40-100), `table_state` (13:
+    the table's free-body state, its model instance's state output port) and `grip` (1: 0
+    open to 1 closed, e.g. `HandlingSupervisor`'s). Outputs `generalized_force` (the
+    plant's nv, for its applied generalized force input: each hand's wrench on its body
+    and the opposite on the table, at the hand frame's origin, as J^T W), `hand_wrench` (6
+    per hand: [torque, force] on each hand from the table, world, as the controller's
+    `hand_wrench` input), `hold_error` (1 per hand: m, from the hand frame to its hold,
+    whatever the grip) and `hold_positions` (3 per hand: the holds on the table, world).
+    `config` names the URDF TALOS was added from (`add_talos`)."""
 
-    def __init__(self, plant: MultibodyPlant, table: BodyIndex, hands: list[HandAttachment],
-                 compliance: GraspCompliance = GraspCompliance()) -> None:
+    def __init__(self, plant: MultibodyPlant, robot: ModelInstanceIndex, table: BodyIndex,
+                 hands: list[HandAttachment], compliance: GraspCompliance = GraspCompliance(),
+                 config: TalosModelConfig | None = None) -> None:
         super().__init__()
-        self._table, self._hands, self._compliance = table, hands, compliance.validate()
-        self._plant, self._kinematics = plant, plant.CreateDefaultContext()
-        self._bodies = [plant.get_body(hand.hand) for hand in hands] + [plant.get_body(table)]
-        n = len(hands)
+        self._hands, self._compliance = hands, compliance.validate()
+        self._talos = talos = PinocchioTalos(plant, robot, config)
+        self._frames = [talos.frame_id(plant.get_body(hand.hand).name()) for hand in hands]
+        n, nv = len(hands), plant.num_velocities()
         # Per hand: the hand frame's origin and orientation on its body, its hold's on the table.
         self._p_BH = np.array([hand.X_BH.translation() for hand in hands])
         self._R_BH = np.array([hand.X_BH.rotation().matrix() for hand in hands])
         self._p_TH = np.array([hand.X_TH.translation() for hand in hands])
         self._R_TH = np.array([hand.X_TH.rotation().matrix() for hand in hands])
-        self._state = self.DeclareVectorInputPort(
-            "plant_state", plant.num_positions() + plant.num_velocities())
+        # Where TALOS's and the table's velocities sit in the plant's.
+        everything = np.arange(nv, dtype=float)
+        self._robot_v = plant.GetVelocitiesFromArray(robot, everything).astype(int)
+        body = plant.get_body(table)
+        self._table_v = body.floating_velocities_start_in_v() + np.arange(6)
+        # Pinocchio's poses and Jacobians of the hands' bodies, rewritten by every calc.
+        self._poses, self._jacobians = np.zeros((n, 4, 4)), np.zeros((n, 6, talos.nv))
+        self._robot = self.DeclareVectorInputPort("robot_state", talos.nq + talos.nv)
+        self._table = self.DeclareVectorInputPort("table_state", 13)
         self._grip = self.DeclareVectorInputPort("grip", 1)
         # Per hand: [torque, force, p_A, p_C, |p_C - p_A|, p_A in the table's frame]
-        # (`robot.grasp.grasp_rows`), once per input change.
+        # (`robot.grasp.grasp_forces`), and the generalized force, once per input change.
         self._grasps = self.DeclareCacheEntry(
             "grasp wrenches", ValueProducer(
-                allocate=lambda: AbstractValue.Make(np.zeros((n, GRASP_ROW_SIZE))),
+                allocate=lambda: AbstractValue.Make((np.zeros((n, GRASP_ROW_SIZE)),
+                                                     np.zeros(nv))),
                 calc=self._calc_grasps),
             {self.all_input_ports_ticket()})
-        self.DeclareAbstractOutputPort(
-            "applied_force", lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
-            self._calc_applied)
+        self.DeclareVectorOutputPort("generalized_force", nv, self._calc_generalized_force)
         self.DeclareVectorOutputPort("hand_wrench", 6 * n,
                                      lambda c, o: self._output(c, o, slice(0, 6)))
         self.DeclareVectorOutputPort("hold_error", n, lambda c, o: self._output(c, o, 12))
@@ -64,27 +75,24 @@ class GraspSprings(LeafSystem):
                                      lambda c, o: self._output(c, o, slice(9, 12)))
 
     def _calc_grasps(self, context: Context, value: AbstractValue) -> None:
-        plant, kinematics = self._plant, self._kinematics
-        plant.SetPositionsAndVelocities(kinematics, self._state.Eval(context))
-        poses = np.array([plant.EvalBodyPoseInWorld(kinematics, body).GetAsMatrix4()
-                          for body in self._bodies])  # the hands', then the table's
-        velocities = np.array([plant.EvalBodySpatialVelocityInWorld(kinematics, body)
-                               .get_coeffs() for body in self._bodies])
-        value.set_value(grasp_rows(poses, velocities, self._p_BH, self._R_BH, self._p_TH,
-                                   self._R_TH, self._compliance,
-                                   clamp(self._grip.Eval(context)[0], 0.0, 1.0)))
+        talos, poses, jacobians = self._talos, self._poses, self._jacobians
+        state = self._robot.Eval(context)
+        v = state[talos.nq:]
+        talos.set_state(state[:talos.nq], v)
+        model, data = talos.model, talos.data
+        pinocchio.computeJointJacobians(model, data, talos.q_p)
+        for i, index in enumerate(self._frames):
+            poses[i] = pinocchio.updateFramePlacement(model, data, index).homogeneous
+            jacobians[i] = pinocchio.getFrameJacobian(model, data, index, WORLD_ALIGNED)
+        tau = np.zeros(len(value.get_value()[1]))
+        rows = grasp_forces(poses, jacobians, talos.R, talos.pin_v, v, self._table.Eval(context),
+                            self._p_BH, self._R_BH, self._p_TH, self._R_TH, self._compliance,
+                            clamp(self._grip.Eval(context)[0], 0.0, 1.0), self._robot_v,
+                            self._table_v, tau)
+        value.set_value((rows, tau))
 
     def _output(self, context: Context, output: BasicVector, columns) -> None:
-        output.SetFromVector(np.ravel(self._grasps.Eval(context)[:, columns]))
+        output.SetFromVector(np.ravel(self._grasps.Eval(context)[0][:, columns]))
 
-    def _calc_applied(self, context: Context, output: AbstractValue) -> None:
-        applied = []
-        for hand, p_BH, row in zip(self._hands, self._p_BH, self._grasps.Eval(context)):
-            # At the hand frame's origin: on the hand, and the table's point there.
-            for body, sign, p_Bq in ((hand.hand, 1.0, p_BH), (self._table, -1.0, row[13:16])):
-                force = ExternallyAppliedSpatialForce()
-                force.body_index = body
-                force.p_BoBq_B = p_Bq
-                force.F_Bq_W = SpatialForce(sign * row[:3], sign * row[3:6])
-                applied.append(force)
-        output.set_value(applied)
+    def _calc_generalized_force(self, context: Context, output: BasicVector) -> None:
+        output.SetFromVector(self._grasps.Eval(context)[1])

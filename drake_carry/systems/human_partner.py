@@ -3,8 +3,7 @@
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.multibody.math import SpatialForce
-from pydrake.multibody.plant import ExternallyAppliedSpatialForce, MultibodyPlant
+from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import (
     BasicVector,
     Context,
@@ -13,7 +12,7 @@ from pydrake.systems.framework import (
     ValueProducer,
 )
 
-from drake_carry.geometry import GRAVITY, clamp
+from drake_carry.geometry import GRAVITY, clamp, forces_on_free_body
 from drake_carry.partner.human import PartnerGains, hand_goals, hands_on_table
 
 HELD_PERIOD_S = 0.01  # the held loads' update period
@@ -27,16 +26,18 @@ class HumanPartner(LeafSystem):
     human plays), `hold_height` (1: m, z_ref) and `grip` (1: 0 open .. 1 holding).
     Optional input `hands_holding` (n: each hand 1 holding, 0 let go; a fault's, e.g.
     `FaultInjector`'s), unconnected all 1.
-    Outputs `applied_force` (for the plant's applied spatial force input: one force at
-    each hold `holds[k]` on the table body), `hand_forces` (3 per hand, N, world) and
-    `hand_positions` (3 per hand, m, world). Each hand's force is
+    Outputs `generalized_force` (the plant's nv, for its applied generalized force input:
+    each hand's force at its hold `holds[k]` on the table body), `hand_forces` (3 per hand,
+    N, world) and `hand_positions` (3 per hand, m, world). Each hand's force is
     `grip * holding_k * partner.human.hand_forces`, carrying `load_share` of the weight of `mass`
     (kg) split evenly over the hands."""
 
     def __init__(self, plant: MultibodyPlant, table_body: str, holds: np.ndarray,
                  mass: float, gains: PartnerGains = PartnerGains()) -> None:
         super().__init__()
-        self._body = plant.GetBodyByName(table_body).index()  # the applied forces' body
+        # Where the table's free-body velocities sit in the plant's.
+        self._table_v = plant.GetBodyByName(table_body).floating_velocities_start_in_v()
+        self._nv = plant.num_velocities()
         self._holds = np.asarray(holds, dtype=float).reshape(-1, 3)
         self.gains = gains.validate()
         n = len(self._holds)
@@ -59,9 +60,8 @@ class HumanPartner(LeafSystem):
             "hand forces and positions", ValueProducer(
                 allocate=lambda: AbstractValue.Make(np.zeros((n, 6))), calc=self._calc_hands),
             {self.all_input_ports_ticket(), self.xd_ticket()})
-        self.DeclareAbstractOutputPort(
-            "applied_force", lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
-            self._calc_applied)
+        self.DeclareVectorOutputPort("generalized_force", self._nv,
+                                     self._calc_generalized_force)
         self.DeclareVectorOutputPort("hand_forces", 3 * n,
                                      lambda c, o: self._output(c, o, slice(0, 3)))
         self.DeclareVectorOutputPort("hand_positions", 3 * n,
@@ -92,12 +92,8 @@ class HumanPartner(LeafSystem):
     def _output(self, context: Context, output: BasicVector, columns: slice) -> None:
         output.SetFromVector(np.ravel(self._hands.Eval(context)[:, columns]))
 
-    def _calc_applied(self, context: Context, output: AbstractValue) -> None:
-        applied = []
-        for hold, row in zip(self._holds, self._hands.Eval(context)):
-            force = ExternallyAppliedSpatialForce()
-            force.body_index = self._body
-            force.p_BoBq_B = hold
-            force.F_Bq_W = SpatialForce(np.zeros(3), row[:3])
-            applied.append(force)
-        output.set_value(applied)
+    def _calc_generalized_force(self, context: Context, output: BasicVector) -> None:
+        rows = self._hands.Eval(context)
+        output.SetFromVector(forces_on_free_body(rows[:, :3], rows[:, 3:6],
+                                                 self._table.Eval(context)[4:7],
+                                                 self._table_v, self._nv))

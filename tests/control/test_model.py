@@ -124,7 +124,7 @@ def test_a_joint_unknown_to_the_urdf_is_named():
     plant.AddJoint(RevoluteJoint("extra_joint", plant.GetFrameByName("torso_2_link"),
                                  weight.body_frame(), [0.0, 0.0, 1.0]))
     plant.Finalize()
-    with pytest.raises(ValueError, match="joint 'extra_joint' is not in the controller's URDF"):
+    with pytest.raises(ValueError, match="joint 'extra_joint' is not in TALOS's URDF"):
         RobotModel(plant)
 
 

@@ -3,6 +3,7 @@ import pytest
 from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.multibody.math import SpatialVelocity
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
+from pydrake.multibody.tree import JacobianWrtVariable
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
@@ -42,20 +43,22 @@ def _context(plant, partner, X_WT, V_WT, table_target, subject_target, grip):
 
 
 def test_the_ports_by_name_and_size(setup):
-    _, partner = setup
+    plant, partner = setup
     inputs = {partner.get_input_port(i).get_name(): partner.get_input_port(i).size()
               for i in range(partner.num_input_ports())
               if partner.get_input_port(i).get_name() != "hands_holding"}
     outputs = [partner.get_output_port(i).get_name() for i in range(partner.num_output_ports())]
     assert inputs == {"table_state": 13, "table_target": 3, "subject_target": 3,
                       "hold_height": 1, "grip": 1}
-    assert outputs == ["applied_force", "hand_forces", "hand_positions"]
+    assert outputs == ["generalized_force", "hand_forces", "hand_positions"]
     assert partner.GetOutputPort("hand_forces").size() == 6
+    assert partner.GetOutputPort("generalized_force").size() == plant.num_velocities()
 
 
 @pytest.mark.parametrize("seed, grip", [(0, 1.0), (1, 0.5), (2, 1.0)])
 def test_each_hand_applies_the_force_law_at_its_hold(setup, seed, grip):
     plant, partner = setup
+    plant_context = plant.CreateDefaultContext()
     rng = np.random.default_rng(seed)
     X_WT = RigidTransform(RollPitchYaw(*rng.normal(scale=[0.05, 0.05, 2.0])),
                           [*rng.normal(size=2), HEIGHT + 0.06 + rng.normal(scale=0.02)])
@@ -65,19 +68,23 @@ def test_each_hand_applies_the_force_law_at_its_hold(setup, seed, grip):
     goals = hand_goals(target, subject, HOLDS, partner.gains)
     forces = partner.GetOutputPort("hand_forces").Eval(context).reshape(2, 3)
     positions = partner.GetOutputPort("hand_positions").Eval(context).reshape(2, 3)
-    applied = partner.GetOutputPort("applied_force").Eval(context)
+    applied = partner.GetOutputPort("generalized_force").Eval(context)
     share = 0.5 * TABLE_MASS_KG * GRAVITY / 2
     motion = [point_motion(*motion_of(X_WT, V_WT), hold) for hold in HOLDS]
     expected = grip * hand_forces(np.array([m[0] for m in motion]),
                                   np.array([m[1] for m in motion]), goals, HEIGHT, share,
                                   partner.gains)
     np.testing.assert_allclose(forces, expected, rtol=1e-12)
+    table = plant.get_body(body)
+    plant.SetFreeBodyPose(plant_context, table, X_WT)
+    generalized = np.zeros(plant.num_velocities())
     for k, hold in enumerate(HOLDS):
         np.testing.assert_allclose(positions[k], motion[k][0], rtol=1e-12)
-        assert applied[k].body_index == body
-        np.testing.assert_array_equal(applied[k].p_BoBq_B, hold)
-        np.testing.assert_array_equal(applied[k].F_Bq_W.translational(), forces[k])
-        np.testing.assert_array_equal(applied[k].F_Bq_W.rotational(), np.zeros(3))
+        J = plant.CalcJacobianTranslationalVelocity(  # of the hold, in Drake's own terms
+            plant_context, JacobianWrtVariable.kV, table.body_frame(), hold,
+            plant.world_frame(), plant.world_frame())
+        generalized += J.T @ forces[k]
+    np.testing.assert_allclose(applied, generalized, rtol=1e-12, atol=1e-12)
 
 
 def test_an_open_hand_applies_nothing(setup):
@@ -98,8 +105,7 @@ def test_a_hand_that_lets_go_applies_nothing_and_the_other_holds_on(setup):
     np.testing.assert_array_equal(one[0], np.zeros(3))
     np.testing.assert_array_equal(one[1], both[1])
     partner.GetInputPort("hands_holding").FixValue(context, [0.0, 0.0])
-    applied = partner.GetOutputPort("applied_force").Eval(context)
-    assert all(np.all(a.F_Bq_W.translational() == 0) for a in applied)
+    assert not partner.GetOutputPort("generalized_force").Eval(context).any()
 
 
 def test_the_two_hands_turn_the_table_by_a_couple(setup):
