@@ -6,6 +6,7 @@
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 
 class Quintic:
@@ -21,18 +22,32 @@ class Quintic:
         rhs = np.array([p1 - (p0 + v0 * d + a0 * d**2 / 2), -(v0 + a0 * d), -a0])
         self.coefficients = np.vstack([p0, v0, a0 / 2, np.linalg.solve(m, rhs)])
 
-    def __call__(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(position, velocity, acceleration) at t."""
-        s = min(max(t - self.t0, 0.0), self.duration)
-        held = not (self.t0 <= t <= self.t0 + self.duration)
-        powers = s ** np.arange(6)
-        c = self.coefficients
-        p = powers @ c
-        v = np.arange(1, 6) * powers[:5] @ c[1:]
-        a = np.arange(2, 6) * np.arange(1, 5) * powers[:4] @ c[2:]
-        if held:
-            v, a = np.zeros_like(v), np.zeros_like(a)
-        return p, v, a
+    def __call__(self, t: float) -> np.ndarray:
+        """(3, n): rows position, velocity and acceleration at t (`quintic_rows`)."""
+        return quintic_rows(self.coefficients, t - self.t0, self.duration)
+
+
+@njit(cache=True)
+def quintic_rows(c: np.ndarray, s: float, duration: float) -> np.ndarray:
+    """(3, n): rows p, v, a of p(s) = sum_i c_i s^i (c: (6, n)) at s clamped to
+    [0, duration], with v and a zero outside it (held). Compiled, in loops."""
+    held = not (0.0 <= s <= duration)
+    s = min(max(s, 0.0), duration)
+    n = c.shape[1]
+    out = np.zeros((3, n))
+    for k in range(n):
+        p, v, a, power = 0.0, 0.0, 0.0, 1.0  # power = s^i
+        for i in range(6):
+            p += c[i, k] * power
+            if i < 5:
+                v += (i + 1) * c[i + 1, k] * power
+            if i < 4:
+                a += (i + 2) * (i + 1) * c[i + 2, k] * power
+            power *= s
+        out[0, k] = p
+        if not held:
+            out[1, k], out[2, k] = v, a
+    return out
 
 
 def lift_profile(t: float, liftoff: float, touchdown: float,

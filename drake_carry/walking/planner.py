@@ -104,7 +104,7 @@ class PlanView:
             swing = Quintic(self.gait.liftoff(step), self.gait.touchdown(step),
                             self._pose(self.state.steps[step - 2]), zero, zero,
                             self._pose(self.state.steps[step]))
-        return np.array(swing(t))
+        return swing(t)
 
     def _current_step(self, side: str, t: float) -> int:
         """The latest footstep of `side` that has lifted off by t."""

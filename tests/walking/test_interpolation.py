@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from drake_carry.walking import WalkingPlanner, load_walking_config, standard_path
-from drake_carry.walking.interpolation import Quintic, lift_profile
+from drake_carry.walking.interpolation import Quintic, lift_profile, quintic_rows
 
 
 def test_quintic_meets_its_boundary_conditions():
@@ -13,6 +13,19 @@ def test_quintic_meets_its_boundary_conditions():
     p, v, a = q(2.0)
     assert p == pytest.approx([1.0, 2.0])
     assert np.abs(v).max() < 1e-9 and np.abs(a).max() < 1e-9
+
+
+@pytest.mark.parametrize("s", [-0.3, 0.0, 0.37, 0.8, 1.2])
+def test_quintic_rows_are_numpys_polynomial_held_outside(s):
+    c = np.random.default_rng(5).normal(size=(6, 3))
+    rows = quintic_rows(c, s, 0.8)
+    at = min(max(s, 0.0), 0.8)
+    for k in range(3):
+        polynomial = np.polynomial.Polynomial(c[:, k])
+        held = not 0.0 <= s <= 0.8
+        expected = [polynomial(at), 0.0 if held else polynomial.deriv()(at),
+                    0.0 if held else polynomial.deriv(2)(at)]
+        np.testing.assert_allclose(rows[:, k], expected, rtol=1e-12, atol=1e-12)
 
 
 def test_lift_profile_peaks_mid_swing_and_lands_softly():
