@@ -30,9 +30,19 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import BasicVector, EventStatus, LeafSystem, ValueProducer
 
 from drake_carry.walking import ReferencePath, WalkingConfig
-from drake_carry.walking.planner import PlanState, PlanView, WalkingPlanner, WalkSample
+from drake_carry.walking.planner import (
+    SAMPLE_COM,
+    SAMPLE_CONTACT,
+    SAMPLE_FEET,
+    SAMPLE_SIZE,
+    SAMPLE_ZMP,
+    PlanState,
+    PlanView,
+    WalkingPlanner,
+)
 
-FOOT_SIZE = 12  # x, y, z, yaw, their velocities, their accelerations
+_NO_PLAN = np.zeros(SAMPLE_SIZE)  # the outputs before the first update: both feet down
+_NO_PLAN[SAMPLE_CONTACT] = 1.0
 
 
 @dataclasses.dataclass(frozen=True)
@@ -88,17 +98,18 @@ class WalkingPatternGenerator(LeafSystem):
         self.DeclarePeriodicUnrestrictedUpdateEvent(config.period_s, 0.0, self._update)
         plan = {self.abstract_state_ticket(self._state)}
         self._sample_cache = self.DeclareCacheEntry(
-            "the plan at the context time (None before the first update)",
-            ValueProducer(allocate=lambda: AbstractValue.Make(None), calc=self._calc_sample),
+            "the plan at the context time (`PlanView.sample_vector`; standing still, at "
+            "zero, before the first update)",
+            ValueProducer(allocate=lambda: AbstractValue.Make(_NO_PLAN), calc=self._calc_sample),
             {self.time_ticket(), *plan})
         sample = {self._sample_cache.ticket()}
-        self.DeclareVectorOutputPort("com_reference", 9, self._calc_com, sample)
-        self.DeclareVectorOutputPort("left_foot_reference", FOOT_SIZE,
-                                     lambda c, out: self._calc_foot(c, out, "left"), sample)
-        self.DeclareVectorOutputPort("right_foot_reference", FOOT_SIZE,
-                                     lambda c, out: self._calc_foot(c, out, "right"), sample)
-        self.DeclareVectorOutputPort("contact_phase", 2, self._calc_contact, sample)
-        self.DeclareVectorOutputPort("zmp_reference", 2, self._calc_zmp, sample)
+        for name, part in (("com_reference", SAMPLE_COM), ("left_foot_reference", SAMPLE_FEET[0]),
+                           ("right_foot_reference", SAMPLE_FEET[1]),
+                           ("contact_phase", SAMPLE_CONTACT), ("zmp_reference", SAMPLE_ZMP)):
+            self.DeclareVectorOutputPort(
+                name, part.stop - part.start,
+                lambda c, out, part=part: out.SetFromVector(self._sample_cache.Eval(c)[part]),
+                sample)
         self.DeclareAbstractOutputPort("footsteps", lambda: AbstractValue.Make([]),
                                        self._calc_footsteps, plan)
         self.DeclareVectorOutputPort("status", 2, self._calc_status, plan)
@@ -143,30 +154,8 @@ class WalkingPatternGenerator(LeafSystem):
 
     def _calc_sample(self, context, value: AbstractValue) -> None:
         plan_state = self.plan_state(context)
-        value.set_value(None if plan_state.t_update is None
-                        else PlanView(self._config, plan_state).sample(context.get_time()))
-
-    def _sample(self, context) -> WalkSample | None:
-        """The plan at the context time (cached); None before the first update."""
-        return self._sample_cache.Eval(context)
-
-    def _calc_com(self, context, output: BasicVector) -> None:
-        sample = self._sample(context)
-        output.SetFromVector(np.zeros(9) if sample is None else sample.com.reshape(-1))
-
-    def _calc_foot(self, context, output: BasicVector, side: str) -> None:
-        sample = self._sample(context)
-        output.SetFromVector(np.zeros(FOOT_SIZE) if sample is None
-                             else sample.feet[side].reshape(-1))
-
-    def _calc_contact(self, context, output: BasicVector) -> None:
-        sample = self._sample(context)
-        output.SetFromVector(np.ones(2) if sample is None else
-                             [float(sample.contact["left"]), float(sample.contact["right"])])
-
-    def _calc_zmp(self, context, output: BasicVector) -> None:
-        sample = self._sample(context)
-        output.SetFromVector(np.zeros(2) if sample is None else sample.zmp)
+        value.set_value(_NO_PLAN if plan_state.t_update is None
+                        else PlanView(self._config, plan_state).sample_vector(context.get_time()))
 
     def _calc_footsteps(self, context, output: AbstractValue) -> None:
         output.set_value(PlanView(self._config, self.plan_state(context)).footsteps())

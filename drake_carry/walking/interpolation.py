@@ -50,11 +50,12 @@ def quintic_rows(c: np.ndarray, s: float, duration: float) -> np.ndarray:
     return out
 
 
+@njit(cache=True)
 def lift_profile(t: float, liftoff: float, touchdown: float,
                  height: float) -> tuple[float, float, float]:
     """Swing-foot height (z, z_dot, z_ddot): 64 h s^3 (1 - s)^3 with s the swing
     fraction, so the apex is h at mid-swing and velocity and acceleration vanish at
-    lift-off and touch-down."""
+    lift-off and touch-down. Compiled."""
     duration = touchdown - liftoff
     s = (t - liftoff) / duration
     if not 0.0 < s < 1.0:

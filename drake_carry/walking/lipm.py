@@ -46,6 +46,20 @@ def step(x: np.ndarray, jerk: np.ndarray, tau: float) -> np.ndarray:
     return out
 
 
+@njit(cache=True)
+def integrate_jerks(x: np.ndarray, t0: float, jerks: np.ndarray, period: float,
+                    t: float) -> np.ndarray:
+    """The states (3, m) at t from the states x at t0 under the jerks (k, m), each held
+    for one `period` from t0 on (`step` period by period, then the rest of the last;
+    zero jerk past the last). Compiled."""
+    k = 0
+    while t - t0 > period + 1e-12 and k < len(jerks):
+        x = step(x, jerks[k], period)
+        t0, k = t0 + period, k + 1
+    jerk = jerks[k] if k < len(jerks) else np.zeros(x.shape[1])
+    return step(x, jerk, max(t - t0, 0.0))
+
+
 class Preview:
     """Linear maps from (x0, U) to the states at the N + 1 samples of a horizon."""
 

@@ -17,13 +17,14 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
+from numba import njit
 
 from drake_carry.geometry import GRAVITY
 from drake_carry.walking.config import WalkingConfig
 from drake_carry.walking.footsteps import Footstep, rotation
 from drake_carry.walking.gait import Gait
-from drake_carry.walking.interpolation import Quintic, lift_profile
-from drake_carry.walking.lipm import step as lipm_step
+from drake_carry.walking.interpolation import Quintic, lift_profile, quintic_rows
+from drake_carry.walking.lipm import integrate_jerks
 from drake_carry.walking.nmpc import NmpcResult, WalkingNmpc
 from drake_carry.walking.reference_paths import ReferencePath
 
@@ -63,6 +64,43 @@ class PlanState:
             self.jerk = np.zeros((self.horizon, 2))
 
 
+# `PlanView.sample_vector`'s layout.
+SAMPLE_COM, SAMPLE_FEET = slice(0, 9), (slice(9, 21), slice(21, 33))
+SAMPLE_CONTACT, SAMPLE_ZMP, SAMPLE_SIZE = slice(33, 35), slice(35, 37), 37
+
+
+@njit(cache=True)
+def plan_sample(com_state: np.ndarray, t_update: float, jerks: np.ndarray, period: float,
+                t: float, com_height: float, in_air: np.ndarray, poses: np.ndarray,
+                swings: np.ndarray, times: np.ndarray, swing_height: float) -> np.ndarray:
+    """The plan at t (`PlanView.sample_vector`'s layout). The CoM: its state (3, 2) at
+    t_update integrated under the jerks (`lipm.integrate_jerks`), at `com_height`, and
+    the ZMP c - (h / g) c''. Foot k (left, right): if `in_air[k]`, its quintic's
+    coefficients `swings[k]` (6, 3: x, y, yaw) on [t0, t0 + duration] and the lift
+    profile between lift-off and touch-down (`times[k]` = t0, duration, lift-off,
+    touch-down); else standing still at `poses[k]` (x, y, yaw). Compiled."""
+    out = np.zeros(SAMPLE_SIZE)
+    state = integrate_jerks(com_state, t_update, jerks, period, t)
+    k_zmp = com_height / GRAVITY
+    for row in range(3):
+        out[3 * row], out[3 * row + 1] = state[row, 0], state[row, 1]
+    out[2] = com_height
+    out[35], out[36] = state[0, 0] - k_zmp * state[2, 0], state[0, 1] - k_zmp * state[2, 1]
+    for k in range(2):
+        first = 9 + 12 * k  # rows p, v, a; columns x, y, z, yaw
+        if in_air[k]:
+            t0, duration, liftoff, touchdown = times[k]
+            planar = quintic_rows(swings[k], t - t0, duration)
+            z = lift_profile(t, liftoff, touchdown, swing_height)
+            for row in range(3):
+                out[first + 4 * row], out[first + 4 * row + 1] = planar[row, 0], planar[row, 1]
+                out[first + 4 * row + 2], out[first + 4 * row + 3] = z[row], planar[row, 2]
+        else:
+            out[first], out[first + 1], out[first + 3] = poses[k, 0], poses[k, 1], poses[k, 2]
+            out[33 + k] = 1.0
+    return out
+
+
 class PlanView:
     """A `PlanState` of one configuration, read: the plan at any time, its footsteps and
     when the walk ends. Nothing here changes the state (cheap to make: one per read)."""
@@ -87,24 +125,18 @@ class PlanView:
 
     def _com_state(self, t: float) -> np.ndarray:
         """CoM state (3, 2) at t, integrating the planned jerks from the last update."""
-        period = self.config.period_s
-        x, t0 = self.state.com_state, self.state.t_update  # each step makes a new array
-        k = 0
-        while t - t0 > period + 1e-12 and k < len(self.state.jerk):
-            x = lipm_step(x, self.state.jerk[k], period)
-            t0, k = t0 + period, k + 1
-        jerk = self.state.jerk[k] if k < len(self.state.jerk) else np.zeros(2)
-        return lipm_step(x, jerk, max(t - t0, 0.0))
+        return integrate_jerks(self.state.com_state, self.state.t_update, self.state.jerk,
+                               self.config.period_s, t)
 
-    def _swing_state(self, step: int, t: float) -> np.ndarray:
-        """(3, 3): pos, vel, acc of (x, y, yaw) of the foot in the air for `step`."""
+    def _swing(self, step: int) -> Quintic:
+        """The quintic of (x, y, yaw) of the foot in the air for `step`."""
         swing = self.state.swings.get(step)
         if swing is None:  # no update since lift-off: from the old to the planned pose
             zero = np.zeros(3)
             swing = Quintic(self.gait.liftoff(step), self.gait.touchdown(step),
                             self._pose(self.state.steps[step - 2]), zero, zero,
                             self._pose(self.state.steps[step]))
-        return swing(t)
+        return swing
 
     def _current_step(self, side: str, t: float) -> int:
         """The latest footstep of `side` that has lifted off by t."""
@@ -116,24 +148,32 @@ class PlanView:
 
     def sample(self, t: float) -> WalkSample:
         """The plan at time t (after at least one update)."""
-        h = self.config.com_height_m
-        state = self._com_state(t)
-        com = np.zeros((3, 3))
-        com[:, :2], com[0, 2] = state, h
-        zmp = state[0] - h / GRAVITY * state[2]
-        feet, contact = {}, {}
-        swing_step = self.gait.swing_step(t)
-        for side in SIDES:
+        flat = self.sample_vector(t)
+        feet = {side: flat[SAMPLE_FEET[k]].reshape(3, 4) for k, side in enumerate(SIDES)}
+        contact = {side: bool(flat[SAMPLE_CONTACT][k]) for k, side in enumerate(SIDES)}
+        return WalkSample(flat[SAMPLE_COM].reshape(3, 3), flat[SAMPLE_ZMP], feet, contact)
+
+    def sample_vector(self, t: float) -> np.ndarray:
+        """`sample(t)` as one vector (`SAMPLE_SIZE`): the CoM's (3, 3), the left then the
+        right foot's (3, 4), each row by row, the feet's contact flags and the ZMP
+        (`SAMPLE_COM`, `SAMPLE_FEET`, `SAMPLE_CONTACT`, `SAMPLE_ZMP`), in one compiled call
+        (`plan_sample`) after the gait's bookkeeping."""
+        gait, steps = self.gait, self.state.steps
+        swing_step = gait.swing_step(t)
+        in_air, poses = np.zeros(2, dtype=np.bool_), np.zeros((2, 3))
+        swings, times = np.zeros((2, 6, 3)), np.zeros((2, 4))
+        for k, side in enumerate(SIDES):
             j = self._current_step(side, t)
-            in_air = swing_step == j
-            planar = self._swing_state(j, t) if in_air else np.array(
-                [self._pose(self.state.steps[j]), np.zeros(3), np.zeros(3)])
-            z = lift_profile(t, self.gait.liftoff(j), self.gait.touchdown(j),
-                             self.config.swing_height_m) if in_air else (0.0, 0.0, 0.0)
-            foot = feet[side] = np.empty((3, 4))  # rows p, v, a; columns x, y, z, yaw
-            foot[:, :2], foot[:, 2], foot[:, 3] = planar[:, :2], z, planar[:, 2]
-            contact[side] = not in_air
-        return WalkSample(com, zmp, feet, contact)
+            if swing_step == j:
+                swing = self._swing(j)
+                in_air[k], swings[k] = True, swing.coefficients
+                times[k] = swing.t0, swing.duration, gait.liftoff(j), gait.touchdown(j)
+            else:
+                step = steps[j]
+                poses[k] = step.x, step.y, step.yaw
+        return plan_sample(self.state.com_state, self.state.t_update, self.state.jerk,
+                           self.config.period_s, t, self.config.com_height_m, in_air, poses,
+                           swings, times, self.config.swing_height_m)
 
     def arrived(self, reference: ReferencePath) -> bool:
         """Whether the stance after the current step is centred on the reference's end

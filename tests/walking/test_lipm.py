@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from drake_carry.geometry import GRAVITY
-from drake_carry.walking.lipm import Preview, step
+from drake_carry.walking.lipm import Preview, integrate_jerks, step
 
 
 def step_one(x: np.ndarray, jerk: float, tau: float) -> np.ndarray:
@@ -32,3 +32,21 @@ def test_constant_jerk_is_a_cubic():
     assert p == pytest.approx(0.1 + 0.2 * 0.5 + 0.3 * 0.125 + 2.0 * 0.125 / 6)
     assert v == pytest.approx(0.2 + 0.3 * 0.5 + 2.0 * 0.125)
     assert a == pytest.approx(0.3 + 1.0)
+
+
+@pytest.mark.parametrize("t", [1.0, 1.04, 1.1, 1.27, 1.5])
+def test_integrated_jerks_are_the_piecewise_cubic(t):
+    """From t0 = 1 s, jerks held 0.1 s each (zero after the third): the CoM's
+    position, velocity and acceleration are the piecewise cubic's, piece by piece."""
+    rng = np.random.default_rng(2)
+    x0, jerks = rng.normal(size=(3, 2)), rng.normal(size=(3, 2))
+    expected, t0 = x0.copy(), 1.0
+    for k in range(4):
+        tau = min(max(t - t0, 0.0), 0.1) if k < 3 else max(t - t0, 0.0)
+        u = jerks[k] if k < 3 else np.zeros(2)
+        c, c_dot, c_ddot = expected
+        expected = np.array([c + tau * c_dot + tau**2 / 2 * c_ddot + tau**3 / 6 * u,
+                             c_dot + tau * c_ddot + tau**2 / 2 * u, c_ddot + tau * u])
+        t0 += 0.1
+    np.testing.assert_allclose(integrate_jerks(x0, 1.0, jerks, 0.1, t), expected, rtol=1e-12,
+                               atol=1e-12)
