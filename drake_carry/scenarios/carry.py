@@ -281,7 +281,10 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
             builder.Connect(table_state, system.GetInputPort("table_state"))
         for system in (grasps, human):
             builder.Connect(supervisor.GetOutputPort("grip"), system.GetInputPort("grip"))
-        builder.Connect(plant.get_contact_results_output_port(), leg_forces.get_input_port())
+        builder.Connect(plant.get_contact_results_output_port(),
+                        leg_forces.GetInputPort("contact_results"))
+        builder.Connect(plant.get_generalized_contact_forces_output_port(
+            plant.GetModelInstanceByName("table")), leg_forces.GetInputPort("table_contact_force"))
         builder.Connect(grasps.GetOutputPort("hold_error"), supervisor.GetInputPort("hold_error"))
         builder.Connect(leg_forces.get_output_port(), supervisor.GetInputPort("leg_forces"))
         builder.Connect(generator.GetOutputPort("walking"), supervisor.GetInputPort("walking"))

@@ -11,19 +11,27 @@ class TableLegForces(LeafSystem):
     """Input `contact_results` (the plant's); output `leg_forces` (one per geometry of
     `legs`, all on the body `table`: N, the world-z contact force on that leg, positive
     when it presses on what it stands on). Only the table's contacts are read
-    (a pair's geometries cost 5 us to read, its bodies 1)."""
+    (a pair's geometries cost 5 us to read, its bodies 1). Optional input
+    `table_contact_force` (6: the plant's generalized contact forces on the table's model
+    instance): where it is zero, nothing touches the table and the contact results are
+    not read (a carried table's; 30-90 us a tick)."""
 
     def __init__(self, legs: list[GeometryId], table: BodyIndex) -> None:
         super().__init__()
         self._legs = {leg: k for k, leg in enumerate(legs)}
         self._table = table
-        self.DeclareAbstractInputPort("contact_results", AbstractValue.Make(ContactResults()))
+        self._results = self.DeclareAbstractInputPort("contact_results",
+                                                      AbstractValue.Make(ContactResults()))
+        self._touching = self.DeclareVectorInputPort("table_contact_force", 6)
         self.DeclareVectorOutputPort("leg_forces", len(legs), self._calc,
                                      {self.all_input_ports_ticket()})
 
     def _calc(self, context: Context, output: BasicVector) -> None:
-        results = self.get_input_port().Eval(context)
         forces = [0.0] * len(self._legs)
+        if self._touching.HasValue(context) and not self._touching.Eval(context).any():
+            output.SetFromVector(forces)
+            return
+        results = self._results.Eval(context)
         for i in range(results.num_point_pair_contacts()):
             info = results.point_pair_contact_info(i)
             if self._table != info.bodyA_index() and self._table != info.bodyB_index():

@@ -25,9 +25,9 @@ from drake_carry.robot.talos import add_floor
 from drake_carry.systems.table_leg_forces import TableLegForces
 
 
-def _table_on_the_floor(drop_m: float = 0.0):
+def _table_on_the_floor(drop_m: float = 0.0, told_its_contact_force: bool = False):
     """The table on the floor, and a 10 kg box on the floor beside it (its contact is not a
-    leg's)."""
+    leg's); the leg forces told the table's contact force if asked."""
     builder = DiagramBuilder()
     plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 1e-3)
     plant.set_discrete_contact_approximation(DiscreteContactApproximation.kSap)
@@ -42,7 +42,10 @@ def _table_on_the_floor(drop_m: float = 0.0):
         table, RigidTransform([0.3, -0.2, TABLE_HEIGHT_M + drop_m]))
     plant.SetDefaultFloatingBaseBodyPose(box, RigidTransform([2.0, 0.0, 0.1]))
     legs = builder.AddSystem(TableLegForces(leg_geometries(plant, table), table.index()))
-    builder.Connect(plant.get_contact_results_output_port(), legs.get_input_port())
+    builder.Connect(plant.get_contact_results_output_port(), legs.GetInputPort("contact_results"))
+    if told_its_contact_force:
+        builder.Connect(plant.get_generalized_contact_forces_output_port(table.model_instance()),
+                        legs.GetInputPort("table_contact_force"))
     return builder.Build(), plant, table, legs, scene_graph
 
 
@@ -64,8 +67,9 @@ def test_the_legs_are_registered_in_order():
     assert leg_centres()[0] == pytest.approx([-LEG_X_M, -0.35])
 
 
-def test_the_table_stands_on_its_four_legs_and_only_its_legs_count():
-    diagram, plant, table, legs, _ = _table_on_the_floor(drop_m=0.002)
+@pytest.mark.parametrize("told_its_contact_force", [False, True])
+def test_the_table_stands_on_its_four_legs_and_only_its_legs_count(told_its_contact_force):
+    diagram, plant, table, legs, _ = _table_on_the_floor(0.002, told_its_contact_force)
     simulator = Simulator(diagram)
     simulator.AdvanceTo(0.5)
     context = simulator.get_context()
@@ -76,6 +80,18 @@ def test_the_table_stands_on_its_four_legs_and_only_its_legs_count():
     assert all(0.15 < f / forces.sum() < 0.35 for f in forces)  # each leg its part
     z = plant.EvalBodyPoseInWorld(plant.GetMyContextFromRoot(context), table).translation()[2]
     assert z == pytest.approx(TABLE_HEIGHT_M, abs=2e-3)
+
+
+def test_a_falling_table_s_legs_carry_nothing_whether_told_its_contact_force_or_not():
+    """0.3 m above the floor, 0.1 s into its fall (the box on the floor beside it)."""
+    forces = []
+    for told in (False, True):
+        diagram, plant, table, legs, _ = _table_on_the_floor(0.3, told)
+        simulator = Simulator(diagram)
+        simulator.AdvanceTo(0.1)
+        forces.append(legs.get_output_port().Eval(legs.GetMyContextFromRoot(
+            simulator.get_context())))
+    assert not forces[0].any() and not forces[1].any()
 
 
 def test_the_grasp_spots_are_on_the_legs_under_the_top():
