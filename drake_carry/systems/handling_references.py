@@ -10,13 +10,12 @@ the CoM's are what `HandlingSupervisor` asks for.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
 from drake_carry.geometry import clamp, mean_heading, wrap_angle
+from drake_carry.handling.hands import hand_poses
 
 FOOT_YAW = 3  # index of the yaw in a foot reference [x y z yaw, rates, accelerations]
 
@@ -41,8 +40,8 @@ class HandlingReferences(LeafSystem):
         super().__init__()
         hands = [RigidTransform(X) for X in hands_in_robot]
         # Per hand: its (x, y) in the walking frame and its orientation's quaternion [w x y z].
-        self._hands_planar = [(X.translation()[:2], X.rotation().ToQuaternion().wxyz())
-                              for X in hands]
+        self._hands_xy = np.array([X.translation()[:2] for X in hands])
+        self._hands_wxyz = np.array([X.rotation().ToQuaternion().wxyz() for X in hands])
         self._table_yaw, self._max_turn = float(table_yaw_in_robot), float(max_turn_rad)
         self._middle = np.mean([X.translation()[:2] for X in hands], axis=0)
         self._com = self.DeclareVectorInputPort("com_reference", 9)
@@ -80,26 +79,11 @@ class HandlingReferences(LeafSystem):
         return clamp(float(change), -self._max_turn, self._max_turn)
 
     def _calc_hands(self, context: Context, output: BasicVector) -> None:
-        """Each hand at X_WF Rz(turn about the midpoint m) X_FH, in the plane: all the turns
-        are about the vertical, so p_W = [x, y] + Rz(yaw) (m + Rz(turn) (p_FH - m)) and
-        q_WH = q_z(yaw + turn) q_FH (w >= 0); the height is `hold_height`."""
         x, y, yaw = self.walking_frame(context)
         turn = self._hands_turn(context, yaw) if self._max_turn > 0 else 0.0
-        height = self._height.Eval(context)[0]
-        c, s = math.cos(yaw), math.sin(yaw)
-        c_turn, s_turn = math.cos(turn), math.sin(turn)
-        c_half, s_half = math.cos(0.5 * (yaw + turn)), math.sin(0.5 * (yaw + turn))
-        m_x, m_y = self._middle[:2]
-        poses = []
-        for (p_x, p_y), (w, q_x, q_y, q_z) in self._hands_planar:
-            d_x, d_y = p_x - m_x, p_y - m_y
-            f_x, f_y = m_x + c_turn * d_x - s_turn * d_y, m_y + s_turn * d_x + c_turn * d_y
-            q = np.array([c_half * w - s_half * q_z, c_half * q_x - s_half * q_y,
-                          c_half * q_y + s_half * q_x, c_half * q_z + s_half * w])
-            poses.extend([x + c * f_x - s * f_y, y + s * f_x + c * f_y, height,
-                          *(q if q[0] >= 0 else -q)])
-        output.SetFromVector(poses)
+        output.SetFromVector(hand_poses(x, y, yaw, turn, self._height.Eval(context)[0],
+                                        self._hands_xy, self._hands_wxyz, self._middle))
 
     def _calc_hand_velocities(self, context: Context, output: BasicVector) -> None:
         v = self._com.Eval(context)[3:5]
-        output.SetFromVector([0.0, 0.0, 0.0, v[0], v[1], 0.0] * len(self._hands_planar))
+        output.SetFromVector([0.0, 0.0, 0.0, v[0], v[1], 0.0] * len(self._hands_xy))
