@@ -151,3 +151,11 @@ def forces_on_free_body(forces: np.ndarray, points: np.ndarray, p_WBo: np.ndarra
         add_wrench_at_origin(no_torque, forces[k], points[k], p_WBo, 1.0, wrench)
     out[velocity_start:velocity_start + 6] = wrench
     return out
+
+
+@njit(cache=True)
+def free_body_planar_pose(state: np.ndarray) -> np.ndarray:
+    """(x, y, theta) of a free body from its 13-vector state (`free_body_motion`): its
+    origin's x, y (m, world) and the yaw of its x axis (rad, `yaw_of`). Compiled."""
+    R = quaternion_matrix(state[:4])
+    return np.array([state[4], state[5], math.atan2(R[1, 0], R[0, 0])])
