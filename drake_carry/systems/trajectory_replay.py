@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, Context, LeafSystem
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import Context, LeafSystem, ValueProducer
 from pydrake.trajectories import PiecewisePolynomial
 
 from drake_carry.study.data import MeanTrajectory
@@ -22,15 +23,22 @@ class TrajectoryReplay(LeafSystem):
         self.trajectory = trajectory
         self._start, self._end = float(trajectory.t[0]), float(trajectory.t[-1])
         self._clock = self.DeclareVectorInputPort("replay_time", 1)
-        for entity in ENTITIES:
-            poses = np.asarray(getattr(trajectory, entity), dtype=float)
-            curve = PiecewisePolynomial.FirstOrderHold(trajectory.t, poses.T)
-            self.DeclareVectorOutputPort(f"{entity}_pose", 3,
-                                         lambda context, output, c=curve: self._calc(c, context,
-                                                                                     output))
+        # Every entity's pose (3 each, `ENTITIES`' order) in one curve, evaluated once per
+        # clock (or time) change.
+        poses = np.hstack([np.asarray(getattr(trajectory, entity), dtype=float)
+                           for entity in ENTITIES])
+        self._curve = PiecewisePolynomial.FirstOrderHold(trajectory.t, poses.T)
+        self._poses = self.DeclareCacheEntry(
+            "the poses at the replay's time", ValueProducer(
+                allocate=lambda: AbstractValue.Make(np.zeros(3 * len(ENTITIES))),
+                calc=self._calc_poses), {self.time_ticket(), self._clock.ticket()})
+        for k, entity in enumerate(ENTITIES):
+            self.DeclareVectorOutputPort(
+                f"{entity}_pose", 3,
+                lambda context, output, k=k: output.SetFromVector(
+                    self._poses.Eval(context)[3 * k:3 * k + 3]), {self._poses.ticket()})
 
-    def _calc(self, curve: PiecewisePolynomial, context: Context, output: BasicVector) -> None:
+    def _calc_poses(self, context: Context, value: AbstractValue) -> None:
         t = (self._clock.Eval(context)[0] if self._clock.HasValue(context)
              else context.get_time())
-        t = min(max(t, self._start), self._end)
-        output.SetFromVector(curve.value(t).ravel())
+        value.set_value(self._curve.value(min(max(t, self._start), self._end)).ravel())
