@@ -7,8 +7,10 @@ from __future__ import annotations
 import numpy as np
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
-from drake_carry.geometry import GRAVITY, clamp
-from drake_carry.walking.load import zmp_shift
+from drake_carry.geometry import GRAVITY
+from drake_carry.walking.load import hand_load_wrench, zmp_shift
+
+_NO_PULL = np.zeros(2)
 
 
 class HandLoadModel(LeafSystem):
@@ -16,13 +18,10 @@ class HandLoadModel(LeafSystem):
     optional `pull` (2: N, world, the horizontal force on TALOS's hands, smoothed: e.g.
     `ForceAdmittance`'s). Output `hand_wrench` (6 per hand: [torque, force] on each
     hand, world): TALOS's end carries half of the weight the floor does not, and the
-    hands share the pull,
-
-        f_z = -grip * (m g - clip(sum legs, 0, m g)) / (2 n_hands),  f_xy = pull / n_hands
-
-    on each hand, for a table of `mass` (kg) held at both ends (its centre of mass
-    between them). Without the pull the controller would see it only as a disturbance:
-    a partner leading at 40 N made TALOS fall on d2_p7_jaune_2.
+    hands share the pull (`walking.load.hand_load_wrench`), for a table of `mass` (kg)
+    held at both ends (its centre of mass between them). Without the pull the controller
+    would see it only as a disturbance: a partner leading at 40 N made TALOS fall on
+    d2_p7_jaune_2.
 
     Given `robot_mass` (kg), inputs `hand_positions` (3 per hand: m, world, where each
     hand's wrench acts) and `com_reference` (9: the CoM's position first, e.g. the
@@ -50,10 +49,7 @@ class HandLoadModel(LeafSystem):
                                        self._com.Eval(context)[:2], self._robot_mass))
 
     def _calc(self, context: Context, output: BasicVector) -> None:
-        on_floor = clamp(float(np.sum(self._legs.Eval(context))), 0.0, self._weight)
-        grip = clamp(float(self._grip.Eval(context)[0]), 0.0, 1.0)
-        wrench = np.zeros((self._n, 6))
-        wrench[:, 5] = -grip * (self._weight - on_floor) / (2 * self._n)
-        if self._pull.HasValue(context):
-            wrench[:, 3:5] = self._pull.Eval(context) / self._n
-        output.SetFromVector(wrench.ravel())
+        pull = self._pull.Eval(context) if self._pull.HasValue(context) else _NO_PULL
+        output.SetFromVector(hand_load_wrench(self._legs.Eval(context),
+                                              self._grip.Eval(context)[0], pull, self._weight,
+                                              self._n))

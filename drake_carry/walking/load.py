@@ -15,8 +15,27 @@ forward; 40 N pulling it forward at 0.9 m: 35 mm more.
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 from drake_carry.geometry import GRAVITY
+
+
+@njit(cache=True)
+def hand_load_wrench(leg_forces: np.ndarray, grip: float, pull_xy: np.ndarray, weight_n: float,
+                     n_hands: int) -> np.ndarray:
+    """(6 n_hands,): [torque, force] (N m, N; world) on each of TALOS's hands from a table
+    of weight `weight_n` held at both ends (its centre of mass between them), whose legs
+    put `leg_forces` (N) on the floor, gripped at `grip` (clipped to [0, 1]), and pulled
+    by `pull_xy` (N, world, horizontal, on all the hands):
+        f_z = -grip (W - clip(sum legs, 0, W)) / (2 n_hands),  f_xy = pull / n_hands.
+    Compiled."""
+    on_floor = min(max(leg_forces.sum(), 0.0), weight_n)
+    grip = min(max(grip, 0.0), 1.0)
+    wrench = np.zeros(6 * n_hands)
+    for k in range(n_hands):
+        wrench[6 * k + 3], wrench[6 * k + 4] = pull_xy[0] / n_hands, pull_xy[1] / n_hands
+        wrench[6 * k + 5] = -grip * (weight_n - on_floor) / (2 * n_hands)
+    return wrench
 
 
 def zmp_shift(wrenches: np.ndarray, points: np.ndarray, com_xy: np.ndarray,
