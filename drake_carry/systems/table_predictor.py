@@ -53,8 +53,10 @@ class TablePredictor(LeafSystem):
         self.DeclareVectorInputPort("table_pose", 3)
         self._inject_failure = self.DeclareVectorInputPort("inject_failure", 1)
         self._window = self.DeclareDiscreteState(3 * settings.n0)
-        # received poses, status code, failures, solve ms, warm start valid, path start time
-        self._counters = self.DeclareDiscreteState(6)
+        # received poses, warm start valid, path start time; and the status (STATUS_SIZE),
+        # which Drake serves without calling Python
+        self._counters = self.DeclareDiscreteState(3)
+        self._status = self.DeclareDiscreteState(STATUS_SIZE)
         self._path = self.DeclareDiscreteState(np.tile(np.asarray(initial_pose, float),
                                                        self.n_points))
         self._solution = self.DeclareDiscreteState(self.predictor.layout.size)
@@ -63,7 +65,7 @@ class TablePredictor(LeafSystem):
                                        lambda: AbstractValue.Make(empty_path(self.n_points)),
                                        self._calc_path)
         self.DeclareVectorOutputPort("predicted_final_pose", 3, self._calc_final_pose)
-        self.DeclareVectorOutputPort("status", STATUS_SIZE, self._calc_status)
+        self.DeclareStateOutputPort("status", self._status)
 
     @property
     def period(self) -> float:
@@ -73,8 +75,8 @@ class TablePredictor(LeafSystem):
         pose = self.get_input_port(0).Eval(context)
         n0 = self.settings.n0
         window = np.concatenate([context.get_discrete_state(self._window).value()[3:], pose])
-        received, _, failures, _, warm, path_start = context.get_discrete_state(
-            self._counters).value()
+        received, warm, path_start = context.get_discrete_state(self._counters).value()
+        failures = context.get_discrete_state(self._status).value()[1]
         received = min(received + 1, n0)
         t = context.get_time()
         state.get_mutable_vector(self._window).SetFromVector(window)
@@ -94,8 +96,8 @@ class TablePredictor(LeafSystem):
                 state.get_mutable_vector(self._solution).SetFromVector(update.z)
             else:
                 status, warm, failures = PredictorStatus.FAILED, 0.0, failures + 1
-        state.get_mutable_vector(self._counters).SetFromVector(
-            [received, float(status), failures, solve_ms, warm, path_start])
+        state.get_mutable_vector(self._counters).SetFromVector([received, warm, path_start])
+        state.get_mutable_vector(self._status).SetFromVector([float(status), failures, solve_ms])
 
     def _failure_injected(self, context: Context) -> bool:
         port = self._inject_failure
@@ -103,7 +105,7 @@ class TablePredictor(LeafSystem):
 
     def _stored_path(self, context: Context) -> PredictedPath:
         poses = context.get_discrete_state(self._path).value().reshape(self.n_points, 3)
-        start = context.get_discrete_state(self._counters).value()[5]
+        start = context.get_discrete_state(self._counters).value()[2]
         return PredictedPath(t=start + self.settings.step * np.arange(self.n_points),
                              poses=poses.copy())
 
@@ -112,6 +114,3 @@ class TablePredictor(LeafSystem):
 
     def _calc_final_pose(self, context: Context, output: BasicVector) -> None:
         output.SetFromVector(context.get_discrete_state(self._path).value()[-3:])
-
-    def _calc_status(self, context: Context, output: BasicVector) -> None:
-        output.SetFromVector(context.get_discrete_state(self._counters).value()[1:4])
