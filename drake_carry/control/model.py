@@ -138,9 +138,8 @@ class RobotModel:
     def _update_frames(self) -> None:
         model, data = self._pin, self._data
         poses, jacobians, accelerations = self._pin_frames
+        self._talos.frame_poses_and_jacobians(self._frame_ids, poses, jacobians)
         for i, index in enumerate(self._frame_ids):
-            poses[i] = pinocchio.updateFramePlacement(model, data, index).homogeneous
-            jacobians[i] = pinocchio.getFrameJacobian(model, data, index, WORLD_ALIGNED)
             accelerations[i] = pinocchio.getFrameClassicalAcceleration(
                 model, data, index, WORLD_ALIGNED).vector
         plant_frame_terms(poses, jacobians, accelerations, self._R, self._pin_v,

@@ -20,7 +20,7 @@ from drake_carry.geometry import (
 from drake_carry.robot.pinocchio_talos import plant_frame_jacobians
 from drake_carry.robot.table import GraspCompliance
 
-GRASP_ROW_SIZE = 16  # grasp_rows' columns
+GRASP_ROW_SIZE = 16  # the columns of grasp_forces' rows
 
 
 def grasp_forces(hand_poses: np.ndarray, hand_jacobians: np.ndarray, R_WB: np.ndarray,

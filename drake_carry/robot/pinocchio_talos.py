@@ -35,9 +35,8 @@ class PinocchioTalos:
         self.model = pinocchio.buildModelFromXML(talos_urdf(config),
                                                  pinocchio.JointModelFreeFlyer())
         self.data = self.model.createData()
-        indices = [plant.GetJointIndices(robot)] if robot is not None else [
-            plant.GetJointIndices()]
-        joints = [plant.get_joint(i) for i in indices[0]]
+        indices = plant.GetJointIndices() if robot is None else plant.GetJointIndices(robot)
+        joints = [plant.get_joint(i) for i in indices]
         base = [joint for joint in joints if joint.num_velocities() == 6]
         if len(base) != 1:
             raise ValueError("Pinocchio's TALOS needs the robot's one floating base in the plant")
@@ -75,6 +74,16 @@ class PinocchioTalos:
     def set_state(self, q: np.ndarray, v: np.ndarray) -> None:
         """Pinocchio's state from the robot's (`pinocchio_state`)."""
         pinocchio_state(q, v, self.pin_q, self.pin_v, self.q_p, self.v_p, self.a_b, self.R)
+
+    def frame_poses_and_jacobians(self, frames: list[int], poses: np.ndarray,
+                                  jacobians: np.ndarray) -> None:
+        """Into poses (k, 4, 4) and jacobians (k, 6, nv): Pinocchio's X_WF and world-aligned
+        J_F (rows [v; w]) of the frames (`frame_id`s), from the joints' placements and
+        Jacobians of the last `computeJointJacobians` (or forward kinematics)."""
+        model, data = self.model, self.data
+        for i, index in enumerate(frames):
+            poses[i] = pinocchio.updateFramePlacement(model, data, index).homogeneous
+            jacobians[i] = pinocchio.getFrameJacobian(model, data, index, WORLD_ALIGNED)
 
     def frame_id(self, name: str) -> int:
         """Pinocchio's index of the frame (a link's, or a fixed joint's) named `name`."""

@@ -18,15 +18,16 @@ from pydrake.systems.framework import BasicVector, Context, LeafSystem, ValuePro
 
 from drake_carry.geometry import clamp
 from drake_carry.robot.grasp import GRASP_ROW_SIZE, grasp_forces
-from drake_carry.robot.pinocchio_talos import WORLD_ALIGNED, PinocchioTalos
+from drake_carry.robot.pinocchio_talos import PinocchioTalos
 from drake_carry.robot.table import GraspCompliance, HandAttachment
 from drake_carry.robot.talos import TalosModelConfig
 
 
 class GraspSprings(LeafSystem):
     """Inputs `robot_state` (TALOS's state in the plant: its model instance's state output
-    port; the hands' motion comes from Pinocchio's kinematics of it, `PinocchioTalos`,
-    about 10 us where the plant's kinematics from Python cost 40-100), `table_state` (13:
+    port; the hands' motion comes from Pinocchio's kinematics of it, `PinocchioTalos`:
+    the whole grasp takes 26 us alone, where the plant's kinematics from Python took 40),
+    `table_state` (13:
     the table's free-body state, its model instance's state output port) and `grip` (1: 0
     open to 1 closed, e.g. `HandlingSupervisor`'s). Outputs `generalized_force` (the
     plant's nv, for its applied generalized force input: each hand's wrench on its body
@@ -40,10 +41,11 @@ class GraspSprings(LeafSystem):
                  hands: list[HandAttachment], compliance: GraspCompliance = GraspCompliance(),
                  config: TalosModelConfig | None = None) -> None:
         super().__init__()
-        self._hands, self._compliance = hands, compliance.validate()
+        self._compliance = compliance.validate()
         self._talos = talos = PinocchioTalos(plant, robot, config)
         self._frames = [talos.frame_id(plant.get_body(hand.hand).name()) for hand in hands]
         n, nv = len(hands), plant.num_velocities()
+        self._nv = nv
         # Per hand: the hand frame's origin and orientation on its body, its hold's on the table.
         self._p_BH = np.array([hand.X_BH.translation() for hand in hands])
         self._R_BH = np.array([hand.X_BH.rotation().matrix() for hand in hands])
@@ -79,12 +81,9 @@ class GraspSprings(LeafSystem):
         state = self._robot.Eval(context)
         v = state[talos.nq:]
         talos.set_state(state[:talos.nq], v)
-        model, data = talos.model, talos.data
-        pinocchio.computeJointJacobians(model, data, talos.q_p)
-        for i, index in enumerate(self._frames):
-            poses[i] = pinocchio.updateFramePlacement(model, data, index).homogeneous
-            jacobians[i] = pinocchio.getFrameJacobian(model, data, index, WORLD_ALIGNED)
-        tau = np.zeros(len(value.get_value()[1]))
+        pinocchio.computeJointJacobians(talos.model, talos.data, talos.q_p)
+        talos.frame_poses_and_jacobians(self._frames, poses, jacobians)
+        tau = np.empty(self._nv)
         rows = grasp_forces(poses, jacobians, talos.R, talos.pin_v, v, self._table.Eval(context),
                             self._p_BH, self._R_BH, self._p_TH, self._R_TH, self._compliance,
                             clamp(self._grip.Eval(context)[0], 0.0, 1.0), self._robot_v,
