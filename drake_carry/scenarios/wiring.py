@@ -60,12 +60,13 @@ def initial_feet_and_com():
 
 
 def robot_walking_config(name_or_path: str) -> WalkingConfig:
-    """A walking config with TALOS's half-sitting CoM height and foot separation; a NaN
-    or an infinity in it is `BadInput` naming its key."""
+    """A walking config with TALOS's half-sitting CoM height (less the config's
+    `com_lowering_m`) and foot separation; a NaN or an infinity in it is `BadInput`
+    naming its key."""
     config = load_walking_config(name_or_path)
     check_numbers(config, f"walking config {name_or_path}: ")
     feet_xy, _, com = initial_feet_and_com()
-    config.com_height_m = float(com[2])
+    config.com_height_m = float(com[2]) - config.com_lowering_m
     config.foot_separation_m = float(feet_xy[0, 1] - feet_xy[1, 1])
     return config.validate()
 

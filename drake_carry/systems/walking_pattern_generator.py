@@ -4,7 +4,8 @@ A thin adapter around `drake_carry.walking.WalkingPlanner` (the same core as the
 offline `plan_walk`). Every `period_s` (and at initialisation) an unrestricted update
 runs one NMPC iteration on the `reference_path` input; outputs sample the
 interpolated plan at the context time. All outputs are in the world frame; feet are
-the sole centres (z = 0 in contact), the CoM height is `config.com_height_m`.
+the sole centres (z = 0 in contact), the CoM height is `config.com_height_m` (after the
+first `initial_double_support_s`, over which it comes down by `com_lowering_m`).
 
 Input `com_state_measured` (6: p_xyz, v_xyz) is optional: when connected, its
 horizontal position and velocity replace the planned ones at each NMPC update

@@ -15,9 +15,11 @@ _CONFIG_FILE = "walk_configs.yaml"
 class WalkingConfig:
     """Timing, geometry, limits and weights of the NMPC walking pattern generator.
 
-    `com_height_m` is the LIPM height; the caller should set it from the robot model
-    (TALOS half-sitting CoM height). `sole_length_m` x `sole_width_m` is the ZMP
-    polygon used by the planner: the real TALOS sole (0.22 x 0.134 m) minus a margin.
+    `com_height_m` is the LIPM height; the caller should set it from the robot model:
+    TALOS's half-sitting CoM height less `com_lowering_m`, the plan lowering the CoM by
+    that much over the initial double support (bent knees lengthen the legs' reach).
+    `sole_length_m` x `sole_width_m` is the ZMP polygon used by the planner: the real
+    TALOS sole (0.22 x 0.134 m) minus a margin.
     The reachability box is expressed in the support-foot frame: forward/backward
     offsets of the new sole centre, and its lateral distance from the support sole
     between `min_separation_m` and `foot_separation_m + reach_outward_m`.
@@ -32,6 +34,7 @@ class WalkingConfig:
     initial_double_support_s: float = 0.8
     standing_s: float = 0.0  # standing still (ZMP between the feet) before that
     com_height_m: float = 0.87
+    com_lowering_m: float = 0.0
     swing_height_m: float = 0.05
     sole_length_m: float = 0.20
     sole_width_m: float = 0.12
@@ -67,6 +70,10 @@ class WalkingConfig:
                 raise BadInput(f"walking config: {name} must be positive, got {value}")
         if not (math.isfinite(self.standing_s) and self.standing_s >= 0):
             raise BadInput(f"walking config: standing_s must be >= 0, got {self.standing_s}")
+        if not (math.isfinite(self.com_lowering_m)
+                and 0 <= self.com_lowering_m < self.com_height_m):
+            raise BadInput(f"walking config: com_lowering_m must be in [0, com_height_m), "
+                           f"got {self.com_lowering_m}")
         if self.horizon < 2:
             raise BadInput(f"walking config: horizon must be >= 2, got {self.horizon}")
         if self.double_support_s >= self.step_duration_s:

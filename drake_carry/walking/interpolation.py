@@ -66,3 +66,17 @@ def lift_profile(t: float, liftoff: float, touchdown: float,
     ddf = 6 * s - 36 * s**2 + 60 * s**3 - 30 * s**4
     k = 64 * height
     return k * f, k * df / duration, k * ddf / duration**2
+
+
+@njit(cache=True)
+def settle_profile(t: float, duration: float, drop: float) -> tuple[float, float, float]:
+    """A height offset (z, z_dot, z_ddot; m, m/s, m/s^2) that settles from `drop` at t = 0
+    to 0 at t = `duration`: drop (1 - 10 s^3 + 15 s^4 - 6 s^5), s = t / duration, the
+    quintic with zero velocity and acceleration at both ends. Compiled."""
+    if drop == 0.0 or t >= duration:
+        return 0.0, 0.0, 0.0
+    s = max(t, 0.0) / duration
+    f = 1.0 - 10 * s**3 + 15 * s**4 - 6 * s**5
+    df = -30 * s**2 + 60 * s**3 - 30 * s**4
+    ddf = -60 * s + 180 * s**2 - 120 * s**3
+    return drop * f, drop * df / duration, drop * ddf / duration**2

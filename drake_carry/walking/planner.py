@@ -23,7 +23,7 @@ from drake_carry.geometry import GRAVITY
 from drake_carry.walking.config import WalkingConfig
 from drake_carry.walking.footsteps import Footstep, rotation
 from drake_carry.walking.gait import Gait
-from drake_carry.walking.interpolation import Quintic, lift_profile, quintic_rows
+from drake_carry.walking.interpolation import Quintic, lift_profile, quintic_rows, settle_profile
 from drake_carry.walking.lipm import integrate_jerks
 from drake_carry.walking.nmpc import NmpcResult, WalkingNmpc
 from drake_carry.walking.reference_paths import ReferencePath
@@ -71,20 +71,24 @@ SAMPLE_CONTACT, SAMPLE_ZMP, SAMPLE_SIZE = slice(33, 35), slice(35, 37), 37
 
 @njit(cache=True)
 def plan_sample(com_state: np.ndarray, t_update: float, jerks: np.ndarray, period: float,
-                t: float, com_height: float, in_air: np.ndarray, poses: np.ndarray,
-                swings: np.ndarray, times: np.ndarray, swing_height: float) -> np.ndarray:
+                t: float, com_height: float, lowering: float, settle_s: float,
+                in_air: np.ndarray, poses: np.ndarray, swings: np.ndarray, times: np.ndarray,
+                swing_height: float) -> np.ndarray:
     """The plan at t (`PlanView.sample_vector`'s layout). The CoM: its state (3, 2) at
-    t_update integrated under the jerks (`lipm.integrate_jerks`), at `com_height`, and
-    the ZMP c - (h / g) c''. Foot k (left, right): if `in_air[k]`, its quintic's
-    coefficients `swings[k]` (6, 3: x, y, yaw) on [t0, t0 + duration] and the lift
-    profile between lift-off and touch-down (`times[k]` = t0, duration, lift-off,
-    touch-down); else standing still at `poses[k]` (x, y, yaw). Compiled."""
+    t_update integrated under the jerks (`lipm.integrate_jerks`), at `com_height`
+    (lowered to it from `com_height + lowering` over the first `settle_s`:
+    `interpolation.settle_profile`), and the ZMP c - (h / g) c''. Foot k (left, right):
+    if `in_air[k]`, its quintic's coefficients `swings[k]` (6, 3: x, y, yaw) on
+    [t0, t0 + duration] and the lift profile between lift-off and touch-down (`times[k]`
+    = t0, duration, lift-off, touch-down); else standing still at `poses[k]` (x, y,
+    yaw). Compiled."""
     out = np.zeros(SAMPLE_SIZE)
     state = integrate_jerks(com_state, t_update, jerks, period, t)
     k_zmp = com_height / GRAVITY
     for row in range(3):
         out[3 * row], out[3 * row + 1] = state[row, 0], state[row, 1]
-    out[2] = com_height
+    z = settle_profile(t, settle_s, lowering)
+    out[2], out[5], out[8] = com_height + z[0], z[1], z[2]
     out[35], out[36] = state[0, 0] - k_zmp * state[2, 0], state[0, 1] - k_zmp * state[2, 1]
     for k in range(2):
         first = 9 + 12 * k  # rows p, v, a; columns x, y, z, yaw
@@ -172,8 +176,9 @@ class PlanView:
                 step = steps[j]
                 poses[k] = step.x, step.y, step.yaw
         return plan_sample(self.state.com_state, self.state.t_update, self.state.jerk,
-                           self.config.period_s, t, self.config.com_height_m, in_air, poses,
-                           swings, times, self.config.swing_height_m)
+                           self.config.period_s, t, self.config.com_height_m,
+                           self.config.com_lowering_m, self.config.initial_double_support_s,
+                           in_air, poses, swings, times, self.config.swing_height_m)
 
     def arrived(self, reference: ReferencePath) -> bool:
         """Whether the stance after the current step is centred on the reference's end

@@ -21,7 +21,8 @@ def test_yaml_file_overrides_defaults(tmp_path):
 
 
 @pytest.mark.parametrize("text", ["period_s: -0.1\n", "double_support_s: 5.0\n",
-                                  "first_swing: middle\n", "no_such_field: 1\n"])
+                                  "first_swing: middle\n", "no_such_field: 1\n",
+                                  "com_lowering_m: -0.01\n", "com_lowering_m: 0.9\n"])
 def test_bad_yaml_configs_are_bad_input(tmp_path, text):
     path = tmp_path / "walk.yaml"
     path.write_text(text)

@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from drake_carry.walking import WalkingPlanner, load_walking_config, standard_path
-from drake_carry.walking.interpolation import Quintic, lift_profile, quintic_rows
+from drake_carry.walking.interpolation import Quintic, lift_profile, quintic_rows, settle_profile
 
 
 def test_quintic_meets_its_boundary_conditions():
@@ -35,6 +35,30 @@ def test_lift_profile_peaks_mid_swing_and_lands_softly():
         assert (z, dz, ddz) == (0.0, 0.0, 0.0)
     near = lift_profile(1e-4, 0.0, 1.0, 0.05)
     assert abs(near[1]) < 1e-6 and abs(near[2]) < 1e-2
+
+
+def test_settle_profile_goes_from_the_drop_to_rest_smoothly():
+    assert settle_profile(0.0, 0.8, 0.04) == (0.04, 0.0, 0.0)
+    assert settle_profile(0.8, 0.8, 0.04) == settle_profile(2.0, 0.8, 0.04) == (0.0, 0.0, 0.0)
+    assert settle_profile(0.4, 0.8, 0.04)[0] == pytest.approx(0.02)
+    t, h = np.linspace(0.0, 0.8, 8001), 1e-4
+    z = np.array([settle_profile(s, 0.8, 0.04) for s in t])
+    assert np.all(np.diff(z[:, 0]) <= 0)  # it only goes down
+    np.testing.assert_allclose(np.gradient(z[:, 0], h), z[:, 1], atol=1e-5)
+    np.testing.assert_allclose(np.gradient(z[:, 1], h), z[:, 2], atol=1e-3)
+    near_end = settle_profile(0.8 - 1e-4, 0.8, 0.04)
+    assert abs(near_end[1]) < 1e-6 and abs(near_end[2]) < 1e-2
+
+
+def test_a_lowered_plan_settles_its_com_over_the_initial_double_support():
+    config = load_walking_config("fast")
+    config.com_lowering_m = 0.05
+    planner = WalkingPlanner(config, n_steps=4)
+    planner.update(0.0, standard_path("straight", 0.4, config.initial_double_support_s))
+    start, end = planner.sample(0.0).com, planner.sample(config.initial_double_support_s).com
+    assert start[0, 2] == pytest.approx(config.com_height_m + 0.05)
+    assert end[0, 2] == pytest.approx(config.com_height_m)
+    assert start[1, 2] == start[2, 2] == end[1, 2] == end[2, 2] == 0.0
 
 
 def test_plan_is_continuous_across_nmpc_samples():
