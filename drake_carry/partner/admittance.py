@@ -35,6 +35,10 @@ class AdmittanceGains:
     # The torque is averaged over this window: one gait cycle (two of the carry's 0.5 s
     # steps), over which the table's sway at every step cancels.
     turn_window_s: float = 1.0
+    # The lead twist moves TALOS's reference from this long before now (s): its pose now
+    # already lead * lead_ahead_s ahead of the table, a compliance lead_ahead_s / damping
+    # (m/N) beside the damping (0: the lead only adds speed from now on).
+    lead_ahead_s: float = 0.0
 
     def validate(self) -> "AdmittanceGains":
         """Raise ValueError naming the first gain out of its range; returns self."""
@@ -42,7 +46,7 @@ class AdmittanceGains:
                      "turn_radius_m", "turn_window_s"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"admittance.{name} must be > 0, got {getattr(self, name)}")
-        for name in ("dead_band_n", "max_turn_rate_rad_s"):
+        for name in ("dead_band_n", "max_turn_rate_rad_s", "lead_ahead_s"):
             if not getattr(self, name) >= 0:
                 raise ValueError(f"admittance.{name} must be >= 0, got {getattr(self, name)}")
         return self

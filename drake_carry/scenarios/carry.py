@@ -342,7 +342,7 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
             tuple(robot_in_table), full_lead_turn_rad_s=scenario.admittance.max_turn_rate_rad_s,
             max_speed_mps=scenario.max_walk_speed_mps,
             max_heading_ahead_rad=scenario.max_heading_ahead_rad, pivot=human_grip,
-            period_s=config.period_s)
+            period_s=config.period_s, lead_ahead_s=scenario.admittance.lead_ahead_s)
         logs = {}
         if scenario.lead in PREDICTING:
             predictor = add_predictor_lead(builder, table_pose, generator,

@@ -63,12 +63,14 @@ class RobotPathAdapter(LeafSystem):
     def __init__(self, offset: tuple[float, float, float], turn_radius_m: float = 0.5,
                  turn_to_travel_rad: float = 0.0, full_lead_turn_rad_s: float = math.inf,
                  max_speed_mps: float = math.inf, max_heading_ahead_rad: float = 0.0,
-                 pivot: tuple[float, float] = (0.0, 0.0), period_s: float = 0.1):
+                 pivot: tuple[float, float] = (0.0, 0.0), period_s: float = 0.1,
+                 lead_ahead_s: float = 0.0):
         """`turn_to_travel_rad` > 0 turns the robot's heading toward its direction of
         travel by up to that much (see `turned_toward_travel`); a lead turning the table
         at `full_lead_turn_rad_s` overrides the table path's own turn (see `led_poses`);
         the reference never travels faster than `max_speed_mps` (its mean speed over the
-        path, re-timed to that speed when the path asks for more)."""
+        path, re-timed to that speed when the path asks for more); the lead twist moves the
+        path's poses by itself times their time from `lead_ahead_s` before now."""
         super().__init__()
         if not max_speed_mps > 0:
             raise ValueError(f"max_speed_mps must be > 0, got {max_speed_mps}")
@@ -77,6 +79,9 @@ class RobotPathAdapter(LeafSystem):
             raise ValueError(f"max_heading_ahead_rad must be >= 0 and period_s > 0, got "
                              f"{max_heading_ahead_rad} and {period_s}")
         self._max_ahead = float(max_heading_ahead_rad)
+        if not lead_ahead_s >= 0:
+            raise ValueError(f"lead_ahead_s must be >= 0, got {lead_ahead_s}")
+        self._lead_ahead = float(lead_ahead_s)
         self._pivot = tuple(float(v) for v in pivot)
         self._full_lead_turn = float(full_lead_turn_rad_s)
         self._turn_to_travel = float(turn_to_travel_rad)
@@ -142,7 +147,7 @@ class RobotPathAdapter(LeafSystem):
         the pivot so that the robot's heading at t continues `last`'s: by as much as `last`
         was ahead in the lead turn's sense, at most max_heading_ahead_rad times the lead's
         share of its full rate (none once the lead stops turning or turns back)."""
-        led = led_poses(times - t, table, lead, self._full_lead_turn)
+        led = led_poses(times - t + self._lead_ahead, table, lead, self._full_lead_turn)
         if last is None or self._max_ahead == 0:
             return led
         now = led[0, 2] + self._offset[2]  # the robot's heading the path gives now

@@ -66,6 +66,21 @@ def test_a_lead_velocity_moves_the_path_ahead_by_the_time_from_now():
     assert led.pose(3.0) == pytest.approx([0.6 + 0.2, -0.4, 0], abs=1e-9)  # 2 s ahead
 
 
+def test_a_lead_ahead_time_puts_the_robot_ahead_now_by_the_lead_times_that_time():
+    table = ReferencePath.from_samples([0, 4], [[0, 0, 0], [2, 0, 0]])
+    adapter = RobotPathAdapter(offset=(-0.9, 0.0, 0.0), lead_ahead_s=0.5)
+    context = adapter.CreateDefaultContext()
+    context.SetTime(1.0)
+    adapter.GetInputPort("table_path").FixValue(context, table)
+    plain = adapter.GetOutputPort("reference_path").Eval(context)
+    adapter.GetInputPort("lead_velocity").FixValue(context, [0.2, -0.2, 0.0])
+    led = adapter.GetOutputPort("reference_path").Eval(context)
+    assert led.pose(1.0) == pytest.approx(plain.pose(1.0) + [0.1, -0.1, 0], abs=1e-9)
+    assert led.pose(3.0) == pytest.approx(plain.pose(3.0) + [0.5, -0.5, 0], abs=1e-9)
+    with pytest.raises(ValueError, match="lead_ahead_s"):
+        RobotPathAdapter(offset=(-0.9, 0.0, 0.0), lead_ahead_s=-0.1)
+
+
 def test_a_lead_turn_rate_turns_the_robot_about_the_table_centre():
     table = ReferencePath.holding([2.0, 0.0, 0.0], 0.0, 4.0)
     adapter = RobotPathAdapter(offset=(-0.9, 0.0, 0.0))
