@@ -42,3 +42,32 @@ stride:
   reach_backward_m: 0.4
   reach_outward_m: 0.25
   max_step_yaw_rad: 0.25
+# `carry_low` and `stride_low`: those gaits with the CoM carried lower (`com_lowering_m`),
+# the knees bent further: TALOS's falls at speed began with a stance knee straight and
+# its hip at its pitch limit (README, Pro-activity). Swept on bench_proactivity's four
+# trajectories (32 carries each), `carry_low` had no fall and no QP failure with any
+# lead (`carry`: the oracle fell once), at the cost of a lower, more tilted table (tilt
+# up to 0.157 rad); `stride_low` with the stiffer, forward-leading admittance no
+# predictor fall but three oracle and three reactive ones, and tilts up to 0.27 rad.
+carry_low:
+  period_s: 0.1
+  horizon: 16
+  step_duration_s: 0.5
+  double_support_s: 0.1
+  initial_double_support_s: 0.8
+  reach_forward_m: 0.3
+  reach_backward_m: 0.3
+  reach_outward_m: 0.25
+  max_step_yaw_rad: 0.25
+  com_lowering_m: 0.04
+stride_low:
+  period_s: 0.1
+  horizon: 16
+  step_duration_s: 0.5
+  double_support_s: 0.1
+  initial_double_support_s: 0.8
+  reach_forward_m: 0.4
+  reach_backward_m: 0.4
+  reach_outward_m: 0.25
+  max_step_yaw_rad: 0.25
+  com_lowering_m: 0.07

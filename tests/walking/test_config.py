@@ -1,3 +1,5 @@
+import dataclasses
+
 import pytest
 
 from drake_carry.errors import BadInput
@@ -11,6 +13,13 @@ def test_shipped_configurations():
     assert (paper.period_s, paper.horizon, paper.step_duration_s, paper.double_support_s) == \
         (0.3, 16, 2.4, 0.3)
     assert (fast.period_s, fast.horizon, fast.step_duration_s) == (0.1, 16, 0.8)
+
+
+@pytest.mark.parametrize("low, gait", [("carry_low", "carry"), ("stride_low", "stride")])
+def test_the_low_gaits_are_their_gaits_with_the_com_lowered(low, gait):
+    lowered, plain = load_walking_config(low), load_walking_config(gait)
+    assert lowered.com_lowering_m > 0 and plain.com_lowering_m == 0
+    assert dataclasses.replace(lowered, com_lowering_m=0.0) == plain
 
 
 def test_yaml_file_overrides_defaults(tmp_path):
