@@ -73,8 +73,9 @@ admittance:
   max_turn_rate_rad_s: 0.3
   turn_window_s: 1.0
   # > 0: TALOS's reference now already lead * lead_ahead_s ahead of the table (s); 0: the
-  # lead only adds speed from now on (0.5 halved the human's work per metre on the
-  # straight carriage with the stride_low gait, but not on the turning ones: README).
+  # lead only adds speed from now on (0.5, with the stride_low gait and a stiffer lead:
+  # the human's 31-37 J/m with a reactive robot became 19-27 on the straight carriage,
+  # with no gain on the turning ones: README, Pro-activity).
   lead_ahead_s: 0.0
 handling:
   reach_s: 1.5
