@@ -17,7 +17,7 @@ fast:
 # (0.6 m/s at most), which TALOS's legs reach at speed while the path turns (0.4 m steps
 # at 0.5 m/s with a sideways component left the swing foot short and TALOS fell), and at
 # most 0.25 rad of turn per step (0.35 rad steps while walking back at 0.5 m/s felled it).
-carry:
+carry: &carry
   period_s: 0.1
   horizon: 16
   step_duration_s: 0.5
@@ -32,7 +32,7 @@ carry:
 # the oracle kept the humans' pace on the straight d2_p7_jaune_1 (the human 7-13 N), but
 # TALOS fell in 5 of 8 oracle and 1 of 8 predictor carries of bench_proactivity's four
 # trajectories, against 2 and 0 of 8 with `carry` in the same session.
-stride:
+stride: &stride
   period_s: 0.1
   horizon: 16
   step_duration_s: 0.5
@@ -50,24 +50,8 @@ stride:
 # up to 0.157 rad); `stride_low` with the stiffer, forward-leading admittance no
 # predictor fall but three oracle and three reactive ones, and tilts up to 0.27 rad.
 carry_low:
-  period_s: 0.1
-  horizon: 16
-  step_duration_s: 0.5
-  double_support_s: 0.1
-  initial_double_support_s: 0.8
-  reach_forward_m: 0.3
-  reach_backward_m: 0.3
-  reach_outward_m: 0.25
-  max_step_yaw_rad: 0.25
+  <<: *carry
   com_lowering_m: 0.04
 stride_low:
-  period_s: 0.1
-  horizon: 16
-  step_duration_s: 0.5
-  double_support_s: 0.1
-  initial_double_support_s: 0.8
-  reach_forward_m: 0.4
-  reach_backward_m: 0.4
-  reach_outward_m: 0.25
-  max_step_yaw_rad: 0.25
+  <<: *stride
   com_lowering_m: 0.07
