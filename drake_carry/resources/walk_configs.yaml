@@ -33,15 +33,9 @@ carry: &carry
 # TALOS fell in 5 of 8 oracle and 1 of 8 predictor carries of bench_proactivity's four
 # trajectories, against 2 and 0 of 8 with `carry` in the same session.
 stride: &stride
-  period_s: 0.1
-  horizon: 16
-  step_duration_s: 0.5
-  double_support_s: 0.1
-  initial_double_support_s: 0.8
+  <<: *carry
   reach_forward_m: 0.4
   reach_backward_m: 0.4
-  reach_outward_m: 0.25
-  max_step_yaw_rad: 0.25
 # `carry_low` and `stride_low`: those gaits with the CoM carried lower (`com_lowering_m`),
 # the knees bent further: TALOS's falls at speed began with a stance knee straight and
 # its hip at its pitch limit (README, Pro-activity). Swept on bench_proactivity's four
