@@ -28,6 +28,11 @@ predict_from: simulated
 # paper's simulation: 0.2); 0: at the humans' own pace.
 replay_max_speed_mps: 0.0
 hold_forward_m: 0.26
+# TALOS holds each leg in its hands' half-sitting orientation turned this far about its
+# wrist's pitch axis (rad). At 0 the wrists reached their 0.70 rad pitch limit once the
+# table was lifted, and the hands sagged under z_ref: 2 cm, 6 cm with carry_low's lower
+# CoM, the table tilting 0.06-0.09 rad (d2_p7_jaune_1); at 0.2, within 0.7 cm, 0.02 rad.
+hold_wrist_pitch_rad: 0.2
 # TALOS's reference path at most this fast (m/s; its carry gait reaches 0.6 m/s): a human
 # dragging the table faster sent it after the table at 1.2 m/s, and it fell
 # (d1_p6_jaune_2, subject 1's end).

@@ -234,3 +234,21 @@ def talos_mass() -> float:
 def half_sitting_com_height() -> float:
     """Height of TALOS's centre of mass above the floor in half-sitting, m."""
     return _half_sitting_summary()[1]
+
+
+def wrist_axis_in_hand(plant: MultibodyPlant, context, hand_frame) -> np.ndarray:
+    """The unit axis, in `hand_frame`, of the revolute joint nearest the frame's body up
+    the kinematic tree (past the welds: TALOS's wrist pitch, `arm_*_7_joint`), at the
+    plant's `context`."""
+    parent_joint = {plant.get_joint(j).child_body().index(): plant.get_joint(j)
+                    for j in plant.GetJointIndices()}
+    body = hand_frame.body()
+    while body.index() in parent_joint:
+        joint = parent_joint[body.index()]
+        if isinstance(joint, RevoluteJoint):
+            R_WJ = joint.frame_on_child().CalcPoseInWorld(context).rotation()
+            axis_H = hand_frame.CalcPoseInWorld(context).rotation().inverse() @ (
+                R_WJ @ joint.revolute_axis())
+            return axis_H / np.linalg.norm(axis_H)
+        body = joint.parent_body()
+    raise ValueError(f"no revolute joint moves {hand_frame.name()}")

@@ -23,6 +23,7 @@ import dataclasses
 import math
 
 import numpy as np
+from pydrake.common.eigen_geometry import AngleAxis
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.plant import MultibodyPlant
@@ -47,7 +48,12 @@ from drake_carry.robot.table import (
     grasp_spots,
     leg_geometries,
 )
-from drake_carry.robot.talos import build_control_plant, load_model_config, talos_mass
+from drake_carry.robot.talos import (
+    build_control_plant,
+    load_model_config,
+    talos_mass,
+    wrist_axis_in_hand,
+)
 from drake_carry.scenarios.carry_faults import add_fault_injector, measured_pose
 from drake_carry.scenarios.carry_metrics import carry_metrics
 from drake_carry.scenarios.replayed_role import (
@@ -114,6 +120,7 @@ class CarryScenario(ReplayedRole):
     lead: str = "predictor"  # what TALOS walks toward: one of LEADS
     predict_from: str = "simulated"  # or "replay": the predictor reads the measured table
     hold_forward_m: float = 0.26  # TALOS's hands ahead of its feet, holding the table
+    hold_wrist_pitch_rad: float = 0.2  # TALOS's grasp turned about its wrists' pitch axes
     hand_turn_max_rad: float = 0.0  # the hands turn with the table by this much at most
     walk_with_load: bool = True  # the walking plan leans against the load on the hands
     walk_feedback: bool = False  # each NMPC update starts from TALOS's measured CoM
@@ -150,6 +157,9 @@ class CarryScenario(ReplayedRole):
                            f"humans' own pace), got {self.replay_max_speed_mps}")
         if not 0.15 <= self.hold_forward_m <= 0.5:
             raise BadInput(f"hold_forward_m must be in [0.15, 0.5] m, got {self.hold_forward_m}")
+        if not abs(self.hold_wrist_pitch_rad) <= 0.5:
+            raise BadInput(f"hold_wrist_pitch_rad must be in [-0.5, 0.5] rad, got "
+                           f"{self.hold_wrist_pitch_rad}")
         self.parsed_faults()  # the sections' own checks ran in super().validate()
         return self
 
@@ -172,23 +182,27 @@ class Layout:
                                                 self.X_WT.rotation().matrix()[0, 0])])
 
 
-def layout(robot_side: int, hold_forward_m: float) -> Layout:
+def layout(robot_side: int, hold_forward_m: float, wrist_pitch_rad: float = 0.0) -> Layout:
     """The table standing on the floor `hold_forward_m` ahead of TALOS's feet, its near legs
     at TALOS's hands. Its x axis points toward subject 1's end, as in the data: toward
-    TALOS if it replaces subject 1."""
+    TALOS if it replaces subject 1. Each hand holds its leg in its half-sitting
+    orientation turned by `wrist_pitch_rad` about its wrist's pitch axis
+    (`wrist_axis_in_hand`): R_WH = R_WH0 R(axis_H, pitch)."""
     model = load_model_config()
     plant = build_control_plant(model)
     context = plant.CreateDefaultContext()
-    hands = [plant.GetFrameByName(f).CalcPoseInWorld(context)
-             for f in (model.left_hand_frame, model.right_hand_frame)]
+    frames = [plant.GetFrameByName(f) for f in (model.left_hand_frame, model.right_hand_frame)]
+    hands = [frame.CalcPoseInWorld(context) for frame in frames]
+    grips = [hand.rotation() @ RotationMatrix(AngleAxis(
+        wrist_pitch_rad, wrist_axis_in_hand(plant, context, frame)))
+        for hand, frame in zip(hands, frames)]
     feet_xy, _, _ = initial_feet_and_com()
     X_WF = RigidTransform([*feet_xy.mean(axis=0), 0.0])  # the walking frame at the start
     end = 1 if robot_side == 1 else -1  # the table end TALOS holds
     near_legs_x = X_WF.translation()[0] + hold_forward_m
     X_WT = RigidTransform(RotationMatrix.MakeZRotation(0.0 if end < 0 else math.pi),
                           [near_legs_x + LEG_X_M, 0.0, TABLE_HEIGHT_M])
-    holds_W = [RigidTransform(hand.rotation(), X_WT @ spot)
-               for hand, spot in zip(hands, grasp_spots(end))]
+    holds_W = [RigidTransform(grip, X_WT @ spot) for grip, spot in zip(grips, grasp_spots(end))]
     return Layout(X_WT, [X_WT.inverse() @ X for X in holds_W],
                   [X_WF.inverse() @ X for X in holds_W], grasp_spots(-end),
                   float(hands[0].translation()[2]))
@@ -230,7 +244,7 @@ def build_carry_diagram(scenario: CarryScenario, data: Dataset, html: bool = Fal
                         ) -> tuple[Simulation, MeanTrajectory, Layout]:
     """The carry Diagram, the carriage the human follows and the layout."""
     scenario.validate()
-    place = layout(scenario.robot_side, scenario.hold_forward_m)
+    place = layout(scenario.robot_side, scenario.hold_forward_m, scenario.hold_wrist_pitch_rad)
     weights = load_weights(scenario.weights)
     replay_trajectory = carriage(scenario, data, place.planar, weights)
     feet_xy, _, _ = initial_feet_and_com()

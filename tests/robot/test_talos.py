@@ -57,6 +57,21 @@ def test_mass_and_half_sitting_com_height():
     assert 0.85 < robot.half_sitting_com_height() < 0.90
 
 
+def test_the_wrist_axis_is_the_pitch_joint_nearest_each_hand():
+    model = robot.load_model_config()
+    plant = robot.build_control_plant(model)
+    context = plant.CreateDefaultContext()
+    for side in ("left", "right"):
+        hand = plant.GetFrameByName(getattr(model, f"{side}_hand_frame"))
+        wrist = plant.GetJointByName(f"arm_{side}_7_joint")
+        axis_W = wrist.frame_on_child().CalcPoseInWorld(context).rotation() @ wrist.revolute_axis()
+        axis_H = robot.wrist_axis_in_hand(plant, context, hand)
+        np.testing.assert_allclose(hand.CalcPoseInWorld(context).rotation() @ axis_H, axis_W,
+                                   atol=1e-12)
+    with pytest.raises(ValueError, match="no revolute joint"):
+        robot.wrist_axis_in_hand(plant, context, plant.world_frame())
+
+
 def test_stl_to_obj_round_trip(tmp_path):
     triangles = np.array([[[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[1, 0, 0], [1, 1, 0], [0, 1, 0]]],
                          np.float32)

@@ -2,6 +2,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from pydrake.math import RotationMatrix
 
 from drake_carry.errors import BadInput
 from drake_carry.handling.phases import HandlingSchedule
@@ -9,6 +10,7 @@ from drake_carry.handling.pose_filter import PoseFilterSettings
 from drake_carry.partner.admittance import AdmittanceGains
 from drake_carry.partner.human import PartnerGains
 from drake_carry.robot.table import GRASP_HEIGHT_ON_FLOOR_M, TABLE_HEIGHT_M, grasp_spots
+from drake_carry.robot.talos import build_control_plant, load_model_config, wrist_axis_in_hand
 from drake_carry.scenarios import runner
 from drake_carry.scenarios.carry import (
     CarryScenario,
@@ -36,6 +38,21 @@ def test_the_table_stands_before_talos_with_its_near_legs_at_the_hands(side):
         assert X_FH.translation()[2] == pytest.approx(GRASP_HEIGHT_ON_FLOOR_M)
     assert place.hands_in_robot[0].translation()[1] > 0 > place.hands_in_robot[1].translation()[1]
     np.testing.assert_allclose(place.human_holds, grasp_spots(-end))
+
+
+def test_the_grasp_turns_each_hand_about_its_wrist_pitch_axis():
+    straight, pitched = layout(1, 0.26), layout(1, 0.26, wrist_pitch_rad=0.2)
+    model = load_model_config()
+    plant = build_control_plant(model)
+    context = plant.CreateDefaultContext()
+    for k, name in enumerate((model.left_hand_frame, model.right_hand_frame)):
+        turn = RotationMatrix(straight.robot_holds[k].rotation().inverse()
+                              @ pitched.robot_holds[k].rotation()).ToAngleAxis()
+        assert turn.angle() == pytest.approx(0.2)
+        axis = wrist_axis_in_hand(plant, context, plant.GetFrameByName(name))
+        np.testing.assert_allclose(turn.axis(), axis, atol=1e-9)
+        np.testing.assert_allclose(pitched.robot_holds[k].translation(),
+                                   straight.robot_holds[k].translation())
 
 
 def test_the_help_states_the_table_start():
@@ -77,6 +94,7 @@ def test_a_generated_carriage_holds_the_models_rests():
     ({"admittance": AdmittanceGains(turn_radius_m=0.0)}, "admittance.turn_radius_m"),
     ({"predict_from": "nowhere"}, "predict_from"), ({"goal": [1.0, 2.0]}, "goal"),
     ({"goal": [1.0, float("nan"), 0.0]}, "goal"), ({"hold_forward_m": 0.9}, "hold_forward"),
+    ({"hold_wrist_pitch_rad": 0.8}, "hold_wrist_pitch_rad"),
     ({"max_walk_speed_mps": 0.0}, "max_walk_speed_mps"),
     ({"max_heading_ahead_rad": -0.1}, "max_heading_ahead_rad"),
     ({"replay_max_speed_mps": float("nan")}, "replay_max_speed_mps"),
