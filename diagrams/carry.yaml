@@ -7,7 +7,11 @@ robot_side: 1
 n0: 50
 n_oc: 150
 weights: paper
-walking_config: carry
+# The NMPC walking config (resources/walk_configs.yaml): carry_low, the carry gait with the
+# CoM 0.04 m lower, whose bent knees leave the stance leg reach (with `carry`, the oracle
+# fell in 1-6 of bench_proactivity's carries, its stance knee straight; README,
+# Pro-activity).
+walking_config: carry_low
 # After the replay, the carry goes on until the table is within handling.arrive_m and
 # arrive_rad of its goal, for at most settle_s (the human leads it there at the
 # admittance's 0.25 m/s: in 8 s the turning carriages at subject 1's end stopped 0.3-0.4 m

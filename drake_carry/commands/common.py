@@ -109,8 +109,9 @@ def add_replayed_role_arguments(parser: argparse.ArgumentParser, scenario_file: 
                         help="the subject whose place TALOS takes")
     parser.add_argument("--n0", type=int, help="measured table poses the predictor fits")
     parser.add_argument("--noc", type=int, help="predictor nodes in all (N_OC > N0)")
-    parser.add_argument("--config", help="NMPC walking config: carry (default), carry_low, "
-                                         "fast, paper, stride, stride_low or a YAML file")
+    parser.add_argument("--config", help=f"NMPC walking config (default from diagrams/"
+                                         f"{scenario_file}.yaml): carry, carry_low, fast, "
+                                         f"paper, stride, stride_low or a YAML file")
 
 
 def replayed_role(args: argparse.Namespace, schema: type[S], scenario_file: str,
