@@ -7,11 +7,7 @@ robot_side: 1
 n0: 50
 n_oc: 150
 weights: paper
-# The NMPC walking config (resources/walk_configs.yaml): carry_low, the carry gait with the
-# CoM 0.04 m lower, whose bent knees leave the stance leg reach (with `carry`, the oracle
-# fell in 1-6 of bench_proactivity's carries, its stance knee straight; README,
-# Pro-activity).
-walking_config: carry_low
+walking_config: carry
 # After the replay, the carry goes on until the table is within handling.arrive_m and
 # arrive_rad of its goal, for at most settle_s (the human leads it there at the
 # admittance's 0.25 m/s: in 8 s the turning carriages at subject 1's end stopped 0.3-0.4 m
@@ -33,10 +29,11 @@ predict_from: simulated
 replay_max_speed_mps: 0.0
 hold_forward_m: 0.26
 # TALOS holds each leg in its hands' half-sitting orientation turned this far about its
-# wrist's pitch axis (rad). At 0 the wrists reached their 0.70 rad pitch limit once the
-# table was lifted, and the hands sagged under z_ref: 2 cm, 6 cm with carry_low's lower
-# CoM, the table tilting 0.06-0.09 rad (d2_p7_jaune_1); at 0.2, within 0.7 cm, 0.02 rad.
-hold_wrist_pitch_rad: 0.2
+# wrist's pitch axis (rad). At 0 the wrists reach their 0.70 rad pitch limit once the
+# table is lifted, and the hands sag under z_ref (2 cm on d2_p7_jaune_1, the table tilting
+# 0.06 rad); at 0.2 they hold it (0.7 cm, 0.02 rad), but TALOS fell setting the table down
+# on d1_p6_gris_2 at subject 1's end, with either gait (README, Handling the table).
+hold_wrist_pitch_rad: 0.0
 # TALOS's reference path at most this fast (m/s; its carry gait reaches 0.6 m/s): a human
 # dragging the table faster sent it after the table at 1.2 m/s, and it fell
 # (d1_p6_jaune_2, subject 1's end).

@@ -43,8 +43,8 @@ stride: &stride
 # lead (`carry`: the oracle fell once), at the cost of a lower, more tilted table (tilt
 # up to 0.157 rad); `stride_low` with the stiffer, forward-leading admittance no
 # predictor fall but three oracle and three reactive ones, and tilts up to 0.27 rad.
-# `carry_low` is the carry's gait since TALOS's grasp was turned about its wrists
-# (carry.yaml's hold_wrist_pitch_rad), which gave the table its height back.
+# With TALOS's grasp turned about its wrists (carry.yaml's hold_wrist_pitch_rad 0.2) the
+# table rode as high with `carry_low`, but TALOS fell in one set-down with either gait.
 carry_low:
   <<: *carry
   com_lowering_m: 0.04

@@ -120,7 +120,7 @@ class CarryScenario(ReplayedRole):
     lead: str = "predictor"  # what TALOS walks toward: one of LEADS
     predict_from: str = "simulated"  # or "replay": the predictor reads the measured table
     hold_forward_m: float = 0.26  # TALOS's hands ahead of its feet, holding the table
-    hold_wrist_pitch_rad: float = 0.2  # TALOS's grasp turned about its wrists' pitch axes
+    hold_wrist_pitch_rad: float = 0.0  # TALOS's grasp turned about its wrists' pitch axes
     hand_turn_max_rad: float = 0.0  # the hands turn with the table by this much at most
     walk_with_load: bool = True  # the walking plan leans against the load on the hands
     walk_feedback: bool = False  # each NMPC update starts from TALOS's measured CoM

@@ -37,7 +37,7 @@ def test_a_variant_sweep_sets_dotted_settings_over_the_shipped_ones_in_every_run
     assert (scenario.robot_side, scenario.lead) == (2, "oracle")
     default = carry_scenario(shipped[1])
     assert scenario.admittance.damping_n_s_per_m == default.admittance.damping_n_s_per_m
-    assert (default.walking_config, default.lead) == ("carry_low", "oracle")
+    assert (default.walking_config, default.lead) == ("carry", "oracle")
 
 
 @pytest.mark.parametrize("settings, key", [({"admittance.max_speed": 0.4}, "max_speed"),
