@@ -25,8 +25,8 @@ from pydrake.multibody.plant import (
     MultibodyPlant,
     MultibodyPlantConfig,
 )
-from pydrake.multibody.tree import ModelInstanceIndex, RevoluteJoint
-from pydrake.systems.framework import DiagramBuilder
+from pydrake.multibody.tree import Frame, ModelInstanceIndex, RevoluteJoint
+from pydrake.systems.framework import Context, DiagramBuilder
 
 from drake_carry.robot.meshes import cached_obj
 from drake_carry.yaml_files import load_typed, resource_text, user_text
@@ -236,7 +236,7 @@ def half_sitting_com_height() -> float:
     return _half_sitting_summary()[1]
 
 
-def wrist_axis_in_hand(plant: MultibodyPlant, context, hand_frame) -> np.ndarray:
+def wrist_axis_in_hand(plant: MultibodyPlant, context: Context, hand_frame: Frame) -> np.ndarray:
     """The unit axis, in `hand_frame`, of the revolute joint nearest the frame's body up
     the kinematic tree (past the welds: TALOS's wrist pitch, `arm_*_7_joint`), at the
     plant's `context`."""
