@@ -30,6 +30,7 @@ def run(args: argparse.Namespace) -> tuple[dict, str]:
         "wbc_ms_median": result.wbc_ms_median,
         "pelvis_height_drift_m": drift,
         "qp_failures": result.qp_failures,
+        "qp_relaxed_ticks": result.qp_relaxed_ticks,
         "push_n": scenario.push_force_n,
     }
     if args.html:

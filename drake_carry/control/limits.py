@@ -28,6 +28,10 @@ class JointAccelerationLimit:
         acceleration_bounds(model.q, model.v, self.joint_q, self.joint_v, self.q_lower,
                             self.q_upper, self.max_acceleration, self.horizon, lower, upper)
 
+    def max_bounds(self, lower: np.ndarray, upper: np.ndarray) -> None:
+        """Writes +-max into the joints' entries of `lower` and `upper` (no position limit)."""
+        lower[self.joint_v], upper[self.joint_v] = -self.max_acceleration, self.max_acceleration
+
 
 @njit(cache=True)
 def acceleration_bounds(q: np.ndarray, v: np.ndarray, joint_q: np.ndarray,

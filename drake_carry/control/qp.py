@@ -8,6 +8,10 @@ world; a swing foot's are zero and not variables), torques eliminated:
              friction pyramids and f_z >= f_min on stance corners
              |B^T (M vdot + h - J_c^T f - tau_ext)| <= effort
              |vdot_joint| <= max, and no joint overshoots its position limits
+If no x meets them all (a joint at its limit asks to be stopped harder than the torque
+limits allow), the QP is solved again without the position limits' bounds (|vdot_joint|
+<= max only): the plant's own joint limits stop that joint, where keeping the last
+torques would not (`QpSolution.relaxed`).
 The tasks' rows are stacked into one weighted least squares (each task's `add_cost`); the
 constraint rows that depend on the state are rewritten each tick into buffers kept per
 set of stance feet (`_Layout`, with the friction rows), by compiled loops (numba) where
@@ -28,6 +32,7 @@ from drake_carry.control.model import RobotModel
 from drake_carry.control.tasks import Task
 
 _EQUALITY = 5  # daqp sense flag of an equality row
+_INFEASIBLE = -1  # daqp exit flag
 
 
 class QpSolution(NamedTuple):
@@ -38,6 +43,7 @@ class QpSolution(NamedTuple):
     vdot: np.ndarray
     forces: np.ndarray  # (contacts, 4, 3) corner forces in world
     exitflag: int
+    relaxed: bool = False  # solved without the joints' position-limit bounds
 
     @classmethod
     def failure(cls, nv: int, num_contacts: int, exitflag: int = 0) -> "QpSolution":
@@ -128,13 +134,17 @@ class WholeBodyQP:
         fill_dynamics_rows(A, lower, upper, m.M, h, layout.corner_rows, m.unactuated,
                            m.actuator_rows, self.effort, layout.first_torque_row)
         x, _, exitflag, _ = daqp.solve(H, c, A, upper, lower, layout.sense)
+        relaxed = exitflag == _INFEASIBLE
+        if relaxed:
+            self.acceleration_limit.max_bounds(lower, upper)
+            x, _, exitflag, _ = daqp.solve(H, c, A, upper, lower, layout.sense)
         ok = exitflag > 0 and math.isfinite(x.sum())  # no NaN or infinity in x
         forces = np.zeros(size * len(self.contacts))
         forces[layout.force_columns] = x[nv:]
         vdot = x[:nv]
         torques = actuated_torques(m.M, h, layout.corner_rows, x, m.actuator_rows) if ok else None
         return QpSolution(ok, torques, vdot, forces.reshape(len(self.contacts), 4, 3),
-                          int(exitflag))
+                          int(exitflag), relaxed)
 
 
 @njit(cache=True)

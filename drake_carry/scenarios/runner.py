@@ -27,7 +27,7 @@ class RunResult:
 
     t: np.ndarray
     state: np.ndarray  # (nq + nv, n)
-    status: np.ndarray  # (3, n): ok, failures, controller tick time s
+    status: np.ndarray  # (4, n): ok, failures, controller tick time s, relaxed ticks
     foot_fz: np.ndarray | None  # (2, n) vertical contact force on each foot, if logged
     signals: dict[str, np.ndarray]  # logged signals by name (walking references, table...)
     duration_s: float
@@ -52,6 +52,11 @@ class RunResult:
     @property
     def qp_failures(self) -> int:
         return int(self.status[1, -1])
+
+    @property
+    def qp_relaxed_ticks(self) -> int:
+        """Ticks the controller solved only without its joints' position-limit bounds."""
+        return int(self.status[3, -1])
 
 
 def _monitor(sim: Simulation, bar: tqdm | None) -> Callable | None:

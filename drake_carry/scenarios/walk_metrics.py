@@ -110,6 +110,7 @@ def walking_metrics(sim: Simulation, result: RunResult, kin: Kinematics) -> dict
         "com_tracking_rmse_m": com_rmse(kin.com, result.signals),
         "foot_landing_error_max_m": float(landing.max()) if len(landing) else 0.0,
         "qp_failures": result.qp_failures,
+        "qp_relaxed_ticks": result.qp_relaxed_ticks,
         "realtime_factor": result.realtime_factor,
         "nmpc_ms_median": (float(np.median(result.nmpc_cpu_s) * 1e3) if result.nmpc_cpu_s
                            else None),  # None for the stand-in walker

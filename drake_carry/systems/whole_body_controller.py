@@ -10,7 +10,9 @@ from drake_carry.control.controller import References
 from drake_carry.control.controller import WholeBodyController as Core
 from drake_carry.robot.talos import TalosModelConfig, load_model_config
 
-STATUS_SIZE = 3  # [solve ok (1/0), failure count, tick time s (dynamics, tasks and QP)]
+# [solve ok (1/0), failure count, tick time s (dynamics, tasks and QP), count of the ticks
+# solved without the joints' position-limit bounds (`control.qp`)]
+STATUS_SIZE = 4
 
 
 class WholeBodyController(LeafSystem):
@@ -23,8 +25,9 @@ class WholeBodyController(LeafSystem):
     qw qx qy qz] of each hand frame in world; the hand pose tasks run only when connected)
     with optional `hand_velocities` (12: [w; v] of each hand frame, world).
     Optional input `inject_failure` (1: > 0.5 fails the tick without solving, as a fault).
-    Outputs: `actuation` (nu) and `status` [ok, failures, tick_time_s]. A failed solve
-    keeps the previous torques and counts the failure.
+    Outputs: `actuation` (nu) and `status` [ok, failures, tick_time_s, relaxed]. A failed
+    solve keeps the previous torques and counts the failure; `relaxed` counts the ticks
+    solved only once the joints' position-limit bounds were dropped.
     """
 
     def __init__(
@@ -77,7 +80,8 @@ class WholeBodyController(LeafSystem):
     def _update(self, context, discrete_state) -> None:
         x = self.plant_state.Eval(context)
         previous_torques = context.get_discrete_state(self._torques).get_value()
-        previous_failures = context.get_discrete_state(self._status).get_value()[1]
+        _, previous_failures, _, previous_relaxed = context.get_discrete_state(
+            self._status).get_value()
         injected = (self.inject_failure.HasValue(context)
                     and self.inject_failure.Eval(context)[0] > 0.5)
         references = None if injected else self._references(context)  # upstream systems run
@@ -88,4 +92,6 @@ class WholeBodyController(LeafSystem):
         failures = previous_failures + (0 if ok else 1)
         discrete_state.get_mutable_vector(self._torques).SetFromVector(
             solution.torques if ok else previous_torques)
-        discrete_state.get_mutable_vector(self._status).SetFromVector([float(ok), failures, tick])
+        relaxed = previous_relaxed + (1 if ok and solution.relaxed else 0)
+        discrete_state.get_mutable_vector(self._status).SetFromVector(
+            [float(ok), failures, tick, relaxed])

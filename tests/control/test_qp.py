@@ -170,3 +170,28 @@ def test_the_dynamics_rows_are_the_base_newton_euler_and_the_torques_within_effo
     np.testing.assert_array_equal(lower[n + first_torque :], -effort - h[actuated])
     np.testing.assert_array_equal(upper[n + first_torque :], effort - h[actuated])
     assert (lower[: n] == 7.0).all() and (lower[n + 6 : n + first_torque] == 7.0).all()
+
+
+def joint_at_its_upper_limit(core, name: str, speed: float):
+    """The default posture with joint `name` at its upper limit, moving into it at `speed`."""
+    joint = core.model.plant.GetJointByName(name)
+    q, v = core.default_posture.copy(), np.zeros(core.model.nv)
+    q[joint.position_start()] = joint.position_upper_limits()[0]
+    v[joint.velocity_start()] = speed
+    return q, v, joint.velocity_start()
+
+
+def test_a_joint_that_cannot_stop_before_its_limit_is_decelerated_within_the_torques(core):
+    max_acceleration = load_controller_config().max_joint_acceleration
+    # 5 rad/s stops within the bounds' horizon at 200 rad/s^2: solved with them.
+    q, v, i = joint_at_its_upper_limit(core, "torso_2_joint", 5.0)
+    solution = core.step(q, v, standing_references(core))
+    assert solution.ok and not solution.relaxed
+    assert solution.vdot[i] == pytest.approx(-max_acceleration)
+    # 20 rad/s would need 1600 rad/s^2: no torque gives it, so the position limit's bound
+    # is dropped and the torso decelerates as hard as its torque limit allows.
+    q, v, i = joint_at_its_upper_limit(core, "torso_2_joint", 20.0)
+    solution = core.step(q, v, standing_references(core))
+    assert solution.ok and solution.relaxed
+    assert -max_acceleration <= solution.vdot[i] < -0.5 * max_acceleration
+    assert np.all(np.abs(solution.torques) <= core.model.effort_limits + 1e-6)

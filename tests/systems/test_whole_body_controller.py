@@ -57,7 +57,7 @@ def test_failed_solve_keeps_previous_torques_and_counts_it(controller):
     controller.GetInputPort("plant_state").FixValue(context, bad)
     context.SetDiscreteState(controller.EvalUniquePeriodicDiscreteUpdate(context))
     np.testing.assert_array_equal(controller.GetOutputPort("actuation").Eval(context), torques)
-    ok, failures, tick_time = controller.GetOutputPort("status").Eval(context)
+    ok, failures, tick_time, _ = controller.GetOutputPort("status").Eval(context)
     assert ok == 0.0 and failures == 1.0 and np.isfinite(tick_time)
 
 
@@ -73,9 +73,23 @@ def test_an_injected_failure_skips_the_solve_and_keeps_the_torques(controller):
     for _ in range(3):
         context.SetDiscreteState(controller.EvalUniquePeriodicDiscreteUpdate(context))
     np.testing.assert_array_equal(controller.GetOutputPort("actuation").Eval(context), torques)
-    ok, failures, _ = controller.GetOutputPort("status").Eval(context)
+    ok, failures, _, _ = controller.GetOutputPort("status").Eval(context)
     assert ok == 0.0 and failures == 3.0
     controller.GetInputPort("inject_failure").FixValue(context, [0.0])
     context.SetDiscreteState(controller.EvalUniquePeriodicDiscreteUpdate(context))
     assert controller.GetOutputPort("status").Eval(context)[0] == 1.0
     assert not np.array_equal(controller.GetOutputPort("actuation").Eval(context), torques)
+
+
+def test_status_counts_the_ticks_solved_without_the_position_limits(controller):
+    context = controller.CreateDefaultContext()
+    state = np.concatenate([controller.core.default_posture, np.zeros(controller.nv)])
+    fix_standing_inputs(controller, context, state)
+    joint = controller.core.model.plant.GetJointByName("torso_2_joint")
+    state[joint.position_start()] = joint.position_upper_limits()[0]
+    state[controller.nq + joint.velocity_start()] = 20.0  # too fast to stop before it
+    controller.GetInputPort("plant_state").FixValue(context, state)
+    for _ in range(2):
+        context.SetDiscreteState(controller.EvalUniquePeriodicDiscreteUpdate(context))
+    ok, failures, _, relaxed = controller.GetOutputPort("status").Eval(context)
+    assert ok == 1.0 and failures == 0.0 and relaxed == 2.0
