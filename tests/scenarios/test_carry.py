@@ -185,6 +185,16 @@ def test_the_baseline_leads_carry_a_short_goal(study_data, lead):
 
 @pytest.mark.slow
 @pytest.mark.long
+def test_the_oracle_keeps_talos_up_where_a_joint_outran_its_limit(study_data):
+    # Dragged backward fast at subject 1's end, TALOS once held its last torques through
+    # 1,805 infeasible ticks and fell; the relaxed solve (`control.qp`) carries it through.
+    report = _carry(study_data, trajectory="d1_p6_jaune_2", robot_side=1, lead="oracle")
+    assert not report["fell"] and report["released"], report["phases"]
+    assert report["qp_failures"] == 0 and report["qp_relaxed_ticks"] > 0
+
+
+@pytest.mark.slow
+@pytest.mark.long
 @pytest.mark.parametrize("robot_side", [1, 2])  # TALOS at either end
 @pytest.mark.parametrize("trajectory", ["d2_p7_jaune_1", "d2_p7_jaune_2"])  # and its return
 def test_talos_handles_the_table_with_its_partner(study_data, trajectory, robot_side):
