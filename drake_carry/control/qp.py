@@ -8,10 +8,10 @@ world; a swing foot's are zero and not variables), torques eliminated:
              friction pyramids and f_z >= f_min on stance corners
              |B^T (M vdot + h - J_c^T f - tau_ext)| <= effort
              |vdot_joint| <= max, and no joint overshoots its position limits
-If no x meets them all (a joint at its limit asks to be stopped harder than the torque
-limits allow), the QP is solved again without the position limits' bounds (|vdot_joint|
-<= max only): the plant's own joint limits stop that joint, where keeping the last
-torques would not (`QpSolution.relaxed`).
+If no x meets them all (e.g. a joint at its limit asks to be stopped harder than the
+torque limits allow), the QP is solved again without the position limits' bounds
+(|vdot_joint| <= max only): the plant's own joint limits stop that joint, where keeping
+the last torques would not (`QpSolution.relaxed`).
 The tasks' rows are stacked into one weighted least squares (each task's `add_cost`); the
 constraint rows that depend on the state are rewritten each tick into buffers kept per
 set of stance feet (`_Layout`, with the friction rows), by compiled loops (numba) where

@@ -17,6 +17,10 @@ fast:
 # (0.6 m/s at most), which TALOS's legs reach at speed while the path turns (0.4 m steps
 # at 0.5 m/s with a sideways component left the swing foot short and TALOS fell), and at
 # most 0.25 rad of turn per step (0.35 rad steps while walking back at 0.5 m/s felled it).
+# The box's outer corners are cut (`reach_diagonal_m`: forward or backward plus outward
+# beyond the stance at most 0.40 m): every one of the oracle's 4 falls in the full
+# pro-activity sweep (subject 1's end, turning carriages) came after steps 0.3 m back and
+# 0.24 m out at once (0.38 m long); with the cut TALOS stayed up in all 4 (README).
 carry: &carry
   period_s: 0.1
   horizon: 16
@@ -27,7 +31,9 @@ carry: &carry
   reach_backward_m: 0.3
   reach_outward_m: 0.25
   max_step_yaw_rad: 0.25
-# `stride`: the `carry` gait with 0.4 m steps forward or backward (0.8 m/s at most).
+  reach_diagonal_m: 0.40
+# `stride`: the `carry` gait with 0.4 m steps forward or backward (0.8 m/s at most; the
+# corners cut as `carry`'s since 2026-12-24, after the sweeps below).
 # Tried as the carry's gait (README, Pro-activity): with the reference capped at 0.8 m/s
 # the oracle kept the humans' pace on the straight d2_p7_jaune_1 (the human 7-13 N), but
 # TALOS fell in 5 of 8 oracle and 1 of 8 predictor carries of bench_proactivity's four

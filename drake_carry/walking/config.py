@@ -22,7 +22,10 @@ class WalkingConfig:
     TALOS sole (0.22 x 0.134 m) minus a margin.
     The reachability box is expressed in the support-foot frame: forward/backward
     offsets of the new sole centre, and its lateral distance from the support sole
-    between `min_separation_m` and `foot_separation_m + reach_outward_m`.
+    between `min_separation_m` and `foot_separation_m + reach_outward_m`. A finite
+    `reach_diagonal_m` cuts the box's outer corners: the forward or backward offset plus
+    the outward step beyond the stance (the lateral distance less `foot_separation_m`)
+    at most that, so that a diagonal step is not longer than a straight one.
     The QP checks the ZMP `zmp_checks_per_period` times per period, `zmp_inset_m`
     inside the polygon so that it stays inside between checks too.
     """
@@ -43,6 +46,7 @@ class WalkingConfig:
     reach_forward_m: float = 0.4
     reach_backward_m: float = 0.4
     reach_outward_m: float = 0.4
+    reach_diagonal_m: float = dataclasses.field(default=math.inf, metadata={"inf_allowed": True})
     max_step_yaw_rad: float = 0.35
     zmp_checks_per_period: int = 3
     zmp_inset_m: float = 0.001
@@ -74,6 +78,9 @@ class WalkingConfig:
                 and 0 <= self.com_lowering_m < self.com_height_m):
             raise BadInput(f"walking config: com_lowering_m must be in [0, com_height_m), "
                            f"got {self.com_lowering_m}")
+        if not self.reach_diagonal_m > 0:  # inf: no corner cut
+            raise BadInput(f"walking config: reach_diagonal_m must be > 0, got "
+                           f"{self.reach_diagonal_m}")
         if self.horizon < 2:
             raise BadInput(f"walking config: horizon must be >= 2, got {self.horizon}")
         if self.double_support_s >= self.step_duration_s:

@@ -326,7 +326,8 @@ class WalkingNmpc:
         before it; the indices as `_solve_positions`')."""
         c = self.config
         box = np.array([-c.reach_backward_m, c.reach_forward_m, c.min_separation_m,
-                        c.foot_separation_m + c.reach_outward_m])
+                        c.foot_separation_m + c.reach_outward_m,
+                        c.foot_separation_m + c.reach_diagonal_m])
         return reach_rows(steps, i0 + steps - 1 - lo, sign, known_xy, slot, yaw, box,
                           _REACH_INSET_M, self.n, self.nf)
 
@@ -377,14 +378,16 @@ class WalkingNmpc:
         return guess
 
     def _flag_reach_limits(self, i0, footsteps, steps):
-        """Mark the free footsteps that sit on a face of the reachability box."""
+        """Mark the free footsteps that sit on a face of the reachability box (or a corner
+        cut)."""
         c = self.config
         flagged: list[Footstep] = []
         for j, step in enumerate(footsteps):
             support = steps[i0 - 1] if j == 0 else flagged[j - 1]
             forward, outward = step_offset(support, step)
+            beyond = outward - c.foot_separation_m  # the outward step beyond the stance
             limits = (forward - c.reach_forward_m, -c.reach_backward_m - forward,
-                      outward - c.foot_separation_m - c.reach_outward_m)
+                      beyond - c.reach_outward_m, beyond + abs(forward) - c.reach_diagonal_m)
             at_limit = max(limits) > -_REACH_FLAG_TOL
             flagged.append(Footstep(step.side, step.x, step.y, step.yaw, step.touchdown_s,
                                     at_limit))
@@ -465,18 +468,28 @@ def zmp_polygon_rows(from_u, to_u, blend, known_xy, slot, yaw, half_length, half
 @njit(cache=True)
 def reach_rows(steps, support, sign, known_xy, slot, yaw, box, inset, n, nf):
     """The rows low <= u . (F_j - F_support) <= high of each free footstep j in `steps`,
-    for u the support sole's forward axis (cos, sin)(yaw) and its outward axis toward
-    j's side, sign (-sin, cos) (`sign` +1 for a left foot), the box (backward, forward,
-    inner, outer) moved `inset` inside; a known support (slot -1) moves the bounds."""
+    for u the support sole's forward axis f = (cos, sin)(yaw) and its outward axis toward
+    j's side, o = sign (-sin, cos) (`sign` +1 for a left foot), the box (backward,
+    forward, inner, outer) moved `inset` inside; a known support (slot -1) moves the
+    bounds. A finite fifth entry of `box`, `diagonal`, adds the rows (o +- f) . (F_j -
+    F_support) <= diagonal - inset: the box's outer corners cut."""
     nva = n + nf
-    rows = 2 * len(steps)
+    axes = 4 if math.isfinite(box[4]) else 2
+    rows = axes * len(steps)
     a, lower, upper = np.zeros((rows, 2 * nva)), np.empty(rows), np.empty(rows)
     for r in range(len(steps)):
         j, u = steps[r], support[r]
         c, s = math.cos(yaw[u]), math.sin(yaw[u])
-        for axis in range(2):
-            ux, uy = (c, s) if axis == 0 else (-sign[r] * s, sign[r] * c)
-            row = 2 * r + axis
+        for axis in range(axes):
+            ox, oy = -sign[r] * s, sign[r] * c
+            if axis == 0:
+                ux, uy = c, s
+            elif axis == 1:
+                ux, uy = ox, oy
+            else:  # the corner cuts: outward plus forward, outward minus forward
+                along = 1.0 if axis == 2 else -1.0
+                ux, uy = ox + along * c, oy + along * s
+            row = axes * r + axis
             a[row, n + j], a[row, nva + n + j] = ux, uy
             shift = 0.0
             if slot[u] < 0:
@@ -484,6 +497,10 @@ def reach_rows(steps, support, sign, known_xy, slot, yaw, box, inset, n, nf):
             else:
                 a[row, n + slot[u]] = -ux
                 a[row, nva + n + slot[u]] = -uy
-            lower[row] = box[2 * axis] + shift + inset
-            upper[row] = box[2 * axis + 1] + shift - inset
+            if axis < 2:
+                lower[row] = box[2 * axis] + shift + inset
+                upper[row] = box[2 * axis + 1] + shift - inset
+            else:
+                lower[row] = -math.inf
+                upper[row] = box[4] + shift - inset
     return a, lower, upper

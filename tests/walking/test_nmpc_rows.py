@@ -53,7 +53,7 @@ def test_reach_rows_bound_the_step_offset_in_the_support_sole_frame():
     """A left step from a known right support turned a quarter turn: the rows hold
     exactly the offsets `step_offset` measures inside the box."""
     support = Footstep("right", 0.0, 0.0, np.pi / 2, 0.0)
-    box = np.array([-0.3, 0.3, 0.15, 0.43])
+    box = np.array([-0.3, 0.3, 0.15, 0.43, np.inf])
     a, lower, upper = reach_rows(np.array([0]), np.array([0]), np.array([1.0]),
                                  np.array([[support.x, support.y]]), np.array([-1, 0]),
                                  np.array([support.yaw, 0.0]), box, 0.0, 0, 1)
