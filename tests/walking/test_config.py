@@ -31,12 +31,22 @@ def test_yaml_file_overrides_defaults(tmp_path):
 
 @pytest.mark.parametrize("text", ["period_s: -0.1\n", "double_support_s: 5.0\n",
                                   "first_swing: middle\n", "no_such_field: 1\n",
-                                  "com_lowering_m: -0.01\n", "com_lowering_m: 0.9\n"])
+                                  "com_lowering_m: -0.01\n", "com_lowering_m: 0.9\n",
+                                  "reach_diagonal_m: 0.0\n", "reach_diagonal_m: .nan\n"])
 def test_bad_yaml_configs_are_bad_input(tmp_path, text):
     path = tmp_path / "walk.yaml"
     path.write_text(text)
     with pytest.raises(BadInput):
         load_walking_config(str(path))
+
+
+def test_the_carry_gaits_cut_their_reach_boxs_corners(tmp_path):
+    assert load_walking_config("carry").reach_diagonal_m == 0.40
+    assert load_walking_config("stride").reach_diagonal_m == 0.40
+    assert load_walking_config("fast").reach_diagonal_m == float("inf")  # the plain box
+    path = tmp_path / "walk.yaml"
+    path.write_text("reach_diagonal_m: .inf\n")
+    assert load_walking_config(str(path)).reach_diagonal_m == float("inf")
 
 
 def test_unknown_config_name_is_bad_input():

@@ -63,3 +63,19 @@ def test_reach_rows_bound_the_step_offset_in_the_support_sole_frame():
         values = a @ np.array([x, y])
         np.testing.assert_allclose(values, [forward, outward], atol=1e-12)
         assert bool(np.all((lower <= values) & (values <= upper))) == inside
+
+
+def test_a_finite_diagonal_cuts_the_boxs_outer_corners():
+    """The same box with its corners cut at 0.40 m (forward or backward plus outward
+    beyond a 0.18 m stance): four rows per step, and a step inside the box but past the
+    cut is outside the rows."""
+    support = Footstep("right", 0.0, 0.0, 0.0, 0.0)
+    box = np.array([-0.3, 0.3, 0.15, 0.43, 0.18 + 0.40])
+    a, lower, upper = reach_rows(np.array([0]), np.array([0]), np.array([1.0]),
+                                 np.array([[support.x, support.y]]), np.array([-1, 0]),
+                                 np.array([support.yaw, 0.0]), box, 0.0, 0, 1)
+    assert a.shape == (4, 2)
+    for x, y, inside in ((-0.3, 0.42, False), (0.3, 0.42, False), (-0.2, 0.37, True),
+                         (-0.3, 0.25, True), (0.1, 0.43, True), (0.25, 0.40, False)):
+        values = a @ np.array([x, y])
+        assert bool(np.all((lower <= values) & (values <= upper))) == inside, (x, y)

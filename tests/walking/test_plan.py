@@ -143,3 +143,23 @@ def test_a_reference_restarting_at_the_com_is_walked_at_its_speed(heading):
     walked = np.linalg.norm(steady[-1] - steady[0]) / ((len(steady) - 1) * config.period_s)
     assert walked == pytest.approx(speed, rel=0.05)
     assert planner.state.failures == 0
+
+
+@pytest.mark.parametrize("cut_m", [0.40, np.inf])
+def test_the_corner_cut_keeps_backward_diagonal_steps_short(cut_m):
+    """A reference backward and to the left at 0.8 m/s, beyond the `carry` gait: its steps
+    fill the reach box's corner (0.3 m back, 0.25 m out) unless the corner is cut."""
+    config = load_walking_config("carry")
+    config.reach_diagonal_m = cut_m
+    s = np.linspace(0.0, 2.0, 101)
+    poses = np.stack([-s / np.sqrt(2), s / np.sqrt(2), 0 * s], axis=1)
+    path = ReferencePath.from_samples(config.initial_double_support_s + s / 0.8, poses)
+    plan = plan_walk(path, config, duration=8.0)
+    _check_bars(summary(plan))
+    steps = step_table(plan)
+    longest = max(s["outward"] - config.foot_separation_m + abs(s["forward"]) for s in steps)
+    if np.isfinite(cut_m):
+        assert all(s["inside"] for s in steps)
+        assert longest == pytest.approx(cut_m, abs=1e-3)  # at the cut, not beyond
+    else:
+        assert longest > 0.50  # the corner: 0.3 m back and 0.25 m out at once
