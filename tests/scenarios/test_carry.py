@@ -1,7 +1,9 @@
 import dataclasses
+import math
 
 import numpy as np
 import pytest
+from pydrake.common.yaml import yaml_dump_typed
 from pydrake.math import RotationMatrix
 
 from drake_carry.errors import BadInput
@@ -24,6 +26,7 @@ from drake_carry.scenarios.carry import (
 from drake_carry.scenarios.settings import load_scenario
 from drake_carry.study.data import MeanTrajectory
 from drake_carry.table_model.weights import PAPER_WEIGHTS
+from drake_carry.walking import load_walking_config
 
 
 @pytest.mark.parametrize("side", [1, 2])
@@ -185,12 +188,30 @@ def test_the_baseline_leads_carry_a_short_goal(study_data, lead):
 
 @pytest.mark.slow
 @pytest.mark.long
-def test_the_oracle_keeps_talos_up_where_a_joint_outran_its_limit(study_data):
-    # Dragged backward fast at subject 1's end, TALOS once held its last torques through
-    # 1,805 infeasible ticks and fell; the relaxed solve (`control.qp`) carries it through.
-    report = _carry(study_data, trajectory="d1_p6_jaune_2", robot_side=1, lead="oracle")
+def test_the_oracle_keeps_talos_up_where_a_joint_outran_its_limit(study_data, tmp_path):
+    # Dragged backward fast at subject 1's end with the `carry` gait's reach box uncut,
+    # TALOS once held its last torques through 1,805 infeasible ticks and fell; the
+    # relaxed solve (`control.qp`) carries it through. (With the corners cut, as shipped,
+    # no tick of this carry is infeasible.)
+    uncut = dataclasses.replace(load_walking_config("carry"), reach_diagonal_m=math.inf)
+    gait = tmp_path / "carry_uncut.yaml"
+    gait.write_text(yaml_dump_typed(uncut))
+    report = _carry(study_data, trajectory="d1_p6_jaune_2", robot_side=1, lead="oracle",
+                    walking_config=str(gait))
     assert not report["fell"] and report["released"], report["phases"]
     assert report["qp_failures"] == 0 and report["qp_relaxed_ticks"] > 0
+
+
+@pytest.mark.slow
+@pytest.mark.long
+def test_the_oracle_walks_a_turning_carriage_where_diagonal_steps_felled_it(study_data):
+    # At subject 1's end of d1_p6_gris_2 the oracle asks TALOS to walk backward and
+    # sideways: with the reach box uncut it stepped 0.3 m back and 0.24 m out at once,
+    # step after step, and fell (1,144 failed ticks); `carry` cuts the box's corners.
+    report = _carry(study_data, trajectory="d1_p6_gris_2", robot_side=1, lead="oracle")
+    assert not report["fell"] and report["released"], report["phases"]
+    assert report["qp_failures"] == 0
+    assert report["table_goal_error_rad"] <= 0.25 and report["set_down_error_m"] <= 0.20
 
 
 @pytest.mark.slow
