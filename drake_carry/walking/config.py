@@ -95,6 +95,14 @@ class WalkingConfig:
             raise BadInput("walking config: zmp_checks_per_period must be >= 1")
         return self
 
+    def reach_excess(self, forward: float, outward: float) -> float:
+        """How far (m) a step's offset in its support sole's frame (`footsteps.step_offset`)
+        passes the reach box's forward, backward, outer and corner-cut faces: <= 0
+        inside (the inner face, `min_separation_m`, aside)."""
+        beyond = outward - self.foot_separation_m  # the outward step beyond the stance
+        return max(forward - self.reach_forward_m, -self.reach_backward_m - forward,
+                   beyond - self.reach_outward_m, beyond + abs(forward) - self.reach_diagonal_m)
+
     @property
     def single_support_s(self) -> float:
         return self.step_duration_s - self.double_support_s

@@ -384,11 +384,7 @@ class WalkingNmpc:
         flagged: list[Footstep] = []
         for j, step in enumerate(footsteps):
             support = steps[i0 - 1] if j == 0 else flagged[j - 1]
-            forward, outward = step_offset(support, step)
-            beyond = outward - c.foot_separation_m  # the outward step beyond the stance
-            limits = (forward - c.reach_forward_m, -c.reach_backward_m - forward,
-                      beyond - c.reach_outward_m, beyond + abs(forward) - c.reach_diagonal_m)
-            at_limit = max(limits) > -_REACH_FLAG_TOL
+            at_limit = c.reach_excess(*step_offset(support, step)) > -_REACH_FLAG_TOL
             flagged.append(Footstep(step.side, step.x, step.y, step.yaw, step.touchdown_s,
                                     at_limit))
         return flagged
@@ -480,8 +476,8 @@ def reach_rows(steps, support, sign, known_xy, slot, yaw, box, inset, n, nf):
     for r in range(len(steps)):
         j, u = steps[r], support[r]
         c, s = math.cos(yaw[u]), math.sin(yaw[u])
+        ox, oy = -sign[r] * s, sign[r] * c
         for axis in range(axes):
-            ox, oy = -sign[r] * s, sign[r] * c
             if axis == 0:
                 ux, uy = c, s
             elif axis == 1:

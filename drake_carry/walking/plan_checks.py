@@ -40,10 +40,8 @@ def step_table(plan: WalkPlan) -> list[dict]:
     for support, step in zip(plan.footsteps[1:], plan.footsteps[2:]):
         forward, outward = step_offset(support, step)
         tol = 1e-5  # the QP's tolerance
-        inside = (-c.reach_backward_m - tol <= forward <= c.reach_forward_m + tol
-                  and c.min_separation_m - tol <= outward
-                  <= c.foot_separation_m + c.reach_outward_m + tol
-                  and outward - c.foot_separation_m + abs(forward) <= c.reach_diagonal_m + tol)
+        inside = (c.reach_excess(forward, outward) <= tol
+                  and outward >= c.min_separation_m - tol)
         size = max(abs(forward), outward - c.foot_separation_m)
         rows.append(dict(forward=forward, outward=outward, inside=inside, size=size,
                          yaw_change=step.yaw - support.yaw, at_reach_limit=step.at_reach_limit))
