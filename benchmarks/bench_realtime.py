@@ -1,20 +1,23 @@
 """Benchmark: where a simulated second goes, system by system, and the real-time factor.
 
-    python benchmarks/bench_realtime.py [--quick] [--untimed] [--baseline REV [--repeat N]]
+    python benchmarks/bench_realtime.py [--quick] [--repeat N] [--baseline REV]
 
 First the carry's plant alone (TALOS and the table, SAP at 1 ms, TALOS's joints held by
 Drake's C++ `PidController`: no Python in the loop), the ceiling of every scenario's
 real-time factor on this machine. Then, for `stand` (3 s), `walk --speed 0.4` (2 m),
 `follow` and `carry` (their defaults), one run with every LeafSystem's Python callbacks
-timed (`scenarios.callback_timing`): each system's exclusive wall time per simulated
-second (ms/s) and its calls per simulated second; `C++ (plant step, Drake systems,
-framework)` is the run's wall time that no Python callback took. `--untimed` also runs
-each scenario without the switch first (the baseline: what the timing itself costs, in
-the real-time factor). `--quick`: stand and walk only. `--baseline REV`: instead, each
-scenario untimed by the command line of this checkout and of the git revision REV (a
-temporary worktree), alternately `--repeat` times each (3 by default: on this virtual
-machine one run's factor can move by a third with the CPU time its host steals), with
-the ratio of their median real-time factors.
+timed (`scenarios.callback_timing`), the controller solving in this process: each
+system's exclusive wall time per simulated second (ms/s) and its calls per simulated
+second; `C++ (plant step, Drake systems, framework)` is the run's wall time that no
+Python callback took. Then each scenario untimed, alternately with the whole-body QP
+solved in this process and in its own (`DRAKE_CARRY_CONTROLLER_PROCESS`, the command
+line's default on two cores or more), `--repeat` times each (1 by default), with the
+medians' ratio and the controller's median tick in its own process (where the report
+has it: stand and walk). `--quick`: stand and
+walk only. `--baseline REV`: instead, each scenario untimed by the command line of this
+checkout and of the git revision REV (a temporary worktree), alternately `--repeat` times
+each (3 by default: on this virtual machine one run's factor can move by a third with
+the CPU time its host steals), with the ratio of their median real-time factors.
 """
 
 from __future__ import annotations
@@ -36,6 +39,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
 from drake_carry.commands import carry, follow, stand, walk
+from drake_carry.cores import CONTROLLER_PROCESS_VARIABLE
 from drake_carry.robot.table import add_table
 from drake_carry.robot.talos import add_talos_world
 from drake_carry.scenarios.callback_timing import CallbackTimes, timed_callbacks
@@ -86,11 +90,16 @@ def plant_alone_realtime_factor(seconds: float = 1.0) -> float:
     return seconds / wall
 
 
-def run_case(command, argv: list[str]) -> dict:
-    """The command's JSON report for `argv`."""
+def run_case(command, argv: list[str], own_process: bool = False) -> dict:
+    """The command's JSON report for `argv`, the controller solving in its own process or
+    in this one."""
     parser = argparse.ArgumentParser()
     command.add_arguments(parser)
-    report, _ = command.run(parser.parse_args([*argv, "--quiet"]))
+    os.environ[CONTROLLER_PROCESS_VARIABLE] = "on" if own_process else "off"
+    try:
+        report, _ = command.run(parser.parse_args([*argv, "--quiet"]))
+    finally:
+        del os.environ[CONTROLLER_PROCESS_VARIABLE]
     return report
 
 
@@ -146,8 +155,7 @@ def compare_with(revision: str, cases, repeat: int) -> None:
                     for checkout, values in factors.items():
                         values.append(cli_realtime_factor(checkout, name_of, argv))
                 before, after = (statistics.median(v) for v in factors.values())
-                ranges = [f"{statistics.median(v):.3f} ({min(v):.3f}-{max(v):.3f})"
-                          for v in factors.values()]
+                ranges = [_median_range(v) for v in factors.values()]
                 print(f"| `{name}` | {ranges[0]} | {ranges[1]} | {after / before:.2f} "
                       f"| {steal_s() - stolen:.1f} |", flush=True)
         finally:
@@ -158,24 +166,21 @@ def compare_with(revision: str, cases, repeat: int) -> None:
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="stand and walk only")
-    parser.add_argument("--untimed", action="store_true",
-                        help="also each run without the timing switch (its cost)")
     parser.add_argument("--baseline", metavar="REV",
                         help="compare untimed real-time factors with this git revision")
-    parser.add_argument("--repeat", type=int, default=3,
-                        help="with --baseline: runs of each case by each checkout, "
-                             "alternated (medians)")
+    parser.add_argument("--repeat", type=int, default=None,
+                        help="untimed runs of each case by each side, alternated (medians; "
+                             "1 by default, 3 with --baseline)")
     args = parser.parse_args(argv)
     cases = CASES[:2] if args.quick else CASES
     if args.baseline:
-        compare_with(args.baseline, cases, max(1, args.repeat))
+        compare_with(args.baseline, cases, max(1, args.repeat or 3))
         return
     ceiling = plant_alone_realtime_factor()
     print(f"The carry's plant alone (C++ PidController, no Python): real-time factor "
           f"{ceiling:.3f}, {1e3 / ceiling:.2f} ms a 1 ms step")
     summary = []
     for name, command, case_argv in cases:
-        untimed = run_case(command, case_argv)["realtime_factor"] if args.untimed else None
         with timed_callbacks() as times:
             report = run_case(command, case_argv)
         duration, rtf = report["duration_s"], report["realtime_factor"]
@@ -187,12 +192,28 @@ def main(argv: list[str] | None = None) -> None:
         for system, ms, calls, share in split_table(times, duration, wall):
             calls_text = "" if calls is None else f"{calls:.0f}"
             print(f"| {system} | {ms:.0f} | {calls_text} | {share:.1f} |", flush=True)
+        untimed: dict[bool, list[dict]] = {False: [], True: []}
+        for _ in range(max(1, args.repeat or 1)):
+            for own_process, reports in untimed.items():
+                reports.append(run_case(command, case_argv, own_process))
         summary.append((name, rtf, untimed))
-    print("\n| scenario | real-time factor (timed) | real-time factor (untimed) |")
-    print("|---|---|---|")
-    print(f"| the carry's plant alone (no Python) | {ceiling:.3f} | |")
+    print("\n| scenario | real-time factor (timed) | untimed, the QP in this process "
+          "| untimed, the QP in its own | ratio of medians | its tick there (ms, median) |")
+    print("|---|---|---|---|---|---|")
+    print(f"| the carry's plant alone (no Python) | {ceiling:.3f} | | | | |")
     for name, rtf, untimed in summary:
-        print(f"| `{name}` | {rtf:.3f} | {'' if untimed is None else f'{untimed:.3f}'} |")
+        here, there = ([r["realtime_factor"] for r in untimed[side]] for side in (False, True))
+        ticks = [r["wbc_ms_median"] for r in untimed[True] if "wbc_ms_median" in r]
+        tick = f"{statistics.median(ticks):.3f}" if ticks else ""  # stand's and walk's reports
+        print(f"| `{name}` | {rtf:.3f} | {_median_range(here)} | {_median_range(there)} "
+              f"| {statistics.median(there) / statistics.median(here):.2f} | {tick} |")
+
+
+def _median_range(values: list[float]) -> str:
+    """`median (min-max)`, or the one value."""
+    if len(values) == 1:
+        return f"{values[0]:.3f}"
+    return f"{statistics.median(values):.3f} ({min(values):.3f}-{max(values):.3f})"
 
 
 if __name__ == "__main__":

@@ -9,9 +9,11 @@ from __future__ import annotations
 import argparse
 import importlib
 import json
+import os
 import sys
 from typing import Sequence
 
+from drake_carry.cores import CONTROLLER_PROCESS_VARIABLE, controller_in_own_process
 from drake_carry.errors import BadInput, CommandFailed
 from drake_carry.files import json_safe
 
@@ -57,7 +59,9 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run one subcommand; returns the process exit status."""
     args = build_parser().parse_args(argv)
+    os.environ.setdefault(CONTROLLER_PROCESS_VARIABLE, "auto")  # a spare core solves the QP
     try:
+        controller_in_own_process()  # a bad value is bad input before anything runs
         report, text = args.run(args)
     except BadInput as error:
         print(f"drake-carry {args.command}: error: {error}", file=sys.stderr)

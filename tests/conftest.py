@@ -1,8 +1,13 @@
-"""Shared fixtures: synthetic dataset folders in the shared dataset's layout."""
+"""Shared fixtures: synthetic dataset folders in the shared dataset's layout.
+
+The tests solve the whole-body QP in their own process (the command line, run in-process
+or as a subprocess, would otherwise solve it in a second one: `drake_carry.cores`); the
+tests of that second process ask for it."""
 
 from __future__ import annotations
 
 import json
+import os
 import signal
 import subprocess
 import sys
@@ -12,7 +17,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from drake_carry.cores import CONTROLLER_PROCESS_VARIABLE
 from drake_carry.study.data import DATA_ENV_VAR, Dataset, MeanTrajectory
+
+os.environ[CONTROLLER_PROCESS_VARIABLE] = "off"
 
 SHARED_FOLDER = Path(__file__).resolve().parents[2] / "shared" / "data" / "carriage"
 

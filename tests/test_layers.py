@@ -8,7 +8,8 @@ PACKAGE = Path(__file__).resolve().parents[1] / "drake_carry"
 
 # Lowest first. Top-level modules of the package are named by their module name.
 LAYERS = [
-    {"errors", "files", "yaml_files", "geometry", "sweep", "resources", "diagrams", "models"},
+    {"errors", "files", "yaml_files", "geometry", "cores", "sweep", "resources", "diagrams",
+     "models"},
     {"study"},
     {"table_model"},
     {"robot"},

@@ -11,6 +11,7 @@ from pydrake.multibody.tree import ModelInstanceIndex
 from pydrake.systems.framework import Context, Diagram, DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import VectorLogSink
 
+from drake_carry.cores import controller_in_own_process
 from drake_carry.geometry import yaw_of
 from drake_carry.robot.talos import add_talos_world, build_control_plant, load_model_config
 from drake_carry.scenarios.settings import check_numbers
@@ -92,7 +93,8 @@ def build_simulation(generator: LeafSystem, duration_s: float, double_support_s:
         add_models(plant, talos)
     plant.Finalize()
     model = load_model_config()
-    controller = builder.AddSystem(WholeBodyController(build_control_plant(model), model))
+    controller = builder.AddSystem(WholeBodyController(
+        build_control_plant(model), model, in_process=not controller_in_own_process()))
     builder.AddSystem(generator)
     signal_logs = {} if feed is None else feed(builder, generator, plant, controller)
     for name in REFERENCE_PORTS:  # unless `feed` connected (and logged) the input itself

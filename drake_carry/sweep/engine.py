@@ -30,6 +30,7 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Callable, Sequence
 
+from drake_carry.cores import CONTROLLER_PROCESS_VARIABLE
 from drake_carry.errors import BadInput
 
 SCHEDULER_VARIABLE = "DRAKE_CARRY_SCHEDULER"
@@ -80,8 +81,10 @@ class SerialEngine(Engine):
 def _start_worker(parent: int) -> None:
     """A pool worker leaves Ctrl-C to the parent, which stops the run cleanly, and exits
     once the parent process `parent` is gone (killed, e.g. by SIGTERM, it could not shut
-    its pool down): no worker goes on computing for nobody."""
+    its pool down): no worker goes on computing for nobody. It solves its controller in
+    its own process: the other cores are the other workers'."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    os.environ[CONTROLLER_PROCESS_VARIABLE] = "off"
     threading.Thread(target=_exit_when_orphaned, args=(parent,), daemon=True).start()
 
 

@@ -51,3 +51,21 @@ def test_side_view_frames_a_path_from_its_right():
     assert camera[1] < -4.0 and camera[2] > target[2]  # right of a +x walk, above
     camera, _ = side_view([0.0, 0.0], [0.0, 4.0])
     assert camera[0] > 4.0  # right of a +y walk
+
+
+def test_the_controller_in_a_second_process_gives_the_same_stand(monkeypatch):
+    from drake_carry.cores import CONTROLLER_PROCESS_VARIABLE
+
+    states = {}
+    for choice in ("off", "on"):
+        monkeypatch.setenv(CONTROLLER_PROCESS_VARIABLE, choice)
+        sim = build_stand_diagram(StandScenario(duration_s=0.5))
+        process = sim.controller.process
+        assert (process is not None) == (choice == "on")
+        if process is not None:
+            process.wait_until_ready()  # else this process solves until it is
+        states[choice] = runner.run(sim, 0.5).state
+        if process is not None:
+            assert process.requests >= 500  # one a tick
+            process.close()
+    np.testing.assert_array_equal(states["off"], states["on"])

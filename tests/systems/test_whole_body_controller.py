@@ -93,3 +93,52 @@ def test_status_counts_the_ticks_solved_without_the_position_limits(controller):
         context.SetDiscreteState(controller.EvalUniquePeriodicDiscreteUpdate(context))
     ok, failures, _, relaxed = controller.GetOutputPort("status").Eval(context)
     assert ok == 1.0 and failures == 0.0 and relaxed == 2.0
+
+
+@pytest.fixture(scope="module")
+def solved_elsewhere():
+    controller = WholeBodyController(talos.build_control_plant(), in_process=False)
+    controller.process.wait_until_ready()
+    yield controller
+    controller.process.close()
+
+
+def test_a_second_process_gives_the_same_torques_and_counts(controller, solved_elsewhere):
+    state = np.concatenate([controller.core.default_posture, np.zeros(controller.nv)])
+    contexts = {}
+    for system in (controller, solved_elsewhere):
+        contexts[system] = system.CreateDefaultContext()
+        fix_standing_inputs(system, contexts[system], state)
+    asked = solved_elsewhere.process.requests
+    for k in range(4):  # two solves, then a NaN state's failure, then a solve again
+        moved = state + 0.002 * k
+        if k == 2:
+            moved[controller.nq + 3] = np.nan
+        seen = []
+        for system, context in contexts.items():
+            system.GetInputPort("plant_state").FixValue(context, moved)
+            context.SetDiscreteState(system.EvalUniquePeriodicDiscreteUpdate(context))
+            seen.append((system.GetOutputPort("actuation").Eval(context).copy(),
+                         system.GetOutputPort("status").Eval(context).copy()))
+        (here, status_here), (there, status_there) = seen
+        np.testing.assert_array_equal(here, there)  # bit for bit
+        np.testing.assert_array_equal(status_here[[0, 1, 3]], status_there[[0, 1, 3]])
+    assert status_there[1] == 1.0  # the NaN tick's failure, counted on
+    assert solved_elsewhere.process.requests == asked + 4  # the other process solved them
+
+
+def test_a_second_process_that_died_is_an_error_and_closing_stops_one(solved_elsewhere):
+    import os
+    import signal
+
+    dying = WholeBodyController(talos.build_control_plant(), in_process=False)
+    dying.process.wait_until_ready()
+    context = dying.CreateDefaultContext()
+    state = np.concatenate([dying.core.default_posture, np.zeros(dying.nv)])
+    fix_standing_inputs(dying, context, state)
+    os.kill(dying.process.pid, signal.SIGKILL)
+    with pytest.raises(RuntimeError, match="controller's process stopped"):  # asking, or after
+        context.SetDiscreteState(dying.EvalUniquePeriodicDiscreteUpdate(context))
+        dying.GetOutputPort("actuation").Eval(context)
+    dying.process.close()
+    assert not dying.process.alive
