@@ -1,19 +1,24 @@
 """`ControllerProcess`: the whole-body QP solved in a second process, beside the simulation.
 
-The controller's torques are its discrete state, so the plant's step at t_k uses the
-torques solved from the state at t_(k-1), and the QP for the state at t_k is needed
-only once that step is done. The two are independent: `WholeBodyController` sends the
-tick's inputs to this process as soon as they are known (a publish event at t_k, after
-the step that reached them) and collects the torques in its update at t_k, while this
-process simulates the plant and runs every other system. The same core solves the same
-QP from the same inputs, so the torques are bit for bit those of the in-process solve.
+`WholeBodyController`'s update at t stores its inputs (the plant's state after its step
+at t, the references) and its torques are the QP's answer to them, needed only when the
+plant's step at t + 1 ms evaluates them. In between, this process runs the tick's other
+systems: the grasp's and the human's forces, the other updates, the loggers. So the
+update sends the inputs here and the torques are collected when asked for. The same
+core solves the same QP from the same inputs: the torques are bit for bit those of the
+in-process solve.
 
-The two processes share one array (`multiprocessing.shared_memory`): a request number,
-the inputs, an answer number and the answer. Each side spins on the other's number, read
-and written under a shared lock (whose acquire and release order the array's reads and
-writes between the processes). A solver process idle for `IDLE_SPIN_S` sleeps between
-polls (`IDLE_POLL_S`), and it stops when asked, when its parent is gone, or when the
-object that started it is collected (or at exit).
+The two processes share one array (`multiprocessing.shared_memory`: [stop, ready,
+inputs, answer]) and two semaphores, `asked` and `answered`, whose release and acquire
+also order the array's writes and reads between the processes. Each side waits for the
+other's semaphore spinning on it for `SPIN_S` (a tick is due within a millisecond), then
+blocking; so an idle solver process sleeps, and it stops when asked, when its parent is
+gone (checked every `PARENT_POLL_S` it waits), or when the object that started it is
+collected (or at exit). Measured on this machine's two virtual cores (2026-12-24, three
+runs each, alternated): the default carry at real-time factors 0.75-1.19 (median 0.96)
+spinning, against 0.59-0.74 (0.59) in one process; napping through half of the last
+wait before spinning, 0.80-0.98 (0.82); blocking at once costs each tick two wake-ups
+of the other core, and the stand then ran at 0.8 times its speed in one process.
 
 Spawned, the process imports the main module again, as every `multiprocessing` child
 does: a script that builds a simulation with it runs under `if __name__ == "__main__":`.
@@ -23,6 +28,7 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import signal
 import time
 import weakref
 from multiprocessing import shared_memory
@@ -31,43 +37,22 @@ import numpy as np
 
 from drake_carry.control.config import ControllerConfig
 
-IDLE_SPIN_S = 0.01      # a solver process polls without sleeping this long after a request,
-IDLE_POLL_S = (5e-4, 0.02)  # then sleeps the first between polls, the second after 1 s idle
-PARENT_POLL_S = 1.0     # how often an idle solver process checks that its parent lives
+PARENT_POLL_S = 1.0       # how often a waiting solver process checks that its parent lives
+SPIN_S = 0.005            # how long a wait spins before it blocks
+ANSWER_POLL_S = 0.5       # how often a tick waiting for its answer checks that process
 ANSWER_TIMEOUT_S = 120.0  # the longest a tick waits for its answer (the start included)
-LOCK_TIMEOUT_S = 2.0      # the longest the shared lock is waited for
-_REQUEST, _ANSWER, _STOP, _READY, _HEADER = 0, 1, 2, 3, 4
+_STOP, _READY, _HEADER = 0, 1, 2
 
 
 class _Shared:
-    """The array both processes share: [request number, answer number, stop, ready,
-    inputs, answer], each number read and written under `lock`."""
+    """The array both processes share, with its views, and the two semaphores."""
 
     def __init__(self, memory: shared_memory.SharedMemory, n_inputs: int, n_answer: int,
-                 lock) -> None:
-        self.memory, self.lock = memory, lock
+                 asked, answered) -> None:
+        self.memory, self.asked, self.answered = memory, asked, answered
         self.array = np.ndarray(_HEADER + n_inputs + n_answer, dtype=float, buffer=memory.buf)
         self.inputs = self.array[_HEADER:_HEADER + n_inputs]
         self.answer = self.array[_HEADER + n_inputs:]
-
-    def acquire(self) -> None:
-        """The lock, or RuntimeError after `LOCK_TIMEOUT_S` (held by a process that died)."""
-        if not self.lock.acquire(timeout=LOCK_TIMEOUT_S):
-            raise RuntimeError("the controller's process stopped (holding the shared lock)")
-
-    def read(self, index: int) -> float:
-        self.acquire()
-        try:
-            return float(self.array[index])
-        finally:
-            self.lock.release()
-
-    def write(self, index: int, value: float) -> None:
-        self.acquire()
-        try:
-            self.array[index] = value
-        finally:
-            self.lock.release()
 
     def release(self) -> None:
         """Drop the views, then the mapping (`SharedMemory.close` refuses while any lives)."""
@@ -79,20 +64,21 @@ class ControllerProcess:
     """A spawned process holding its own `control.controller.WholeBodyController` (built
     from `model` and `config`, over `robot.talos.build_control_plant(model)`), answering
     one tick's `inputs` (a flat vector of `n_inputs`) with `n_answer` numbers
-    (`systems.whole_body_controller.solve_packed`)."""
+    (`systems.whole_body_controller.solve_packed`), one request at a time."""
 
     def __init__(self, model, config: ControllerConfig, n_inputs: int, n_answer: int) -> None:
         context = multiprocessing.get_context("spawn")
-        lock = context.Lock()
+        asked, answered = context.Semaphore(0), context.Semaphore(0)
         memory = shared_memory.SharedMemory(create=True, size=8 * (_HEADER + n_inputs + n_answer))
-        self._shared = _Shared(memory, n_inputs, n_answer, lock)
+        self._shared = _Shared(memory, n_inputs, n_answer, asked, answered)
         self._shared.array[:] = 0.0
         self._ready = False
-        self._asked = self._collected = 0  # the last request's number, the last answer's
+        self._asked = self._collected = 0  # requests sent, answers collected
         self._last = np.zeros(n_answer)  # the last answer
         self._process = context.Process(
             target=_serve, daemon=True, name="drake_carry controller",
-            args=(memory.name, n_inputs, n_answer, lock, model, config, os.getpid()))
+            args=(memory.name, n_inputs, n_answer, asked, answered, model, config,
+                  os.getpid()))
         self._process.start()
         self._finalizer = weakref.finalize(self, _shut_down, self._process, self._shared)
 
@@ -100,7 +86,7 @@ class ControllerProcess:
     def ready(self) -> bool:
         """Whether the process has built its controller and takes requests."""
         if not self._ready:
-            self._ready = bool(self._shared.read(_READY))
+            self._ready = bool(self._shared.array[_READY])
         return self._ready
 
     def ask(self, inputs: np.ndarray) -> None:
@@ -110,7 +96,7 @@ class ControllerProcess:
             self.answer()
         self._shared.inputs[:] = inputs
         self._asked += 1
-        self._shared.write(_REQUEST, self._asked)
+        self._shared.asked.release()
 
     def solve(self, inputs: np.ndarray) -> np.ndarray:
         """The answer to `inputs`: the last request's if it asked the same (2 us to
@@ -123,24 +109,22 @@ class ControllerProcess:
 
     def answer(self) -> np.ndarray:
         """The last request's answer (a copy), once the process has given it; RuntimeError
-        if the process stopped or took longer than `ANSWER_TIMEOUT_S`."""
-        shared, began, spins = self._shared, time.perf_counter(), 0
-        while True:
-            shared.acquire()
-            try:
-                if shared.array[_ANSWER] == self._asked:
-                    self._collected, self._last = self._asked, shared.answer.copy()
-                    return self._last.copy()
-            finally:
-                shared.lock.release()
-            spins += 1
-            if spins % 10000 == 0:
-                if not self._process.is_alive():
-                    raise RuntimeError(f"the controller's process stopped (exit code "
-                                       f"{self._process.exitcode})")
-                if time.perf_counter() - began > ANSWER_TIMEOUT_S:
-                    raise RuntimeError(f"the controller's process gave no answer in "
-                                       f"{ANSWER_TIMEOUT_S:g} s")
+        if the process stopped or took longer than `ANSWER_TIMEOUT_S`. It spins for
+        `SPIN_S` (an answer is due within a tick), then blocks."""
+        answered, began = self._shared.answered, time.perf_counter()
+        while not answered.acquire(block=False):
+            if time.perf_counter() - began < SPIN_S:
+                continue
+            if answered.acquire(timeout=ANSWER_POLL_S):
+                break
+            if not self._process.is_alive():
+                raise RuntimeError(f"the controller's process stopped (exit code "
+                                   f"{self._process.exitcode})")
+            if time.perf_counter() - began > ANSWER_TIMEOUT_S:
+                raise RuntimeError(f"the controller's process gave no answer in "
+                                   f"{ANSWER_TIMEOUT_S:g} s")
+        self._collected, self._last = self._asked, self._shared.answer.copy()
+        return self._last.copy()
 
     def wait_until_ready(self, timeout_s: float = 60.0) -> None:
         """Block until `ready` (RuntimeError if the process stops or takes `timeout_s`)."""
@@ -171,9 +155,8 @@ class ControllerProcess:
 
 
 def _shut_down(process, shared: _Shared) -> None:
-    if shared.lock.acquire(timeout=LOCK_TIMEOUT_S):  # else it died holding it
-        shared.array[_STOP] = 1.0
-        shared.lock.release()
+    shared.array[_STOP] = 1.0
+    shared.asked.release()  # wakes it: it reads the stop
     process.join(timeout=2.0)
     if process.is_alive():
         process.terminate()
@@ -182,39 +165,32 @@ def _shut_down(process, shared: _Shared) -> None:
     shared.memory.unlink()
 
 
-def _serve(name: str, n_inputs: int, n_answer: int, lock, model, config,
+def _serve(name: str, n_inputs: int, n_answer: int, asked, answered, model, config,
            parent: int) -> None:
-    """The solver process: build the controller, then answer each new request."""
+    """The solver process: build the controller, then answer each request. Ctrl-C is its
+    parent's to handle: the parent stops it."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     from drake_carry.control.controller import WholeBodyController
     from drake_carry.robot.talos import build_control_plant
     from drake_carry.systems.whole_body_controller import solve_packed
 
     core = WholeBodyController(build_control_plant(model), model, config)
-    shared = _Shared(shared_memory.SharedMemory(name=name), n_inputs, n_answer, lock)
-    shared.write(_READY, 1.0)
-    answered, last, checked = 0.0, time.perf_counter(), time.perf_counter()
+    shared = _Shared(shared_memory.SharedMemory(name=name), n_inputs, n_answer, asked,
+                     answered)
+    shared.array[_READY] = 1.0
     try:
         while True:
-            if not lock.acquire(timeout=LOCK_TIMEOUT_S):  # its parent died holding it
-                return
-            request, stop = shared.array[_REQUEST], shared.array[_STOP]
-            lock.release()
-            if stop:
-                return
-            if request != answered:
-                shared.answer[:] = solve_packed(core, shared.inputs.copy())
-                answered, last = request, time.perf_counter()
-                try:
-                    shared.write(_ANSWER, answered)
-                except RuntimeError:  # its parent died holding the lock
+            waiting_since = time.perf_counter()
+            while not asked.acquire(block=False):
+                if time.perf_counter() - waiting_since < SPIN_S:
+                    continue
+                if asked.acquire(timeout=PARENT_POLL_S):
+                    break
+                if os.getppid() != parent:
                     return
-                continue
-            now = time.perf_counter()
-            if now - last > IDLE_SPIN_S:
-                time.sleep(IDLE_POLL_S[now - last > 1.0])
-                if now - checked > PARENT_POLL_S:
-                    checked = now
-                    if os.getppid() != parent:
-                        return
+            if shared.array[_STOP]:
+                return
+            shared.answer[:] = solve_packed(core, shared.inputs.copy())
+            answered.release()
     finally:
         shared.release()
