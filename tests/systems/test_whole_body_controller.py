@@ -106,9 +106,15 @@ def solved_elsewhere():
 def test_a_second_process_gives_the_same_torques_and_counts(controller, solved_elsewhere):
     state = np.concatenate([controller.core.default_posture, np.zeros(controller.nv)])
     contexts = {}
+    hands = {"posture_reference": controller.core.default_posture,
+             "hand_wrench": np.tile([0.0, 0.0, 0.0, 1.0, 0.0, -50.0], 2),
+             "hand_poses": np.array([0.4, 0.3, 0.9, 1.0, 0.0, 0.0, 0.0] * 2),
+             "hand_velocities": np.zeros(12)}  # the optional inputs packed too
     for system in (controller, solved_elsewhere):
         contexts[system] = system.CreateDefaultContext()
         fix_standing_inputs(system, contexts[system], state)
+        for name, value in hands.items():
+            system.GetInputPort(name).FixValue(contexts[system], value)
     asked = solved_elsewhere.process.requests
     for k in range(4):  # two solves, then a NaN state's failure, then a solve again
         moved = state + 0.002 * k
