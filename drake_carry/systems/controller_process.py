@@ -40,7 +40,7 @@ from drake_carry.control.config import ControllerConfig
 PARENT_POLL_S = 1.0       # how often a waiting solver process checks that its parent lives
 SPIN_S = 0.005            # how long a wait spins before it blocks
 ANSWER_POLL_S = 0.5       # how often a tick waiting for its answer checks that process
-ANSWER_TIMEOUT_S = 120.0  # the longest a tick waits for its answer (the start included)
+ANSWER_TIMEOUT_S = 120.0  # the longest a tick waits for its answer (a solve takes 0.2 ms)
 _STOP, _READY, _HEADER = 0, 1, 2
 
 
