@@ -10,6 +10,7 @@ from `drake_carry.api` whatever the modules behind it become (see docs/api.md).
 """
 
 from drake_carry.commands.runs import run_spec
+from drake_carry.cores import CONTROLLER_PROCESS_VARIABLE
 from drake_carry.handling.phases import HandlingSchedule, Phase
 from drake_carry.partner.human import PartnerGains
 from drake_carry.robot.talos import add_talos_world, build_control_plant, load_model_config
@@ -71,7 +72,8 @@ __all__ = [
     # scenarios: settings, Diagrams, metrics
     "load_scenario", "StandScenario", "WalkScenario", "FollowScenario", "CarryScenario",
     "Simulation", "build_stand_diagram", "build_walk_diagram", "build_follow_diagram",
-    "build_carry_diagram", "walk_report", "follow_report", "follow_traces", "carry_report",
+    "build_carry_diagram", "CONTROLLER_PROCESS_VARIABLE", "walk_report", "follow_report",
+    "follow_traces", "carry_report",
     "draw_overlays", "PartnerGains", "HandlingSchedule", "Phase",
     # running and replays
     "run", "start_recording", "result_of", "write_replay", "path_view", "RunResult",

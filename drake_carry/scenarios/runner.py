@@ -105,7 +105,8 @@ def run(sim: Simulation, duration: float, html: str | None = None, view: View | 
     """Simulate `duration` seconds (or until `sim.finished`) from the half-sitting default;
     write the replay if asked, its camera (position, target) from `view` of the logged
     signals, after `overlays` has drawn into its recording. `progress`: a progress bar on
-    a terminal."""
+    a terminal. The controller's second process, if it has one, is stopped at the end (a
+    later run of `sim` solves in this process, with the same numbers)."""
     simulator = Simulator(sim.diagram)
     bar = _progress_bar(duration, progress)
     monitor = _monitor(sim, bar)
@@ -117,6 +118,8 @@ def run(sim: Simulation, duration: float, html: str | None = None, view: View | 
     try:
         simulator.AdvanceTo(duration)
     finally:
+        if sim.controller.process is not None:
+            sim.controller.process.close()
         if bar is not None:
             bar.update(simulator.get_context().get_time() - bar.n)
             bar.refresh()  # drawn at its end even within tqdm's minimum redraw interval

@@ -84,8 +84,9 @@ class ControllerProcess:
 
     @property
     def ready(self) -> bool:
-        """Whether the process has built its controller and takes requests."""
-        if not self._ready:
+        """Whether the process has built its controller and takes requests (never again
+        once closed: its owner then solves in its own process)."""
+        if not self._ready and self._finalizer.alive:
             self._ready = bool(self._shared.array[_READY])
         return self._ready
 
@@ -151,6 +152,7 @@ class ControllerProcess:
     def close(self) -> None:
         """Stop the process and free the shared array (also done once this object is
         collected, or at exit)."""
+        self._ready = False
         self._finalizer()
 
 

@@ -67,5 +67,7 @@ def test_the_controller_in_a_second_process_gives_the_same_stand(monkeypatch):
         states[choice] = runner.run(sim, 0.5).state
         if process is not None:
             assert process.requests >= 500  # one a tick
-            process.close()
+            assert not process.alive and not process.ready  # the run stopped it
     np.testing.assert_array_equal(states["off"], states["on"])
+    again = runner.run(sim, 0.5).state  # the same Simulation again: solved in this process
+    np.testing.assert_array_equal(again, states["on"])
