@@ -19,8 +19,14 @@ STATUS_SIZE = 4
 # The packed inputs after the state: the CoM (9), the feet (12 each), the contact phase
 # (2) and which optional inputs are connected (4); then the optional inputs.
 _REFERENCE_SIZES = (9, 12, 12, 2, 4)
-_OPTIONAL = ("posture_reference", "hand_wrench", "hand_poses", "hand_velocities")
+# The optional inputs, in their packed order: (port, `References` field, size; None: nq).
+_OPTIONAL = (("posture_reference", "posture", None), ("hand_wrench", "hand_wrench", 12),
+             ("hand_poses", "hand_poses", 14), ("hand_velocities", "hand_velocities", 12))
 _NONE, _SOLVE, _INJECTED = 0.0, 1.0, 2.0  # what a stored request asks
+
+
+def _optional_sizes(nq: int) -> list[int]:
+    return [nq if size is None else size for _, _, size in _OPTIONAL]
 
 
 def solve_packed(core: Core, packed: np.ndarray) -> np.ndarray:
@@ -31,12 +37,12 @@ def solve_packed(core: Core, packed: np.ndarray) -> np.ndarray:
     references_end = nq + nv + sum(_REFERENCE_SIZES)
     com, left, right, contact, present = np.split(
         packed[nq + nv:references_end], np.cumsum(_REFERENCE_SIZES[:-1]))
-    optional = np.split(packed[references_end:], np.cumsum([nq, 12, 14]))
+    optional = np.split(packed[references_end:], np.cumsum(_optional_sizes(nq)[:-1]))
     references = References(
         com=com, left_foot=left, right_foot=right,
         contact=(bool(contact[0] > 0.5), bool(contact[1] > 0.5)),
-        **{name: value if on else None for name, value, on in zip(
-            ("posture", "hand_wrench", "hand_poses", "hand_velocities"), optional, present)})
+        **{field: value if on else None
+           for (_, field, _), value, on in zip(_OPTIONAL, optional, present)})
     start = time.perf_counter()  # the tick: the core's dynamics, tasks and QP only
     solution = core.step(q, v, references)
     tick = time.perf_counter() - start
@@ -86,8 +92,8 @@ class WholeBodyController(LeafSystem):
         self.left_foot_reference = self.DeclareVectorInputPort("left_foot_reference", 12)
         self.right_foot_reference = self.DeclareVectorInputPort("right_foot_reference", 12)
         self.contact_phase = self.DeclareVectorInputPort("contact_phase", 2)
-        self._optional = [self.DeclareVectorInputPort(name, size) for name, size in zip(
-            _OPTIONAL, (self.nq, 12, 14, 12))]
+        self._optional = [self.DeclareVectorInputPort(name, size) for (name, _, _), size in
+                          zip(_OPTIONAL, _optional_sizes(self.nq))]
         self.inject_failure = self.DeclareVectorInputPort("inject_failure", 1)
         n_inputs = (self.nq + self.nv + sum(_REFERENCE_SIZES)
                     + sum(port.size() for port in self._optional))
