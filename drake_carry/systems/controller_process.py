@@ -22,6 +22,8 @@ of the other core, and the stand then ran at 0.8 times its speed in one process.
 
 Spawned, the process imports the main module again, as every `multiprocessing` child
 does: a script that builds a simulation with it runs under `if __name__ == "__main__":`.
+A child that stops before it is ready (such a script's, for one) is said with a
+`RuntimeWarning`, and the simulation's process solves the QP itself.
 """
 
 from __future__ import annotations
@@ -30,6 +32,7 @@ import multiprocessing
 import os
 import signal
 import time
+import warnings
 import weakref
 from multiprocessing import shared_memory
 
@@ -85,9 +88,17 @@ class ControllerProcess:
     @property
     def ready(self) -> bool:
         """Whether the process has built its controller and takes requests (never again
-        once closed: its owner then solves in its own process)."""
+        once closed: its owner then solves in its own process). A process that stopped
+        before it was ready is closed, with a `RuntimeWarning` saying so."""
         if not self._ready and self._finalizer.alive:
             self._ready = bool(self._shared.array[_READY])
+            if not self._ready and not self._process.is_alive():
+                warnings.warn(
+                    f"the controller's process stopped before it was ready (exit code "
+                    f"{self._process.exitcode}): the QP is solved in this process, more "
+                    f"slowly (a script that builds a simulation runs under "
+                    f"`if __name__ == \"__main__\":`)", RuntimeWarning, stacklevel=2)
+                self.close()
         return self._ready
 
     def ask(self, inputs: np.ndarray) -> None:

@@ -148,3 +148,24 @@ def test_a_second_process_that_died_is_an_error_and_closing_stops_one(solved_els
         dying.GetOutputPort("actuation").Eval(context)
     dying.process.close()
     assert not dying.process.alive
+
+
+def test_a_second_process_that_stopped_before_it_was_ready_is_said_and_this_one_solves():
+    import os
+    import signal
+    import time
+
+    early = WholeBodyController(talos.build_control_plant(), in_process=False)
+    os.kill(early.process.pid, signal.SIGKILL)  # long before it has imported Drake
+    while early.process.alive:
+        time.sleep(0.01)
+    with pytest.warns(RuntimeWarning, match="stopped before it was ready .exit code -9"):
+        assert not early.process.ready
+    assert not early.process.ready  # said once: it is closed
+    context = early.CreateDefaultContext()
+    fix_standing_inputs(early, context, np.concatenate([early.core.default_posture,
+                                                        np.zeros(early.nv)]))
+    context.SetDiscreteState(early.EvalUniquePeriodicDiscreteUpdate(context))
+    assert np.all(np.isfinite(early.GetOutputPort("actuation").Eval(context)))
+    assert early.GetOutputPort("status").Eval(context)[0] == 1.0  # solved, here
+    assert early.process.requests == 0
