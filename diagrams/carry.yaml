@@ -31,9 +31,11 @@ hold_forward_m: 0.26
 # TALOS holds each leg in its hands' half-sitting orientation turned this far about its
 # wrist's pitch axis (rad). At 0 the wrists reach their 0.70 rad pitch limit once the
 # table is lifted, and the hands sag under z_ref (2 cm on d2_p7_jaune_1, the table tilting
-# 0.06 rad); at 0.2 they hold it (0.7 cm, 0.02 rad), but TALOS fell setting the table down
-# on d1_p6_gris_2 at subject 1's end, with either gait (README, Handling the table).
-hold_wrist_pitch_rad: 0.0
+# 0.06 rad; 6-10 cm walking backward at subject 2's end); at 0.2 they hold it (0.7 cm,
+# 0.02 rad), but TALOS fell setting the table down on d1_p6_gris_2 at subject 1's end,
+# with either gait. At 0.1 the predictor's table tilts over 0.1 rad in 4 of the full
+# sweep's 28 carries (8 at 0), and the oracle's QP never fails (README, Handling the table).
+hold_wrist_pitch_rad: 0.1
 # TALOS's reference path at most this fast (m/s; its carry gait reaches 0.6 m/s): a human
 # dragging the table faster sent it after the table at 1.2 m/s, and it fell
 # (d1_p6_jaune_2, subject 1's end).
