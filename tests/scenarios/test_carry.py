@@ -192,12 +192,13 @@ def test_the_oracle_keeps_talos_up_where_a_joint_outran_its_limit(study_data, tm
     # Dragged backward fast at subject 1's end with the `carry` gait's reach box uncut,
     # TALOS once held its last torques through 1,805 infeasible ticks and fell; the
     # relaxed solve (`control.qp`) carries it through. (With the corners cut, as shipped,
-    # no tick of this carry is infeasible.)
+    # no tick of this carry is infeasible.) The grasp as it was then, in half-sitting: with
+    # the shipped 0.1 rad turn this uncut carry falls in its set-down (README, Handling).
     uncut = dataclasses.replace(load_walking_config("carry"), reach_diagonal_m=math.inf)
     gait = tmp_path / "carry_uncut.yaml"
     gait.write_text(yaml_dump_typed(uncut))
     report = _carry(study_data, trajectory="d1_p6_jaune_2", robot_side=1, lead="oracle",
-                    walking_config=str(gait))
+                    walking_config=str(gait), hold_wrist_pitch_rad=0.0)
     assert not report["fell"] and report["released"], report["phases"]
     assert report["qp_failures"] == 0 and report["qp_relaxed_ticks"] > 0
 
